@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+# PCL's VTK configuration needs the C language (MPI), hence C as well as CXX.
+project(placewise VERSION 0.1.0 DESCRIPTION "Tabletop commands to checked robot placements"
+        LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PLACEWISE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PLACEWISE_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+set(PLACEWISE_WARNINGS -Wall -Wextra -Wpedantic)
+
+include(GNUInstallDirs)
+include(cmake/placewise_helpers.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(PCL REQUIRED COMPONENTS common io filters)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(scene)
+add_subdirectory(constraints)
+add_subdirectory(solver)
+add_subdirectory(render)
+add_subdirectory(cli)
+
+if(PLACEWISE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PLACEWISE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+include(CMakePackageConfigHelpers)
+install(EXPORT placewiseTargets NAMESPACE placewise:: FILE placewiseTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/placewise)
+configure_package_config_file(cmake/placewiseConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/placewiseConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/placewise)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/placewiseConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/placewiseConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/placewiseConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/placewise)

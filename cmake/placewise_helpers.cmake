@@ -1,0 +1,34 @@
+# placewise_embed(TARGET <target> NAMESPACE <ns> SYMBOL <name> FILE <path>)
+# Compiles the bytes of FILE into TARGET as `extern const std::string_view <ns>::<name>`.
+function(placewise_embed)
+  cmake_parse_arguments(ARG "" "TARGET;NAMESPACE;SYMBOL;FILE" "" ${ARGN})
+  get_filename_component(input "${ARG_FILE}" ABSOLUTE)
+  set(output "${CMAKE_CURRENT_BINARY_DIR}/embedded_${ARG_SYMBOL}.cc")
+  add_custom_command(
+    OUTPUT "${output}"
+    COMMAND "${CMAKE_COMMAND}" -DINPUT=${input} -DOUTPUT=${output} -DSYMBOL=${ARG_SYMBOL}
+            -DNAMESPACE=${ARG_NAMESPACE} -P "${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake"
+    DEPENDS "${input}" "${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake"
+    COMMENT "Embedding ${ARG_FILE}"
+    VERBATIM)
+  target_sources(${ARG_TARGET} PRIVATE "${output}")
+endfunction()
+
+# placewise_module(<folder> SOURCES ... DEPENDS ... PRIVATE_DEPENDS ...)
+# One folder = one library `placewise_<folder>`, alias `placewise::<folder>`.
+function(placewise_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  add_library(placewise_${name} ${ARG_SOURCES} ${ARG_HEADERS})
+  add_library(placewise::${name} ALIAS placewise_${name})
+  set_target_properties(placewise_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(placewise_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/placewise>)
+  target_compile_features(placewise_${name} PUBLIC cxx_std_20)
+  target_compile_options(placewise_${name} PRIVATE ${PLACEWISE_WARNINGS})
+  target_link_libraries(placewise_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
+  install(TARGETS placewise_${name} EXPORT placewiseTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(FILES ${ARG_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/placewise/${name})
+endfunction()

@@ -1,0 +1,42 @@
+// The phrase grammar: an English location ("to the left of the plate", "between the apple and
+// the orange", "on my left", "in the middle of the table") → the constraint language. It is the
+// offline placing reasoner and what `placewise place --where` reads.
+//
+//   ConstraintSet set = ParsePlacementPhrase("next to the red bowl, from my side", scene, "025_mug");
+//
+// References are resolved with scene::ResolveReference (ids, names, synonyms, colours,
+// categories, "the other objects"); the object being placed never counts as a reference.
+// Viewpoints: "to your left" / "from your side" = robot frame (the default), "on my left" /
+// "from my side" / "from my point of view" = user frame, "relative to the plate" / "in the
+// plate's frame" = object frame. Distances ("10 cm to the left of", "within 20 cm of",
+// "at least 40 cm from") set the constraint's gap thresholds.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "constraints/constraint.h"
+#include "scene/catalog.h"
+#include "scene/error.h"
+#include "scene/resolve.h"
+#include "scene/scene.h"
+
+namespace placewise::constraints {
+
+// The text is not a location the grammar knows. The message quotes the part it could not read
+// and gives an example of what it understands.
+class PhraseError : public scene::InputError {
+ public:
+  explicit PhraseError(const std::string& message) : scene::InputError("where", message) {}
+};
+
+struct PhraseOptions {
+  const scene::Catalog* catalog = &scene::Catalog::Builtin();
+};
+
+// Throws PhraseError when the phrase cannot be read, scene::ReferenceError when a reference is
+// unknown or ambiguous (listing the candidates).
+ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene, std::string_view object,
+                                   const PhraseOptions& options = {});
+
+}  // namespace placewise::constraints

@@ -1,0 +1,200 @@
+// A placement request compiled against a scene: the object's footprint, every constraint as
+// geometry, the obstacles and the hard rules (on the table, clearance ≥ 0.01 m from everything
+// but its own support or container, something beneath it). It answers the exact question "does
+// this pose hold, by how much" and gives the objective and residuals that solvers minimise.
+//
+//   PlacementProblem problem(scene, set);                  // throws scene::InputError
+//   if (problem.infeasibility()) { ... problem.infeasibility()->reason ... }
+//   Verification v = problem.Verify({0.1, 0.2, 0.0});       // v.feasible, v.constraints[i].margin
+//   double f = problem.Objective({0.1, 0.2, 0.0});          // lower = more natural
+//
+// The predicates here are the one source of truth for the solver, the agent, the evaluation
+// and the tests.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "constraints/constraint.h"
+#include "constraints/relations.h"
+#include "scene/polygon.h"
+#include "scene/scene.h"
+
+namespace placewise::constraints {
+
+// The pose of the object's origin on its support plane; z follows from the support.
+struct Pose2 {
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+};
+
+struct ConstraintCheck {
+  Constraint constraint;
+  bool holds = false;
+  double margin = 0.0;  // metres; ≥ 0 where it holds
+  std::string description;
+};
+
+struct Verification {
+  bool feasible = false;  // every required constraint and every hard rule holds
+  std::vector<ConstraintCheck> constraints;
+  double z = 0.0;
+  double table_margin = 0.0;  // least distance of the footprint to the table edge
+  bool on_table = false;
+  double clearance = std::numeric_limits<double>::infinity();  // least gap to any obstacle
+  std::string nearest;                                          // that obstacle ("" when none)
+  bool clear = false;
+  std::string support = "table";  // what it stands on: "table" or an id
+  bool supported = false;
+  double objective = 0.0;
+};
+
+// The terms that make one feasible pose more natural than another, and how hard the rules
+// push in the optimiser. Residuals are in metres, so weights compare like for like.
+struct PreferenceWeights {
+  double yaw = 0.03;           // turning away from the current (or zero) yaw
+  double home = 0.05;          // distance from where the object is (or the robot's side)
+  double wedge = 0.5;          // obstacles closer than clearance + wedge_range
+  double wedge_range = 0.03;
+  double edge = 0.5;           // footprint closer than edge_range to the table edge
+  double edge_range = 0.03;
+  double violation = 30.0;     // required margins below cost_margin
+  double cost_margin = 0.002;  // the residuals keep the answer this far inside every margin
+};
+
+struct ProblemOptions {
+  double clearance = 0.01;
+  PreferenceWeights weights;
+};
+
+// A request that no pose can satisfy, known before searching ("013_apple is not a support").
+struct StaticInfeasibility {
+  std::string reason;
+  std::vector<std::size_t> constraints;  // the constraints responsible
+};
+
+struct Obstacle {
+  std::string id;
+  scene::Polygon2 footprint;
+  scene::Point2 centroid = scene::Point2::Zero();
+  double radius = 0.0;
+  bool referenced = false;  // a reference of some constraint: no "not wedged" preference
+};
+
+class PlacementProblem {
+ public:
+  PlacementProblem(const scene::Scene& scene, const ConstraintSet& set, ProblemOptions options = {});
+
+  const std::optional<StaticInfeasibility>& infeasibility() const { return infeasibility_; }
+
+  [[nodiscard]] Verification Verify(const Pose2& pose) const;
+  // Sum of squared preference residuals: the naturalness of a pose (lower is better).
+  double Objective(const Pose2& pose) const;
+  // Objective plus the squared violation residuals of the required constraints and hard rules.
+  double Penalized(const Pose2& pose) const;
+  // The largest shortfall of any required margin or hard rule (0 where the pose is feasible).
+  double Violation(const Pose2& pose) const;
+
+  const scene::Object& object() const { return object_; }
+  const scene::Scene& scene() const { return *scene_; }
+  const ConstraintSet& request() const { return set_; }
+  const std::vector<CompiledConstraint>& constraints() const { return compiled_; }
+  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+  const ProblemOptions& options() const { return options_; }
+  double z() const { return z_; }
+  const std::string& support() const { return support_; }
+  double preferred_yaw() const { return preferred_yaw_; }
+  bool yaw_fixed() const { return yaw_fixed_; }
+  // Yaw matters modulo this (π for boxes and ellipses, 2π in general).
+  double yaw_period() const { return yaw_period_; }
+  // Where the object's centroid can possibly be (a conservative box), and the same for its origin.
+  const scene::Box2& centroid_box() const { return centroid_box_; }
+  scene::Box2 OriginBox() const;
+  scene::Point2 home() const { return home_; }
+  // Origin position that puts the footprint centroid at `centroid` for a given yaw.
+  scene::Point2 OriginFor(const scene::Point2& centroid, double yaw) const;
+  // Relation-aware seeds: centroid positions where each constraint would be met naturally.
+  std::vector<Pose2> Anchors() const;
+
+  // Obstacles whose bounding circle comes within `reach` of the circle (center, radius).
+  std::vector<int> ObstaclesNear(const scene::Point2& center, double reach) const;
+
+  // All residuals at a pose, with clearance and wedge terms for the listed obstacles only.
+  // Order: per constraint its margins then its preferences; table (violation, edge); per
+  // obstacle (violation, wedge); yaw; home (2).
+  int ResidualCount(int active_obstacles) const;
+  template <typename T>
+  void Residuals(const T& x, const T& y, const T& yaw, const std::vector<int>& active, T* out) const;
+
+ private:
+  void Compile();
+  std::vector<int> AllObstacles() const;
+  void CollectNear(const scene::Point2& center, double reach, std::vector<int>* out) const;
+
+  const scene::Scene* scene_;
+  ConstraintSet set_;
+  ProblemOptions options_;
+  scene::Object object_;
+  std::optional<StaticInfeasibility> infeasibility_;
+  std::vector<CompiledConstraint> compiled_;
+  std::vector<Obstacle> obstacles_;
+  double z_ = 0.0;
+  std::string support_ = "table";
+  int support_constraint_ = -1;  // index of the on_top_of / inside constraint, if any
+  double preferred_yaw_ = 0.0;
+  bool yaw_fixed_ = false;
+  double yaw_period_ = 2.0 * 3.14159265358979323846;
+  scene::Box2 centroid_box_;
+  scene::Point2 home_ = scene::Point2::Zero();
+  // Uniform grid over the obstacles' centroids.
+  double cell_ = 0.1;
+  scene::Point2 grid_origin_ = scene::Point2::Zero();
+  int grid_nx_ = 0;
+  int grid_ny_ = 0;
+  double max_obstacle_radius_ = 0.0;
+  std::vector<std::vector<int>> cells_;
+};
+
+template <typename T>
+void PlacementProblem::Residuals(const T& x, const T& y, const T& yaw, const std::vector<int>& active,
+                                 T* out) const {
+  using std::sin;
+  const PreferenceWeights& w = options_.weights;
+  const MovingT<T> moving = PlaceFootprint(object_.model->footprint, object_.model->centroid, x, y, yaw);
+  auto hinge = [](const T& value) { return value > T(0) ? value : T(0); };
+  int k = 0;
+  for (const CompiledConstraint& c : compiled_) {
+    T margins[kMaxMargins];
+    const int n = RelationMargins(c, moving, margins);
+    const double scale = c.source.required ? w.violation : c.sqrt_weight;
+    for (int i = 0; i < n; ++i) out[k++] = scale * hinge(w.cost_margin - margins[i]);
+    k += RelationPreferences(c, moving, out + k);
+  }
+  // Table: the footprint's worst vertex.
+  const Eigen::Vector2d half = 0.5 * scene_->table.size;
+  T table = T(std::numeric_limits<double>::infinity());
+  for (int i = 0; i < moving.footprint.n; ++i) {
+    const scene::Vec2T<T>& p = moving.footprint.v[i];
+    const T candidates[4] = {half.x() - p.x(), p.x() + half.x(), half.y() - p.y(), p.y() + half.y()};
+    for (const T& candidate : candidates) {
+      if (candidate < table) table = candidate;
+    }
+  }
+  out[k++] = w.violation * hinge(w.cost_margin - table);
+  out[k++] = w.edge * hinge(w.edge_range - table);
+  for (int index : active) {
+    const Obstacle& obstacle = obstacles_[index];
+    const T gap = scene::SignedDistanceT(moving.footprint, obstacle.footprint) - options_.clearance;
+    out[k++] = w.violation * hinge(w.cost_margin - gap);
+    out[k++] = obstacle.referenced ? T(0) : T(w.wedge) * hinge(w.wedge_range - gap);
+  }
+  const T turn = yaw - preferred_yaw_;
+  out[k++] = yaw_period_ < 4.0 ? T(w.yaw) * sin(turn) : T(2.0 * w.yaw) * sin(0.5 * turn);
+  out[k++] = w.home * (moving.centroid.x() - home_.x());
+  out[k++] = w.home * (moving.centroid.y() - home_.y());
+}
+
+}  // namespace placewise::constraints

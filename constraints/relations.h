@@ -1,0 +1,181 @@
+// Each relation written once, as templates over the scalar type: `RelationMargins` (the
+// predicate's sub-conditions, each a signed margin in metres, ≥ 0 where it holds) and
+// `RelationPreferences` (residuals that are zero where a person would put the object). With
+// T = double they are the exact predicates; with T = ceres::Jet they are differentiated by
+// Ceres.
+//
+//   MovingT<double> moving = PlaceFootprint(local_footprint, local_centroid, x, y, yaw);
+//   double margins[kMaxMargins];
+//   int n = RelationMargins(compiled, moving, margins);   // holds ⇔ min(margins[0..n)) ≥ 0
+#pragma once
+
+#include <cmath>
+
+#include "constraints/constraint.h"
+#include "scene/polygon.h"
+
+namespace placewise::constraints {
+
+inline constexpr int kMaxMargins = 5;
+inline constexpr int kMaxPreferences = 2;
+
+// A constraint with its references turned into geometry in the table frame.
+struct CompiledConstraint {
+  Constraint source;
+  std::size_t index = 0;  // position in the constraint set
+  Limits limits;
+  double sqrt_weight = 1.0;
+  // The reference's footprint (a group's convex hull) and its centroid.
+  scene::Polygon2 footprint;
+  scene::Point2 centroid = scene::Point2::Zero();
+  // Directional relations: unit axis in the table frame.
+  scene::Point2 axis = scene::Point2::Zero();
+  // between: the two references.
+  scene::Polygon2 footprint_b;
+  scene::Polygon2 footprint_c;
+  scene::Point2 b = scene::Point2::Zero();
+  scene::Point2 c = scene::Point2::Zero();
+  // on_top_of: the support's footprint; inside: the opening; in_region: the region.
+  scene::Polygon2 area;
+  double inset = 0.0;
+  // Where the object's centroid would ideally go (support centre, opening centre, region centre).
+  scene::Point2 target = scene::Point2::Zero();
+  bool has_target = false;
+  // inside: opening width minus the object's narrowest width.
+  double fit_margin = 0.0;
+
+  Relation relation() const { return source.relation; }
+};
+
+int MarginCount(Relation relation);
+int PreferenceCount(Relation relation);
+
+// The object being placed: its footprint and centroid under a pose (x, y, yaw of its origin).
+template <typename T>
+struct MovingT {
+  scene::PolygonT<T> footprint;
+  scene::Vec2T<T> centroid;
+};
+
+template <typename T>
+MovingT<T> PlaceFootprint(const scene::Polygon2& local, const scene::Point2& local_centroid, const T& x,
+                          const T& y, const T& yaw) {
+  using std::cos;
+  using std::sin;
+  MovingT<T> out;
+  out.footprint = scene::TransformedT(local, x, y, yaw);
+  const T c = cos(yaw);
+  const T s = sin(yaw);
+  out.centroid = scene::Vec2T<T>(c * local_centroid.x() - s * local_centroid.y() + x,
+                                 s * local_centroid.x() + c * local_centroid.y() + y);
+  return out;
+}
+
+template <typename T>
+int RelationMargins(const CompiledConstraint& k, const MovingT<T>& m, T* out) {
+  using std::abs;
+  using std::sqrt;
+  const Limits& l = k.limits;
+  switch (k.relation()) {
+    case Relation::kLeftOf:
+    case Relation::kRightOf:
+    case Relation::kInFrontOf:
+    case Relation::kBehind: {
+      const T gap = scene::SignedDistanceT(m.footprint, k.footprint);
+      const scene::Vec2T<T> d = m.centroid - k.centroid.cast<T>();
+      const T along = d.x() * k.axis.x() + d.y() * k.axis.y();
+      const T across = d.x() * k.axis.y() - d.y() * k.axis.x();
+      out[0] = gap - l.min_gap;
+      out[1] = l.max_gap - gap;
+      // Distance to the edge of the cone of half-angle max_angle around the axis.
+      out[2] = along * std::sin(l.max_angle) - abs(across) * std::cos(l.max_angle);
+      return 3;
+    }
+    case Relation::kNextTo:
+    case Relation::kNear: {
+      const T gap = scene::SignedDistanceT(m.footprint, k.footprint);
+      out[0] = gap - l.min_gap;
+      out[1] = l.max_gap - gap;
+      return 2;
+    }
+    case Relation::kFarFrom:
+      out[0] = scene::SignedDistanceT(m.footprint, k.footprint) - l.min_gap;
+      return 1;
+    case Relation::kOnTopOf:
+      out[0] = -scene::PointSignedDistanceT(k.area, m.centroid) - k.inset;
+      return 1;
+    case Relation::kInside:
+      out[0] = -scene::PointSignedDistanceT(k.area, m.centroid);
+      out[1] = T(k.fit_margin);
+      return 2;
+    case Relation::kBetween: {
+      const scene::Point2 segment = k.c - k.b;
+      const double length = segment.norm();
+      const scene::Point2 u = segment / length;
+      const scene::Vec2T<T> d = m.centroid - k.b.cast<T>();
+      const T s = d.x() * u.x() + d.y() * u.y();
+      const T off = d.x() * u.y() - d.y() * u.x();
+      out[0] = s - l.t_min * length;
+      out[1] = l.t_max * length - s;
+      out[2] = l.max_offset - abs(off);
+      out[3] = scene::SignedDistanceT(m.footprint, k.footprint_b) - l.min_gap;
+      out[4] = scene::SignedDistanceT(m.footprint, k.footprint_c) - l.min_gap;
+      return 5;
+    }
+    case Relation::kInRegion:
+      out[0] = -scene::PointSignedDistanceT(k.area, m.centroid);
+      return 1;
+  }
+  return 0;
+}
+
+template <typename T>
+int RelationPreferences(const CompiledConstraint& k, const MovingT<T>& m, T* out) {
+  const Limits& l = k.limits;
+  const double w = k.sqrt_weight;
+  switch (k.relation()) {
+    case Relation::kLeftOf:
+    case Relation::kRightOf:
+    case Relation::kInFrontOf:
+    case Relation::kBehind: {
+      const T gap = scene::SignedDistanceT(m.footprint, k.footprint);
+      const scene::Vec2T<T> d = m.centroid - k.centroid.cast<T>();
+      out[0] = w * (gap - l.gap);
+      out[1] = w * (d.x() * k.axis.y() - d.y() * k.axis.x());  // centred on the reference's axis
+      return 2;
+    }
+    case Relation::kNextTo:
+    case Relation::kNear:
+      out[0] = w * (scene::SignedDistanceT(m.footprint, k.footprint) - l.gap);
+      return 1;
+    case Relation::kFarFrom: {
+      const T shortfall = l.gap - scene::SignedDistanceT(m.footprint, k.footprint);
+      out[0] = shortfall > T(0) ? T(w * shortfall) : T(0);
+      return 1;
+    }
+    case Relation::kBetween: {
+      const scene::Point2 segment = k.c - k.b;
+      const double length = segment.norm();
+      const scene::Point2 u = segment / length;
+      const scene::Vec2T<T> d = m.centroid - k.b.cast<T>();
+      out[0] = w * (d.x() * u.x() + d.y() * u.y() - 0.5 * length);
+      out[1] = w * (d.x() * u.y() - d.y() * u.x());
+      return 2;
+    }
+    case Relation::kOnTopOf:
+    case Relation::kInside:
+    case Relation::kInRegion:
+      if (!k.has_target) {
+        out[0] = T(0);
+        out[1] = T(0);
+      } else {
+        const double pull = k.relation() == Relation::kInRegion ? 0.5 * w : w;
+        out[0] = pull * (m.centroid.x() - k.target.x());
+        out[1] = pull * (m.centroid.y() - k.target.y());
+      }
+      return 2;
+  }
+  return 0;
+}
+
+}  // namespace placewise::constraints

@@ -1,0 +1,231 @@
+#include "scene/catalog.h"
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "scene/error.h"
+#include "scene/names.h"
+
+namespace placewise::scene {
+
+// Embedded at build time (see scene/CMakeLists.txt).
+extern const std::string_view kYcbModelsJson;
+extern const std::string_view kCatalogJson;
+
+namespace {
+
+using nlohmann::json;
+
+// The model set whose box sizes define the catalog's shapes; the other set fills in its classes.
+constexpr const char* kPreferredSet = "ycb_ichores";
+
+Eigen::Vector3d Vector3(const json& value, const std::string& field) {
+  if (!value.is_array() || value.size() != 3) throw InputError(field, "expected [x, y, z]");
+  Eigen::Vector3d out;
+  for (int i = 0; i < 3; ++i) {
+    if (!value[i].is_number()) throw InputError(field, "expected numbers");
+    out[i] = value[i].get<double>();
+  }
+  return out;
+}
+
+Eigen::Vector2d Vector2(const json& value, const std::string& field) {
+  if (!value.is_array() || value.size() != 2) throw InputError(field, "expected [x, y]");
+  return Eigen::Vector2d(value[0].get<double>(), value[1].get<double>());
+}
+
+std::vector<std::string> Strings(const json& object, const char* key, const std::string& field) {
+  std::vector<std::string> out;
+  if (!object.contains(key)) return out;
+  for (const json& item : object.at(key)) {
+    if (!item.is_string()) throw InputError(field + "." + key, "expected strings");
+    out.push_back(item.get<std::string>());
+  }
+  return out;
+}
+
+ShapeKind PrimitiveNamed(const std::string& name, const std::string& field) {
+  if (name == "box") return ShapeKind::kBox;
+  if (name == "cylinder") return ShapeKind::kCylinder;
+  if (name == "ellipsoid") return ShapeKind::kEllipsoid;
+  throw InputError(field, "unknown primitive '" + name + "' (box, cylinder or ellipsoid)");
+}
+
+}  // namespace
+
+bool CatalogEntry::HasCategory(std::string_view category) const {
+  return std::find(categories.begin(), categories.end(), category) != categories.end();
+}
+
+std::string Singular(std::string_view word) {
+  std::string w(word);
+  auto ends = [&](std::string_view suffix) {
+    return w.size() > suffix.size() + 1 && w.compare(w.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (w == "scissors" || w == "glass" || w == "citrus" || w == "grass") return w;
+  if (ends("ies")) return w.substr(0, w.size() - 3) + "y";
+  if (ends("ches") || ends("shes") || ends("xes") || ends("sses")) return w.substr(0, w.size() - 2);
+  if (ends("s") && !ends("ss") && !ends("us")) return w.substr(0, w.size() - 1);
+  return w;
+}
+
+const Catalog& Catalog::Builtin() {
+  static const Catalog catalog = Parse(kYcbModelsJson, kCatalogJson);
+  return catalog;
+}
+
+Catalog Catalog::Parse(std::string_view models_json, std::string_view annotations_json) {
+  json models;
+  json annotations;
+  try {
+    models = json::parse(models_json);
+    annotations = json::parse(annotations_json);
+  } catch (const json::parse_error& e) {
+    throw InputError("catalog", std::string("malformed JSON: ") + e.what());
+  }
+  Catalog catalog;
+  try {
+    for (const auto& [name, rgb] : annotations.at("colors").items()) {
+      catalog.colors_[name] = Eigen::Vector3i(rgb[0].get<int>(), rgb[1].get<int>(), rgb[2].get<int>());
+    }
+    const json color_synonyms = annotations.value("color_synonyms", json::object());
+    for (const auto& [word, color] : color_synonyms.items()) {
+      catalog.color_synonyms_[word] = color.get<std::string>();
+    }
+    for (const auto& [category, phrases] : annotations.at("categories").items()) {
+      catalog.category_ids_.push_back(category);
+      catalog.category_names_[category] = category;
+      for (const json& phrase : phrases) catalog.category_names_[phrase.get<std::string>()] = category;
+    }
+    for (const auto& [class_id, spec] : annotations.at("classes").items()) {
+      const std::string field = "classes." + class_id;
+      CatalogEntry entry;
+      entry.class_id = class_id;
+      entry.name = spec.at("name").get<std::string>();
+      entry.synonyms = Strings(spec, "synonyms", field);
+      entry.categories = Strings(spec, "categories", field);
+      entry.tags = Strings(spec, "tags", field);
+      entry.color = spec.at("color").get<std::string>();
+      if (!catalog.colors_.count(entry.color)) {
+        throw InputError(field + ".color", "unknown colour '" + entry.color + "'");
+      }
+      for (const std::string& category : entry.categories) {
+        if (!catalog.category_names_.count(category)) {
+          throw InputError(field + ".categories", "unknown category '" + category + "'");
+        }
+      }
+      entry.graspable = spec.value("graspable", true);
+      if (spec.contains("support")) entry.support_inset = spec.at("support").value("inset", 0.0);
+      if (spec.contains("container")) {
+        const json& c = spec.at("container");
+        ContainerSpec container;
+        container.opening = Vector2(c.at("opening"), field + ".container.opening");
+        container.center = Vector2(c.value("center", json::array({0.0, 0.0})), field + ".container.center");
+        container.depth = c.at("depth").get<double>();
+        entry.container = container;
+      }
+      const json& sets = models.at("sets");
+      for (const auto& [set_name, set] : sets.items()) {
+        if (!set.contains(class_id)) continue;
+        const json& model = set.at(class_id);
+        ModelFrame frame;
+        frame.bop_id = model.at("bop_id").get<int>();
+        frame.size = Vector3(model.at("size"), set_name + "." + class_id + ".size");
+        frame.bbox_min = Vector3(model.at("bbox_min"), set_name + "." + class_id + ".bbox_min");
+        entry.model_frames[set_name] = frame;
+      }
+      if (entry.model_frames.empty()) {
+        throw InputError(field, "no model set has a box for " + class_id);
+      }
+      const auto preferred = entry.model_frames.find(kPreferredSet);
+      const ModelFrame& frame = preferred != entry.model_frames.end()
+                                    ? preferred->second
+                                    : entry.model_frames.begin()->second;
+      entry.shape.kind = PrimitiveNamed(spec.at("primitive").get<std::string>(), field + ".primitive");
+      entry.shape.size = frame.size;
+      catalog.by_id_[class_id] = catalog.entries_.size();
+      catalog.entries_.push_back(std::move(entry));
+    }
+  } catch (const json::exception& e) {
+    throw InputError("catalog", std::string("unexpected structure: ") + e.what());
+  }
+  // Every class of the model sets must be annotated: the catalog covers both sets.
+  for (const auto& [set_name, set] : models.at("sets").items()) {
+    for (const auto& [class_id, model] : set.items()) {
+      if (!catalog.by_id_.count(class_id)) {
+        throw InputError("catalog.classes", set_name + " class " + class_id + " has no annotation");
+      }
+    }
+  }
+  for (const CatalogEntry& entry : catalog.entries_) {
+    auto add = [&](const std::string& name) {
+      auto& classes = catalog.names_[Lowercase(name)];
+      if (std::find(classes.begin(), classes.end(), entry.class_id) == classes.end()) {
+        classes.push_back(entry.class_id);
+      }
+    };
+    add(entry.class_id);
+    add(entry.name);
+    for (const std::string& synonym : entry.synonyms) add(synonym);
+  }
+  return catalog;
+}
+
+const CatalogEntry* Catalog::Find(std::string_view class_id) const {
+  const auto it = by_id_.find(class_id);
+  return it == by_id_.end() ? nullptr : &entries_[it->second];
+}
+
+std::vector<std::string> Catalog::class_ids() const {
+  std::vector<std::string> out;
+  for (const CatalogEntry& entry : entries_) out.push_back(entry.class_id);
+  return out;
+}
+
+std::vector<std::string> Catalog::ClassesNamed(std::string_view name, bool* plural) const {
+  const std::string lower = Lowercase(name);
+  if (plural) *plural = false;
+  if (auto it = names_.find(lower); it != names_.end()) return it->second;
+  if (plural) *plural = true;
+  // Plural of a single- or multi-word name: make the last word singular.
+  const std::size_t space = lower.rfind(' ');
+  const std::string head = space == std::string::npos ? "" : lower.substr(0, space + 1);
+  const std::string last = space == std::string::npos ? lower : lower.substr(space + 1);
+  if (auto it = names_.find(head + Singular(last)); it != names_.end()) return it->second;
+  return {};
+}
+
+std::optional<std::string> Catalog::CategoryNamed(std::string_view phrase) const {
+  const std::string lower = Lowercase(phrase);
+  if (auto it = category_names_.find(lower); it != category_names_.end()) return it->second;
+  return std::nullopt;
+}
+
+std::optional<std::string> Catalog::ColorNamed(std::string_view word) const {
+  const std::string lower = Lowercase(word);
+  if (colors_.count(lower)) return lower;
+  if (auto it = color_synonyms_.find(lower); it != color_synonyms_.end()) return it->second;
+  return std::nullopt;
+}
+
+std::vector<std::string> Catalog::color_names() const {
+  std::vector<std::string> out;
+  for (const auto& [name, rgb] : colors_) out.push_back(name);
+  return out;
+}
+
+Eigen::Vector3i Catalog::ColorRgb(std::string_view color) const {
+  if (auto it = colors_.find(color); it != colors_.end()) return it->second;
+  return Eigen::Vector3i(160, 160, 160);
+}
+
+std::vector<std::string> Catalog::AllNames() const {
+  std::vector<std::string> out;
+  for (const auto& [name, classes] : names_) out.push_back(name);
+  for (const auto& [phrase, category] : category_names_) out.push_back(phrase);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace placewise::scene

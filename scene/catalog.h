@@ -1,0 +1,93 @@
+// The object catalog: every YCB class of both model sets (ycbv, ycb_ichores) with its model box,
+// everyday names, categories, colour and the flags the solver relies on.
+//
+//   const Catalog& catalog = Catalog::Builtin();
+//   const CatalogEntry* banana = catalog.Find("011_banana");
+//   bool fruit = banana->HasCategory("fruit");
+//   std::vector<std::string> classes = catalog.ClassesNamed("spam");   // {"010_potted_meat_can"}
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scene/shape.h"
+
+namespace placewise::scene {
+
+// A container's opening, in the object frame.
+struct ContainerSpec {
+  Eigen::Vector2d opening = Eigen::Vector2d::Zero();  // diameters along x and y
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();   // offset of the opening from the box centre
+  double depth = 0.0;                                 // inner depth, from the rim down
+};
+
+// A model box as one model set defines it (BOP frames differ between sets).
+struct ModelFrame {
+  int bop_id = 0;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bbox_min = Eigen::Vector3d::Zero();
+};
+
+struct CatalogEntry {
+  std::string class_id;  // "011_banana"
+  std::string name;      // "banana"
+  std::vector<std::string> synonyms;
+  std::vector<std::string> categories;  // "fruit", "citrus", ...
+  std::vector<std::string> tags;        // free descriptions: "salty", "breakfast", ...
+  std::string color;                    // a colour name of the catalog
+  Shape shape;                          // primitive fitted to the model box
+  std::optional<double> support_inset;  // set when the top is flat enough to stand on
+  std::optional<ContainerSpec> container;
+  bool graspable = true;
+  std::map<std::string, ModelFrame> model_frames;  // by model set name
+
+  bool is_support() const { return support_inset.has_value(); }
+  bool HasCategory(std::string_view category) const;
+};
+
+class Catalog {
+ public:
+  // The catalog compiled into the binary (scene/data/*.json).
+  static const Catalog& Builtin();
+  // Builds a catalog from the two documents; throws InputError on a malformed document.
+  static Catalog Parse(std::string_view models_json, std::string_view annotations_json);
+
+  const CatalogEntry* Find(std::string_view class_id) const;
+  const std::vector<CatalogEntry>& entries() const { return entries_; }
+  std::vector<std::string> class_ids() const;
+
+  // Classes whose name or a synonym equals `name` (case-insensitive; singular or plural). With
+  // `plural`, tells whether the name matched only in its singular form ("apples").
+  std::vector<std::string> ClassesNamed(std::string_view name, bool* plural = nullptr) const;
+  // The category a word or phrase names ("fruits" → "fruit", "dishes" → "dish"), if any.
+  std::optional<std::string> CategoryNamed(std::string_view phrase) const;
+  const std::vector<std::string>& category_ids() const { return category_ids_; }
+
+  // Colours: canonical names ("grey" for "gray"), and a display colour (RGB).
+  std::optional<std::string> ColorNamed(std::string_view word) const;
+  std::vector<std::string> color_names() const;
+  Eigen::Vector3i ColorRgb(std::string_view color) const;
+
+  // Every multi-word or single-word name the catalog knows: class names, synonyms, category
+  // phrases. Used by parsers that match phrases in free text.
+  std::vector<std::string> AllNames() const;
+
+ private:
+  std::vector<CatalogEntry> entries_;
+  std::map<std::string, std::size_t, std::less<>> by_id_;
+  std::map<std::string, std::vector<std::string>, std::less<>> names_;  // name → classes
+  std::map<std::string, std::string, std::less<>> category_names_;      // phrase → category
+  std::vector<std::string> category_ids_;
+  std::map<std::string, Eigen::Vector3i, std::less<>> colors_;
+  std::map<std::string, std::string, std::less<>> color_synonyms_;
+};
+
+// Plural → singular for the common English patterns the catalog needs ("dishes", "berries",
+// "boxes", "fruits", "scissors" stays).
+std::string Singular(std::string_view word);
+
+}  // namespace placewise::scene

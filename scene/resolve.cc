@@ -1,0 +1,319 @@
+#include "scene/resolve.h"
+
+#include <algorithm>
+#include <cctype>
+#include <functional>
+#include <set>
+
+#include "scene/names.h"
+
+namespace placewise::scene {
+namespace {
+
+const std::set<std::string, std::less<>> kArticles = {"the", "a", "an", "this", "that", "my", "your",
+                                                      "our", "its", "their", "some", "any", "of"};
+const std::set<std::string, std::less<>> kGroupWords = {"these", "those", "all", "both", "every", "each"};
+const std::set<std::string, std::less<>> kOtherWords = {"other", "others", "remaining", "rest", "else"};
+const std::set<std::string, std::less<>> kGenericSingular = {"object", "thing", "item", "one", "something",
+                                                             "anything"};
+const std::set<std::string, std::less<>> kGenericPlural = {"objects", "things", "items", "ones", "stuff",
+                                                           "everything"};
+// Category phrases that name a collection even in the singular ("the fruit").
+const std::set<std::string, std::less<>> kMassNouns = {"fruit", "citrus", "crockery", "tableware",
+                                                       "drinkware", "drink ware", "canned food",
+                                                       "canned goods", "cleaning supplies"};
+
+enum class Selector { kNone, kLeftmost, kRightmost, kFrontmost, kBackmost, kLargest, kSmallest, kTallest };
+
+Selector SelectorWord(std::string_view word) {
+  static const std::map<std::string, Selector, std::less<>> words = {
+      {"leftmost", Selector::kLeftmost},   {"left", Selector::kLeftmost},
+      {"rightmost", Selector::kRightmost}, {"right", Selector::kRightmost},
+      {"frontmost", Selector::kFrontmost}, {"front", Selector::kFrontmost},
+      {"nearest", Selector::kFrontmost},   {"closest", Selector::kFrontmost},
+      {"backmost", Selector::kBackmost},   {"back", Selector::kBackmost},
+      {"rear", Selector::kBackmost},       {"farthest", Selector::kBackmost},
+      {"furthest", Selector::kBackmost},   {"biggest", Selector::kLargest},
+      {"largest", Selector::kLargest},     {"bigger", Selector::kLargest},
+      {"larger", Selector::kLargest},      {"smallest", Selector::kSmallest},
+      {"smaller", Selector::kSmallest},    {"little", Selector::kSmallest},
+      {"tallest", Selector::kTallest},     {"taller", Selector::kTallest},
+  };
+  const auto it = words.find(word);
+  return it == words.end() ? Selector::kNone : it->second;
+}
+
+// Trailing positional phrases: "the apple on the left", "the cup in front".
+Selector TrailingSelector(std::vector<std::string>& words) {
+  static const std::vector<std::pair<std::vector<std::string>, Selector>> phrases = {
+      {{"on", "the", "left"}, Selector::kLeftmost},   {{"to", "the", "left"}, Selector::kLeftmost},
+      {{"on", "the", "right"}, Selector::kRightmost}, {{"to", "the", "right"}, Selector::kRightmost},
+      {{"in", "front"}, Selector::kFrontmost},        {{"at", "the", "front"}, Selector::kFrontmost},
+      {{"in", "the", "front"}, Selector::kFrontmost}, {{"at", "the", "back"}, Selector::kBackmost},
+      {{"in", "the", "back"}, Selector::kBackmost},   {{"in", "the", "back"}, Selector::kBackmost},
+      {{"on", "the", "left", "side"}, Selector::kLeftmost},
+      {{"on", "the", "right", "side"}, Selector::kRightmost},
+  };
+  for (const auto& [phrase, selector] : phrases) {
+    if (words.size() > phrase.size() &&
+        std::equal(phrase.begin(), phrase.end(), words.end() - static_cast<std::ptrdiff_t>(phrase.size()))) {
+      words.resize(words.size() - phrase.size());
+      return selector;
+    }
+  }
+  return Selector::kNone;
+}
+
+std::string Join(const std::vector<std::string>& words, std::size_t begin, std::size_t end, char separator) {
+  std::string out;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (i > begin) out.push_back(separator);
+    out += words[i];
+  }
+  return out;
+}
+
+struct HeadMatch {
+  std::size_t begin = 0;
+  std::size_t end = 0;
+  std::vector<std::string> ids;  // scene objects answering to the head (before filters)
+  bool group = false;
+  bool known = false;            // the words name something, whether or not it is in the scene
+  std::string what;              // "bowl", "fruit": for messages
+};
+
+bool Matches(const Object& object, const std::string& lower) {
+  return Lowercase(object.id) == lower;
+}
+
+// The longest span of words that names an id, a class or a category.
+std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::string>& words,
+                                  const Catalog& catalog) {
+  const std::size_t n = words.size();
+  for (std::size_t length = n; length >= 1; --length) {
+    // Prefer spans that end later: the head noun of an English noun phrase comes last.
+    for (std::size_t begin = n - length + 1; begin-- > 0;) {
+      const std::size_t end = begin + length;
+      HeadMatch match;
+      match.begin = begin;
+      match.end = end;
+      const std::string underscored = Join(words, begin, end, '_');
+      const std::string spaced = Join(words, begin, end, ' ');
+      for (const Object& object : scene.objects) {
+        if (Matches(object, underscored)) match.ids.push_back(object.id);
+      }
+      if (!match.ids.empty()) {
+        match.known = true;
+        match.what = underscored;
+        return match;
+      }
+      bool plural = false;
+      const std::vector<std::string> classes = catalog.ClassesNamed(spaced, &plural);
+      if (!classes.empty()) {
+        match.known = true;
+        match.group = plural;
+        match.what = spaced;
+        for (const Object& object : scene.objects) {
+          if (std::find(classes.begin(), classes.end(), object.class_id) != classes.end() ||
+              std::find(object.synonyms.begin(), object.synonyms.end(), spaced) != object.synonyms.end()) {
+            match.ids.push_back(object.id);
+          }
+        }
+        return match;
+      }
+      // A custom object's name, or a synonym carried by a scene object.
+      for (const Object& object : scene.objects) {
+        if (Lowercase(object.name) == spaced) match.ids.push_back(object.id);
+      }
+      if (!match.ids.empty()) {
+        match.known = true;
+        match.what = spaced;
+        return match;
+      }
+      if (const auto category = catalog.CategoryNamed(spaced)) {
+        match.known = true;
+        match.what = spaced;
+        const std::string last = words[end - 1];
+        match.group = kMassNouns.count(spaced) > 0 || Singular(last) != last;
+        for (const Object& object : scene.objects) {
+          if (object.HasCategory(*category)) match.ids.push_back(object.id);
+        }
+        return match;
+      }
+    }
+    if (length == 1) break;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> ApplySelector(const Scene& scene, const std::vector<std::string>& ids, Selector selector) {
+  if (selector == Selector::kNone || ids.size() <= 1) return ids;
+  auto key = [&](const std::string& id) {
+    const Object& object = *scene.Find(id);
+    const Point2 c = object.FootprintCentroid();
+    switch (selector) {
+      case Selector::kLeftmost: return c.y();
+      case Selector::kRightmost: return -c.y();
+      case Selector::kFrontmost: return -c.x();
+      case Selector::kBackmost: return c.x();
+      case Selector::kLargest: return Area(object.model->footprint);
+      case Selector::kSmallest: return -Area(object.model->footprint);
+      case Selector::kTallest: return object.height();
+      case Selector::kNone: break;
+    }
+    return 0.0;
+  };
+  const auto best = std::max_element(ids.begin(), ids.end(), [&](const std::string& a, const std::string& b) {
+    return key(a) < key(b);
+  });
+  return {*best};
+}
+
+std::string SceneList(const Scene& scene) {
+  const auto ids = scene.ids();
+  return ids.empty() ? "the table is empty" : "objects: " + JoinList(ids, 30);
+}
+
+}  // namespace
+
+std::vector<std::string> Words(std::string_view text) {
+  std::vector<std::string> out;
+  std::string word;
+  for (char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '_' || c == '-' || c == '\'') {
+      word.push_back(static_cast<char>(std::tolower(u)));
+    } else if (!word.empty()) {
+      out.push_back(word);
+      word.clear();
+    }
+  }
+  if (!word.empty()) out.push_back(word);
+  // A possessive or quote at the edges is punctuation ("plate's" keeps its ', "'plate'" does not).
+  for (std::string& w : out) {
+    while (!w.empty() && (w.front() == '\'' || w.front() == '-')) w.erase(w.begin());
+    while (!w.empty() && (w.back() == '\'' || w.back() == '-')) w.pop_back();
+  }
+  out.erase(std::remove(out.begin(), out.end(), std::string()), out.end());
+  return out;
+}
+
+bool IsReferenceWord(std::string_view word, const Catalog& catalog) {
+  const std::string w(word);
+  return kArticles.count(w) || kGroupWords.count(w) || kOtherWords.count(w) || kGenericSingular.count(w) ||
+         kGenericPlural.count(w) || SelectorWord(w) != Selector::kNone || catalog.ColorNamed(w) ||
+         !catalog.ClassesNamed(w).empty() || catalog.CategoryNamed(w);
+}
+
+ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase, const ResolveOptions& options) {
+  const Catalog& catalog = *options.catalog;
+  std::vector<std::string> words = Words(phrase);
+  const std::string shown = std::string(phrase);
+  auto unknown = [&](const std::string& detail) {
+    return ReferenceError(ReferenceError::Kind::kUnknown, shown, scene.ids(),
+                          "reference '" + shown + "' is not in the scene" + detail + " (" + SceneList(scene) + ")");
+  };
+  if (words.empty()) throw unknown(": no object named");
+
+  Selector selector = TrailingSelector(words);
+  bool group = false;
+  bool others = false;
+  bool generic = false;
+  std::vector<std::string> colors;
+  std::vector<std::string> tags;
+  std::vector<std::string> leftover;
+
+  std::optional<HeadMatch> head = FindHead(scene, words, catalog);
+  // "the orange object": a colour that is also a fruit is a colour before a generic noun.
+  if (head && head->end == head->begin + 1 && catalog.ColorNamed(words[head->begin])) {
+    const bool generic_follows = std::any_of(words.begin(), words.end(), [](const std::string& w) {
+      return kGenericSingular.count(w) || kGenericPlural.count(w);
+    });
+    if (generic_follows) head.reset();
+  }
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    if (head && i >= head->begin && i < head->end) continue;
+    const std::string& w = words[i];
+    if (kArticles.count(w)) continue;
+    if (kGroupWords.count(w)) {
+      group = true;
+    } else if (kOtherWords.count(w)) {
+      others = true;
+      group = true;
+    } else if (kGenericSingular.count(w)) {
+      generic = true;
+    } else if (kGenericPlural.count(w)) {
+      generic = true;
+      group = true;
+    } else if (const auto color = catalog.ColorNamed(w)) {
+      colors.push_back(*color);
+    } else if (SelectorWord(w) != Selector::kNone) {
+      selector = SelectorWord(w);
+    } else {
+      bool is_tag = false;
+      for (const Object& object : scene.objects) {
+        if (std::find(object.tags.begin(), object.tags.end(), w) != object.tags.end()) is_tag = true;
+      }
+      if (is_tag) {
+        tags.push_back(w);
+      } else {
+        leftover.push_back(w);
+      }
+    }
+  }
+  if (!leftover.empty()) {
+    throw unknown(head ? ": no object is " + Join(leftover, 0, leftover.size(), ' ') + " " + head->what : "");
+  }
+  std::vector<std::string> candidates;
+  std::string what;
+  if (head) {
+    candidates = head->ids;
+    group = group || head->group;
+    what = head->what;
+  } else if (generic || !colors.empty() || !tags.empty() || others) {
+    candidates = scene.ids();
+    what = "object";
+  } else {
+    throw unknown("");
+  }
+  auto excluded = [&](const std::string& id) {
+    return std::find(options.exclude.begin(), options.exclude.end(), id) != options.exclude.end();
+  };
+  const bool had_excluded_only =
+      !candidates.empty() && std::all_of(candidates.begin(), candidates.end(), excluded);
+  std::vector<std::string> filtered;
+  for (const std::string& id : candidates) {
+    if (excluded(id)) continue;
+    const Object& object = *scene.Find(id);
+    if (!colors.empty() && std::find(colors.begin(), colors.end(), object.color) == colors.end()) continue;
+    bool tagged = true;
+    for (const std::string& tag : tags) {
+      if (std::find(object.tags.begin(), object.tags.end(), tag) == object.tags.end()) tagged = false;
+    }
+    if (!tagged) continue;
+    filtered.push_back(id);
+  }
+  if (filtered.empty()) {
+    if (had_excluded_only) throw unknown(": the only " + what + " is the object being placed");
+    std::string description = Join(colors, 0, colors.size(), ' ');
+    if (!tags.empty()) description += (description.empty() ? "" : " ") + Join(tags, 0, tags.size(), ' ');
+    description += (description.empty() ? "" : " ") + what;
+    throw unknown(": there is no " + description);
+  }
+  if (selector != Selector::kNone) {
+    filtered = ApplySelector(scene, filtered, selector);
+    group = false;
+  }
+  if (!group && filtered.size() > 1) {
+    throw ReferenceError(ReferenceError::Kind::kAmbiguous, shown, filtered,
+                         "reference '" + shown + "' is ambiguous: it could be " + JoinList(filtered) +
+                             " (name one by id, or say e.g. 'the leftmost " + what + "')");
+  }
+  ReferenceMatch match;
+  match.ids = std::move(filtered);
+  match.group = group && match.ids.size() > 1;
+  match.phrase = shown;
+  return match;
+}
+
+}  // namespace placewise::scene

@@ -1,0 +1,130 @@
+#include "scene/scene.h"
+
+#include <algorithm>
+
+#include "scene/error.h"
+#include "scene/names.h"
+
+namespace placewise::scene {
+
+double Table::InsideMargin(const Polygon2& footprint) const {
+  double margin = std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d half = 0.5 * size;
+  for (const Point2& p : footprint) {
+    margin = std::min({margin, half.x() - p.x(), p.x() + half.x(), half.y() - p.y(), p.y() + half.y()});
+  }
+  return margin;
+}
+
+bool Object::HasCategory(std::string_view category) const {
+  return std::find(categories.begin(), categories.end(), category) != categories.end();
+}
+
+Polygon2 Object::Footprint() const {
+  return Transformed(model->footprint, position.x(), position.y(), yaw);
+}
+
+Point2 Object::FootprintCentroid() const {
+  const double c = std::cos(yaw);
+  const double s = std::sin(yaw);
+  const Point2& local = model->centroid;
+  return Point2(c * local.x() - s * local.y() + position.x(), s * local.x() + c * local.y() + position.y());
+}
+
+Polygon2 Object::Opening() const {
+  if (!container) return {};
+  return Transformed(EllipsePolygon(container->center, container->opening, 24), position.x(),
+                     position.y(), yaw);
+}
+
+double Object::InnerBottom() const {
+  if (!container) return top();
+  return top() - container->depth;
+}
+
+Object MakeObject(std::string id, std::string_view class_id, const Catalog& catalog) {
+  const CatalogEntry* entry = catalog.Find(class_id);
+  if (!entry) {
+    const auto classes = catalog.class_ids();
+    throw InputError("class", "unknown class '" + std::string(class_id) + "'" +
+                                  DidYouMean(class_id, classes));
+  }
+  Object object;
+  object.id = std::move(id);
+  object.class_id = entry->class_id;
+  object.shape = entry->shape;
+  object.name = entry->name;
+  object.color = entry->color;
+  object.categories = entry->categories;
+  object.synonyms = entry->synonyms;
+  object.tags = entry->tags;
+  object.support_inset = entry->support_inset;
+  object.container = entry->container;
+  object.graspable = entry->graspable;
+  object.model = ModelOf(object.shape);
+  return object;
+}
+
+Object MakeCustomObject(std::string id, const Shape& shape) {
+  Object object;
+  object.name = id;
+  object.id = std::move(id);
+  object.class_id = kCustomClass;
+  object.shape = shape;
+  // Boxes and cylinders have flat tops; a mesh's top is unknown.
+  if (shape.kind == ShapeKind::kBox || shape.kind == ShapeKind::kCylinder) object.support_inset = 0.0;
+  object.model = ModelOf(shape);
+  object.shape.size = object.model->shape.size;
+  return object;
+}
+
+const Object* Scene::Find(std::string_view id) const {
+  for (const Object& object : objects) {
+    if (object.id == id) return &object;
+  }
+  return nullptr;
+}
+
+Object* Scene::Find(std::string_view id) {
+  return const_cast<Object*>(static_cast<const Scene*>(this)->Find(id));
+}
+
+std::vector<std::string> Scene::ids() const {
+  std::vector<std::string> out;
+  out.reserve(objects.size());
+  for (const Object& object : objects) out.push_back(object.id);
+  return out;
+}
+
+Resting Scene::RestingOn(const Object& object) const {
+  const double z = object.position.z();
+  if (std::abs(z) <= kHeightTolerance) return {Resting::Kind::kTable, ""};
+  const Point2 centroid = object.FootprintCentroid();
+  for (const Object& other : objects) {
+    if (other.id == object.id) continue;
+    if (other.is_container() && std::abs(other.InnerBottom() - z) <= kHeightTolerance &&
+        PointSignedDistance(other.Opening(), centroid) <= 0.0) {
+      return {Resting::Kind::kInside, other.id};
+    }
+  }
+  for (const Object& other : objects) {
+    if (other.id == object.id || !other.is_support()) continue;
+    if (std::abs(other.top() - z) <= kHeightTolerance &&
+        PointSignedDistance(other.Footprint(), centroid) <= -*other.support_inset) {
+      return {Resting::Kind::kOnTop, other.id};
+    }
+  }
+  return {Resting::Kind::kNothing, ""};
+}
+
+std::vector<std::string> Scene::ObjectsOn(std::string_view id) const {
+  std::vector<std::string> out;
+  for (const Object& object : objects) {
+    if (object.id == id) continue;
+    const Resting resting = RestingOn(object);
+    if (resting.id == id) out.push_back(object.id);
+  }
+  return out;
+}
+
+}  // namespace placewise::scene

@@ -1,0 +1,100 @@
+// The world model: the table, the objects on it with their poses, and the held object.
+//
+//   Scene scene = ReadSceneFile("scenes/breakfast.json");          // scene_io.h
+//   const Object* plate = scene.Find("029_plate");
+//   Polygon2 footprint = plate->Footprint();                       // table frame
+//   Resting r = scene.RestingOn(*scene.Find("013_apple"));         // table, on top, inside
+//
+// Table frame: origin at the centre of the table top, z up; the robot stands at the −x edge
+// facing +x, so from the robot left = +y and in front of = −x. Positions are the centre of the
+// bottom of the object's box in its resting pose; yaw turns it about z.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "scene/catalog.h"
+#include "scene/polygon.h"
+#include "scene/shape.h"
+
+namespace placewise::scene {
+
+inline constexpr const char* kCustomClass = "custom";
+
+struct Table {
+  Eigen::Vector2d size{0.9, 0.6};
+
+  Polygon2 Polygon() const { return RectanglePolygon(-0.5 * size, 0.5 * size); }
+  // Least distance from any vertex of `footprint` to the table edge: ≥ 0 when it lies on the table.
+  double InsideMargin(const Polygon2& footprint) const;
+};
+
+struct Object {
+  std::string id;
+  std::string class_id = kCustomClass;
+  Shape shape;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+
+  // Copied from the catalog entry (or set for custom shapes) so that an Object stands alone.
+  std::string name;   // everyday name: "banana"; the id for custom objects
+  std::string color;  // a catalog colour name, or "" when unknown
+  std::vector<std::string> categories;
+  std::vector<std::string> synonyms;
+  std::vector<std::string> tags;
+  std::optional<double> support_inset;
+  std::optional<ContainerSpec> container;
+  bool graspable = true;
+  std::shared_ptr<const ShapeModel> model;
+
+  bool is_custom() const { return class_id == kCustomClass; }
+  bool is_support() const { return support_inset.has_value(); }
+  bool is_container() const { return container.has_value(); }
+  bool HasCategory(std::string_view category) const;
+  double height() const { return model->height; }
+  double top() const { return position.z() + model->height; }
+  // Footprint in the table frame and its centroid.
+  Polygon2 Footprint() const;
+  Point2 FootprintCentroid() const;
+  // The container's opening in the table frame, and the height of its inner bottom.
+  Polygon2 Opening() const;
+  double InnerBottom() const;
+};
+
+// An object of a catalog class, or a custom shape; both at the origin until posed.
+// Throws InputError for an unknown class.
+Object MakeObject(std::string id, std::string_view class_id, const Catalog& catalog = Catalog::Builtin());
+Object MakeCustomObject(std::string id, const Shape& shape);
+
+// What an object stands on.
+struct Resting {
+  enum class Kind { kTable, kOnTop, kInside, kNothing };
+  Kind kind = Kind::kNothing;
+  std::string id;  // the support or container; empty for the table
+};
+
+class Scene {
+ public:
+  Table table;
+  std::vector<Object> objects;
+  std::optional<Object> held;
+
+  const Object* Find(std::string_view id) const;
+  Object* Find(std::string_view id);
+  std::vector<std::string> ids() const;
+
+  Resting RestingOn(const Object& object) const;
+  // Objects standing directly on top of, or inside, `id`.
+  std::vector<std::string> ObjectsOn(std::string_view id) const;
+};
+
+// Tolerances shared by the scene checks and the placement rules.
+inline constexpr double kHeightTolerance = 0.002;       // z of "resting on"
+inline constexpr double kTableEdgeTolerance = 0.001;    // footprint past the table edge
+inline constexpr double kPenetrationTolerance = 0.002;  // footprint overlap in a scene file
+
+}  // namespace placewise::scene

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package placewise needs to build, test and benchmark. Run as root
+# (or with sudo) on a fresh machine; running it again is harmless.
+set -euo pipefail
+
+packages=(
+  cmake g++ make pkg-config git python3
+  libeigen3-dev libceres-dev libnlopt-cxx-dev libcgal-dev libpcl-dev libopencv-dev
+  nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install-deps: installed ${missing[*]}"

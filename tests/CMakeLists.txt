@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# placewise_test(<name> SOURCES ... LIBS ...): one GoogleTest executable, its tests registered
+# with CTest one by one.
+function(placewise_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${PLACEWISE_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PLACEWISE_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(scene)
+add_subdirectory(render)

@@ -15,6 +15,9 @@ option(PLACEWISE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PLACEWISE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
 set(PLACEWISE_WARNINGS -Wall -Wextra -Wpedantic)
+# PCL's CMake configuration links VTK, Qt and OpenNI into everything that uses PCL; only keep the
+# libraries a binary really needs (the CLI starts in a fraction of the time).
+add_link_options(LINKER:--as-needed)
 
 include(GNUInstallDirs)
 include(cmake/placewise_helpers.cmake)
@@ -34,6 +37,9 @@ add_subdirectory(solver)
 add_subdirectory(render)
 add_subdirectory(cli)
 
+if(PLACEWISE_BUILD_TESTS OR PLACEWISE_BUILD_BENCH)
+  add_subdirectory(tests/support)
+endif()
 if(PLACEWISE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   enable_testing()

@@ -24,8 +24,8 @@ constexpr std::array kRegions = {Region::kCenter,    Region::kLeftSide, Region::
 
 const std::vector<std::string> kSetKeys = {"object", "constraints", "yaw"};
 const std::vector<std::string> kConstraintKeys = {
-    "relation", "reference", "frame",  "region", "weight",     "required", "min_gap",
-    "max_gap",  "max_angle", "gap",    "t_min",  "t_max",      "max_offset"};
+    "relation", "reference", "frame", "region", "weight", "required",  "min_gap",
+    "max_gap",  "max_angle", "gap",   "t_min",  "t_max",  "max_offset"};
 
 std::optional<double> OptionalNumber(const json& object, const char* key, const std::string& field,
                                      bool positive) {
@@ -39,18 +39,23 @@ std::optional<double> OptionalNumber(const json& object, const char* key, const 
 }
 
 Constraint ParseConstraint(const json& value, const std::string& field) {
-  if (!value.is_object()) throw InputError(field, "expected an object with \"relation\" and \"reference\"");
+  if (!value.is_object())
+    throw InputError(field, "expected an object with \"relation\" and \"reference\"");
   scene::CheckKeys(value, field, kConstraintKeys);
   Constraint constraint;
-  if (!value.contains("relation")) throw InputError(field + ".relation", "missing (one of " + scene::JoinList(RelationNames()) + ")");
-  if (!value.at("relation").is_string()) throw InputError(field + ".relation", "expected a relation name");
+  if (!value.contains("relation"))
+    throw InputError(field + ".relation",
+                     "missing (one of " + scene::JoinList(RelationNames()) + ")");
+  if (!value.at("relation").is_string())
+    throw InputError(field + ".relation", "expected a relation name");
   const std::string name = value.at("relation").get<std::string>();
   const auto relation = RelationNamed(name);
   if (!relation) {
     const auto names = RelationNames();
     const std::string hint = scene::DidYouMean(name, names);
-    throw InputError(field + ".relation", "unknown relation \"" + name + "\"" +
-                                              (hint.empty() ? " (one of " + scene::JoinList(names) + ")" : hint));
+    throw InputError(field + ".relation",
+                     "unknown relation \"" + name + "\"" +
+                         (hint.empty() ? " (one of " + scene::JoinList(names) + ")" : hint));
   }
   constraint.relation = *relation;
   if (value.contains("reference")) {
@@ -60,7 +65,8 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
     } else if (reference.is_array()) {
       for (std::size_t i = 0; i < reference.size(); ++i) {
         if (!reference[i].is_string()) {
-          throw InputError(field + ".reference[" + std::to_string(i) + "]", "expected an object id");
+          throw InputError(field + ".reference[" + std::to_string(i) + "]",
+                           "expected an object id");
         }
         constraint.reference.push_back(reference[i].get<std::string>());
       }
@@ -72,18 +78,21 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
     }
   }
   if (NeedsReference(constraint.relation) && constraint.reference.empty()) {
-    throw InputError(field + ".reference", std::string(RelationName(constraint.relation)) + " needs a reference");
+    throw InputError(field + ".reference",
+                     std::string(RelationName(constraint.relation)) + " needs a reference");
   }
   if (constraint.relation == Relation::kBetween && constraint.reference.size() != 2) {
     throw InputError(field + ".reference", "between needs two references [B, C], got " +
                                                std::to_string(constraint.reference.size()));
   }
   if (value.contains("frame")) {
-    const std::string frame = value.at("frame").is_string() ? value.at("frame").get<std::string>() : "";
+    const std::string frame =
+        value.at("frame").is_string() ? value.at("frame").get<std::string>() : "";
     const auto parsed = FrameNamed(frame);
     if (!parsed) {
       const std::vector<std::string> frames = {"robot", "user", "object"};
-      throw InputError(field + ".frame", "unknown frame \"" + frame + "\"" + scene::DidYouMean(frame, frames) +
+      throw InputError(field + ".frame", "unknown frame \"" + frame + "\"" +
+                                             scene::DidYouMean(frame, frames) +
                                              " (robot, user or object)");
     }
     constraint.frame = *parsed;
@@ -92,24 +101,28 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
     if (constraint.relation != Relation::kInRegion) {
       throw InputError(field + ".region", "only in_region takes a region");
     }
-    const std::string region = value.at("region").is_string() ? value.at("region").get<std::string>() : "";
+    const std::string region =
+        value.at("region").is_string() ? value.at("region").get<std::string>() : "";
     const auto parsed = RegionNamed(region);
     if (!parsed) {
       const auto regions = RegionNames();
       const std::string hint = scene::DidYouMean(region, regions);
-      throw InputError(field + ".region", "unknown region \"" + region + "\"" +
-                                              (hint.empty() ? " (one of " + scene::JoinList(regions) + ")" : hint));
+      throw InputError(field + ".region",
+                       "unknown region \"" + region + "\"" +
+                           (hint.empty() ? " (one of " + scene::JoinList(regions) + ")" : hint));
     }
     constraint.region = *parsed;
   } else if (constraint.relation == Relation::kInRegion) {
-    throw InputError(field + ".region", "in_region needs a region (one of " + scene::JoinList(RegionNames()) + ")");
+    throw InputError(field + ".region",
+                     "in_region needs a region (one of " + scene::JoinList(RegionNames()) + ")");
   }
   if (constraint.relation == Relation::kInRegion && !constraint.reference.empty()) {
     throw InputError(field + ".reference", "in_region takes a region, not a reference");
   }
   if (value.contains("weight")) constraint.weight = *OptionalNumber(value, "weight", field, true);
   if (value.contains("required")) {
-    if (!value.at("required").is_boolean()) throw InputError(field + ".required", "expected true or false");
+    if (!value.at("required").is_boolean())
+      throw InputError(field + ".required", "expected true or false");
     constraint.required = value.at("required").get<bool>();
   }
   Thresholds& t = constraint.thresholds;
@@ -127,7 +140,8 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
   if (limits.max_gap > 0.0 && limits.min_gap > limits.max_gap) {
     throw InputError(field + ".min_gap", "is larger than max_gap");
   }
-  if (constraint.relation == Relation::kBetween && !(limits.t_min < limits.t_max && limits.t_max <= 1.0)) {
+  if (constraint.relation == Relation::kBetween &&
+      !(limits.t_min < limits.t_max && limits.t_max <= 1.0)) {
     throw InputError(field + ".t_min", "need 0 ≤ t_min < t_max ≤ 1");
   }
   return constraint;
@@ -159,12 +173,18 @@ ordered_json ConstraintJson(const Constraint& c) {
 
 const char* RegionPhrase(Region region) {
   switch (region) {
-    case Region::kCenter: return "in the centre of the table";
-    case Region::kLeftSide: return "on the left side of the table";
-    case Region::kRightSide: return "on the right side of the table";
-    case Region::kFrontSide: return "at the front of the table";
-    case Region::kBackSide: return "at the back of the table";
-    case Region::kAnywhere: return "anywhere on the table";
+    case Region::kCenter:
+      return "in the centre of the table";
+    case Region::kLeftSide:
+      return "on the left side of the table";
+    case Region::kRightSide:
+      return "on the right side of the table";
+    case Region::kFrontSide:
+      return "at the front of the table";
+    case Region::kBackSide:
+      return "at the back of the table";
+    case Region::kAnywhere:
+      return "anywhere on the table";
   }
   return "?";
 }
@@ -175,17 +195,28 @@ std::span<const Relation> AllRelations() { return kRelations; }
 
 const char* RelationName(Relation relation) {
   switch (relation) {
-    case Relation::kLeftOf: return "left_of";
-    case Relation::kRightOf: return "right_of";
-    case Relation::kInFrontOf: return "in_front_of";
-    case Relation::kBehind: return "behind";
-    case Relation::kNextTo: return "next_to";
-    case Relation::kNear: return "near";
-    case Relation::kFarFrom: return "far_from";
-    case Relation::kOnTopOf: return "on_top_of";
-    case Relation::kInside: return "inside";
-    case Relation::kBetween: return "between";
-    case Relation::kInRegion: return "in_region";
+    case Relation::kLeftOf:
+      return "left_of";
+    case Relation::kRightOf:
+      return "right_of";
+    case Relation::kInFrontOf:
+      return "in_front_of";
+    case Relation::kBehind:
+      return "behind";
+    case Relation::kNextTo:
+      return "next_to";
+    case Relation::kNear:
+      return "near";
+    case Relation::kFarFrom:
+      return "far_from";
+    case Relation::kOnTopOf:
+      return "on_top_of";
+    case Relation::kInside:
+      return "inside";
+    case Relation::kBetween:
+      return "between";
+    case Relation::kInRegion:
+      return "in_region";
   }
   return "?";
 }
@@ -205,9 +236,12 @@ std::vector<std::string> RelationNames() {
 
 const char* FrameName(Frame frame) {
   switch (frame) {
-    case Frame::kRobot: return "robot";
-    case Frame::kUser: return "user";
-    case Frame::kObject: return "object";
+    case Frame::kRobot:
+      return "robot";
+    case Frame::kUser:
+      return "user";
+    case Frame::kObject:
+      return "object";
   }
   return "?";
 }
@@ -221,12 +255,18 @@ std::optional<Frame> FrameNamed(std::string_view name) {
 
 const char* RegionName(Region region) {
   switch (region) {
-    case Region::kCenter: return "center";
-    case Region::kLeftSide: return "left_side";
-    case Region::kRightSide: return "right_side";
-    case Region::kFrontSide: return "front_side";
-    case Region::kBackSide: return "back_side";
-    case Region::kAnywhere: return "anywhere";
+    case Region::kCenter:
+      return "center";
+    case Region::kLeftSide:
+      return "left_side";
+    case Region::kRightSide:
+      return "right_side";
+    case Region::kFrontSide:
+      return "front_side";
+    case Region::kBackSide:
+      return "back_side";
+    case Region::kAnywhere:
+      return "anywhere";
   }
   return "?";
 }
@@ -249,7 +289,9 @@ bool IsDirectional(Relation relation) {
          relation == Relation::kInFrontOf || relation == Relation::kBehind;
 }
 
-bool SetsHeight(Relation relation) { return relation == Relation::kOnTopOf || relation == Relation::kInside; }
+bool SetsHeight(Relation relation) {
+  return relation == Relation::kOnTopOf || relation == Relation::kInside;
+}
 
 bool NeedsReference(Relation relation) { return relation != Relation::kInRegion; }
 
@@ -304,7 +346,8 @@ Limits LimitsOf(const Constraint& constraint) {
 
 ConstraintSet ParseConstraintSet(std::string_view json_text, const scene::Scene* scene) {
   const json document = scene::ParseJsonDocument(json_text, "constraint");
-  if (!document.is_object()) throw InputError("", "a constraint set is a JSON object with \"object\" and \"constraints\"");
+  if (!document.is_object())
+    throw InputError("", "a constraint set is a JSON object with \"object\" and \"constraints\"");
   scene::CheckKeys(document, "", kSetKeys);
   ConstraintSet set;
   if (!document.contains("object") || !document.at("object").is_string() ||
@@ -319,7 +362,8 @@ ConstraintSet ParseConstraintSet(std::string_view json_text, const scene::Scene*
   for (std::size_t i = 0; i < list.size(); ++i) {
     set.constraints.push_back(ParseConstraint(list[i], "constraints[" + std::to_string(i) + "]"));
   }
-  if (document.contains("yaw") && !document.at("yaw").is_null()) set.yaw = scene::ReadNumber(document.at("yaw"), "yaw");
+  if (document.contains("yaw") && !document.at("yaw").is_null())
+    set.yaw = scene::ReadNumber(document.at("yaw"), "yaw");
   if (scene) ValidateConstraintSet(set, *scene);
   return set;
 }
@@ -336,7 +380,9 @@ void ValidateConstraintSet(const ConstraintSet& set, const scene::Scene& scene) 
       if (!scene.Find(id)) {
         const std::string hint = scene::DidYouMean(id, ids);
         throw InputError(field, "reference '" + id + "' is not in the scene" + hint + " (" +
-                                    (ids.empty() ? std::string("the table is empty") : "objects: " + scene::JoinList(ids, 30)) + ")");
+                                    (ids.empty() ? std::string("the table is empty")
+                                                 : "objects: " + scene::JoinList(ids, 30)) +
+                                    ")");
       }
     }
     for (std::size_t a = 0; a < c.reference.size(); ++a) {
@@ -346,7 +392,8 @@ void ValidateConstraintSet(const ConstraintSet& set, const scene::Scene& scene) 
         }
       }
     }
-    if ((c.relation == Relation::kOnTopOf || c.relation == Relation::kInside) && c.reference.size() != 1) {
+    if ((c.relation == Relation::kOnTopOf || c.relation == Relation::kInside) &&
+        c.reference.size() != 1) {
       throw InputError(field, std::string(RelationName(c.relation)) + " takes one reference, got " +
                                   std::to_string(c.reference.size()));
     }
@@ -380,22 +427,42 @@ std::string Describe(const Constraint& c) {
   const std::string reference = ReferenceText(c);
   std::string text;
   switch (c.relation) {
-    case Relation::kLeftOf: text = "to the left of " + reference; break;
-    case Relation::kRightOf: text = "to the right of " + reference; break;
-    case Relation::kInFrontOf: text = "in front of " + reference; break;
-    case Relation::kBehind: text = "behind " + reference; break;
-    case Relation::kNextTo: text = "next to " + reference; break;
-    case Relation::kNear: text = "near " + reference; break;
-    case Relation::kFarFrom: text = "far from " + reference; break;
-    case Relation::kOnTopOf: text = "on top of " + reference; break;
-    case Relation::kInside: text = "inside " + reference; break;
+    case Relation::kLeftOf:
+      text = "to the left of " + reference;
+      break;
+    case Relation::kRightOf:
+      text = "to the right of " + reference;
+      break;
+    case Relation::kInFrontOf:
+      text = "in front of " + reference;
+      break;
+    case Relation::kBehind:
+      text = "behind " + reference;
+      break;
+    case Relation::kNextTo:
+      text = "next to " + reference;
+      break;
+    case Relation::kNear:
+      text = "near " + reference;
+      break;
+    case Relation::kFarFrom:
+      text = "far from " + reference;
+      break;
+    case Relation::kOnTopOf:
+      text = "on top of " + reference;
+      break;
+    case Relation::kInside:
+      text = "inside " + reference;
+      break;
     case Relation::kBetween:
       text = "between " + c.reference.at(0) + " and " + c.reference.at(1);
       break;
-    case Relation::kInRegion: text = RegionPhrase(c.region); break;
+    case Relation::kInRegion:
+      text = RegionPhrase(c.region);
+      break;
   }
-  const bool directional_region = c.relation == Relation::kInRegion && c.region != Region::kAnywhere &&
-                                  c.region != Region::kCenter;
+  const bool directional_region = c.relation == Relation::kInRegion &&
+                                  c.region != Region::kAnywhere && c.region != Region::kCenter;
   if ((IsDirectional(c.relation) || directional_region) && c.frame == Frame::kUser) {
     text += " (from the user's side)";
   } else if (IsDirectional(c.relation) && c.frame == Frame::kObject) {

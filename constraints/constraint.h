@@ -57,11 +57,11 @@ bool NeedsReference(Relation relation);  // every relation but in_region
 
 // Per-constraint overrides of the relation's thresholds (metres, radians).
 struct Thresholds {
-  std::optional<double> min_gap;     // least gap to the reference (far_from; disjointness)
-  std::optional<double> max_gap;     // largest gap (directional, next_to, near)
-  std::optional<double> max_angle;   // directional: largest angle off the axis
-  std::optional<double> gap;         // preferred gap: where a person would put it
-  std::optional<double> t_min;       // between: range of the projection on the segment
+  std::optional<double> min_gap;    // least gap to the reference (far_from; disjointness)
+  std::optional<double> max_gap;    // largest gap (directional, next_to, near)
+  std::optional<double> max_angle;  // directional: largest angle off the axis
+  std::optional<double> gap;        // preferred gap: where a person would put it
+  std::optional<double> t_min;      // between: range of the projection on the segment
   std::optional<double> t_max;
   std::optional<double> max_offset;  // between: largest distance from the segment
 

@@ -2,7 +2,8 @@
 // the orange", "on my left", "in the middle of the table") → the constraint language. It is the
 // offline placing reasoner and what `placewise place --where` reads.
 //
-//   ConstraintSet set = ParsePlacementPhrase("next to the red bowl, from my side", scene, "025_mug");
+//   ConstraintSet set = ParsePlacementPhrase("next to the red bowl, from my side", scene,
+//   "025_mug");
 //
 // References are resolved with scene::ResolveReference (ids, names, synonyms, colours,
 // categories, "the other objects"); the object being placed never counts as a reference.
@@ -10,6 +11,13 @@
 // "from my side" / "from my point of view" = user frame, "relative to the plate" / "in the
 // plate's frame" = object frame. Distances ("10 cm to the left of", "within 20 cm of",
 // "at least 40 cm from") set the constraint's gap thresholds.
+//
+// More of what it reads: "on" a container means inside it and "in" a support means on it; "on
+// the table" is anywhere, "on the left side of the table" a side region, "in the front left
+// corner" two regions; "in front of me" is the user's side of the table; "the mug to the left of
+// the plate" while placing the mug skips the mug; clauses join with "and", commas or nothing
+// ("left of the plate near the apple"). A distance on its own ("10 cm from the plate") is near,
+// or far_from from 0.35 m on.
 #pragma once
 
 #include <string>
@@ -36,7 +44,7 @@ struct PhraseOptions {
 
 // Throws PhraseError when the phrase cannot be read, scene::ReferenceError when a reference is
 // unknown or ambiguous (listing the candidates).
-ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene, std::string_view object,
-                                   const PhraseOptions& options = {});
+ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene,
+                                   std::string_view object, const PhraseOptions& options = {});
 
 }  // namespace placewise::constraints

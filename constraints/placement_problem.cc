@@ -19,11 +19,16 @@ constexpr double kPi = std::numbers::pi;
 
 Point2 RobotAxis(Relation relation) {
   switch (relation) {
-    case Relation::kLeftOf: return {0.0, 1.0};
-    case Relation::kRightOf: return {0.0, -1.0};
-    case Relation::kInFrontOf: return {-1.0, 0.0};
-    case Relation::kBehind: return {1.0, 0.0};
-    default: return {0.0, 0.0};
+    case Relation::kLeftOf:
+      return {0.0, 1.0};
+    case Relation::kRightOf:
+      return {0.0, -1.0};
+    case Relation::kInFrontOf:
+      return {-1.0, 0.0};
+    case Relation::kBehind:
+      return {1.0, 0.0};
+    default:
+      return {0.0, 0.0};
   }
 }
 
@@ -42,11 +47,20 @@ Box2 RegionBox(Region region, Frame frame, const Eigen::Vector2d& table) {
   Region r = region;
   if (frame == Frame::kUser) {  // across the table, left and right, front and back swap
     switch (region) {
-      case Region::kLeftSide: r = Region::kRightSide; break;
-      case Region::kRightSide: r = Region::kLeftSide; break;
-      case Region::kFrontSide: r = Region::kBackSide; break;
-      case Region::kBackSide: r = Region::kFrontSide; break;
-      default: break;
+      case Region::kLeftSide:
+        r = Region::kRightSide;
+        break;
+      case Region::kRightSide:
+        r = Region::kLeftSide;
+        break;
+      case Region::kFrontSide:
+        r = Region::kBackSide;
+        break;
+      case Region::kBackSide:
+        r = Region::kFrontSide;
+        break;
+      default:
+        break;
     }
   }
   switch (r) {
@@ -54,11 +68,20 @@ Box2 RegionBox(Region region, Frame frame, const Eigen::Vector2d& table) {
       box.min = -half / 3.0;
       box.max = half / 3.0;
       break;
-    case Region::kLeftSide: box.min.y() = half.y() / 3.0; break;
-    case Region::kRightSide: box.max.y() = -half.y() / 3.0; break;
-    case Region::kFrontSide: box.max.x() = -half.x() / 3.0; break;
-    case Region::kBackSide: box.min.x() = half.x() / 3.0; break;
-    case Region::kAnywhere: break;
+    case Region::kLeftSide:
+      box.min.y() = half.y() / 3.0;
+      break;
+    case Region::kRightSide:
+      box.max.y() = -half.y() / 3.0;
+      break;
+    case Region::kFrontSide:
+      box.max.x() = -half.x() / 3.0;
+      break;
+    case Region::kBackSide:
+      box.min.x() = half.x() / 3.0;
+      break;
+    case Region::kAnywhere:
+      break;
   }
   return box;
 }
@@ -78,14 +101,18 @@ int MarginCount(Relation relation) {
     case Relation::kLeftOf:
     case Relation::kRightOf:
     case Relation::kInFrontOf:
-    case Relation::kBehind: return 3;
+    case Relation::kBehind:
+      return 3;
     case Relation::kNextTo:
     case Relation::kNear:
-    case Relation::kInside: return 2;
+    case Relation::kInside:
+      return 2;
     case Relation::kFarFrom:
     case Relation::kOnTopOf:
-    case Relation::kInRegion: return 1;
-    case Relation::kBetween: return 5;
+    case Relation::kInRegion:
+      return 1;
+    case Relation::kBetween:
+      return 5;
   }
   return 0;
 }
@@ -94,12 +121,15 @@ int PreferenceCount(Relation relation) {
   switch (relation) {
     case Relation::kNextTo:
     case Relation::kNear:
-    case Relation::kFarFrom: return 1;
-    default: return 2;
+    case Relation::kFarFrom:
+      return 1;
+    default:
+      return 2;
   }
 }
 
-PlacementProblem::PlacementProblem(const scene::Scene& scene, const ConstraintSet& set, ProblemOptions options)
+PlacementProblem::PlacementProblem(const scene::Scene& scene, const ConstraintSet& set,
+                                   ProblemOptions options)
     : scene_(&scene), set_(set), options_(options) {
   if (const scene::Object* in_scene = scene.Find(set.object)) {
     object_ = *in_scene;
@@ -112,7 +142,8 @@ PlacementProblem::PlacementProblem(const scene::Scene& scene, const ConstraintSe
     if (scene.held) names.push_back(scene.held->id);
     const auto classes = scene::Catalog::Builtin().class_ids();
     names.insert(names.end(), classes.begin(), classes.end());
-    throw scene::InputError("object", "unknown object '" + set.object + "': not in the scene, not held, and not a catalog class" +
+    throw scene::InputError("object", "unknown object '" + set.object +
+                                          "': not in the scene, not held, and not a catalog class" +
                                           scene::DidYouMean(set.object, names));
   }
   ValidateConstraintSet(set_, scene);
@@ -128,8 +159,8 @@ void PlacementProblem::Compile() {
   if (in_scene) {
     const std::vector<std::string> above = scene.ObjectsOn(object_.id);
     if (!above.empty()) {
-      fail("cannot move " + object_.id + ": " + scene::JoinList(above) + (above.size() == 1 ? " rests" : " rest") +
-               " on it",
+      fail("cannot move " + object_.id + ": " + scene::JoinList(above) +
+               (above.size() == 1 ? " rests" : " rest") + " on it",
            {});
     }
   }
@@ -151,7 +182,8 @@ void PlacementProblem::Compile() {
     support_ = reference.id;
     if (c.relation == Relation::kOnTopOf) {
       if (!reference.is_support()) {
-        fail(reference.id + " is not a support: it has no flat top to stand " + object_.id + " on", {i});
+        fail(reference.id + " is not a support: it has no flat top to stand " + object_.id + " on",
+             {i});
       }
       z_ = reference.top();
     } else {
@@ -162,7 +194,8 @@ void PlacementProblem::Compile() {
         const double needed = scene::MinWidth(object_.model->footprint);
         if (needed > opening + 0.001) {
           fail(Display(reference) + " is too small for " + object_.id + ": its opening is " +
-                   scene::FormatMetres(opening) + " wide, " + object_.id + " needs " + scene::FormatMetres(needed),
+                   scene::FormatMetres(opening) + " wide, " + object_.id + " needs " +
+                   scene::FormatMetres(needed),
                {i});
         }
       }
@@ -174,7 +207,8 @@ void PlacementProblem::Compile() {
   std::vector<bool> referenced(scene.objects.size(), false);
   for (const Constraint& c : set_.constraints) {
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-      if (std::find(c.reference.begin(), c.reference.end(), scene.objects[i].id) != c.reference.end()) {
+      if (std::find(c.reference.begin(), c.reference.end(), scene.objects[i].id) !=
+          c.reference.end()) {
         referenced[i] = true;
       }
     }
@@ -196,10 +230,13 @@ void PlacementProblem::Compile() {
 
   // Constraints as geometry.
   const double radius = object_.model->radius;
-  const double inradius = std::max(0.0, -scene::PointSignedDistance(object_.model->footprint, object_.model->centroid));
+  const double inradius =
+      std::max(0.0, -scene::PointSignedDistance(object_.model->footprint, object_.model->centroid));
+  inradius_ = inradius;
   const Point2 half = 0.5 * scene.table.size;
   centroid_box_.min = -half + Point2::Constant(inradius);
   centroid_box_.max = half - Point2::Constant(inradius);
+  const Box2 table_box = centroid_box_;
   for (std::size_t i = 0; i < set_.constraints.size(); ++i) {
     const Constraint& source = set_.constraints[i];
     CompiledConstraint k;
@@ -214,7 +251,8 @@ void PlacementProblem::Compile() {
       k.footprint_c = c.Footprint();
       k.b = scene::Centroid(k.footprint_b);
       k.c = scene::Centroid(k.footprint_c);
-      if ((k.c - k.b).norm() < 1e-6) fail(b.id + " and " + c.id + " are at the same place: nothing is between them", {i});
+      if ((k.c - k.b).norm() < 1e-6)
+        fail(b.id + " and " + c.id + " are at the same place: nothing is between them", {i});
       std::vector<Point2> both(k.footprint_b.begin(), k.footprint_b.end());
       both.insert(both.end(), k.footprint_c.begin(), k.footprint_c.end());
       k.footprint = scene::ConvexHull2(both);
@@ -233,7 +271,8 @@ void PlacementProblem::Compile() {
     if (IsDirectional(source.relation)) {
       Point2 axis = RobotAxis(source.relation);
       if (source.frame == Frame::kUser) axis = -axis;
-      if (source.frame == Frame::kObject) axis = Rotated(axis, scene.Find(source.reference.front())->yaw);
+      if (source.frame == Frame::kObject)
+        axis = Rotated(axis, scene.Find(source.reference.front())->yaw);
       k.axis = axis;
     }
     Box2 box;  // where the centroid can be for this constraint to hold
@@ -256,7 +295,8 @@ void PlacementProblem::Compile() {
       case Relation::kNear:
         box = scene::BoundingBox(k.footprint).Expanded(k.limits.max_gap + radius);
         break;
-      case Relation::kFarFrom: break;
+      case Relation::kFarFrom:
+        break;
       case Relation::kOnTopOf: {
         const scene::Object& support = *scene.Find(source.reference.front());
         k.area = support.Footprint();
@@ -296,7 +336,6 @@ void PlacementProblem::Compile() {
       }
     }
     if (source.required) {
-      const Box2 table_box = centroid_box_;
       if (box.Intersection(table_box).empty()) {
         fail("no free space " + Describe(source) + " on the table", {i});
       }
@@ -315,9 +354,12 @@ void PlacementProblem::Compile() {
                                   ? RegionName(set_.constraints[i].region)
                                   : ReferenceText(set_.constraints[i])));
     }
-    fail("the constraints exclude each other: " + scene::JoinList(descriptions) + " cannot all hold", which);
+    fail(
+        "the constraints exclude each other: " + scene::JoinList(descriptions) + " cannot all hold",
+        which);
   }
-  if (!infeasibility_ && scene::MinWidth(object_.model->footprint) > std::min(scene.table.size.x(), scene.table.size.y())) {
+  if (!infeasibility_ && scene::MinWidth(object_.model->footprint) >
+                             std::min(scene.table.size.x(), scene.table.size.y())) {
     fail(object_.id + " is larger than the table", {});
   }
 
@@ -342,12 +384,17 @@ void PlacementProblem::Compile() {
   }
 }
 
-void PlacementProblem::CollectNear(const Point2& center, double reach, std::vector<int>* out) const {
+void PlacementProblem::CollectNear(const Point2& center, double reach,
+                                   std::vector<int>* out) const {
   const double r = reach + max_obstacle_radius_;
-  const int x0 = std::clamp(static_cast<int>(std::floor((center.x() - r - grid_origin_.x()) / cell_)), 0, grid_nx_ - 1);
-  const int x1 = std::clamp(static_cast<int>(std::floor((center.x() + r - grid_origin_.x()) / cell_)), 0, grid_nx_ - 1);
-  const int y0 = std::clamp(static_cast<int>(std::floor((center.y() - r - grid_origin_.y()) / cell_)), 0, grid_ny_ - 1);
-  const int y1 = std::clamp(static_cast<int>(std::floor((center.y() + r - grid_origin_.y()) / cell_)), 0, grid_ny_ - 1);
+  const int x0 = std::clamp(
+      static_cast<int>(std::floor((center.x() - r - grid_origin_.x()) / cell_)), 0, grid_nx_ - 1);
+  const int x1 = std::clamp(
+      static_cast<int>(std::floor((center.x() + r - grid_origin_.x()) / cell_)), 0, grid_nx_ - 1);
+  const int y0 = std::clamp(
+      static_cast<int>(std::floor((center.y() - r - grid_origin_.y()) / cell_)), 0, grid_ny_ - 1);
+  const int y1 = std::clamp(
+      static_cast<int>(std::floor((center.y() + r - grid_origin_.y()) / cell_)), 0, grid_ny_ - 1);
   for (int cy = y0; cy <= y1; ++cy) {
     for (int cx = x0; cx <= x1; ++cx) {
       for (int index : cells_[static_cast<std::size_t>(cy) * grid_nx_ + cx]) {
@@ -373,8 +420,13 @@ std::vector<int> PlacementProblem::AllObstacles() const {
 
 int PlacementProblem::ResidualCount(int active_obstacles) const {
   int count = 0;
-  for (const CompiledConstraint& c : compiled_) count += MarginCount(c.relation()) + PreferenceCount(c.relation());
+  for (const CompiledConstraint& c : compiled_)
+    count += MarginCount(c.relation()) + PreferenceCount(c.relation());
   return count + 2 + 2 * active_obstacles + 3;
+}
+
+Point2 PlacementProblem::pose_centroid(const Pose2& pose) const {
+  return Point2(pose.x, pose.y) + Rotated(object_.model->centroid, pose.yaw);
 }
 
 Point2 PlacementProblem::OriginFor(const Point2& centroid, double yaw) const {
@@ -385,45 +437,36 @@ Box2 PlacementProblem::OriginBox() const {
   return centroid_box_.Expanded(object_.model->centroid.norm());
 }
 
-double PlacementProblem::Objective(const Pose2& pose) const {
-  const MovingT<double> moving =
-      PlaceFootprint(object_.model->footprint, object_.model->centroid, pose.x, pose.y, pose.yaw);
+double PlacementProblem::SumOfSquares(const Pose2& pose, bool with_required_violations) const {
+  const Point2 centroid = pose_centroid(pose);
   const double reach = object_.model->radius + options_.clearance + options_.weights.wedge_range;
-  const std::vector<int> active = ObstaclesNear(moving.centroid, reach);
+  const std::vector<int> active = ObstaclesNear(centroid, reach);
   std::vector<double> residuals(ResidualCount(static_cast<int>(active.size())));
   Residuals(pose.x, pose.y, pose.yaw, active, residuals.data());
   double sum = 0.0;
   int k = 0;
-  for (const CompiledConstraint& c : compiled_) {
-    const int margins = MarginCount(c.relation());
-    for (int i = 0; i < margins; ++i, ++k) {
-      if (!c.source.required) sum += residuals[k] * residuals[k];
-    }
-    for (int i = 0; i < PreferenceCount(c.relation()); ++i, ++k) sum += residuals[k] * residuals[k];
-  }
-  ++k;  // table violation
-  sum += residuals[k] * residuals[k];
-  ++k;
-  for (std::size_t i = 0; i < active.size(); ++i) {
-    ++k;  // clearance violation
-    sum += residuals[k] * residuals[k];
+  auto add = [&](bool counted) {
+    if (counted) sum += residuals[k] * residuals[k];
     ++k;
+  };
+  for (const CompiledConstraint& c : compiled_) {
+    for (int i = 0; i < MarginCount(c.relation()); ++i)
+      add(with_required_violations || !c.source.required);
+    for (int i = 0; i < PreferenceCount(c.relation()); ++i) add(true);
   }
-  for (; k < static_cast<int>(residuals.size()); ++k) sum += residuals[k] * residuals[k];
+  add(with_required_violations);  // table
+  add(true);                      // table edge preference
+  for (std::size_t i = 0; i < active.size(); ++i) {
+    add(with_required_violations);  // clearance
+    add(true);                      // not wedged
+  }
+  while (k < static_cast<int>(residuals.size())) add(true);  // yaw, home
   return sum;
 }
 
-double PlacementProblem::Penalized(const Pose2& pose) const {
-  const MovingT<double> moving =
-      PlaceFootprint(object_.model->footprint, object_.model->centroid, pose.x, pose.y, pose.yaw);
-  const double reach = object_.model->radius + options_.clearance + options_.weights.wedge_range;
-  const std::vector<int> active = ObstaclesNear(moving.centroid, reach);
-  std::vector<double> residuals(ResidualCount(static_cast<int>(active.size())));
-  Residuals(pose.x, pose.y, pose.yaw, active, residuals.data());
-  double sum = 0.0;
-  for (double r : residuals) sum += r * r;
-  return sum;
-}
+double PlacementProblem::Objective(const Pose2& pose) const { return SumOfSquares(pose, false); }
+
+double PlacementProblem::Penalized(const Pose2& pose) const { return SumOfSquares(pose, true); }
 
 double PlacementProblem::Violation(const Pose2& pose) const {
   const MovingT<double> moving =
@@ -435,7 +478,8 @@ double PlacementProblem::Violation(const Pose2& pose) const {
     const int n = RelationMargins(c, moving, margins);
     for (int i = 0; i < n; ++i) worst = std::max(worst, -margins[i]);
   }
-  Polygon2 footprint(moving.footprint.v.begin(), moving.footprint.v.begin() + moving.footprint.n);
+  Polygon2 footprint(moving.footprint.value.v.begin(),
+                     moving.footprint.value.v.begin() + moving.footprint.value.n);
   worst = std::max(worst, -scene_->table.InsideMargin(footprint));
   const double reach = object_.model->radius + options_.clearance;
   for (int index : ObstaclesNear(moving.centroid, reach)) {
@@ -443,6 +487,158 @@ double PlacementProblem::Violation(const Pose2& pose) const {
     worst = std::max(worst, options_.clearance - gap);
   }
   return worst;
+}
+
+double PlacementProblem::CentroidLowerBound(const Point2& centroid) const {
+  const double outer = object_.model->radius;
+  const double inner = inradius_;
+  // The distance from the interval [low, high] to `value`.
+  auto outside = [](double value, double low, double high) {
+    return value < low ? low - value : std::max(0.0, value - high);
+  };
+  double bound = 0.0;
+  for (const CompiledConstraint& c : compiled_) {
+    const double w = c.sqrt_weight;
+    const Limits& l = c.limits;
+    switch (c.relation()) {
+      case Relation::kLeftOf:
+      case Relation::kRightOf:
+      case Relation::kInFrontOf:
+      case Relation::kBehind: {
+        const double d = scene::PointSignedDistance(c.footprint, centroid);
+        const Point2 offset = centroid - c.centroid;
+        const double across = offset.x() * c.axis.y() - offset.y() * c.axis.x();
+        const double gap = outside(l.gap, d - outer, d - inner);
+        bound += w * w * (gap * gap + across * across);
+        break;
+      }
+      case Relation::kNextTo:
+      case Relation::kNear: {
+        const double d = scene::PointSignedDistance(c.footprint, centroid);
+        const double gap = outside(l.gap, d - outer, d - inner);
+        bound += w * w * gap * gap;
+        break;
+      }
+      case Relation::kFarFrom: {
+        const double d = scene::PointSignedDistance(c.footprint, centroid);
+        const double shortfall = std::max(0.0, l.gap - (d - inner));
+        bound += w * w * shortfall * shortfall;
+        break;
+      }
+      case Relation::kBetween: {
+        const Point2 segment = c.c - c.b;
+        const double length = segment.norm();
+        const Point2 u = segment / length;
+        const Point2 d = centroid - c.b;
+        const double along = d.dot(u) - 0.5 * length;
+        const double off = d.x() * u.y() - d.y() * u.x();
+        bound += w * w * (along * along + off * off);
+        break;
+      }
+      case Relation::kOnTopOf:
+      case Relation::kInside:
+      case Relation::kInRegion:
+        if (c.has_target) {
+          const double pull = c.relation() == Relation::kInRegion ? 0.5 * w : w;
+          bound += pull * pull * (centroid - c.target).squaredNorm();
+        }
+        break;
+    }
+  }
+  const double home = options_.weights.home;
+  return bound + home * home * (centroid - home_).squaredNorm();
+}
+
+std::vector<int> PlacementProblem::ObstaclesAround(const Point2& centroid) const {
+  return ObstaclesNear(centroid, object_.model->radius + options_.clearance);
+}
+
+bool PlacementProblem::CentroidMayHold(const Point2& centroid, const std::vector<int>* near) const {
+  if (infeasibility_) return false;
+  const double outer = object_.model->radius;
+  const double inner = inradius_;
+  const Point2 half = 0.5 * scene_->table.size;
+  if (std::min({half.x() - centroid.x(), centroid.x() + half.x(), half.y() - centroid.y(),
+                centroid.y() + half.y()}) < inner) {
+    return false;
+  }
+  for (const CompiledConstraint& c : compiled_) {
+    if (!c.source.required) continue;
+    const Limits& l = c.limits;
+    switch (c.relation()) {
+      case Relation::kLeftOf:
+      case Relation::kRightOf:
+      case Relation::kInFrontOf:
+      case Relation::kBehind: {
+        const Point2 offset = centroid - c.centroid;
+        const double along = offset.dot(c.axis);
+        const double across = offset.x() * c.axis.y() - offset.y() * c.axis.x();
+        if (along * std::sin(l.max_angle) - std::abs(across) * std::cos(l.max_angle) < 0.0)
+          return false;
+        const double d = scene::PointSignedDistance(c.footprint, centroid);
+        if (d - inner < l.min_gap || d - outer > l.max_gap) return false;
+        break;
+      }
+      case Relation::kNextTo:
+      case Relation::kNear: {
+        const double d = scene::PointSignedDistance(c.footprint, centroid);
+        if (d - inner < l.min_gap || d - outer > l.max_gap) return false;
+        break;
+      }
+      case Relation::kFarFrom:
+        if (scene::PointSignedDistance(c.footprint, centroid) - inner < l.min_gap) return false;
+        break;
+      case Relation::kBetween: {
+        const Point2 segment = c.c - c.b;
+        const double length = segment.norm();
+        const Point2 u = segment / length;
+        const Point2 d = centroid - c.b;
+        const double along = d.dot(u);
+        if (along < l.t_min * length || along > l.t_max * length) return false;
+        if (std::abs(d.x() * u.y() - d.y() * u.x()) > l.max_offset) return false;
+        break;
+      }
+      case Relation::kOnTopOf:
+        if (-scene::PointSignedDistance(c.area, centroid) < c.inset) return false;
+        break;
+      case Relation::kInside:
+        if (-scene::PointSignedDistance(c.area, centroid) < 0.0 || c.fit_margin < 0.0) return false;
+        break;
+      case Relation::kInRegion:
+        if (-scene::PointSignedDistance(c.area, centroid) < 0.0) return false;
+        break;
+    }
+  }
+  const std::vector<int> gathered = near ? std::vector<int>() : ObstaclesAround(centroid);
+  for (int index : near ? *near : gathered) {
+    if (scene::PointSignedDistance(obstacles_[index].footprint, centroid) <
+        inner + options_.clearance)
+      return false;
+  }
+  return true;
+}
+
+bool PlacementProblem::Holds(const Pose2& pose, const std::vector<int>* near) const {
+  if (infeasibility_) return false;
+  const MovingT<double> moving =
+      PlaceFootprint(object_.model->footprint, object_.model->centroid, pose.x, pose.y, pose.yaw);
+  for (const CompiledConstraint& c : compiled_) {
+    if (!c.source.required) continue;
+    double margins[kMaxMargins];
+    const int n = RelationMargins(c, moving, margins);
+    for (int i = 0; i < n; ++i) {
+      if (margins[i] < 0.0) return false;
+    }
+  }
+  const Polygon2 footprint(moving.footprint.value.v.begin(),
+                           moving.footprint.value.v.begin() + moving.footprint.value.n);
+  if (scene_->table.InsideMargin(footprint) < 0.0) return false;
+  const std::vector<int> gathered = near ? std::vector<int>() : ObstaclesAround(moving.centroid);
+  for (int index : near ? *near : gathered) {
+    if (scene::SignedDistanceT(moving.footprint, obstacles_[index].footprint) < options_.clearance)
+      return false;
+  }
+  return true;
 }
 
 Verification PlacementProblem::Verify(const Pose2& pose) const {
@@ -462,7 +658,8 @@ Verification PlacementProblem::Verify(const Pose2& pose) const {
     v.constraints.push_back(std::move(check));
   }
   v.z = z_;
-  const Polygon2 footprint(moving.footprint.v.begin(), moving.footprint.v.begin() + moving.footprint.n);
+  const Polygon2 footprint(moving.footprint.value.v.begin(),
+                           moving.footprint.value.v.begin() + moving.footprint.value.n);
   v.table_margin = scene_->table.InsideMargin(footprint);
   v.on_table = v.table_margin >= 0.0;
   // Exact least gap: visit obstacles by their circle bound until none can be nearer.
@@ -500,7 +697,8 @@ std::vector<Pose2> PlacementProblem::Anchors() const {
   const Point2& local_centroid = object_.model->centroid;
   // The object's extent from its centroid towards `direction`, at a yaw.
   auto extent = [&](const Point2& direction, double yaw) {
-    return scene::Support(local, Rotated(direction, -yaw)) - Rotated(direction, -yaw).dot(local_centroid);
+    return scene::Support(local, Rotated(direction, -yaw)) -
+           Rotated(direction, -yaw).dot(local_centroid);
   };
   std::vector<double> yaws = {preferred_yaw_};
   if (!yaw_fixed_) yaws.push_back(preferred_yaw_ + 0.5 * kPi);
@@ -516,22 +714,30 @@ std::vector<Pose2> PlacementProblem::Anchors() const {
       case Relation::kInFrontOf:
       case Relation::kBehind:
         for (double yaw : yaws) {
-          const double reach = scene::Support(c.footprint, c.axis) - c.axis.dot(c.centroid) + extent(-c.axis, yaw);
+          const double reach =
+              scene::Support(c.footprint, c.axis) - c.axis.dot(c.centroid) + extent(-c.axis, yaw);
           add(c.centroid + c.axis * (reach + l.gap), yaw);
         }
         break;
       case Relation::kNextTo:
       case Relation::kNear:
-      case Relation::kFarFrom:
-        for (int d = 0; d < 8; ++d) {
-          const Point2 direction(std::cos(d * kPi / 4), std::sin(d * kPi / 4));
+      case Relation::kFarFrom: {
+        // Around the reference, and where the way from it to the home point crosses the
+        // preferred gap.
+        std::vector<Point2> directions;
+        for (int d = 0; d < 8; ++d)
+          directions.emplace_back(std::cos(d * kPi / 4), std::sin(d * kPi / 4));
+        if ((home_ - c.centroid).norm() > 1e-6)
+          directions.push_back((home_ - c.centroid).normalized());
+        for (const Point2& direction : directions) {
           for (double yaw : yaws) {
-            const double reach =
-                scene::Support(c.footprint, direction) - direction.dot(c.centroid) + extent(-direction, yaw);
+            const double reach = scene::Support(c.footprint, direction) -
+                                 direction.dot(c.centroid) + extent(-direction, yaw);
             add(c.centroid + direction * (reach + l.gap), yaw);
           }
         }
         break;
+      }
       case Relation::kBetween:
         for (double yaw : yaws) {
           add(0.5 * (c.b + c.c), yaw);
@@ -543,15 +749,23 @@ std::vector<Pose2> PlacementProblem::Anchors() const {
       case Relation::kOnTopOf:
       case Relation::kInside:
       case Relation::kInRegion: {
-        const Point2 center = c.has_target ? c.target : (c.area.empty() ? Point2::Zero() : scene::Centroid(c.area));
-        for (double yaw : yaws) add(center, yaw);
+        const Point2 center =
+            c.has_target ? c.target : (c.area.empty() ? Point2::Zero() : scene::Centroid(c.area));
+        // The point of the area nearest to home, a little inside it.
+        const scene::Box2 box = scene::BoundingBox(c.area);
+        const Point2 near_home = home_.cwiseMax(box.min + Point2::Constant(0.02))
+                                     .cwiseMin(box.max - Point2::Constant(0.02));
+        for (double yaw : yaws) {
+          add(center, yaw);
+          if (!box.empty() && (near_home - center).norm() > 0.01) add(near_home, yaw);
+        }
         break;
       }
     }
   }
-  if (compiled_.empty()) {
-    for (double yaw : yaws) add(home_, yaw);
-  }
+  // Where the object is, or the robot's side of the table for a new one: the tie-breaker of
+  // every objective.
+  for (double yaw : yaws) add(home_, yaw);
   return out;
 }
 

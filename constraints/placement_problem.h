@@ -45,7 +45,7 @@ struct Verification {
   double table_margin = 0.0;  // least distance of the footprint to the table edge
   bool on_table = false;
   double clearance = std::numeric_limits<double>::infinity();  // least gap to any obstacle
-  std::string nearest;                                          // that obstacle ("" when none)
+  std::string nearest;                                         // that obstacle ("" when none)
   bool clear = false;
   std::string support = "table";  // what it stands on: "table" or an id
   bool supported = false;
@@ -55,11 +55,11 @@ struct Verification {
 // The terms that make one feasible pose more natural than another, and how hard the rules
 // push in the optimiser. Residuals are in metres, so weights compare like for like.
 struct PreferenceWeights {
-  double yaw = 0.03;           // turning away from the current (or zero) yaw
-  double home = 0.05;          // distance from where the object is (or the robot's side)
-  double wedge = 0.5;          // obstacles closer than clearance + wedge_range
+  double yaw = 0.03;   // turning away from the current (or zero) yaw
+  double home = 0.05;  // distance from where the object is (or the robot's side)
+  double wedge = 1.0;  // obstacles closer than clearance + wedge_range
   double wedge_range = 0.03;
-  double edge = 0.5;           // footprint closer than edge_range to the table edge
+  double edge = 0.5;  // footprint closer than edge_range to the table edge
   double edge_range = 0.03;
   double violation = 30.0;     // required margins below cost_margin
   double cost_margin = 0.002;  // the residuals keep the answer this far inside every margin
@@ -86,7 +86,8 @@ struct Obstacle {
 
 class PlacementProblem {
  public:
-  PlacementProblem(const scene::Scene& scene, const ConstraintSet& set, ProblemOptions options = {});
+  PlacementProblem(const scene::Scene& scene, const ConstraintSet& set,
+                   ProblemOptions options = {});
 
   const std::optional<StaticInfeasibility>& infeasibility() const { return infeasibility_; }
 
@@ -97,6 +98,19 @@ class PlacementProblem {
   double Penalized(const Pose2& pose) const;
   // The largest shortfall of any required margin or hard rule (0 where the pose is feasible).
   double Violation(const Pose2& pose) const;
+  // Verify(pose).feasible, stopping at the first rule that fails (for exhaustive searches).
+  // `near`, when given, must hold every obstacle within the object's radius + clearance of its
+  // centroid (ObstaclesNear), so that a search can gather them once for several yaws.
+  bool Holds(const Pose2& pose, const std::vector<int>* near = nullptr) const;
+  // A lower bound of Objective over every pose whose footprint centroid is `centroid`, whatever
+  // the yaw: the centroid-only terms exactly, the gap terms from the object's inner and outer
+  // radius. Lets a search visit positions best-first and stop early.
+  double CentroidLowerBound(const scene::Point2& centroid) const;
+  // False only when no yaw can hold with the footprint centroid at `centroid`: tested with the
+  // discs the footprint contains and is contained in.
+  bool CentroidMayHold(const scene::Point2& centroid, const std::vector<int>* near = nullptr) const;
+  // The obstacles a footprint centred at `centroid` could touch, whatever its yaw.
+  std::vector<int> ObstaclesAround(const scene::Point2& centroid) const;
 
   const scene::Object& object() const { return object_; }
   const scene::Scene& scene() const { return *scene_; }
@@ -124,14 +138,18 @@ class PlacementProblem {
 
   // All residuals at a pose, with clearance and wedge terms for the listed obstacles only.
   // Order: per constraint its margins then its preferences; table (violation, edge); per
-  // obstacle (violation, wedge); yaw; home (2).
+  // obstacle (violation, wedge); yaw; home (2). The rules' residuals are zero where their
+  // margin is at least `band` (default: weights.cost_margin) and grow from there.
   int ResidualCount(int active_obstacles) const;
   template <typename T>
-  void Residuals(const T& x, const T& y, const T& yaw, const std::vector<int>& active, T* out) const;
+  void Residuals(const T& x, const T& y, const T& yaw, const std::vector<int>& active, T* out,
+                 double band = -1.0) const;
 
  private:
   void Compile();
   std::vector<int> AllObstacles() const;
+  double SumOfSquares(const Pose2& pose, bool with_required_violations) const;
+  scene::Point2 pose_centroid(const Pose2& pose) const;
   void CollectNear(const scene::Point2& center, double reach, std::vector<int>* out) const;
 
   const scene::Scene* scene_;
@@ -142,6 +160,7 @@ class PlacementProblem {
   std::vector<CompiledConstraint> compiled_;
   std::vector<Obstacle> obstacles_;
   double z_ = 0.0;
+  double inradius_ = 0.0;  // of the object's footprint about its centroid
   std::string support_ = "table";
   int support_constraint_ = -1;  // index of the on_top_of / inside constraint, if any
   double preferred_yaw_ = 0.0;
@@ -159,36 +178,68 @@ class PlacementProblem {
 };
 
 template <typename T>
-void PlacementProblem::Residuals(const T& x, const T& y, const T& yaw, const std::vector<int>& active,
-                                 T* out) const {
+void PlacementProblem::Residuals(const T& x, const T& y, const T& yaw,
+                                 const std::vector<int>& active, T* out, double band) const {
   using std::sin;
   const PreferenceWeights& w = options_.weights;
-  const MovingT<T> moving = PlaceFootprint(object_.model->footprint, object_.model->centroid, x, y, yaw);
+  const MovingT<T> moving =
+      PlaceFootprint(object_.model->footprint, object_.model->centroid, x, y, yaw);
   auto hinge = [](const T& value) { return value > T(0) ? value : T(0); };
+  // The rules' walls: zero where the margin is at least cost_margin, then a quadratic ramp that
+  // tells the optimiser a wall is near before it is hit, then linear (C1 throughout).
+  if (!(band > 0.0)) band = w.cost_margin;
+  auto wall = [band](const T& margin) {
+    const T v = band - margin;
+    if (!(v > T(0))) return T(0);
+    if (v < T(band)) return T(v * v / (2.0 * band));
+    return T(v - 0.5 * band);
+  };
   int k = 0;
   for (const CompiledConstraint& c : compiled_) {
     T margins[kMaxMargins];
-    const int n = RelationMargins(c, moving, margins);
+    const int n = MarginCount(c.relation());
+    RelationTerms(c, moving, margins, out + k + n);
     const double scale = c.source.required ? w.violation : c.sqrt_weight;
-    for (int i = 0; i < n; ++i) out[k++] = scale * hinge(w.cost_margin - margins[i]);
-    k += RelationPreferences(c, moving, out + k);
+    for (int i = 0; i < n; ++i) out[k + i] = scale * wall(margins[i]);
+    k += n + PreferenceCount(c.relation());
   }
-  // Table: the footprint's worst vertex.
+  // Table: the footprint's worst vertex, found in double and evaluated in T.
   const Eigen::Vector2d half = 0.5 * scene_->table.size;
-  T table = T(std::numeric_limits<double>::infinity());
-  for (int i = 0; i < moving.footprint.n; ++i) {
-    const scene::Vec2T<T>& p = moving.footprint.v[i];
-    const T candidates[4] = {half.x() - p.x(), p.x() + half.x(), half.y() - p.y(), p.y() + half.y()};
-    for (const T& candidate : candidates) {
-      if (candidate < table) table = candidate;
+  int worst_vertex = 0;
+  int worst_side = 0;
+  double worst = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < moving.footprint.value.n; ++i) {
+    const scene::Point2& p = moving.footprint.value.v[i];
+    const double sides[4] = {half.x() - p.x(), p.x() + half.x(), half.y() - p.y(),
+                             p.y() + half.y()};
+    for (int side = 0; side < 4; ++side) {
+      if (sides[side] < worst) {
+        worst = sides[side];
+        worst_vertex = i;
+        worst_side = side;
+      }
     }
   }
-  out[k++] = w.violation * hinge(w.cost_margin - table);
+  const scene::Vec2T<T> vertex = moving.footprint.Vertex(worst_vertex);
+  const T table = worst_side == 0   ? half.x() - vertex.x()
+                  : worst_side == 1 ? vertex.x() + half.x()
+                  : worst_side == 2 ? half.y() - vertex.y()
+                                    : vertex.y() + half.y();
+  out[k++] = w.violation * wall(table);
   out[k++] = w.edge * hinge(w.edge_range - table);
+  // Obstacles: beyond the reach of both hinges the residuals are exactly zero.
+  const double reach = options_.clearance + std::max(w.cost_margin, w.wedge_range);
+  const scene::Point2 centroid(scene::internal::ValueOf(moving.centroid.x()),
+                               scene::internal::ValueOf(moving.centroid.y()));
   for (int index : active) {
     const Obstacle& obstacle = obstacles_[index];
+    if ((obstacle.centroid - centroid).norm() - obstacle.radius - object_.model->radius >= reach) {
+      out[k++] = T(0);
+      out[k++] = T(0);
+      continue;
+    }
     const T gap = scene::SignedDistanceT(moving.footprint, obstacle.footprint) - options_.clearance;
-    out[k++] = w.violation * hinge(w.cost_margin - gap);
+    out[k++] = w.violation * wall(gap);
     out[k++] = obstacle.referenced ? T(0) : T(w.wedge) * hinge(w.wedge_range - gap);
   }
   const T turn = yaw - preferred_yaw_;

@@ -1,12 +1,12 @@
-// Each relation written once, as templates over the scalar type: `RelationMargins` (the
-// predicate's sub-conditions, each a signed margin in metres, ≥ 0 where it holds) and
-// `RelationPreferences` (residuals that are zero where a person would put the object). With
+// Each relation written once, as a template over the scalar type: `RelationTerms` gives the
+// predicate's sub-conditions (each a signed margin in metres, ≥ 0 where it holds) and the
+// preference residuals (zero where a person would put the object). With
 // T = double they are the exact predicates; with T = ceres::Jet they are differentiated by
 // Ceres.
 //
 //   MovingT<double> moving = PlaceFootprint(local_footprint, local_centroid, x, y, yaw);
-//   double margins[kMaxMargins];
-//   int n = RelationMargins(compiled, moving, margins);   // holds ⇔ min(margins[0..n)) ≥ 0
+//   double margins[kMaxMargins], preferences[kMaxPreferences];
+//   RelationTerms(compiled, moving, margins, preferences);  // holds ⇔ every margin ≥ 0
 #pragma once
 
 #include <cmath>
@@ -53,84 +53,27 @@ int PreferenceCount(Relation relation);
 // The object being placed: its footprint and centroid under a pose (x, y, yaw of its origin).
 template <typename T>
 struct MovingT {
-  scene::PolygonT<T> footprint;
+  scene::PosedPolygon<T> footprint;
   scene::Vec2T<T> centroid;
 };
 
 template <typename T>
-MovingT<T> PlaceFootprint(const scene::Polygon2& local, const scene::Point2& local_centroid, const T& x,
-                          const T& y, const T& yaw) {
-  using std::cos;
-  using std::sin;
+MovingT<T> PlaceFootprint(const scene::Polygon2& local, const scene::Point2& local_centroid,
+                          const T& x, const T& y, const T& yaw) {
   MovingT<T> out;
-  out.footprint = scene::TransformedT(local, x, y, yaw);
-  const T c = cos(yaw);
-  const T s = sin(yaw);
+  out.footprint = scene::Posed(local, x, y, yaw);
+  const T& c = out.footprint.c;
+  const T& s = out.footprint.s;
   out.centroid = scene::Vec2T<T>(c * local_centroid.x() - s * local_centroid.y() + x,
                                  s * local_centroid.x() + c * local_centroid.y() + y);
   return out;
 }
 
+// The relation's sub-margins (MarginCount of them: the predicate holds ⇔ all ≥ 0) and its
+// preference residuals (PreferenceCount of them), sharing the distance computations.
 template <typename T>
-int RelationMargins(const CompiledConstraint& k, const MovingT<T>& m, T* out) {
+void RelationTerms(const CompiledConstraint& k, const MovingT<T>& m, T* margins, T* preferences) {
   using std::abs;
-  using std::sqrt;
-  const Limits& l = k.limits;
-  switch (k.relation()) {
-    case Relation::kLeftOf:
-    case Relation::kRightOf:
-    case Relation::kInFrontOf:
-    case Relation::kBehind: {
-      const T gap = scene::SignedDistanceT(m.footprint, k.footprint);
-      const scene::Vec2T<T> d = m.centroid - k.centroid.cast<T>();
-      const T along = d.x() * k.axis.x() + d.y() * k.axis.y();
-      const T across = d.x() * k.axis.y() - d.y() * k.axis.x();
-      out[0] = gap - l.min_gap;
-      out[1] = l.max_gap - gap;
-      // Distance to the edge of the cone of half-angle max_angle around the axis.
-      out[2] = along * std::sin(l.max_angle) - abs(across) * std::cos(l.max_angle);
-      return 3;
-    }
-    case Relation::kNextTo:
-    case Relation::kNear: {
-      const T gap = scene::SignedDistanceT(m.footprint, k.footprint);
-      out[0] = gap - l.min_gap;
-      out[1] = l.max_gap - gap;
-      return 2;
-    }
-    case Relation::kFarFrom:
-      out[0] = scene::SignedDistanceT(m.footprint, k.footprint) - l.min_gap;
-      return 1;
-    case Relation::kOnTopOf:
-      out[0] = -scene::PointSignedDistanceT(k.area, m.centroid) - k.inset;
-      return 1;
-    case Relation::kInside:
-      out[0] = -scene::PointSignedDistanceT(k.area, m.centroid);
-      out[1] = T(k.fit_margin);
-      return 2;
-    case Relation::kBetween: {
-      const scene::Point2 segment = k.c - k.b;
-      const double length = segment.norm();
-      const scene::Point2 u = segment / length;
-      const scene::Vec2T<T> d = m.centroid - k.b.cast<T>();
-      const T s = d.x() * u.x() + d.y() * u.y();
-      const T off = d.x() * u.y() - d.y() * u.x();
-      out[0] = s - l.t_min * length;
-      out[1] = l.t_max * length - s;
-      out[2] = l.max_offset - abs(off);
-      out[3] = scene::SignedDistanceT(m.footprint, k.footprint_b) - l.min_gap;
-      out[4] = scene::SignedDistanceT(m.footprint, k.footprint_c) - l.min_gap;
-      return 5;
-    }
-    case Relation::kInRegion:
-      out[0] = -scene::PointSignedDistanceT(k.area, m.centroid);
-      return 1;
-  }
-  return 0;
-}
-
-template <typename T>
-int RelationPreferences(const CompiledConstraint& k, const MovingT<T>& m, T* out) {
   const Limits& l = k.limits;
   const double w = k.sqrt_weight;
   switch (k.relation()) {
@@ -140,42 +83,72 @@ int RelationPreferences(const CompiledConstraint& k, const MovingT<T>& m, T* out
     case Relation::kBehind: {
       const T gap = scene::SignedDistanceT(m.footprint, k.footprint);
       const scene::Vec2T<T> d = m.centroid - k.centroid.cast<T>();
-      out[0] = w * (gap - l.gap);
-      out[1] = w * (d.x() * k.axis.y() - d.y() * k.axis.x());  // centred on the reference's axis
-      return 2;
+      const T along = d.x() * k.axis.x() + d.y() * k.axis.y();
+      const T across = d.x() * k.axis.y() - d.y() * k.axis.x();
+      margins[0] = gap - l.min_gap;
+      margins[1] = l.max_gap - gap;
+      // Distance to the edge of the cone of half-angle max_angle around the axis.
+      margins[2] = along * std::sin(l.max_angle) - abs(across) * std::cos(l.max_angle);
+      preferences[0] = w * (gap - l.gap);
+      preferences[1] = w * across;  // centred on the reference's axis
+      return;
     }
     case Relation::kNextTo:
-    case Relation::kNear:
-      out[0] = w * (scene::SignedDistanceT(m.footprint, k.footprint) - l.gap);
-      return 1;
+    case Relation::kNear: {
+      const T gap = scene::SignedDistanceT(m.footprint, k.footprint);
+      margins[0] = gap - l.min_gap;
+      margins[1] = l.max_gap - gap;
+      preferences[0] = w * (gap - l.gap);
+      return;
+    }
     case Relation::kFarFrom: {
-      const T shortfall = l.gap - scene::SignedDistanceT(m.footprint, k.footprint);
-      out[0] = shortfall > T(0) ? T(w * shortfall) : T(0);
-      return 1;
+      const T gap = scene::SignedDistanceT(m.footprint, k.footprint);
+      margins[0] = gap - l.min_gap;
+      const T shortfall = l.gap - gap;
+      preferences[0] = shortfall > T(0) ? T(w * shortfall) : T(0);
+      return;
     }
     case Relation::kBetween: {
       const scene::Point2 segment = k.c - k.b;
       const double length = segment.norm();
       const scene::Point2 u = segment / length;
       const scene::Vec2T<T> d = m.centroid - k.b.cast<T>();
-      out[0] = w * (d.x() * u.x() + d.y() * u.y() - 0.5 * length);
-      out[1] = w * (d.x() * u.y() - d.y() * u.x());
-      return 2;
+      const T along = d.x() * u.x() + d.y() * u.y();
+      const T off = d.x() * u.y() - d.y() * u.x();
+      margins[0] = along - l.t_min * length;
+      margins[1] = l.t_max * length - along;
+      margins[2] = l.max_offset - abs(off);
+      margins[3] = scene::SignedDistanceT(m.footprint, k.footprint_b) - l.min_gap;
+      margins[4] = scene::SignedDistanceT(m.footprint, k.footprint_c) - l.min_gap;
+      preferences[0] = w * (along - 0.5 * length);
+      preferences[1] = w * off;
+      return;
     }
     case Relation::kOnTopOf:
     case Relation::kInside:
-    case Relation::kInRegion:
+    case Relation::kInRegion: {
+      const T inside = -scene::PointSignedDistanceT(k.area, m.centroid);
+      margins[0] = k.relation() == Relation::kOnTopOf ? inside - k.inset : inside;
+      if (k.relation() == Relation::kInside) margins[1] = T(k.fit_margin);
       if (!k.has_target) {
-        out[0] = T(0);
-        out[1] = T(0);
+        preferences[0] = T(0);
+        preferences[1] = T(0);
       } else {
         const double pull = k.relation() == Relation::kInRegion ? 0.5 * w : w;
-        out[0] = pull * (m.centroid.x() - k.target.x());
-        out[1] = pull * (m.centroid.y() - k.target.y());
+        preferences[0] = pull * (m.centroid.x() - k.target.x());
+        preferences[1] = pull * (m.centroid.y() - k.target.y());
       }
-      return 2;
+      return;
+    }
   }
-  return 0;
+}
+
+// The predicate's sub-margins; returns their number.
+template <typename T>
+int RelationMargins(const CompiledConstraint& k, const MovingT<T>& m, T* out) {
+  T preferences[kMaxPreferences];
+  RelationTerms(k, m, out, preferences);
+  return MarginCount(k.relation());
 }
 
 }  // namespace placewise::constraints

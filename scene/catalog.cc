@@ -60,7 +60,8 @@ bool CatalogEntry::HasCategory(std::string_view category) const {
 std::string Singular(std::string_view word) {
   std::string w(word);
   auto ends = [&](std::string_view suffix) {
-    return w.size() > suffix.size() + 1 && w.compare(w.size() - suffix.size(), suffix.size(), suffix) == 0;
+    return w.size() > suffix.size() + 1 &&
+           w.compare(w.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
   if (w == "scissors" || w == "glass" || w == "citrus" || w == "grass") return w;
   if (ends("ies")) return w.substr(0, w.size() - 3) + "y";
@@ -80,13 +81,14 @@ Catalog Catalog::Parse(std::string_view models_json, std::string_view annotation
   try {
     models = json::parse(models_json);
     annotations = json::parse(annotations_json);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax errors, and numbers too large for a double
     throw InputError("catalog", std::string("malformed JSON: ") + e.what());
   }
   Catalog catalog;
   try {
     for (const auto& [name, rgb] : annotations.at("colors").items()) {
-      catalog.colors_[name] = Eigen::Vector3i(rgb[0].get<int>(), rgb[1].get<int>(), rgb[2].get<int>());
+      catalog.colors_[name] =
+          Eigen::Vector3i(rgb[0].get<int>(), rgb[1].get<int>(), rgb[2].get<int>());
     }
     const json color_synonyms = annotations.value("color_synonyms", json::object());
     for (const auto& [word, color] : color_synonyms.items()) {
@@ -95,7 +97,8 @@ Catalog Catalog::Parse(std::string_view models_json, std::string_view annotation
     for (const auto& [category, phrases] : annotations.at("categories").items()) {
       catalog.category_ids_.push_back(category);
       catalog.category_names_[category] = category;
-      for (const json& phrase : phrases) catalog.category_names_[phrase.get<std::string>()] = category;
+      for (const json& phrase : phrases)
+        catalog.category_names_[phrase.get<std::string>()] = category;
     }
     for (const auto& [class_id, spec] : annotations.at("classes").items()) {
       const std::string field = "classes." + class_id;
@@ -120,7 +123,8 @@ Catalog Catalog::Parse(std::string_view models_json, std::string_view annotation
         const json& c = spec.at("container");
         ContainerSpec container;
         container.opening = Vector2(c.at("opening"), field + ".container.opening");
-        container.center = Vector2(c.value("center", json::array({0.0, 0.0})), field + ".container.center");
+        container.center =
+            Vector2(c.value("center", json::array({0.0, 0.0})), field + ".container.center");
         container.depth = c.at("depth").get<double>();
         entry.container = container;
       }
@@ -141,21 +145,23 @@ Catalog Catalog::Parse(std::string_view models_json, std::string_view annotation
       const ModelFrame& frame = preferred != entry.model_frames.end()
                                     ? preferred->second
                                     : entry.model_frames.begin()->second;
-      entry.shape.kind = PrimitiveNamed(spec.at("primitive").get<std::string>(), field + ".primitive");
+      entry.shape.kind =
+          PrimitiveNamed(spec.at("primitive").get<std::string>(), field + ".primitive");
       entry.shape.size = frame.size;
       catalog.by_id_[class_id] = catalog.entries_.size();
       catalog.entries_.push_back(std::move(entry));
     }
-  } catch (const json::exception& e) {
-    throw InputError("catalog", std::string("unexpected structure: ") + e.what());
-  }
-  // Every class of the model sets must be annotated: the catalog covers both sets.
-  for (const auto& [set_name, set] : models.at("sets").items()) {
-    for (const auto& [class_id, model] : set.items()) {
-      if (!catalog.by_id_.count(class_id)) {
-        throw InputError("catalog.classes", set_name + " class " + class_id + " has no annotation");
+    // Every class of the model sets must be annotated: the catalog covers both sets.
+    for (const auto& [set_name, set] : models.at("sets").items()) {
+      for (const auto& [class_id, model] : set.items()) {
+        if (!catalog.by_id_.count(class_id)) {
+          throw InputError("catalog.classes",
+                           set_name + " class " + class_id + " has no annotation");
+        }
       }
     }
+  } catch (const json::exception& e) {
+    throw InputError("catalog", std::string("unexpected structure: ") + e.what());
   }
   for (const CatalogEntry& entry : catalog.entries_) {
     auto add = [&](const std::string& name) {

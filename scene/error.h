@@ -1,7 +1,8 @@
 // Errors for bad input from a user, a file or a model: the message names the field and the fix.
 //
 //   try { scene = ParseScene(text); }
-//   catch (const placewise::scene::InputError& e) { std::cerr << e.what(); }  // "objects[1].position: ..."
+//   catch (const placewise::scene::InputError& e) { std::cerr << e.what(); }  //
+//   "objects[1].position: ..."
 #pragma once
 
 #include <stdexcept>

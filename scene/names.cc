@@ -42,7 +42,8 @@ std::optional<std::string> NearestName(std::string_view name,
   for (const std::string& candidate : candidates) {
     const std::string other = Fold(candidate);
     const int distance = EditDistance(folded, other);
-    const int allowed = std::max<int>(1, static_cast<int>(std::max(folded.size(), other.size())) / 3);
+    const int allowed =
+        std::max<int>(1, static_cast<int>(std::max(folded.size(), other.size())) / 3);
     if (distance <= allowed && distance < best_distance) {
       best_distance = distance;
       best = candidate;

@@ -19,21 +19,24 @@ double Area(const Polygon2& polygon) {
 
 Point2 Centroid(const Polygon2& polygon) {
   if (polygon.empty()) return Point2::Zero();
-  const double area = Area(polygon);
-  if (std::abs(area) < 1e-14) {
+  // Relative to the first vertex for numerical stability far from the origin (the area too: its
+  // cross products cancel badly there).
+  const Point2 origin = polygon[0];
+  Point2 sum = Point2::Zero();
+  double twice_area = 0.0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Point2 a = polygon[i] - origin;
+    const Point2 b = polygon[(i + 1) % polygon.size()] - origin;
+    const double cross = Cross(a, b);
+    sum += (a + b) * cross;
+    twice_area += cross;
+  }
+  if (std::abs(twice_area) < 2e-14) {
     Point2 mean = Point2::Zero();
     for (const Point2& p : polygon) mean += p;
     return mean / static_cast<double>(polygon.size());
   }
-  // Relative to the first vertex for numerical stability far from the origin.
-  const Point2 origin = polygon[0];
-  Point2 sum = Point2::Zero();
-  for (std::size_t i = 0; i < polygon.size(); ++i) {
-    const Point2 a = polygon[i] - origin;
-    const Point2 b = polygon[(i + 1) % polygon.size()] - origin;
-    sum += (a + b) * Cross(a, b);
-  }
-  return origin + sum / (6.0 * area);
+  return origin + sum / (3.0 * twice_area);
 }
 
 Box2 BoundingBox(const Polygon2& polygon) {

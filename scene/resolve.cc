@@ -10,20 +10,31 @@
 namespace placewise::scene {
 namespace {
 
-const std::set<std::string, std::less<>> kArticles = {"the", "a", "an", "this", "that", "my", "your",
-                                                      "our", "its", "their", "some", "any", "of"};
-const std::set<std::string, std::less<>> kGroupWords = {"these", "those", "all", "both", "every", "each"};
-const std::set<std::string, std::less<>> kOtherWords = {"other", "others", "remaining", "rest", "else"};
-const std::set<std::string, std::less<>> kGenericSingular = {"object", "thing", "item", "one", "something",
-                                                             "anything"};
-const std::set<std::string, std::less<>> kGenericPlural = {"objects", "things", "items", "ones", "stuff",
-                                                           "everything"};
+const std::set<std::string, std::less<>> kArticles = {
+    "the", "a", "an", "this", "that", "my", "your", "our", "its", "their", "some", "any", "of"};
+const std::set<std::string, std::less<>> kGroupWords = {"these", "those", "all",
+                                                        "both",  "every", "each"};
+const std::set<std::string, std::less<>> kOtherWords = {"other", "others", "remaining", "rest",
+                                                        "else"};
+const std::set<std::string, std::less<>> kGenericSingular = {"object", "thing",     "item",
+                                                             "one",    "something", "anything"};
+const std::set<std::string, std::less<>> kGenericPlural = {"objects", "things", "items",
+                                                           "ones",    "stuff",  "everything"};
 // Category phrases that name a collection even in the singular ("the fruit").
-const std::set<std::string, std::less<>> kMassNouns = {"fruit", "citrus", "crockery", "tableware",
-                                                       "drinkware", "drink ware", "canned food",
-                                                       "canned goods", "cleaning supplies"};
+const std::set<std::string, std::less<>> kMassNouns = {
+    "fruit",      "citrus",      "crockery",     "tableware",        "drinkware",
+    "drink ware", "canned food", "canned goods", "cleaning supplies"};
 
-enum class Selector { kNone, kLeftmost, kRightmost, kFrontmost, kBackmost, kLargest, kSmallest, kTallest };
+enum class Selector {
+  kNone,
+  kLeftmost,
+  kRightmost,
+  kFrontmost,
+  kBackmost,
+  kLargest,
+  kSmallest,
+  kTallest
+};
 
 Selector SelectorWord(std::string_view word) {
   static const std::map<std::string, Selector, std::less<>> words = {
@@ -46,17 +57,23 @@ Selector SelectorWord(std::string_view word) {
 // Trailing positional phrases: "the apple on the left", "the cup in front".
 Selector TrailingSelector(std::vector<std::string>& words) {
   static const std::vector<std::pair<std::vector<std::string>, Selector>> phrases = {
-      {{"on", "the", "left"}, Selector::kLeftmost},   {{"to", "the", "left"}, Selector::kLeftmost},
-      {{"on", "the", "right"}, Selector::kRightmost}, {{"to", "the", "right"}, Selector::kRightmost},
-      {{"in", "front"}, Selector::kFrontmost},        {{"at", "the", "front"}, Selector::kFrontmost},
-      {{"in", "the", "front"}, Selector::kFrontmost}, {{"at", "the", "back"}, Selector::kBackmost},
-      {{"in", "the", "back"}, Selector::kBackmost},   {{"in", "the", "back"}, Selector::kBackmost},
+      {{"on", "the", "left"}, Selector::kLeftmost},
+      {{"to", "the", "left"}, Selector::kLeftmost},
+      {{"on", "the", "right"}, Selector::kRightmost},
+      {{"to", "the", "right"}, Selector::kRightmost},
+      {{"in", "front"}, Selector::kFrontmost},
+      {{"at", "the", "front"}, Selector::kFrontmost},
+      {{"in", "the", "front"}, Selector::kFrontmost},
+      {{"at", "the", "back"}, Selector::kBackmost},
+      {{"in", "the", "back"}, Selector::kBackmost},
+      {{"in", "the", "back"}, Selector::kBackmost},
       {{"on", "the", "left", "side"}, Selector::kLeftmost},
       {{"on", "the", "right", "side"}, Selector::kRightmost},
   };
   for (const auto& [phrase, selector] : phrases) {
     if (words.size() > phrase.size() &&
-        std::equal(phrase.begin(), phrase.end(), words.end() - static_cast<std::ptrdiff_t>(phrase.size()))) {
+        std::equal(phrase.begin(), phrase.end(),
+                   words.end() - static_cast<std::ptrdiff_t>(phrase.size()))) {
       words.resize(words.size() - phrase.size());
       return selector;
     }
@@ -64,7 +81,8 @@ Selector TrailingSelector(std::vector<std::string>& words) {
   return Selector::kNone;
 }
 
-std::string Join(const std::vector<std::string>& words, std::size_t begin, std::size_t end, char separator) {
+std::string Join(const std::vector<std::string>& words, std::size_t begin, std::size_t end,
+                 char separator) {
   std::string out;
   for (std::size_t i = begin; i < end; ++i) {
     if (i > begin) out.push_back(separator);
@@ -78,8 +96,8 @@ struct HeadMatch {
   std::size_t end = 0;
   std::vector<std::string> ids;  // scene objects answering to the head (before filters)
   bool group = false;
-  bool known = false;            // the words name something, whether or not it is in the scene
-  std::string what;              // "bowl", "fruit": for messages
+  bool known = false;  // the words name something, whether or not it is in the scene
+  std::string what;    // "bowl", "fruit": for messages
 };
 
 bool Matches(const Object& object, const std::string& lower) {
@@ -115,7 +133,8 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
         match.what = spaced;
         for (const Object& object : scene.objects) {
           if (std::find(classes.begin(), classes.end(), object.class_id) != classes.end() ||
-              std::find(object.synonyms.begin(), object.synonyms.end(), spaced) != object.synonyms.end()) {
+              std::find(object.synonyms.begin(), object.synonyms.end(), spaced) !=
+                  object.synonyms.end()) {
             match.ids.push_back(object.id);
           }
         }
@@ -146,26 +165,35 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
   return std::nullopt;
 }
 
-std::vector<std::string> ApplySelector(const Scene& scene, const std::vector<std::string>& ids, Selector selector) {
+std::vector<std::string> ApplySelector(const Scene& scene, const std::vector<std::string>& ids,
+                                       Selector selector) {
   if (selector == Selector::kNone || ids.size() <= 1) return ids;
   auto key = [&](const std::string& id) {
     const Object& object = *scene.Find(id);
     const Point2 c = object.FootprintCentroid();
     switch (selector) {
-      case Selector::kLeftmost: return c.y();
-      case Selector::kRightmost: return -c.y();
-      case Selector::kFrontmost: return -c.x();
-      case Selector::kBackmost: return c.x();
-      case Selector::kLargest: return Area(object.model->footprint);
-      case Selector::kSmallest: return -Area(object.model->footprint);
-      case Selector::kTallest: return object.height();
-      case Selector::kNone: break;
+      case Selector::kLeftmost:
+        return c.y();
+      case Selector::kRightmost:
+        return -c.y();
+      case Selector::kFrontmost:
+        return -c.x();
+      case Selector::kBackmost:
+        return c.x();
+      case Selector::kLargest:
+        return Area(object.model->footprint);
+      case Selector::kSmallest:
+        return -Area(object.model->footprint);
+      case Selector::kTallest:
+        return object.height();
+      case Selector::kNone:
+        break;
     }
     return 0.0;
   };
-  const auto best = std::max_element(ids.begin(), ids.end(), [&](const std::string& a, const std::string& b) {
-    return key(a) < key(b);
-  });
+  const auto best =
+      std::max_element(ids.begin(), ids.end(),
+                       [&](const std::string& a, const std::string& b) { return key(a) < key(b); });
   return {*best};
 }
 
@@ -200,18 +228,21 @@ std::vector<std::string> Words(std::string_view text) {
 
 bool IsReferenceWord(std::string_view word, const Catalog& catalog) {
   const std::string w(word);
-  return kArticles.count(w) || kGroupWords.count(w) || kOtherWords.count(w) || kGenericSingular.count(w) ||
-         kGenericPlural.count(w) || SelectorWord(w) != Selector::kNone || catalog.ColorNamed(w) ||
+  return kArticles.count(w) || kGroupWords.count(w) || kOtherWords.count(w) ||
+         kGenericSingular.count(w) || kGenericPlural.count(w) ||
+         SelectorWord(w) != Selector::kNone || catalog.ColorNamed(w) ||
          !catalog.ClassesNamed(w).empty() || catalog.CategoryNamed(w);
 }
 
-ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase, const ResolveOptions& options) {
+ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
+                                const ResolveOptions& options) {
   const Catalog& catalog = *options.catalog;
   std::vector<std::string> words = Words(phrase);
   const std::string shown = std::string(phrase);
   auto unknown = [&](const std::string& detail) {
-    return ReferenceError(ReferenceError::Kind::kUnknown, shown, scene.ids(),
-                          "reference '" + shown + "' is not in the scene" + detail + " (" + SceneList(scene) + ")");
+    return ReferenceError(
+        ReferenceError::Kind::kUnknown, shown, scene.ids(),
+        "reference '" + shown + "' is not in the scene" + detail + " (" + SceneList(scene) + ")");
   };
   if (words.empty()) throw unknown(": no object named");
 
@@ -252,7 +283,8 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase, con
     } else {
       bool is_tag = false;
       for (const Object& object : scene.objects) {
-        if (std::find(object.tags.begin(), object.tags.end(), w) != object.tags.end()) is_tag = true;
+        if (std::find(object.tags.begin(), object.tags.end(), w) != object.tags.end())
+          is_tag = true;
       }
       if (is_tag) {
         tags.push_back(w);
@@ -262,7 +294,8 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase, con
     }
   }
   if (!leftover.empty()) {
-    throw unknown(head ? ": no object is " + Join(leftover, 0, leftover.size(), ' ') + " " + head->what : "");
+    throw unknown(
+        head ? ": no object is " + Join(leftover, 0, leftover.size(), ' ') + " " + head->what : "");
   }
   std::vector<std::string> candidates;
   std::string what;
@@ -285,10 +318,12 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase, con
   for (const std::string& id : candidates) {
     if (excluded(id)) continue;
     const Object& object = *scene.Find(id);
-    if (!colors.empty() && std::find(colors.begin(), colors.end(), object.color) == colors.end()) continue;
+    if (!colors.empty() && std::find(colors.begin(), colors.end(), object.color) == colors.end())
+      continue;
     bool tagged = true;
     for (const std::string& tag : tags) {
-      if (std::find(object.tags.begin(), object.tags.end(), tag) == object.tags.end()) tagged = false;
+      if (std::find(object.tags.begin(), object.tags.end(), tag) == object.tags.end())
+        tagged = false;
     }
     if (!tagged) continue;
     filtered.push_back(id);
@@ -296,7 +331,8 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase, con
   if (filtered.empty()) {
     if (had_excluded_only) throw unknown(": the only " + what + " is the object being placed");
     std::string description = Join(colors, 0, colors.size(), ' ');
-    if (!tags.empty()) description += (description.empty() ? "" : " ") + Join(tags, 0, tags.size(), ' ');
+    if (!tags.empty())
+      description += (description.empty() ? "" : " ") + Join(tags, 0, tags.size(), ' ');
     description += (description.empty() ? "" : " ") + what;
     throw unknown(": there is no " + description);
   }
@@ -306,8 +342,9 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase, con
   }
   if (!group && filtered.size() > 1) {
     throw ReferenceError(ReferenceError::Kind::kAmbiguous, shown, filtered,
-                         "reference '" + shown + "' is ambiguous: it could be " + JoinList(filtered) +
-                             " (name one by id, or say e.g. 'the leftmost " + what + "')");
+                         "reference '" + shown + "' is ambiguous: it could be " +
+                             JoinList(filtered) + " (name one by id, or say e.g. 'the leftmost " +
+                             what + "')");
   }
   ReferenceMatch match;
   match.ids = std::move(filtered);

@@ -3,7 +3,8 @@
 //
 //   ReferenceMatch m = ResolveReference(scene, "the fruits", {.exclude = {"011_banana"}});
 //   // m.ids = {"013_apple", "017_orange"}, m.group = true
-//   ResolveReference(scene, "the apple", {});   // throws ReferenceError (ambiguous) with two apples
+//   ResolveReference(scene, "the apple", {});   // throws ReferenceError (ambiguous) with two
+//   apples
 //
 // Singular phrases must name exactly one object; plural ones, categories and "other" name a group.
 #pragma once

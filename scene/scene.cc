@@ -11,7 +11,8 @@ double Table::InsideMargin(const Polygon2& footprint) const {
   double margin = std::numeric_limits<double>::infinity();
   const Eigen::Vector2d half = 0.5 * size;
   for (const Point2& p : footprint) {
-    margin = std::min({margin, half.x() - p.x(), p.x() + half.x(), half.y() - p.y(), p.y() + half.y()});
+    margin =
+        std::min({margin, half.x() - p.x(), p.x() + half.x(), half.y() - p.y(), p.y() + half.y()});
   }
   return margin;
 }
@@ -28,7 +29,8 @@ Point2 Object::FootprintCentroid() const {
   const double c = std::cos(yaw);
   const double s = std::sin(yaw);
   const Point2& local = model->centroid;
-  return Point2(c * local.x() - s * local.y() + position.x(), s * local.x() + c * local.y() + position.y());
+  return Point2(c * local.x() - s * local.y() + position.x(),
+                s * local.x() + c * local.y() + position.y());
 }
 
 Polygon2 Object::Opening() const {
@@ -46,8 +48,8 @@ Object MakeObject(std::string id, std::string_view class_id, const Catalog& cata
   const CatalogEntry* entry = catalog.Find(class_id);
   if (!entry) {
     const auto classes = catalog.class_ids();
-    throw InputError("class", "unknown class '" + std::string(class_id) + "'" +
-                                  DidYouMean(class_id, classes));
+    throw InputError(
+        "class", "unknown class '" + std::string(class_id) + "'" + DidYouMean(class_id, classes));
   }
   Object object;
   object.id = std::move(id);
@@ -72,7 +74,8 @@ Object MakeCustomObject(std::string id, const Shape& shape) {
   object.class_id = kCustomClass;
   object.shape = shape;
   // Boxes and cylinders have flat tops; a mesh's top is unknown.
-  if (shape.kind == ShapeKind::kBox || shape.kind == ShapeKind::kCylinder) object.support_inset = 0.0;
+  if (shape.kind == ShapeKind::kBox || shape.kind == ShapeKind::kCylinder)
+    object.support_inset = 0.0;
   object.model = ModelOf(shape);
   object.shape.size = object.model->shape.size;
   return object;

@@ -67,7 +67,8 @@ struct Object {
 
 // An object of a catalog class, or a custom shape; both at the origin until posed.
 // Throws InputError for an unknown class.
-Object MakeObject(std::string id, std::string_view class_id, const Catalog& catalog = Catalog::Builtin());
+Object MakeObject(std::string id, std::string_view class_id,
+                  const Catalog& catalog = Catalog::Builtin());
 Object MakeCustomObject(std::string id, const Shape& shape);
 
 // What an object stands on.

@@ -25,9 +25,11 @@ const std::vector<std::string> kShapeKeys = {"box", "cylinder", "mesh", "scale"}
 const std::vector<std::string> kCylinderKeys = {"radius", "height"};
 
 Shape ParseShape(const json& value, const std::string& field, const SceneReadOptions& options) {
-  if (!value.is_object()) throw InputError(field, "expected an object such as {\"box\": [sx, sy, sz]}");
+  if (!value.is_object())
+    throw InputError(field, "expected an object such as {\"box\": [sx, sy, sz]}");
   CheckKeys(value, field, kShapeKeys);
-  const int kinds = static_cast<int>(value.contains("box")) + static_cast<int>(value.contains("cylinder")) +
+  const int kinds = static_cast<int>(value.contains("box")) +
+                    static_cast<int>(value.contains("cylinder")) +
                     static_cast<int>(value.contains("mesh"));
   if (kinds != 1) {
     throw InputError(field, "give exactly one of \"box\", \"cylinder\" or \"mesh\"");
@@ -36,7 +38,8 @@ Shape ParseShape(const json& value, const std::string& field, const SceneReadOpt
     const Eigen::Vector3d size = ReadVector<3>(value.at("box"), field + ".box", "[sx, sy, sz]");
     for (int i = 0; i < 3; ++i) {
       if (size[i] <= 0.0) {
-        throw InputError(field + ".box[" + std::to_string(i) + "]", "a size must be positive, got " + FormatNumber(size[i]));
+        throw InputError(field + ".box[" + std::to_string(i) + "]",
+                         "a size must be positive, got " + FormatNumber(size[i]));
       }
     }
     return Shape::Box(size.x(), size.y(), size.z());
@@ -48,8 +51,10 @@ Shape ParseShape(const json& value, const std::string& field, const SceneReadOpt
     CheckKeys(cylinder, path, kCylinderKeys);
     const double radius = ReadNumber(cylinder, "radius", path);
     const double height = ReadNumber(cylinder, "height", path);
-    if (radius <= 0.0) throw InputError(path + ".radius", "must be positive, got " + FormatNumber(radius));
-    if (height <= 0.0) throw InputError(path + ".height", "must be positive, got " + FormatNumber(height));
+    if (radius <= 0.0)
+      throw InputError(path + ".radius", "must be positive, got " + FormatNumber(radius));
+    if (height <= 0.0)
+      throw InputError(path + ".height", "must be positive, got " + FormatNumber(height));
     return Shape::Cylinder(radius, height);
   }
   if (!value.at("mesh").is_string()) throw InputError(field + ".mesh", "expected a file path");
@@ -58,13 +63,15 @@ Shape ParseShape(const json& value, const std::string& field, const SceneReadOpt
     mesh = (std::filesystem::path(options.base_dir) / mesh).string();
   }
   const double scale = value.contains("scale") ? ReadNumber(value, "scale", field) : 1.0;
-  if (scale <= 0.0) throw InputError(field + ".scale", "must be positive, got " + FormatNumber(scale));
+  if (scale <= 0.0)
+    throw InputError(field + ".scale", "must be positive, got " + FormatNumber(scale));
   return Shape::Mesh(mesh, scale);
 }
 
 Object ParseObject(const json& value, const std::string& field, const SceneReadOptions& options,
                    bool needs_position) {
-  if (!value.is_object()) throw InputError(field, "expected an object with \"id\" and \"position\"");
+  if (!value.is_object())
+    throw InputError(field, "expected an object with \"id\" and \"position\"");
   CheckKeys(value, field, kObjectKeys);
   if (!value.contains("id")) throw InputError(field + ".id", "missing");
   if (!value.at("id").is_string() || value.at("id").get<std::string>().empty()) {
@@ -80,19 +87,24 @@ Object ParseObject(const json& value, const std::string& field, const SceneReadO
   try {
     if (class_id == kCustomClass) {
       if (!value.contains("shape")) {
-        throw InputError(field + ".shape", "a custom object needs a shape: {\"box\": [sx, sy, sz]} or {\"cylinder\": {\"radius\": r, \"height\": h}}");
+        throw InputError(field + ".shape",
+                         "a custom object needs a shape: {\"box\": [sx, sy, sz]} or {\"cylinder\": "
+                         "{\"radius\": r, \"height\": h}}");
       }
       object = MakeCustomObject(id, ParseShape(value.at("shape"), field + ".shape", options));
     } else {
       if (value.contains("shape")) {
-        throw InputError(field + ".shape", "only objects of class \"custom\" take a shape; " + class_id + " has its catalog shape");
+        throw InputError(field + ".shape", "only objects of class \"custom\" take a shape; " +
+                                               class_id + " has its catalog shape");
       }
       if (!options.catalog->Find(class_id)) {
         const auto classes = options.catalog->class_ids();
         const std::string hint = DidYouMean(class_id, classes);
-        throw InputError(field + (value.contains("class") ? ".class" : ".id"),
-                         "unknown class '" + class_id + "'" +
-                             (hint.empty() ? "; give \"class\" (a catalog class or \"custom\" with a shape)" : hint));
+        throw InputError(
+            field + (value.contains("class") ? ".class" : ".id"),
+            "unknown class '" + class_id + "'" +
+                (hint.empty() ? "; give \"class\" (a catalog class or \"custom\" with a shape)"
+                              : hint));
       }
       object = MakeObject(id, class_id, *options.catalog);
     }
@@ -108,12 +120,14 @@ Object ParseObject(const json& value, const std::string& field, const SceneReadO
   }
   if (value.contains("yaw")) object.yaw = ReadNumber(value, "yaw", field);
   if (value.contains("color")) {
-    if (!value.at("color").is_string()) throw InputError(field + ".color", "expected a colour name");
+    if (!value.at("color").is_string())
+      throw InputError(field + ".color", "expected a colour name");
     const std::string word = value.at("color").get<std::string>();
     const auto color = options.catalog->ColorNamed(word);
     if (!color) {
       const auto colors = options.catalog->color_names();
-      throw InputError(field + ".color", "unknown colour '" + word + "'" + DidYouMean(word, colors) +
+      throw InputError(field + ".color", "unknown colour '" + word + "'" +
+                                             DidYouMean(word, colors) +
                                              " (known: " + JoinList(colors) + ")");
     }
     object.color = *color;
@@ -140,7 +154,8 @@ ordered_json ObjectJson(const Object& object, bool with_position) {
         shape["box"] = {object.shape.size.x(), object.shape.size.y(), object.shape.size.z()};
         break;
       case ShapeKind::kCylinder:
-        shape["cylinder"] = {{"radius", 0.5 * object.shape.size.x()}, {"height", object.shape.size.z()}};
+        shape["cylinder"] = {{"radius", 0.5 * object.shape.size.x()},
+                             {"height", object.shape.size.z()}};
         break;
       case ShapeKind::kEllipsoid:  // not a custom kind in files; written as its box
         shape["box"] = {object.shape.size.x(), object.shape.size.y(), object.shape.size.z()};
@@ -152,7 +167,8 @@ ordered_json ObjectJson(const Object& object, bool with_position) {
     }
     out["shape"] = shape;
   }
-  if (with_position) out["position"] = {object.position.x(), object.position.y(), object.position.z()};
+  if (with_position)
+    out["position"] = {object.position.x(), object.position.y(), object.position.z()};
   if (object.yaw != 0.0) out["yaw"] = object.yaw;
   const CatalogEntry* entry = Catalog::Builtin().Find(object.class_id);
   const std::string default_color = entry ? entry->color : "";
@@ -172,18 +188,21 @@ std::string ReadTextFile(const std::string& path, const std::string& what) {
 
 Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
   const json document = ParseJsonDocument(json_text, "scene");
-  if (!document.is_object()) throw InputError("", "a scene is a JSON object with \"version\", \"table\" and \"objects\"");
+  if (!document.is_object())
+    throw InputError("", "a scene is a JSON object with \"version\", \"table\" and \"objects\"");
   CheckKeys(document, "", kSceneKeys);
   if (!document.contains("version")) throw InputError("version", "missing (expected 1)");
-  if (!document.at("version").is_number_integer() || document.at("version").get<int>() != 1) {
+  if (!document.at("version").is_number_integer() || document.at("version") != 1) {
     throw InputError("version", "expected 1, got " + document.at("version").dump());
   }
   Scene scene;
-  if (!document.contains("table")) throw InputError("table", "missing (expected {\"size\": [sx, sy]})");
+  if (!document.contains("table"))
+    throw InputError("table", "missing (expected {\"size\": [sx, sy]})");
   const json& table = document.at("table");
   if (!table.is_object()) throw InputError("table", "expected {\"size\": [sx, sy]}");
   CheckKeys(table, "table", kTableKeys);
-  if (!table.contains("size")) throw InputError("table.size", "missing (expected [sx, sy] in metres)");
+  if (!table.contains("size"))
+    throw InputError("table.size", "missing (expected [sx, sy] in metres)");
   scene.table.size = ReadVector<2>(table.at("size"), "table.size", "[sx, sy]");
   for (int i = 0; i < 2; ++i) {
     if (scene.table.size[i] <= 0.0) {
@@ -191,7 +210,8 @@ Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
                        "a table size must be positive, got " + FormatNumber(scene.table.size[i]));
     }
   }
-  if (!document.contains("objects")) throw InputError("objects", "missing (expected a list, possibly empty)");
+  if (!document.contains("objects"))
+    throw InputError("objects", "missing (expected a list, possibly empty)");
   const json& objects = document.at("objects");
   if (!objects.is_array()) throw InputError("objects", "expected a list of objects");
   std::set<std::string> seen;
@@ -199,7 +219,9 @@ Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
     const std::string field = "objects[" + std::to_string(i) + "]";
     Object object = ParseObject(objects[i], field, options, true);
     if (!seen.insert(object.id).second) {
-      throw InputError(field + ".id", "duplicate id '" + object.id + "' (ids must be unique; give \"class\" for a second " + object.class_id + ")");
+      throw InputError(field + ".id", "duplicate id '" + object.id +
+                                          "' (ids must be unique; give \"class\" for a second " +
+                                          object.class_id + ")");
     }
     scene.objects.push_back(std::move(object));
   }
@@ -215,7 +237,8 @@ Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
 }
 
 Scene ReadSceneFile(const std::string& path, SceneReadOptions options) {
-  if (options.base_dir.empty()) options.base_dir = std::filesystem::path(path).parent_path().string();
+  if (options.base_dir.empty())
+    options.base_dir = std::filesystem::path(path).parent_path().string();
   const std::string text = ReadTextFile(path, "scene");
   try {
     return ParseScene(text, options);
@@ -234,27 +257,32 @@ void ValidateScene(const Scene& scene) {
     const double margin = scene.table.InsideMargin(footprints[i]);
     if (margin < -kTableEdgeTolerance) {
       throw InputError("objects[" + std::to_string(i) + "].position",
-                       object.id + " is off the table: its footprint reaches " + FormatMetres(-margin) +
-                           " past the edge of the " + FormatNumber(scene.table.size.x()) + " x " +
+                       object.id + " is off the table: its footprint reaches " +
+                           FormatMetres(-margin) + " past the edge of the " +
+                           FormatNumber(scene.table.size.x()) + " x " +
                            FormatNumber(scene.table.size.y()) + " m table");
     }
     if (object.position.z() < -kHeightTolerance) {
-      throw InputError("objects[" + std::to_string(i) + "].position[2]",
-                       object.id + " is below the table top (z = " + FormatNumber(object.position.z()) + ")");
+      throw InputError(
+          "objects[" + std::to_string(i) + "].position[2]",
+          object.id + " is below the table top (z = " + FormatNumber(object.position.z()) + ")");
     }
     resting[i] = scene.RestingOn(object);
     if (resting[i].kind == Resting::Kind::kNothing) {
       std::string detail;
       for (const Object& other : scene.objects) {
-        if (other.id != object.id && std::abs(other.top() - object.position.z()) <= kHeightTolerance &&
+        if (other.id != object.id &&
+            std::abs(other.top() - object.position.z()) <= kHeightTolerance &&
             PointSignedDistance(other.Footprint(), object.FootprintCentroid()) <= 0.0) {
           detail = other.is_support() ? "its centre is past the flat top of " + other.id
                                       : other.id + " has no flat top to stand on";
         }
       }
-      if (detail.empty()) detail = "no support top or container bottom at that height under its centre";
+      if (detail.empty())
+        detail = "no support top or container bottom at that height under its centre";
       throw InputError("objects[" + std::to_string(i) + "].position[2]",
-                       object.id + " at z = " + FormatNumber(object.position.z()) + " rests on nothing: " + detail);
+                       object.id + " at z = " + FormatNumber(object.position.z()) +
+                           " rests on nothing: " + detail);
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -264,11 +292,13 @@ void ValidateScene(const Scene& scene) {
       const Object& b = scene.objects[j];
       if (!VerticalOverlap(a, b, kHeightTolerance)) continue;
       if (resting[i].id == b.id || resting[j].id == a.id) continue;  // inside its container
-      if (box_a.Intersection(BoundingBox(footprints[j])).Expanded(kPenetrationTolerance).empty()) continue;
+      if (box_a.Intersection(BoundingBox(footprints[j])).Expanded(kPenetrationTolerance).empty())
+        continue;
       const double gap = SignedDistance(footprints[i], footprints[j]);
       if (gap < -kPenetrationTolerance) {
         throw InputError(Describe(scene, i).substr(0, Describe(scene, i).find(' ')),
-                         a.id + " and " + b.id + " (" + Describe(scene, j).substr(0, Describe(scene, j).find(' ')) +
+                         a.id + " and " + b.id + " (" +
+                             Describe(scene, j).substr(0, Describe(scene, j).find(' ')) +
                              ") interpenetrate: their footprints overlap by " + FormatMetres(-gap));
       }
     }

@@ -10,11 +10,12 @@
 //                  {"id": "box_a", "class": "custom", "shape": {"box": [0.1, 0.1, 0.05]},
 //                   "position": [0.3, -0.2, 0]} ],
 //     "held": null }
-// `class` defaults to `id`. Custom shapes: {"box": [sx, sy, sz]}, {"cylinder": {"radius", "height"}}
-// or {"mesh": "file.ply", "scale": 0.001}. An optional "color" names a catalog colour. `held` is
-// null or an object without a position. Every problem — malformed JSON, an unknown or misspelt
-// field, an unknown class, NaN, a negative size, an object off the table or floating, a duplicate
-// id, interpenetrating objects — is an InputError naming the field; nothing is silently fixed.
+// `class` defaults to `id`. Custom shapes: {"box": [sx, sy, sz]}, {"cylinder": {"radius",
+// "height"}} or {"mesh": "file.ply", "scale": 0.001}. An optional "color" names a catalog colour.
+// `held` is null or an object without a position. Every problem — malformed JSON, an unknown or
+// misspelt field, an unknown class, NaN, a negative size, an object off the table or floating, a
+// duplicate id, interpenetrating objects — is an InputError naming the field; nothing is silently
+// fixed.
 #pragma once
 
 #include <string>

@@ -2,8 +2,8 @@
 #include "scene/shape.h"
 
 #include <pcl/PolygonMesh.h>
-#include <pcl/conversions.h>
 #include <pcl/common/common.h>
+#include <pcl/conversions.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/obj_io.h>
 #include <pcl/io/ply_io.h>
@@ -24,16 +24,17 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-// Points around a footprint outline: enough that the hull of a disc of radius 0.13 m (the plate)
-// is within 1 mm of the circle, few enough to keep polygon distances fast.
-constexpr int kRingPoints = 32;
+// Points around a footprint outline: the hull of the plate's disc (radius 0.13 m) stays within
+// 1.2 mm of the circle, and polygon distances stay fast.
+constexpr int kRingPoints = 24;
 // Surface spacing for the interior samples of a shape's cloud.
 constexpr double kSpacing = 0.01;
 // Clouds of meshes are thinned to this voxel size.
 constexpr float kMeshVoxel = 0.004f;
 
 void Add(Cloud& cloud, double x, double y, double z) {
-  cloud.push_back(pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)));
+  cloud.push_back(
+      pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)));
 }
 
 int Steps(double length) { return std::max(1, static_cast<int>(std::ceil(length / kSpacing))); }
@@ -152,9 +153,21 @@ Cloud LoadMesh(const Shape& shape) {
   if (status < 0 || vertices.empty()) {
     throw InputError("shape.mesh", "cannot read a mesh with vertices from '" + path + "'");
   }
+  // The readers do not check faces against the vertex count.
+  for (std::size_t f = 0; f < mesh.polygons.size(); ++f) {
+    for (const auto index : mesh.polygons[f].vertices) {
+      if (static_cast<long long>(index) < 0 ||
+          static_cast<long long>(index) >= static_cast<long long>(vertices.size())) {
+        throw InputError("shape.mesh", "mesh '" + path + "': face " + std::to_string(f) +
+                                           " uses vertex " + std::to_string(index) + " of " +
+                                           std::to_string(vertices.size()));
+      }
+    }
+  }
   for (const auto& p : vertices) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      throw InputError("shape.mesh", "mesh '" + path + "' has a vertex that is not a finite number");
+      throw InputError("shape.mesh",
+                       "mesh '" + path + "' has a vertex that is not a finite number");
     }
   }
   Cloud cloud;
@@ -203,12 +216,11 @@ bool IsDisc(const Polygon2& footprint, const Point2& centroid) {
   return high - low < 5e-4;
 }
 
+// Every vertex turned by π about the centroid lies on the outline. Compared with the outline, not
+// the vertices: a hull may keep a vertex on one edge (float noise) that the opposite edge lacks.
 bool IsHalfTurnSymmetric(const Polygon2& footprint, const Point2& centroid) {
   for (const Point2& p : footprint) {
-    const Point2 mirrored = 2.0 * centroid - p;
-    double nearest = std::numeric_limits<double>::infinity();
-    for (const Point2& q : footprint) nearest = std::min(nearest, (q - mirrored).norm());
-    if (nearest > 5e-4) return false;
+    if (std::abs(PointSignedDistance(footprint, 2.0 * centroid - p)) > 5e-4) return false;
   }
   return true;
 }
@@ -217,10 +229,14 @@ bool IsHalfTurnSymmetric(const Polygon2& footprint, const Point2& centroid) {
 
 const char* ShapeKindName(ShapeKind kind) {
   switch (kind) {
-    case ShapeKind::kBox: return "box";
-    case ShapeKind::kCylinder: return "cylinder";
-    case ShapeKind::kEllipsoid: return "ellipsoid";
-    case ShapeKind::kMesh: return "mesh";
+    case ShapeKind::kBox:
+      return "box";
+    case ShapeKind::kCylinder:
+      return "cylinder";
+    case ShapeKind::kEllipsoid:
+      return "ellipsoid";
+    case ShapeKind::kMesh:
+      return "mesh";
   }
   return "?";
 }
@@ -250,10 +266,18 @@ Shape Shape::Mesh(std::string path, double scale) {
 Eigen::Matrix3Xd SampleSurface(const Shape& shape) {
   Cloud cloud;
   switch (shape.kind) {
-    case ShapeKind::kBox: SampleBox(shape.size, cloud); break;
-    case ShapeKind::kCylinder: SampleCylinder(shape.size, cloud); break;
-    case ShapeKind::kEllipsoid: SampleEllipsoid(shape.size, cloud); break;
-    case ShapeKind::kMesh: cloud = LoadMesh(shape); break;
+    case ShapeKind::kBox:
+      SampleBox(shape.size, cloud);
+      break;
+    case ShapeKind::kCylinder:
+      SampleCylinder(shape.size, cloud);
+      break;
+    case ShapeKind::kEllipsoid:
+      SampleEllipsoid(shape.size, cloud);
+      break;
+    case ShapeKind::kMesh:
+      cloud = LoadMesh(shape);
+      break;
   }
   Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(cloud.size()));
   for (std::size_t i = 0; i < cloud.size(); ++i) {

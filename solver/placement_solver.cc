@@ -1,6 +1,7 @@
 #include "solver/placement_solver.h"
 
-#include <ceres/ceres.h>
+#include <ceres/tiny_solver.h>
+#include <ceres/tiny_solver_autodiff_function.h>
 
 #include <algorithm>
 #include <chrono>
@@ -20,20 +21,24 @@ using scene::Point2;
 
 constexpr double kPi = std::numbers::pi;
 
+class Stopwatch {
+ public:
+  // Milliseconds since the last lap (or construction).
+  double Lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
 struct Candidate {
   Pose2 pose;
   double score = 0.0;  // penalised objective
 };
-
-double Halton(int index, int base) {
-  double f = 1.0;
-  double r = 0.0;
-  for (int i = index; i > 0; i /= base) {
-    f /= base;
-    r += f * (i % base);
-  }
-  return r;
-}
 
 // Wraps a yaw into [preferred − period/2, preferred + period/2).
 double WrapYaw(double yaw, const PlacementProblem& problem) {
@@ -45,30 +50,53 @@ double WrapYaw(double yaw, const PlacementProblem& problem) {
 }
 
 bool ArePosesDistinct(const Pose2& a, const Pose2& b, const PlacementProblem& problem) {
-  const double turn = std::abs(WrapYaw(a.yaw - b.yaw + problem.preferred_yaw(), problem) - problem.preferred_yaw());
-  return std::hypot(a.x - b.x, a.y - b.y) > 0.01 || turn > 0.15;
+  const double turn =
+      std::abs(WrapYaw(a.yaw - b.yaw + problem.preferred_yaw(), problem) - problem.preferred_yaw());
+  return std::hypot(a.x - b.x, a.y - b.y) > 0.03 || turn > 0.3;
 }
 
-// Ceres functor over the problem's residuals, for a fixed set of nearby obstacles.
+// Ceres functor: the problem's residuals for a fixed set of nearby obstacles, plus a leash.
+// Parameters (x, y) with the yaw fixed, or (x, y, yaw).
+template <int kParameters>
 struct PlacementCost {
   const PlacementProblem* problem;
   const std::vector<int>* active;
+  Pose2 start;
+  double leash;
+  double band;
+  int residuals;
+
+  int NumResiduals() const { return residuals; }
 
   template <typename T>
-  bool operator()(T const* const* parameters, T* residuals) const {
-    problem->Residuals(parameters[0][0], parameters[0][1], parameters[1][0], *active, residuals);
+  bool operator()(const T* p, T* out) const {
+    const T yaw = kParameters == 3 ? p[kParameters - 1] : T(start.yaw);
+    problem->Residuals(p[0], p[1], yaw, *active, out, band);
+    using std::sqrt;
+    const T dx = p[0] - start.x;
+    const T dy = p[1] - start.y;
+    const T d2 = dx * dx + dy * dy;
+    out[residuals - 1] =
+        d2 > T(leash * leash) ? T(problem->options().weights.violation) * (sqrt(d2) - leash) : T(0);
     return true;
   }
 };
 
 class Searcher {
  public:
-  Searcher(const PlacementProblem& problem, const PlacementSolver::Options& options, SolveStats* stats)
+  Searcher(const PlacementProblem& problem, const PlacementSolver::Options& options,
+           SolveStats* stats)
       : problem_(problem), options_(options), stats_(stats) {}
 
   // The yaw search interval (a single value when the yaw is fixed).
-  double YawLow() const { return problem_.yaw_fixed() ? problem_.preferred_yaw() : problem_.preferred_yaw() - 0.5 * problem_.yaw_period(); }
-  double YawHigh() const { return problem_.yaw_fixed() ? problem_.preferred_yaw() : problem_.preferred_yaw() + 0.5 * problem_.yaw_period(); }
+  double YawLow() const {
+    return problem_.yaw_fixed() ? problem_.preferred_yaw()
+                                : problem_.preferred_yaw() - 0.5 * problem_.yaw_period();
+  }
+  double YawHigh() const {
+    return problem_.yaw_fixed() ? problem_.preferred_yaw()
+                                : problem_.preferred_yaw() + 0.5 * problem_.yaw_period();
+  }
 
   Candidate Score(const Pose2& pose) {
     ++stats_->seeds;
@@ -78,14 +106,63 @@ class Searcher {
   std::vector<Candidate> Seeds() {
     std::vector<Candidate> out;
     for (const Pose2& anchor : problem_.Anchors()) out.push_back(Score(anchor));
+    return out;
+  }
+
+  // The yaws the searches try: the preferred one first, then even steps over the yaw period.
+  std::vector<double> SearchYaws(int per_turn) const {
+    if (problem_.yaw_fixed()) return {problem_.preferred_yaw()};
+    const int count =
+        std::max(1, static_cast<int>(std::lround(per_turn * problem_.yaw_period() / (2 * kPi))));
+    std::vector<double> yaws;
+    for (int i = 0; i < count; ++i)
+      yaws.push_back(
+          WrapYaw(problem_.preferred_yaw() + problem_.yaw_period() * i / count, problem_));
+    return yaws;
+  }
+
+  // Free-space samples, best first: centroid cells of the feasible box visited in the order of
+  // the objective's lower bound, each at every search yaw, until no unvisited cell can beat the
+  // best feasible pose found (branch and bound at the grid's resolution) or the budget is spent.
+  std::vector<Candidate> FreeSpace() {
+    std::vector<Candidate> out;
+    if (options_.free_space_visits <= 0) return out;
     const scene::Box2& box = problem_.centroid_box();
-    for (int i = 1; i <= options_.samples; ++i) {
-      const Point2 centroid(box.min.x() + Halton(i, 2) * (box.max.x() - box.min.x()),
-                            box.min.y() + Halton(i, 3) * (box.max.y() - box.min.y()));
-      const double yaw = YawLow() + Halton(i, 5) * (YawHigh() - YawLow());
-      const Point2 origin = problem_.OriginFor(centroid, yaw);
-      out.push_back(Score({origin.x(), origin.y(), yaw}));
+    const Point2 extent = box.extent();
+    const double area = std::max(extent.x(), 1e-6) * std::max(extent.y(), 1e-6);
+    const double step =
+        std::max(options_.free_space_step, std::sqrt(area / options_.free_space_cells));
+    const int nx = std::max(1, static_cast<int>(std::ceil(extent.x() / step)));
+    const int ny = std::max(1, static_cast<int>(std::ceil(extent.y() / step)));
+    std::vector<std::pair<double, Point2>> cells;
+    cells.reserve(static_cast<std::size_t>(nx) * ny);
+    for (int i = 0; i < nx; ++i) {
+      for (int j = 0; j < ny; ++j) {
+        const Point2 c(box.min.x() + (i + 0.5) * extent.x() / nx,
+                       box.min.y() + (j + 0.5) * extent.y() / ny);
+        cells.emplace_back(problem_.CentroidLowerBound(c), c);
+      }
     }
+    std::stable_sort(cells.begin(), cells.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    const std::vector<double> yaws = SearchYaws(8);
+    double best = std::numeric_limits<double>::infinity();
+    int visits = 0;
+    for (const auto& [bound, centroid] : cells) {
+      if (bound >= best || visits >= options_.free_space_visits) break;
+      ++visits;
+      const std::vector<int> near = problem_.ObstaclesAround(centroid);
+      if (!problem_.CentroidMayHold(centroid, &near)) continue;
+      for (double yaw : yaws) {
+        ++visits;
+        const Point2 origin = problem_.OriginFor(centroid, yaw);
+        const Pose2 pose{origin.x(), origin.y(), yaw};
+        if (!problem_.Holds(pose, &near)) continue;
+        best = std::min(best, problem_.Objective(pose));
+        out.push_back({pose, problem_.Penalized(pose)});
+      }
+    }
+    stats_->seeds += visits;
     return out;
   }
 
@@ -132,55 +209,76 @@ class Searcher {
     return Candidate{pose, problem_.Penalized(pose)};
   }
 
+  // Ceres' tiny Levenberg-Marquardt solver on the problem's residuals (autodiff), with the
+  // obstacles near the start and a leash that keeps the answer within refine_radius of it.
   Pose2 Refine(const Pose2& start) {
     ++stats_->refinements;
-    double xy[2] = {start.x, start.y};
-    double yaw[1] = {start.yaw};
-    const double reach = options_.refine_radius + problem_.object().model->radius + problem_.options().clearance +
-                         problem_.options().weights.wedge_range;
-    const std::vector<int> active = problem_.ObstaclesNear(Point2(start.x, start.y), reach + problem_.object().model->centroid.norm());
-    auto* cost = new ceres::DynamicAutoDiffCostFunction<PlacementCost, 4>(new PlacementCost{&problem_, &active});
-    cost->AddParameterBlock(2);
-    cost->AddParameterBlock(1);
-    cost->SetNumResiduals(problem_.ResidualCount(static_cast<int>(active.size())));
-    ceres::Problem::Options problem_options;
-    ceres::Problem ceres_problem(problem_options);
-    ceres_problem.AddResidualBlock(cost, nullptr, xy, yaw);
-    const scene::Box2 box = problem_.OriginBox();
-    for (int i = 0; i < 2; ++i) {
-      const double value = i == 0 ? start.x : start.y;
-      const double low = std::max(i == 0 ? box.min.x() : box.min.y(), value - options_.refine_radius);
-      const double high = std::min(i == 0 ? box.max.x() : box.max.y(), value + options_.refine_radius);
-      ceres_problem.SetParameterLowerBound(xy, i, std::min(low, value));
-      ceres_problem.SetParameterUpperBound(xy, i, std::max(high, value));
+    const double reach = options_.refine_radius + problem_.object().model->radius +
+                         problem_.options().clearance + problem_.options().weights.wedge_range +
+                         problem_.object().model->centroid.norm();
+    const std::vector<int> active = problem_.ObstaclesNear(Point2(start.x, start.y), reach);
+    // First with the rules' full band, which keeps the steps informed about walls ahead; then a
+    // short polish with a narrow band, which lets the answer come up to a wall when that is best.
+    const double band = problem_.options().weights.cost_margin;
+    if (problem_.yaw_fixed()) {
+      Eigen::Vector2d x = Minimize<2>(Eigen::Vector2d(start.x, start.y), start, active, band,
+                                      options_.ceres_iterations);
+      x = Minimize<2>(x, start, active, 0.05 * band, options_.polish_iterations);
+      return {x[0], x[1], problem_.preferred_yaw()};
     }
-    if (problem_.yaw_fixed()) ceres_problem.SetParameterBlockConstant(yaw);
-    ceres::Solver::Options solver_options;
-    solver_options.linear_solver_type = ceres::DENSE_QR;
-    solver_options.max_num_iterations = options_.ceres_iterations;
-    solver_options.logging_type = ceres::SILENT;
-    solver_options.minimizer_progress_to_stdout = false;
-    solver_options.num_threads = 1;
-    solver_options.function_tolerance = 1e-9;
-    solver_options.gradient_tolerance = 1e-12;
-    solver_options.parameter_tolerance = 1e-9;
-    ceres::Solver::Summary summary;
-    ceres::Solve(solver_options, &ceres_problem, &summary);
-    stats_->ceres_iterations += static_cast<int>(summary.iterations.size());
-    return {xy[0], xy[1], problem_.yaw_fixed() ? problem_.preferred_yaw() : WrapYaw(yaw[0], problem_)};
+    Eigen::Vector3d x = Minimize<3>(Eigen::Vector3d(start.x, start.y, start.yaw), start, active,
+                                    band, options_.ceres_iterations);
+    x = Minimize<3>(x, start, active, 0.05 * band, options_.polish_iterations);
+    return {x[0], x[1], WrapYaw(x[2], problem_)};
   }
 
-  // The best `count` candidates that are pairwise distinct.
+  template <int kParameters>
+  Eigen::Matrix<double, kParameters, 1> Minimize(Eigen::Matrix<double, kParameters, 1> x,
+                                                 const Pose2& start, const std::vector<int>& active,
+                                                 double band, int iterations) {
+    if (iterations <= 0) return x;
+    const PlacementCost<kParameters> cost{
+        &problem_, &active,
+        start,     options_.refine_radius,
+        band,      problem_.ResidualCount(static_cast<int>(active.size())) + 1};
+    using Function =
+        ceres::TinySolverAutoDiffFunction<PlacementCost<kParameters>, Eigen::Dynamic, kParameters>;
+    const Function function(cost);
+    ceres::TinySolver<Function> solver;
+    solver.options.max_num_iterations = iterations;
+    // TinySolver's cost-change test is absolute; objectives here are around 1e-4.
+    solver.options.function_tolerance = 1e-14;
+    solver.options.gradient_tolerance = 1e-12;
+    solver.options.parameter_tolerance = 1e-9;
+    const auto& summary = solver.Solve(function, &x);
+    stats_->ceres_iterations += summary.iterations;
+    return x;
+  }
+
+  // The best `count` candidates that are pairwise distinct; the best one at the preferred yaw
+  // is always among them, so a turned local optimum cannot hide the natural orientation.
   std::vector<Candidate> Distinct(std::vector<Candidate> candidates, int count) const {
     std::stable_sort(candidates.begin(), candidates.end(),
                      [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
     std::vector<Candidate> out;
+    auto take = [&](const Candidate& c) {
+      for (const Candidate& o : out) {
+        if (!ArePosesDistinct(c.pose, o.pose, problem_)) return;
+      }
+      out.push_back(c);
+    };
+    for (const Candidate& c : candidates) {
+      if (c.pose.yaw == problem_.preferred_yaw()) {
+        take(c);
+        break;
+      }
+    }
     for (const Candidate& c : candidates) {
       if (static_cast<int>(out.size()) >= count) break;
-      bool distinct = true;
-      for (const Candidate& o : out) distinct = distinct && ArePosesDistinct(c.pose, o.pose, problem_);
-      if (distinct) out.push_back(c);
+      take(c);
     }
+    std::stable_sort(out.begin(), out.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.score < b.score; });
     return out;
   }
 
@@ -188,13 +286,7 @@ class Searcher {
   std::vector<Candidate> Dense() {
     stats_->fallback = true;
     const scene::Box2& box = problem_.centroid_box();
-    std::vector<double> yaws;
-    if (problem_.yaw_fixed()) {
-      yaws.push_back(problem_.preferred_yaw());
-    } else {
-      const int count = std::max(1, static_cast<int>(std::lround(options_.fallback_yaws * problem_.yaw_period() / (2 * kPi))));
-      for (int i = 0; i < count; ++i) yaws.push_back(YawLow() + problem_.yaw_period() * i / count);
-    }
+    const std::vector<double> yaws = SearchYaws(options_.fallback_yaws);
     double step = options_.fallback_step;
     const Point2 extent = box.extent();
     constexpr double kMaxPoses = 300000.0;
@@ -222,10 +314,14 @@ class Searcher {
 std::string NoSpaceReason(const constraints::Constraint& c, const std::string& object) {
   using constraints::Relation;
   switch (c.relation) {
-    case Relation::kOnTopOf: return "no free space on top of " + c.reference.front() + " for " + object;
-    case Relation::kInside: return "no room left inside " + c.reference.front() + " for " + object;
-    case Relation::kInRegion: return "no free space " + constraints::Describe(c) + " for " + object;
-    default: return "no free space " + constraints::Describe(c) + " on the table";
+    case Relation::kOnTopOf:
+      return "no free space on top of " + c.reference.front() + " for " + object;
+    case Relation::kInside:
+      return "no room left inside " + c.reference.front() + " for " + object;
+    case Relation::kInRegion:
+      return "no free space " + constraints::Describe(c) + " for " + object;
+    default:
+      return "no free space " + constraints::Describe(c) + " on the table";
   }
 }
 
@@ -240,7 +336,9 @@ bool PlacementSolver::Options::IsValid(std::string* error) const {
     if (error) *error = message;
     return false;
   };
-  if (samples < 0) return fail("samples must be ≥ 0");
+  if (free_space_visits < 0) return fail("free_space_visits must be ≥ 0");
+  if (!(free_space_step > 0.0)) return fail("free_space_step must be positive");
+  if (free_space_cells < 1) return fail("free_space_cells must be ≥ 1");
   if (global_evaluations < 0) return fail("global_evaluations must be ≥ 0");
   if (refine_candidates < 1) return fail("refine_candidates must be ≥ 1");
   if (ceres_iterations < 1) return fail("ceres_iterations must be ≥ 1");
@@ -256,11 +354,13 @@ PlacementSolver::PlacementSolver(Options options) : options_(std::move(options))
   if (!options_.IsValid(&error)) throw std::invalid_argument("PlacementSolver::Options: " + error);
 }
 
-PlacementResult PlacementSolver::Solve(const scene::Scene& scene, const constraints::ConstraintSet& request) const {
+PlacementResult PlacementSolver::Solve(const scene::Scene& scene,
+                                       const constraints::ConstraintSet& request) const {
   const auto start = std::chrono::steady_clock::now();
   const PlacementProblem problem(scene, request, options_.problem);
   PlacementResult result = Solve(problem);
-  result.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
@@ -268,7 +368,8 @@ PlacementResult PlacementSolver::Solve(const PlacementProblem& problem) const {
   const auto start = std::chrono::steady_clock::now();
   PlacementResult result = Search(problem);
   if (!result.placed() && options_.diagnose) Diagnose(problem, &result);
-  result.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 
@@ -279,12 +380,17 @@ PlacementResult PlacementSolver::Search(const PlacementProblem& problem) const {
     result.status = PlacementStatus::kInfeasible;
     result.message = problem.infeasibility()->reason;
     result.blocking = problem.infeasibility()->constraints;
-    result.verification = problem.Verify({problem.object().position.x(), problem.object().position.y(), problem.preferred_yaw()});
+    result.verification = problem.Verify(
+        {problem.object().position.x(), problem.object().position.y(), problem.preferred_yaw()});
     return result;
   }
   Searcher searcher(problem, options_, &result.stats);
+  Stopwatch stopwatch;
   std::vector<Candidate> candidates = searcher.Seeds();
+  for (const Candidate& c : searcher.FreeSpace()) candidates.push_back(c);
+  result.stats.seed_ms = stopwatch.Lap();
   if (auto global = searcher.Global()) candidates.push_back(*global);
+  result.stats.global_ms = stopwatch.Lap();
 
   std::optional<Verification> best;
   Pose2 best_pose;
@@ -311,8 +417,10 @@ PlacementResult PlacementSolver::Search(const PlacementProblem& problem) const {
     consider(c.pose);
     consider(searcher.Refine(c.pose));
   }
+  result.stats.refine_ms = stopwatch.Lap();
   if (!best && options_.dense_fallback) {
-    const std::vector<Candidate> dense = searcher.Distinct(searcher.Dense(), options_.fallback_refinements);
+    const std::vector<Candidate> dense =
+        searcher.Distinct(searcher.Dense(), options_.fallback_refinements);
     for (const Candidate& c : dense) {
       consider(c.pose);
       if (c.score > 0.0) consider(searcher.Refine(c.pose));
@@ -338,7 +446,8 @@ void PlacementSolver::Diagnose(const PlacementProblem& problem, PlacementResult*
   for (std::size_t i = 0; i < request.constraints.size(); ++i) {
     if (!request.constraints[i].required) continue;
     required.push_back(i);
-    if (constraints::SetsHeight(request.constraints[i].relation) && support < 0) support = static_cast<int>(i);
+    if (constraints::SetsHeight(request.constraints[i].relation) && support < 0)
+      support = static_cast<int>(i);
   }
   Options quick = options_;
   quick.diagnose = false;
@@ -348,7 +457,8 @@ void PlacementSolver::Diagnose(const PlacementProblem& problem, PlacementResult*
     sub.object = request.object;
     sub.yaw = request.yaw;
     for (std::size_t i : which) sub.constraints.push_back(request.constraints[i]);
-    if (support >= 0 && std::find(which.begin(), which.end(), static_cast<std::size_t>(support)) == which.end()) {
+    if (support >= 0 &&
+        std::find(which.begin(), which.end(), static_cast<std::size_t>(support)) == which.end()) {
       sub.constraints.push_back(request.constraints[support]);
     }
     const PlacementProblem sub_problem(problem.scene(), sub, problem.options());
@@ -373,22 +483,28 @@ void PlacementSolver::Diagnose(const PlacementProblem& problem, PlacementResult*
   }
   for (std::size_t a = 0; a < required.size(); ++a) {
     for (std::size_t b = a + 1; b < required.size(); ++b) {
-      if (static_cast<int>(required[a]) == support || static_cast<int>(required[b]) == support) continue;
+      if (static_cast<int>(required[a]) == support || static_cast<int>(required[b]) == support)
+        continue;
       if (!feasible_with({required[a], required[b]})) {
-        result->message = object + " cannot be both " + constraints::Describe(request.constraints[required[a]]) +
-                          " and " + constraints::Describe(request.constraints[required[b]]) + " (each alone is possible)";
+        result->message = object + " cannot be both " +
+                          constraints::Describe(request.constraints[required[a]]) + " and " +
+                          constraints::Describe(request.constraints[required[b]]) +
+                          " (each alone is possible)";
         result->blocking = {required[a], required[b]};
         return;
       }
     }
   }
   std::vector<std::string> descriptions;
-  for (std::size_t i : required) descriptions.push_back(constraints::Describe(request.constraints[i]));
-  result->message = "no place holds all of: " + scene::JoinList(descriptions) + " (any two are possible)";
+  for (std::size_t i : required)
+    descriptions.push_back(constraints::Describe(request.constraints[i]));
+  result->message =
+      "no place holds all of: " + scene::JoinList(descriptions) + " (any two are possible)";
   result->blocking = required;
 }
 
-scene::Scene ApplyPlacement(const scene::Scene& scene, const PlacementProblem& problem, const PlacementResult& result) {
+scene::Scene ApplyPlacement(const scene::Scene& scene, const PlacementProblem& problem,
+                            const PlacementResult& result) {
   scene::Scene out = scene;
   if (!result.placed()) return out;
   scene::Object* object = out.Find(problem.object().id);
@@ -421,7 +537,7 @@ PlacementResult GridSearch(const PlacementProblem& problem, const GridSearchOpti
     for (int i = 0; i <= nx; ++i) {
       for (int j = 0; j <= ny; ++j) {
         const Pose2 pose{-half.x() + i * options.step, -half.y() + j * options.step, yaw};
-        if (problem.Violation(pose) > 0.0) continue;
+        if (!problem.Holds(pose)) continue;
         const double objective = problem.Objective(pose);
         if (objective < best) {
           best = objective;
@@ -432,11 +548,13 @@ PlacementResult GridSearch(const PlacementProblem& problem, const GridSearchOpti
   }
   if (std::isfinite(best)) {
     result.verification = problem.Verify(result.pose);
-    result.status = result.verification.feasible ? PlacementStatus::kPlaced : PlacementStatus::kInfeasible;
+    result.status =
+        result.verification.feasible ? PlacementStatus::kPlaced : PlacementStatus::kInfeasible;
   } else {
     result.message = "the grid search found no feasible pose";
   }
-  result.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.solve_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

@@ -6,12 +6,12 @@
 //   if (r.placed()) Use(r.position(), r.pose.yaw);
 //   else std::cerr << r.message;   // "no free space to the left of 029_plate on the table"
 //
-// Stages: relation-aware seeds and low-discrepancy free-space samples → NLopt global stage
-// (DIRECT-L) → Ceres refinement of the best distinct candidates with the hard rules as
-// residuals → exact verification with the predicates of constraints/. When nothing verifies, a
-// dense search of the feasible box with refinement runs before the request is called
-// infeasible, and the diagnosis names the constraint(s) responsible. The same input gives the
-// same output, bit for bit.
+// Stages: relation-aware seeds and free-space samples (a best-first search of the feasible box,
+// ordered by a lower bound of the objective) → NLopt global stage (DIRECT-L) → Ceres refinement of
+// the best distinct candidates with the hard rules as residuals → exact verification with the
+// predicates of constraints/. When nothing verifies, a dense search of the feasible box with
+// refinement runs before the request is called infeasible, and the diagnosis names the
+// constraint(s) responsible. The same input gives the same output, bit for bit.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,11 +29,14 @@ enum class PlacementStatus { kPlaced, kInfeasible };
 const char* PlacementStatusName(PlacementStatus status);
 
 struct SolveStats {
-  int seeds = 0;               // anchors and samples scored
+  int seeds = 0;               // anchors scored and free-space poses checked
   int global_evaluations = 0;  // NLopt objective evaluations
   int refinements = 0;         // Ceres runs
   int ceres_iterations = 0;
-  bool fallback = false;       // the dense search ran
+  bool fallback = false;   // the dense search ran
+  double seed_ms = 0.0;    // anchors and free-space search
+  double global_ms = 0.0;  // NLopt
+  double refine_ms = 0.0;  // Ceres and verification of the candidates
 };
 
 struct [[nodiscard]] PlacementResult {
@@ -56,16 +59,19 @@ struct [[nodiscard]] PlacementResult {
 class PlacementSolver {
  public:
   struct Options {
-    int samples = 24;                  // Halton samples of the feasible box
-    int global_evaluations = 120;      // NLopt DIRECT-L budget
-    int refine_candidates = 3;         // distinct candidates refined with Ceres
+    int free_space_visits = 1500;    // cells and poses the best-first free-space search may check
+    double free_space_step = 0.015;  // its grid step (m), coarsened to at most free_space_cells
+    int free_space_cells = 2500;
+    int global_evaluations = 60;  // NLopt DIRECT-L budget
+    int refine_candidates = 3;    // distinct candidates refined with Ceres
     int ceres_iterations = 15;
-    double refine_radius = 0.12;       // how far Ceres may move a candidate (m)
+    int polish_iterations = 6;    // then with a narrow wall band, up to the walls
+    double refine_radius = 0.12;  // how far Ceres may move a candidate (m)
     bool dense_fallback = true;
-    double fallback_step = 0.01;       // grid step of the dense search (m)
-    int fallback_yaws = 16;            // yaws of the dense search over a full turn
+    double fallback_step = 0.01;  // grid step of the dense search (m)
+    int fallback_yaws = 16;       // yaws of the dense search over a full turn
     int fallback_refinements = 12;
-    bool diagnose = true;              // name the responsible constraints when infeasible
+    bool diagnose = true;  // name the responsible constraints when infeasible
     constraints::ProblemOptions problem;
 
     bool IsValid(std::string* error) const;
@@ -100,6 +106,7 @@ struct GridSearchOptions {
   double step = 0.01;
   int yaws = 8;
 };
-PlacementResult GridSearch(const constraints::PlacementProblem& problem, const GridSearchOptions& options = {});
+PlacementResult GridSearch(const constraints::PlacementProblem& problem,
+                           const GridSearchOptions& options = {});
 
 }  // namespace placewise::solver

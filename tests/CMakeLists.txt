@@ -11,8 +11,13 @@ function(placewise_test name)
   target_compile_definitions(${name} PRIVATE
     PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PLACEWISE_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  # Test names carry the executable ("solver_tests.PlacementSolver.DeterministicBitForBit"), so
+  # `ctest -R solver_tests` selects one module.
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()
 
 add_subdirectory(scene)
+add_subdirectory(constraints)
+add_subdirectory(solver)
 add_subdirectory(render)
+add_subdirectory(cli)

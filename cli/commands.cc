@@ -1,0 +1,323 @@
+#include "cli/commands.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "constraints/constraint.h"
+#include "constraints/phrase.h"
+#include "constraints/placement_problem.h"
+#include "render/render.h"
+#include "scene/error.h"
+#include "scene/json_util.h"
+#include "scene/names.h"
+#include "scene/resolve.h"
+#include "scene/scene_io.h"
+#include "solver/placement_solver.h"
+
+namespace placewise::cli {
+namespace {
+
+using nlohmann::ordered_json;
+
+// A number for JSON output; infinities (no obstacle at all) become null.
+ordered_json Number(double value) {
+  return std::isfinite(value) ? ordered_json(value) : ordered_json(nullptr);
+}
+
+ordered_json ReferenceJson(const constraints::Constraint& c) {
+  if (c.relation == constraints::Relation::kInRegion) return constraints::RegionName(c.region);
+  if (c.reference.size() == 1 && c.relation != constraints::Relation::kBetween)
+    return c.reference.front();
+  return c.reference;
+}
+
+std::string Fixed(double value, int digits = 3) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
+}
+
+// Prints an error on stderr and, for --json, as {"error": {...}} on stdout.
+int Fail(bool json, int exit_code, const std::string& code, const std::string& message,
+         const std::string& field = "", ordered_json details = nullptr) {
+  std::cerr << "placewise: " << message << "\n";
+  if (json) {
+    ordered_json error;
+    error["code"] = code;
+    error["message"] = message;
+    if (!field.empty()) error["field"] = field;
+    ordered_json out;
+    out["error"] = error;
+    if (!details.is_null()) {
+      for (auto& [key, value] : details.items()) out[key] = value;
+    }
+    std::cout << out.dump(2) << "\n";
+  }
+  return exit_code;
+}
+
+// Runs a command, turning bad input of every kind into exit code 2 with a message naming it.
+int Guard(bool json, const std::function<int()>& command) {
+  try {
+    return command();
+  } catch (const scene::ReferenceError& e) {
+    const bool ambiguous = e.kind() == scene::ReferenceError::Kind::kAmbiguous;
+    ordered_json details;
+    details["candidates"] = e.candidates();
+    return Fail(json, kBadInput, ambiguous ? "ambiguous_reference" : "unknown_reference",
+                e.message(), "", details);
+  } catch (const constraints::PhraseError& e) {
+    return Fail(json, kBadInput, "not_understood", e.message(), e.field());
+  } catch (const scene::InputError& e) {
+    return Fail(json, kBadInput, "bad_input", e.what(), e.field());
+  } catch (const std::exception& e) {
+    return Fail(json, kBadInput, "error", e.what());
+  }
+}
+
+// The id to place: an object of the scene, the held object, a catalog class, or a name that
+// names exactly one of those.
+std::string ResolveObject(const scene::Scene& scene, const std::string& given) {
+  if (scene.Find(given) || (scene.held && scene.held->id == given) ||
+      scene::Catalog::Builtin().Find(given)) {
+    return given;
+  }
+  if (scene.held && scene::Lowercase(scene.held->name) == scene::Lowercase(given))
+    return scene.held->id;
+  try {
+    const scene::ReferenceMatch match = scene::ResolveReference(scene, given);
+    if (match.ids.size() == 1) return match.ids.front();
+  } catch (const scene::ReferenceError& e) {
+    if (e.kind() == scene::ReferenceError::Kind::kAmbiguous) throw;
+  }
+  const std::vector<std::string> classes = scene::Catalog::Builtin().ClassesNamed(given);
+  if (classes.size() == 1) return classes.front();
+  std::vector<std::string> names = scene.ids();
+  const auto catalog = scene::Catalog::Builtin().class_ids();
+  names.insert(names.end(), catalog.begin(), catalog.end());
+  throw scene::InputError("object", "unknown object '" + given +
+                                        "': not in the scene and not a catalog class" +
+                                        scene::DidYouMean(given, names));
+}
+
+render::Placement PlacementFor(const solver::PlacementResult& result,
+                               const constraints::ConstraintSet& set) {
+  render::Placement placement;
+  placement.object = result.object;
+  placement.position = result.position();
+  placement.yaw = result.pose.yaw;
+  placement.placed = result.placed();
+  for (const constraints::Constraint& c : set.constraints) {
+    placement.references.insert(placement.references.end(), c.reference.begin(), c.reference.end());
+  }
+  if (result.placed()) {
+    std::vector<std::string> parts;
+    for (const auto& check : result.verification.constraints) parts.push_back(check.description);
+    placement.caption = result.object + " " +
+                        (parts.empty() ? std::string("anywhere free") : scene::JoinList(parts));
+  } else {
+    placement.caption = "infeasible: " + result.message;
+  }
+  return placement;
+}
+
+ordered_json ChecksJson(const constraints::Verification& v) {
+  ordered_json out = ordered_json::array();
+  for (const constraints::ConstraintCheck& check : v.constraints) {
+    ordered_json c;
+    c["relation"] = constraints::RelationName(check.constraint.relation);
+    c["reference"] = ReferenceJson(check.constraint);
+    if (check.constraint.frame != constraints::Frame::kRobot)
+      c["frame"] = constraints::FrameName(check.constraint.frame);
+    c["holds"] = check.holds;
+    c["margin"] = check.margin;
+    c["required"] = check.constraint.required;
+    c["description"] = check.description;
+    out.push_back(c);
+  }
+  return out;
+}
+
+void PrintPlacement(const solver::PlacementResult& r) {
+  const constraints::Verification& v = r.verification;
+  std::cout << r.object << " placed at (" << Fixed(r.pose.x) << ", " << Fixed(r.pose.y) << ", "
+            << Fixed(v.z) << ") m, yaw " << Fixed(r.pose.yaw) << " rad\n";
+  for (const constraints::ConstraintCheck& check : v.constraints) {
+    std::cout << "  " << (check.holds ? "holds " : "FAILS ") << check.description << "  (margin "
+              << Fixed(check.margin) << " m" << (check.constraint.required ? "" : ", preferred")
+              << ")\n";
+  }
+  std::cout << "  on " << v.support << ", clearance ";
+  if (std::isfinite(v.clearance)) {
+    std::cout << Fixed(v.clearance) << " m to " << v.nearest;
+  } else {
+    std::cout << "unlimited (nothing else at its height)";
+  }
+  std::cout << ", table edge " << Fixed(v.table_margin) << " m; solved in " << Fixed(r.solve_ms, 2)
+            << " ms\n";
+}
+
+}  // namespace
+
+int RunPlace(const PlaceArgs& args) {
+  return Guard(args.json, [&]() -> int {
+    if (args.where.empty() == args.constraints.empty()) {
+      return Fail(args.json, kUsage, "usage",
+                  "give exactly one of --where TEXT or --constraints FILE");
+    }
+    const scene::Scene scene = scene::ReadSceneFile(args.scene);
+    const std::string object = ResolveObject(scene, args.object);
+    constraints::ConstraintSet set;
+    if (!args.where.empty()) {
+      set = constraints::ParsePlacementPhrase(args.where, scene, object);
+    } else {
+      const std::string text = scene::ReadTextFile(args.constraints, "constraints");
+      set = constraints::ParseConstraintSet(text, &scene);
+      if (set.object != object) {
+        throw scene::InputError("object", "the constraint file places '" + set.object +
+                                              "' but --object is '" + object + "'");
+      }
+    }
+    if (args.yaw) set.yaw = *args.yaw;
+    const solver::PlacementSolver solver;
+    const auto start = std::chrono::steady_clock::now();
+    const constraints::PlacementProblem problem(scene, set);
+    solver::PlacementResult result = solver.Solve(problem);
+    result.solve_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+    if (!args.render.empty()) {
+      render::RenderOptions options;
+      options.title =
+          args.where.empty() ? "placewise place " + object : "place " + object + " " + args.where;
+      render::WritePng(render::RenderScene(scene, PlacementFor(result, set), options), args.render);
+    }
+    if (!result.placed()) {
+      ordered_json details;
+      details["object"] = result.object;
+      details["blocking"] = result.blocking;
+      details["constraints"] = ChecksJson(result.verification);
+      if (!result.verification.constraints.empty() || result.stats.seeds > 0) {
+        details["closest"] = {{"position", {result.pose.x, result.pose.y, result.verification.z}},
+                              {"yaw", result.pose.yaw}};
+      }
+      details["solve_ms"] = result.solve_ms;
+      return Fail(args.json, kInfeasible, "infeasible", result.message, "", details);
+    }
+    if (!args.out_scene.empty())
+      scene::WriteSceneFile(solver::ApplyPlacement(scene, problem, result), args.out_scene);
+    if (args.json) {
+      const constraints::Verification& v = result.verification;
+      ordered_json out;
+      out["object"] = result.object;
+      out["status"] = solver::PlacementStatusName(result.status);
+      out["position"] = {result.pose.x, result.pose.y, v.z};
+      out["yaw"] = result.pose.yaw;
+      out["constraints"] = ChecksJson(v);
+      out["clearance"] = Number(v.clearance);
+      out["nearest"] = v.nearest.empty() ? ordered_json(nullptr) : ordered_json(v.nearest);
+      out["support"] = v.support;
+      out["table_margin"] = v.table_margin;
+      out["objective"] = v.objective;
+      out["solve_ms"] = result.solve_ms;
+      std::cout << out.dump(2) << "\n";
+    } else {
+      PrintPlacement(result);
+      if (!args.render.empty()) std::cout << "  picture: " << args.render << "\n";
+      if (!args.out_scene.empty()) std::cout << "  scene: " << args.out_scene << "\n";
+    }
+    return kDone;
+  });
+}
+
+int RunRender(const RenderArgs& args) {
+  return Guard(false, [&]() -> int {
+    const scene::Scene scene = scene::ReadSceneFile(args.scene);
+    std::optional<render::Placement> placement;
+    if (!args.result.empty()) {
+      const nlohmann::json result =
+          scene::ParseJsonDocument(scene::ReadTextFile(args.result, "result"), "result");
+      render::Placement p;
+      if (result.contains("error")) {
+        p.placed = false;
+        p.caption = "infeasible: " + result.at("error").value("message", std::string());
+      }
+      if (!result.contains("object") || !result.at("object").is_string()) {
+        throw scene::InputError("result.object", "expected the output of `placewise place --json`");
+      }
+      p.object = result.at("object").get<std::string>();
+      const nlohmann::json& pose =
+          !p.placed && result.contains("closest") ? result.at("closest") : result;
+      if (pose.contains("position")) {
+        p.position = scene::ReadVector<3>(pose.at("position"), "result.position", "[x, y, z]");
+        p.yaw = pose.contains("yaw") ? scene::ReadNumber(pose.at("yaw"), "result.yaw") : 0.0;
+      } else if (const scene::Object* current = scene.Find(p.object)) {
+        p.position = current->position;
+        p.yaw = current->yaw;
+      }
+      std::vector<std::string> descriptions;
+      for (const nlohmann::json& c : result.value("constraints", nlohmann::json::array())) {
+        const nlohmann::json reference = c.value("reference", nlohmann::json());
+        if (reference.is_string() && scene.Find(reference.get<std::string>())) {
+          p.references.push_back(reference.get<std::string>());
+        } else if (reference.is_array()) {
+          for (const auto& id : reference) {
+            if (id.is_string()) p.references.push_back(id.get<std::string>());
+          }
+        }
+        if (c.contains("description") && c.at("description").is_string()) {
+          descriptions.push_back(c.at("description").get<std::string>());
+        }
+      }
+      if (p.placed) p.caption = p.object + " " + scene::JoinList(descriptions);
+      placement = p;
+    }
+    render::RenderOptions options;
+    options.title = args.title;
+    render::WritePng(render::RenderScene(scene, placement, options), args.output);
+    std::cout << "wrote " << args.output << "\n";
+    return kDone;
+  });
+}
+
+int RunSceneCheck(const SceneCheckArgs& args) {
+  return Guard(args.json, [&]() -> int {
+    const scene::Scene scene = scene::ReadSceneFile(args.scene);
+    ordered_json resting = ordered_json::array();
+    std::vector<std::string> stacked;
+    for (const scene::Object& object : scene.objects) {
+      const scene::Resting r = scene.RestingOn(object);
+      if (r.kind == scene::Resting::Kind::kTable) continue;
+      const std::string how = r.kind == scene::Resting::Kind::kInside ? "inside" : "on";
+      resting.push_back({{"object", object.id},
+                         {"relation", how == "on" ? "on_top_of" : "inside"},
+                         {"reference", r.id}});
+      stacked.push_back(object.id + " " + how + " " + r.id);
+    }
+    if (args.json) {
+      ordered_json out;
+      out["ok"] = true;
+      out["scene"] = args.scene;
+      out["table"] = {scene.table.size.x(), scene.table.size.y()};
+      out["objects"] = scene.ids();
+      out["resting"] = resting;
+      out["held"] = scene.held ? ordered_json(scene.held->id) : ordered_json(nullptr);
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << args.scene << ": ok — " << scene.objects.size() << " object"
+                << (scene.objects.size() == 1 ? "" : "s") << " on a "
+                << Fixed(scene.table.size.x(), 2) << " x " << Fixed(scene.table.size.y(), 2)
+                << " m table";
+      if (!stacked.empty()) std::cout << "; " << scene::JoinList(stacked);
+      if (scene.held) std::cout << "; holding " << scene.held->id;
+      std::cout << "\n";
+    }
+    return kDone;
+  });
+}
+
+}  // namespace placewise::cli

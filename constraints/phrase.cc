@@ -1,0 +1,1776 @@
+#include "constraints/phrase.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <initializer_list>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scene/names.h"
+
+// How the grammar reads a phrase.
+//
+// The text becomes tokens (lower-case words and punctuation). A phrase is a sequence of clauses,
+// each a relation form ("to the left of", "on", "between", "in the front left corner") with its
+// reference noun phrase, a distance ("10 cm to the left of", "within 20 cm of"), a viewpoint
+// ("from my side", "relative to the plate") or a distance on its own ("by 10 cm"). Clauses may be
+// joined by "and" or punctuation or simply follow each other.
+//
+// Where a noun phrase ends is not known in advance: "near the apple on the left" is one clause
+// (the resolver reads "the apple on the left" as a selector) while "left of the plate near the
+// apple" is two. So the parser backtracks: a reference may end at any later point where another
+// clause could start, longer spans first, and scene::ResolveReference decides which spans name
+// objects. When no reading works, the error reported is the one that got furthest into the text.
+namespace placewise::constraints {
+namespace {
+
+using scene::ReferenceError;
+using WordSet = std::set<std::string, std::less<>>;
+
+// How far a limit is set beyond a distance that was said ("10 cm to the left" still holds at 14).
+constexpr double kDistanceSlack = 0.05;
+// Noun phrases that name a viewpoint's owner are short ("the robot's", "the red plate's").
+constexpr std::size_t kMaxOwnerWords = 5;
+// No reference is longer ("the apple and the orange and the big red bowl on the left" is 13);
+// the bound keeps long texts linear.
+constexpr std::size_t kMaxReferenceWords = 24;
+
+struct Token {
+  std::string text;       // lower case; punctuation tokens hold their character
+  std::size_t begin = 0;  // byte range in the original text
+  std::size_t end = 0;
+  bool separator = false;  // , ; . ! ? :
+};
+
+const WordSet kUnitWords = {"cm",          "cms", "centimetre", "centimetres", "centimeter",
+                            "centimeters", "mm",  "millimetre", "millimetres", "millimeter",
+                            "millimeters", "m",   "metre",      "metres",      "meter",
+                            "meters",      "in",  "inch",       "inches",      "ft",
+                            "foot",        "feet"};
+// Hyphenated words made of these are split ("left-hand", "front-left").
+const WordSet kDirectionParts = {"left", "right", "front", "back",   "rear",   "hand",  "side",
+                                 "near", "far",   "top",   "middle", "centre", "center"};
+// A full stop after these ends an abbreviation, not a sentence.
+const WordSet kAbbreviations = {"cm", "mm", "m", "in", "ft", "approx", "ca", "min", "max"};
+
+// Words that join clauses.
+const WordSet kJoinWords = {"and", "but", "also", "then", "plus", "so"};
+// Words before a location that say nothing about it: "please put it", "can you place the mug".
+const WordSet kFillerWords = {
+    "please", "kindly", "now",   "then",   "ok",    "okay",  "so",      "and",    "hey",     "can",
+    "could",  "would",  "will",  "you",    "i",     "i'd",   "i'll",    "we",     "let's",   "let",
+    "want",   "wanna",  "like",  "need",   "needs", "put",   "place",   "set",    "move",    "drop",
+    "leave",  "lay",    "stand", "pop",    "stick", "bring", "carry",   "it",     "them",    "this",
+    "that",   "should", "must",  "go",     "goes",  "be",    "belongs", "belong", "has",     "have",
+    "is",     "are",    "down",  "thanks", "thank", "also",  "but",     "plus",   "position"};
+// Fillers that may also end a noun phrase ("next to the plate please").
+const WordSet kClosingWords = {"please", "kindly", "thanks", "thank"};
+
+const WordSet kTableArticles = {"the", "a",  "an",   "this",  "that",
+                                "our", "my", "your", "whole", "entire"};
+const WordSet kTableNames = {"table",           "tabletop",
+                             "table top",       "table surface",
+                             "surface",         "desk",
+                             "workspace",       "work surface",
+                             "table's surface", "surface of the table",
+                             "top of the table"};
+const WordSet kUserWords = {"me", "myself", "us", "user", "person", "human", "speaker"};
+const WordSet kRobotWords = {"you", "yourself", "robot", "robot arm", "arm"};
+
+struct Normalized {
+  std::string text;
+  std::vector<std::size_t> offset;  // original byte of each byte of `text`, and one past the end
+};
+
+// Typographic apostrophes and quotes become ASCII ones, dashes become commas.
+Normalized Normalize(std::string_view text) {
+  Normalized out;
+  auto put = [&](char c, std::size_t original) {
+    out.text.push_back(c);
+    out.offset.push_back(original);
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == 0xE2 && i + 2 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0x80) {
+      const auto d = static_cast<unsigned char>(text[i + 2]);
+      char replacement = 0;
+      if (d == 0x98 || d == 0x99) replacement = '\'';
+      if (d == 0x9C || d == 0x9D) replacement = '"';
+      if (d == 0x93 || d == 0x94) replacement = ',';
+      if (replacement != 0) {
+        put(replacement, i);
+        i += 3;
+        continue;
+      }
+    }
+    if (c == 0xC2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0xA0) {
+      put(' ', i);
+      i += 2;
+      continue;
+    }
+    put(static_cast<char>(c), i);
+    ++i;
+  }
+  out.offset.push_back(text.size());
+  return out;
+}
+
+bool IsWordChar(unsigned char c) {
+  return std::isalnum(c) || c == '_' || c == '-' || c == '\'' || c >= 0x80;
+}
+
+bool IsNumber(std::string_view word) {
+  bool digit = false;
+  int points = 0;
+  for (char c : word) {
+    if (std::isdigit(static_cast<unsigned char>(c))) {
+      digit = true;
+    } else if (c == '.') {
+      ++points;
+    } else {
+      return false;
+    }
+  }
+  return digit && points <= 1;
+}
+
+std::vector<Token> Tokenize(std::string_view original) {
+  const Normalized norm = Normalize(original);
+  const std::string& s = norm.text;
+  std::vector<Token> tokens;
+  auto push = [&](std::size_t b, std::size_t e, bool separator) {
+    Token token;
+    token.begin = norm.offset[b];
+    token.end = norm.offset[e];
+    token.separator = separator;
+    for (std::size_t i = b; i < e; ++i) {
+      const char c = static_cast<char>(std::tolower(static_cast<unsigned char>(s[i])));
+      token.text.push_back(!separator && c == ',' ? '.' : c);  // a decimal comma inside a number
+    }
+    tokens.push_back(std::move(token));
+  };
+  auto push_word = [&](std::size_t b, std::size_t e) {
+    while (b < e && (s[b] == '\'' || s[b] == '-')) ++b;
+    while (e > b && (s[e - 1] == '\'' || s[e - 1] == '-')) --e;
+    if (b == e) return;
+    std::string lower;
+    for (std::size_t i = b; i < e; ++i)
+      lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(s[i]))));
+    // "10cm", "0.5m", "10-cm": a number glued to its unit.
+    std::size_t digits = 0;
+    while (digits < lower.size() && (std::isdigit(static_cast<unsigned char>(lower[digits])) ||
+                                     lower[digits] == '.' || lower[digits] == ',')) {
+      ++digits;
+    }
+    if (digits > 0 && digits < lower.size()) {
+      const std::size_t unit = lower[digits] == '-' ? digits + 1 : digits;
+      if (kUnitWords.count(lower.substr(unit)) > 0) {
+        push(b, b + digits, false);
+        push(b + unit, e, false);
+        return;
+      }
+    }
+    // "left-hand", "front-left": words of the grammar, not names.
+    if (lower.find('-') != std::string::npos) {
+      std::vector<std::pair<std::size_t, std::size_t>> parts;
+      std::size_t start = 0;
+      bool all_directions = true;
+      while (start <= lower.size()) {
+        std::size_t dash = lower.find('-', start);
+        if (dash == std::string::npos) dash = lower.size();
+        if (kDirectionParts.count(lower.substr(start, dash - start)) == 0) all_directions = false;
+        parts.emplace_back(start, dash);
+        start = dash + 1;
+      }
+      if (all_directions) {
+        for (const auto& [pb, pe] : parts) push(b + pb, b + pe, false);
+        return;
+      }
+    }
+    push(b, e, false);
+  };
+
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (IsWordChar(c)) {
+      std::size_t j = i;
+      while (j < s.size()) {
+        const auto d = static_cast<unsigned char>(s[j]);
+        if (IsWordChar(d)) {
+          ++j;
+          continue;
+        }
+        const bool decimal = (d == '.' || d == ',') && j > i && j + 1 < s.size() &&
+                             std::isdigit(static_cast<unsigned char>(s[j - 1])) &&
+                             std::isdigit(static_cast<unsigned char>(s[j + 1]));
+        if (!decimal) break;
+        ++j;
+      }
+      push_word(i, j);
+      i = j;
+    } else if (c == '&') {
+      push(i, i + 1, false);
+      tokens.back().text = "and";
+      ++i;
+    } else if (c == ',' || c == ';' || c == '.' || c == '!' || c == '?' || c == ':') {
+      const bool abbreviation = c == '.' && !tokens.empty() && !tokens.back().separator &&
+                                kAbbreviations.count(tokens.back().text) > 0;
+      if (!abbreviation) push(i, i + 1, true);
+      ++i;
+    } else {
+      ++i;  // spaces, quotes, brackets
+    }
+  }
+  return tokens;
+}
+
+// A sequence of words with alternatives and optional words: "to|on the? left hand? side? of".
+class Pattern {
+ public:
+  explicit Pattern(std::string_view spec) {
+    std::size_t i = 0;
+    while (i < spec.size()) {
+      std::size_t j = spec.find(' ', i);
+      if (j == std::string_view::npos) j = spec.size();
+      if (j > i) {
+        std::string element(spec.substr(i, j - i));
+        Element e;
+        if (element.back() == '?') {
+          e.optional = true;
+          element.pop_back();
+        }
+        std::size_t start = 0;
+        while (start <= element.size()) {
+          std::size_t bar = element.find('|', start);
+          if (bar == std::string::npos) bar = element.size();
+          e.words.push_back(element.substr(start, bar - start));
+          start = bar + 1;
+        }
+        elements_.push_back(std::move(e));
+      }
+      i = j + 1;
+    }
+  }
+
+  // The end of the longest match starting at `pos`; a match covers at least one token.
+  std::optional<std::size_t> Match(const std::vector<Token>& tokens, std::size_t pos) const {
+    std::optional<std::size_t> best;
+    Extend(tokens, 0, pos, best);
+    if (best && *best == pos) return std::nullopt;
+    return best;
+  }
+
+ private:
+  struct Element {
+    std::vector<std::string> words;
+    bool optional = false;
+  };
+
+  void Extend(const std::vector<Token>& tokens, std::size_t element, std::size_t pos,
+              std::optional<std::size_t>& best) const {
+    if (element == elements_.size()) {
+      if (!best || pos > *best) best = pos;
+      return;
+    }
+    const Element& e = elements_[element];
+    if (pos < tokens.size() && !tokens[pos].separator &&
+        std::find(e.words.begin(), e.words.end(), tokens[pos].text) != e.words.end()) {
+      Extend(tokens, element + 1, pos + 1, best);
+    }
+    if (e.optional) Extend(tokens, element + 1, pos, best);
+  }
+
+  std::vector<Element> elements_;
+};
+
+// What a relation form says, before its reference is known.
+enum class Prep {
+  kLeft,
+  kRight,
+  kFront,
+  kBack,
+  kNextTo,
+  kNear,
+  kFar,
+  kOn,
+  kIn,
+  kBetween,
+  kMiddle,
+  kAnywhere
+};
+enum class RefMode { kNone, kOptional, kRequired };
+
+struct RelationForm {
+  Pattern pattern;
+  Prep prep;
+  RefMode mode;
+  std::optional<Frame> owner;  // "on my left": the viewpoint is part of the words
+};
+
+const std::vector<RelationForm>& RelationForms() {
+  static const std::vector<RelationForm> forms = [] {
+    std::vector<RelationForm> out;
+    auto add = [&](const std::string& spec, Prep prep, RefMode mode,
+                   std::optional<Frame> owner = std::nullopt) {
+      out.push_back({Pattern(spec), prep, mode, owner});
+    };
+    const std::string to = "to|on|at|in|toward|towards";
+    const std::string part = "side|part|half|end|edge|area";
+    const std::vector<std::pair<std::string, Frame>> owners = {
+        {"my|our", Frame::kUser},
+        {"your", Frame::kRobot},
+        {"the? robot's", Frame::kRobot},
+        {"the? user's|person's", Frame::kUser}};
+    using M = RefMode;
+    for (const auto& [word, prep] :
+         {std::pair{"left", Prep::kLeft}, std::pair{"right", Prep::kRight}}) {
+      const std::string w(word);
+      add(to + " the? far|very|extreme? " + w + " hand? " + part + "? of", prep, M::kRequired);
+      add(w + " hand? side? of", prep, M::kRequired);
+      add(to + " the? far|very|extreme? " + w + " hand? " + part + "?", prep, M::kNone);
+      for (const auto& [owner, frame] : owners) {
+        add(to + " " + owner + " far|very? " + w + " hand? " + part + "? of", prep, M::kRequired,
+            frame);
+        add(to + " " + owner + " far|very? " + w + " hand? " + part + "?", prep, M::kNone, frame);
+      }
+    }
+    const std::string at = "in|at|to|on|toward|towards";
+    add("in front of", Prep::kFront, M::kRequired);
+    add(at + " the front " + part + "? of", Prep::kFront, M::kRequired);
+    add("in front", Prep::kFront, M::kNone);
+    add(at + " the front " + part + "?", Prep::kFront, M::kNone);
+    for (const auto& [owner, frame] : owners) {
+      add("on|at|to|toward|towards " + owner + " side|end of", Prep::kFront, M::kRequired, frame);
+      add("on|at|to|toward|towards " + owner + " side|end", Prep::kFront, M::kNone, frame);
+    }
+    add("behind", Prep::kBack, M::kOptional);
+    add("beyond", Prep::kBack, M::kRequired);
+    add("in back of", Prep::kBack, M::kRequired);
+    add(at + " the back|rear " + part + "? of", Prep::kBack, M::kRequired);
+    add(at + " the far side|end|edge of", Prep::kBack, M::kRequired);
+    add("in back", Prep::kBack, M::kNone);
+    add(at + " the back|rear " + part + "?", Prep::kBack, M::kNone);
+    add(at + " the far side|end|edge", Prep::kBack, M::kNone);
+
+    for (const char* spec :
+         {"next to", "beside", "besides", "by", "alongside", "alongside of", "adjacent to",
+          "by|at|to|on the side of", "against", "up against", "side by side with"}) {
+      add(spec, Prep::kNextTo, M::kRequired);
+    }
+    for (const char* spec :
+         {"near", "near to", "nearer", "nearer to", "nearby", "nearby to", "close to", "closer to",
+          "close by", "not far from", "not too far from", "not far away from", "around",
+          "in the vicinity|neighbourhood|neighborhood|proximity of", "among", "amongst"}) {
+      add(spec, Prep::kNear, M::kRequired);
+    }
+    for (const char* spec :
+         {"far from", "far away from", "far off from", "farther|further from",
+          "farther|further away from", "away from", "a long way from", "a good distance from",
+          "distant from", "at a distance from", "not near", "not near to", "not close to",
+          "nowhere near", "well clear of", "clear of"}) {
+      add(spec, Prep::kFar, M::kRequired);
+    }
+    for (const char* spec :
+         {"on", "onto", "on to", "upon", "on top of", "onto the top of", "on the top of",
+          "to the top of", "atop", "atop of", "up on", "up onto"}) {
+      add(spec, Prep::kOn, M::kRequired);
+    }
+    for (const char* spec : {"in", "into", "in to", "inside", "inside of", "within",
+                             "in the inside of", "into the inside of", "in the interior of"}) {
+      add(spec, Prep::kIn, M::kRequired);
+    }
+    for (const char* spec :
+         {"between", "in between", "halfway between", "midway between", "in the middle between",
+          "in the space between", "in the gap between", "betwixt"}) {
+      add(spec, Prep::kBetween, M::kRequired);
+    }
+    const std::string middle =
+        "in|at|to|into|toward|towards the? very|exact|dead? middle|centre|center|central "
+        "part|area|region|spot?";
+    add(middle + " of", Prep::kMiddle, M::kRequired);
+    add("middle|centre|center of", Prep::kMiddle, M::kRequired);
+    add(middle, Prep::kMiddle, M::kNone);
+    add("centrally|centered|centred", Prep::kMiddle, M::kNone);
+    for (const char* spec : {"anywhere", "somewhere", "wherever", "anyplace", "someplace",
+                             "any place", "some place"}) {
+      add(spec, Prep::kAnywhere, M::kNone);
+    }
+    const std::string free_spot = "free|empty|clear|open|available|vacant";
+    add("in|on|at|into|to a|an|any|some " + free_spot +
+            " spot|space|place|area|position|location|slot",
+        Prep::kAnywhere, M::kNone);
+    return out;
+  }();
+  return forms;
+}
+
+// Words that change nothing here: "right next to", "a bit to the left of", "directly behind".
+const std::vector<Pattern>& Modifiers() {
+  static const std::vector<Pattern> patterns = [] {
+    std::vector<Pattern> out;
+    for (const char* spec : {"right",         "directly",    "just",          "slightly",
+                             "somewhat",      "immediately", "straight",      "exactly",
+                             "precisely",     "roughly",     "approximately", "about",
+                             "close",         "closely",     "far",           "well",
+                             "way",           "further",     "farther",       "down",
+                             "over",          "neatly",      "carefully",     "gently",
+                             "safely",        "nicely",      "even",          "more",
+                             "very",          "quite",       "really",        "a bit|tad|touch",
+                             "a little bit?", "just a bit",  "kind|sort of",  "more or less",
+                             "all the way"}) {
+      out.emplace_back(spec);
+    }
+    return out;
+  }();
+  return patterns;
+}
+
+enum class Bound { kExact, kAtMost, kAtLeast };
+
+struct Quantity {
+  Bound bound = Bound::kExact;
+  double metres = 0.0;
+  std::size_t begin = 0;
+  std::size_t end = 0;
+};
+
+const std::vector<std::pair<Pattern, Bound>>& Qualifiers() {
+  static const std::vector<std::pair<Pattern, Bound>> qualifiers = [] {
+    std::vector<std::pair<Pattern, Bound>> out;
+    for (const char* spec : {"within", "at most", "no|not more than", "less than", "under", "up to",
+                             "no|not further|farther than", "closer than", "at|a maximum of", "max",
+                             "maximum", "at maximum"}) {
+      out.emplace_back(Pattern(spec), Bound::kAtMost);
+    }
+    for (const char* spec :
+         {"at least", "more than", "no|not less than", "over", "further|farther than",
+          "at|a minimum of", "minimum", "min", "at minimum", "no|not closer than"}) {
+      out.emplace_back(Pattern(spec), Bound::kAtLeast);
+    }
+    for (const char* spec :
+         {"about", "around", "roughly", "approximately", "approx", "exactly", "precisely", "some",
+          "circa", "ca", "by", "at", "just", "at|with a distance of", "a distance of",
+          "with|leaving a gap|spacing of", "a gap of", "spaced"}) {
+      out.emplace_back(Pattern(spec), Bound::kExact);
+    }
+    return out;
+  }();
+  return qualifiers;
+}
+
+// Metres per unit, as a divisor for the metric units so that "10 cm" is exactly 0.1.
+std::optional<double> UnitMetres(std::string_view unit, double value) {
+  static const std::map<std::string, double, std::less<>> divisors = {
+      {"cm", 100.0},          {"cms", 100.0},          {"centimetre", 100.0},
+      {"centimetres", 100.0}, {"centimeter", 100.0},   {"centimeters", 100.0},
+      {"mm", 1000.0},         {"millimetre", 1000.0},  {"millimetres", 1000.0},
+      {"millimeter", 1000.0}, {"millimeters", 1000.0}, {"m", 1.0},
+      {"metre", 1.0},         {"metres", 1.0},         {"meter", 1.0},
+      {"meters", 1.0}};
+  static const std::map<std::string, double, std::less<>> factors = {
+      {"in", 0.0254}, {"inch", 0.0254}, {"inches", 0.0254},
+      {"ft", 0.3048}, {"foot", 0.3048}, {"feet", 0.3048}};
+  if (const auto it = divisors.find(unit); it != divisors.end()) return value / it->second;
+  if (const auto it = factors.find(unit); it != factors.end()) return value * it->second;
+  return std::nullopt;
+}
+
+std::optional<int> NumberWord(std::string_view word) {
+  static const std::map<std::string, int, std::less<>> numbers = {
+      {"zero", 0},     {"one", 1},      {"two", 2},        {"three", 3},     {"four", 4},
+      {"five", 5},     {"six", 6},      {"seven", 7},      {"eight", 8},     {"nine", 9},
+      {"ten", 10},     {"eleven", 11},  {"twelve", 12},    {"thirteen", 13}, {"fourteen", 14},
+      {"fifteen", 15}, {"sixteen", 16}, {"seventeen", 17}, {"eighteen", 18}, {"nineteen", 19},
+      {"twenty", 20},  {"thirty", 30},  {"forty", 40},     {"fifty", 50},    {"sixty", 60},
+      {"seventy", 70}, {"eighty", 80},  {"ninety", 90},    {"hundred", 100}};
+  if (const auto it = numbers.find(word); it != numbers.end()) return it->second;
+  // "twenty-five"
+  const std::size_t dash = word.find('-');
+  if (dash != std::string_view::npos) {
+    const auto tens = NumberWord(word.substr(0, dash));
+    const auto ones = NumberWord(word.substr(dash + 1));
+    if (tens && ones && *tens >= 20 && *tens % 10 == 0 && *ones < 10) return *tens + *ones;
+  }
+  return std::nullopt;
+}
+
+struct Viewpoint {
+  Frame frame = Frame::kRobot;
+  std::string object_id;  // kObject: whose axes (empty with `own`)
+  bool own = false;       // "in its own frame": each constraint's own reference
+  std::string said;
+
+  bool SameAs(const Viewpoint& other) const {
+    return frame == other.frame && object_id == other.object_id && own == other.own;
+  }
+};
+
+// What a noun phrase names.
+struct Target {
+  enum class Kind { kObjects, kTable, kPerson };
+  Kind kind = Kind::kObjects;
+  std::vector<std::string> ids;
+  Frame person = Frame::kRobot;  // kPerson: "me" is the user, "you" the robot
+  std::string phrase;            // as written
+};
+
+// A constraint on its way out, with what the viewpoint step needs to know about it.
+struct Item {
+  Constraint constraint;
+  bool frame_sensitive = false;            // a direction or side region without its own viewpoint
+  std::optional<Relation> bare_direction;  // "on the left" with no reference
+  bool takes_distance = false;
+  bool has_distance = false;
+};
+
+struct Clause {
+  std::vector<Item> items;
+  std::optional<Viewpoint> viewpoint;
+  bool standalone = false;           // a viewpoint or distance said on its own
+  std::optional<Quantity> distance;  // a distance on its own: for a neighbouring clause
+  std::size_t begin = 0;
+  std::size_t end = 0;
+};
+
+Relation DirectionRelation(Prep prep) {
+  switch (prep) {
+    case Prep::kLeft:
+      return Relation::kLeftOf;
+    case Prep::kRight:
+      return Relation::kRightOf;
+    case Prep::kFront:
+      return Relation::kInFrontOf;
+    default:
+      return Relation::kBehind;
+  }
+}
+
+Region DirectionRegion(Prep prep) {
+  switch (prep) {
+    case Prep::kLeft:
+      return Region::kLeftSide;
+    case Prep::kRight:
+      return Region::kRightSide;
+    case Prep::kFront:
+      return Region::kFrontSide;
+    default:
+      return Region::kBackSide;
+  }
+}
+
+bool TakesDistance(Prep prep) {
+  return prep == Prep::kLeft || prep == Prep::kRight || prep == Prep::kFront ||
+         prep == Prep::kBack || prep == Prep::kNextTo || prep == Prep::kNear || prep == Prep::kFar;
+}
+
+// "on the bowl" means in it, "in the plate" means on it.
+Relation SupportOrContainer(Prep prep, const scene::Object& object) {
+  if (prep == Prep::kIn) {
+    return object.is_container() || !object.is_support() ? Relation::kInside : Relation::kOnTopOf;
+  }
+  return object.is_support() || !object.is_container() ? Relation::kOnTopOf : Relation::kInside;
+}
+
+Item RegionItem(Region region, Frame frame, bool sensitive,
+                std::optional<Relation> bare = std::nullopt) {
+  Item item;
+  item.constraint.relation = Relation::kInRegion;
+  item.constraint.region = region;
+  const bool sided = region != Region::kCenter && region != Region::kAnywhere;
+  item.constraint.frame = sided ? frame : Frame::kRobot;
+  item.frame_sensitive = sided && sensitive;
+  item.bare_direction = bare;
+  return item;
+}
+
+Item RelationItem(Relation relation, std::vector<std::string> ids, Frame frame, bool sensitive) {
+  Item item;
+  item.constraint.relation = relation;
+  item.constraint.reference = std::move(ids);
+  item.constraint.frame = IsDirectional(relation) ? frame : Frame::kRobot;
+  item.frame_sensitive = IsDirectional(relation) && sensitive;
+  return item;
+}
+
+std::string Quoted(const std::string& text) { return "\"" + text + "\""; }
+
+class PhraseParser {
+ public:
+  PhraseParser(std::string_view text, const scene::Scene& scene, std::string_view object,
+               const PhraseOptions& options)
+      : text_(text),
+        scene_(scene),
+        object_(object),
+        catalog_(options.catalog ? *options.catalog : scene::Catalog::Builtin()),
+        tokens_(Tokenize(text)),
+        starts_clause_(tokens_.size(), -1) {
+    if (const scene::Object* found = scene.Find(object)) {
+      placed_ = *found;
+    } else if (scene.held && scene.held->id == object) {
+      placed_ = *scene.held;
+    } else if (catalog_.Find(object)) {
+      placed_ = scene::MakeObject(std::string(object), object, catalog_);
+    }
+  }
+
+  ConstraintSet Parse() {
+    const std::size_t n = tokens_.size();
+    if (std::none_of(tokens_.begin(), tokens_.end(), [](const Token& t) { return !t.separator; })) {
+      throw PhraseError("the location is empty — try a location such as " + Quoted(Example()));
+    }
+    bool down = false;
+    const std::size_t start = SkipFillers(0, &down);
+    std::optional<std::vector<Clause>> clauses;
+    if (start >= n) {
+      if (down) clauses = std::vector<Clause>{AnywhereClause()};  // "put it down"
+    } else {
+      // "the mug to the left of the plate", said while placing the mug.
+      if (placed_) {
+        std::size_t limit = start;
+        while (limit < HardEnd(start) && limit < start + kMaxReferenceWords && !AnyFormAt(limit))
+          ++limit;
+        for (std::size_t end = limit; end > start; --end) {
+          if (!NamesPlacedObject(start, end)) continue;
+          const std::size_t after = SkipFillers(end, &down);
+          if (after >= n) {
+            if (!down) {
+              throw PhraseError(Quoted(std::string(text_)) +
+                                " names the object but not where to put it — try " +
+                                Quoted(Example()));
+            }
+            clauses = std::vector<Clause>{AnywhereClause()};
+            break;
+          }
+          clauses = Rest(after);
+          const bool locates =
+              clauses && std::any_of(clauses->begin(), clauses->end(),
+                                     [](const Clause& c) { return !c.items.empty(); });
+          if (locates) break;
+          clauses.reset();
+        }
+      }
+      if (!clauses) clauses = Rest(start);
+    }
+    if (!clauses) {
+      if (best_error_) std::rethrow_exception(best_error_);
+      throw PhraseError("no location in " + Quoted(std::string(text_)) +
+                        " — try a location such as " + Quoted(Example()));
+    }
+    return Finish(std::move(*clauses));
+  }
+
+ private:
+  struct Alternative {
+    Clause clause;
+    std::size_t next = 0;
+  };
+
+  const std::string& Word(std::size_t i) const {
+    static const std::string kNone;
+    return i < tokens_.size() && !tokens_[i].separator ? tokens_[i].text : kNone;
+  }
+
+  bool Is(std::size_t i, std::initializer_list<std::string_view> words) const {
+    const std::string& w = Word(i);
+    return !w.empty() && std::find(words.begin(), words.end(), w) != words.end();
+  }
+
+  bool In(std::size_t i, const WordSet& words) const {
+    const std::string& w = Word(i);
+    return !w.empty() && words.count(w) > 0;
+  }
+
+  // The text as written from token `b` up to token `e`.
+  std::string Quote(std::size_t b, std::size_t e) const {
+    if (b >= e || b >= tokens_.size()) return "";
+    e = std::min(e, tokens_.size());
+    return std::string(text_.substr(tokens_[b].begin, tokens_[e - 1].end - tokens_[b].begin));
+  }
+
+  std::string Example() const {
+    for (const scene::Object& o : scene_.objects) {
+      if (o.id == object_) continue;
+      return "to the left of " + (o.is_custom() ? o.id : "the " + o.name);
+    }
+    return "in the middle of the table";
+  }
+
+  // Remembers the failure that got furthest into the text: the one worth reporting.
+  void Fail(std::size_t position, std::exception_ptr error) {
+    if (!best_error_ || position >= best_position_) {
+      best_position_ = position;
+      best_error_ = std::move(error);
+    }
+  }
+
+  std::size_t HardEnd(std::size_t pos) const {
+    while (pos < tokens_.size() && !tokens_[pos].separator) ++pos;
+    return pos;
+  }
+
+  std::size_t SkipFillers(std::size_t p, bool* down = nullptr) const {
+    while (p < tokens_.size()) {
+      // "it has to go on ...", "put it back on the plate".
+      const bool skipped =
+          tokens_[p].separator || In(p, kJoinWords) ||
+          (Is(p, {"to"}) && Is(p + 1, {"go", "be", "put", "place", "sit", "stand"})) ||
+          (Is(p, {"back"}) && !Is(p + 1, {"of"}) && AnyFormAt(p + 1));
+      if (skipped) {
+        ++p;
+      } else if (In(p, kFillerWords)) {
+        if (down && Is(p, {"down"})) *down = true;
+        ++p;
+      } else {
+        break;
+      }
+    }
+    return p;
+  }
+
+  std::vector<std::size_t> ModifierStarts(std::size_t p) const {
+    std::vector<std::size_t> starts = {p};
+    std::size_t q = p;
+    while (q < tokens_.size()) {
+      std::optional<std::size_t> best;
+      for (const Pattern& modifier : Modifiers()) {
+        const auto end = modifier.Match(tokens_, q);
+        if (end && (!best || *end > *best)) best = end;
+      }
+      if (!best) break;
+      q = *best;
+      starts.push_back(q);
+    }
+    return starts;
+  }
+
+  bool AnyFormAt(std::size_t s) const {
+    for (const RelationForm& form : RelationForms()) {
+      if (form.pattern.Match(tokens_, s)) return true;
+    }
+    return false;
+  }
+
+  bool LongFormAt(std::size_t s) const {
+    for (const RelationForm& form : RelationForms()) {
+      const auto end = form.pattern.Match(tokens_, s);
+      if (end && *end >= s + 2) return true;
+    }
+    return false;
+  }
+
+  // Where a noun phrase may end: a place where something else could begin.
+  bool IsSoftBoundary(std::size_t q) {
+    if (q >= tokens_.size() || tokens_[q].separator) return true;
+    return In(q, kJoinWords) || In(q, kClosingWords) || StartsClause(q);
+  }
+
+  // A relation, distance, region or viewpoint could start here (after modifiers).
+  bool StartsClause(std::size_t q) {
+    if (q >= tokens_.size() || tokens_[q].separator) return false;
+    if (starts_clause_[q] >= 0) return starts_clause_[q] == 1;
+    bool starts = false;
+    for (std::size_t s : ModifierStarts(q)) {
+      starts = AnyFormAt(s) || ParseQuantity(s).has_value() || MatchCompoundRegion(s).has_value() ||
+               !Viewpoints(s, false).empty();
+      if (starts) break;
+    }
+    starts_clause_[q] = starts ? 1 : 0;
+    return starts;
+  }
+
+  // Candidate ends of a noun phrase starting at `start`, longest first.
+  std::vector<std::size_t> SlotEnds(std::size_t start) {
+    const std::size_t hard = HardEnd(start);
+    std::vector<std::size_t> ends;
+    if (start >= hard) return ends;
+    if (hard - start <= kMaxReferenceWords) ends.push_back(hard);
+    for (std::size_t q = std::min(hard, start + kMaxReferenceWords + 1) - 1; q > start; --q) {
+      if (IsSoftBoundary(q)) ends.push_back(q);
+    }
+    return ends;
+  }
+
+  std::optional<std::pair<double, std::size_t>> ParseNumber(std::size_t i) const {
+    const std::string& w = Word(i);
+    if (w.empty()) return std::nullopt;
+    if (IsNumber(w)) return std::pair{std::strtod(w.c_str(), nullptr), i + 1};
+    if (w == "a" || w == "an") return std::pair{1.0, i + 1};
+    if (w == "half") return std::pair{0.5, Is(i + 1, {"a", "an"}) ? i + 2 : i + 1};
+    if (const auto number = NumberWord(w)) {
+      const auto ones = NumberWord(Word(i + 1));
+      if (*number >= 20 && *number % 10 == 0 && *number < 100 && ones && *ones > 0 && *ones < 10) {
+        return std::pair{static_cast<double>(*number + *ones), i + 2};  // "twenty five"
+      }
+      return std::pair{static_cast<double>(*number), i + 1};
+    }
+    return std::nullopt;
+  }
+
+  std::optional<Quantity> ParseQuantity(std::size_t s) const {
+    Quantity q;
+    q.begin = s;
+    std::size_t i = s;
+    for (const auto& [pattern, bound] : Qualifiers()) {
+      const auto end = pattern.Match(tokens_, s);
+      if (end && *end > i) {
+        i = *end;
+        q.bound = bound;
+      }
+    }
+    const auto number = ParseNumber(i);
+    if (!number) return std::nullopt;
+    const std::size_t u = number->second;
+    const std::string& unit = Word(u);
+    // "10 in front of" is no distance in inches; "5 in to the left of" is.
+    if (unit == "in" && LongFormAt(u)) return std::nullopt;
+    const auto metres = UnitMetres(unit, number->first);
+    if (!metres || !std::isfinite(*metres)) return std::nullopt;
+    q.metres = *metres;
+    q.end = u + 1;
+    return q;
+  }
+
+  // "me", "you", "the table", or objects of the scene. Records a failure and returns nothing when
+  // the words name nothing.
+  std::optional<Target> ResolveSlot(std::size_t b, std::size_t e, bool allow_list,
+                                    bool possessive = false) {
+    if (b >= e) return std::nullopt;
+    std::vector<std::string> words;
+    for (std::size_t i = b; i < e; ++i) words.push_back(Word(i));
+    std::string raw = Quote(b, e);
+    if (possessive) {
+      std::string& last = words.back();
+      if (last.size() > 2 && last.compare(last.size() - 2, 2, "'s") == 0)
+        last.resize(last.size() - 2);
+      if (raw.size() > 2 && raw.compare(raw.size() - 2, 2, "'s") == 0) {
+        raw.resize(raw.size() - 2);
+      } else if (raw.size() > 4 && raw.compare(raw.size() - 4, 4, "\xE2\x80\x99s") == 0) {
+        raw.resize(raw.size() - 4);
+      }
+    }
+    Target target;
+    target.phrase = Quote(b, e);
+    auto joined = [&](std::size_t from, const WordSet& skip) {
+      while (from < words.size() && skip.count(words[from])) ++from;
+      std::string out;
+      for (std::size_t i = from; i < words.size(); ++i) out += (out.empty() ? "" : " ") + words[i];
+      return out;
+    };
+    const std::string table = joined(0, kTableArticles);
+    if (kTableNames.count(table)) {
+      target.kind = Target::Kind::kTable;
+      return target;
+    }
+    const std::string person = joined(0, {"the"});
+    if (kUserWords.count(person) || kRobotWords.count(person)) {
+      target.kind = Target::Kind::kPerson;
+      target.person = kUserWords.count(person) ? Frame::kUser : Frame::kRobot;
+      return target;
+    }
+    // "the apple and the orange": one group.
+    std::vector<std::pair<std::size_t, std::size_t>> conjuncts;
+    std::size_t from = b;
+    for (std::size_t i = b; i < e && allow_list; ++i) {
+      if (Is(i, {"and"})) {
+        conjuncts.emplace_back(from, i);
+        from = i + 1;
+      }
+    }
+    conjuncts.emplace_back(from, e);
+    for (const auto& [cb, ce] : conjuncts) {
+      if (cb >= ce) {
+        Fail(ce,
+             std::make_exception_ptr(PhraseError("\"" + target.phrase + "\" has an empty part")));
+        return std::nullopt;
+      }
+      // "behind the banana and left of the plate" is two clauses, though the resolver would read
+      // "left of the plate" as a plate.
+      if (cb > b && StartsClause(cb)) return std::nullopt;
+    }
+    for (const auto& [cb, ce] : conjuncts) {
+      std::string phrase = conjuncts.size() == 1 ? raw : Quote(cb, ce);
+      // "the two apples": the count is checked, the resolver reads the rest.
+      std::optional<int> count;
+      std::size_t k = cb;
+      while (k < ce && Is(k, {"the", "these", "those", "all", "both"})) ++k;
+      if (k + 1 < ce) {
+        const std::string& w = Word(k);
+        std::optional<int> number = NumberWord(w);
+        if (!number && IsNumber(w) && w.find('.') == std::string::npos)
+          number = std::atoi(w.c_str());
+        if (number && *number >= 2) {
+          count = number;
+          phrase = (k > cb ? Quote(cb, k) + " " : std::string()) + Quote(k + 1, ce);
+        }
+      }
+      auto cached = resolved_.find(phrase);
+      if (cached == resolved_.end()) {
+        std::pair<scene::ReferenceMatch, std::exception_ptr> result;
+        try {
+          scene::ResolveOptions options;
+          options.exclude = {object_};
+          options.catalog = &catalog_;
+          result.first = scene::ResolveReference(scene_, phrase, options);
+        } catch (const ReferenceError&) {
+          result.second = std::current_exception();
+        }
+        cached = resolved_.emplace(phrase, std::move(result)).first;
+      }
+      if (cached->second.second) {
+        Fail(cb, cached->second.second);
+        return std::nullopt;
+      }
+      const scene::ReferenceMatch& match = cached->second.first;
+      if (count && static_cast<std::size_t>(*count) != match.ids.size()) {
+        Fail(ce, std::make_exception_ptr(PhraseError(
+                     Quoted(Quote(cb, ce)) + " names " + std::to_string(match.ids.size()) +
+                     " object" + (match.ids.size() == 1 ? "" : "s") + " (" +
+                     scene::JoinList(match.ids) + "), not " + std::to_string(*count))));
+        return std::nullopt;
+      }
+      for (const std::string& id : match.ids) {
+        if (std::find(target.ids.begin(), target.ids.end(), id) == target.ids.end())
+          target.ids.push_back(id);
+      }
+    }
+    return target;
+  }
+
+  // A noun phrase at the start that names the object being placed. The resolver alone would
+  // accept "left of the fruits" for a fruit ("left" selects, "of" is an article), so the caller
+  // ends the phrase before the first relation.
+  bool NamesPlacedObject(std::size_t b, std::size_t e) const {
+    scene::Scene alone;
+    alone.table = scene_.table;
+    alone.objects.push_back(*placed_);
+    try {
+      scene::ResolveOptions options;
+      options.catalog = &catalog_;
+      const scene::ReferenceMatch match = scene::ResolveReference(alone, Quote(b, e), options);
+      return match.ids.size() == 1 && match.ids.front() == object_;
+    } catch (const ReferenceError&) {
+      return false;
+    }
+  }
+
+  Viewpoint ViewpointOf(const Target& target, const std::string& said) const {
+    Viewpoint vp;
+    vp.said = said;
+    switch (target.kind) {
+      case Target::Kind::kTable:
+        vp.frame = Frame::kRobot;
+        break;
+      case Target::Kind::kPerson:
+        vp.frame = target.person;
+        break;
+      case Target::Kind::kObjects:
+        if (target.ids.size() != 1) {
+          throw PhraseError(Quoted(said) + ": an object's frame needs one object, but " +
+                            Quoted(target.phrase) + " names " + scene::JoinList(target.ids));
+        }
+        vp.frame = Frame::kObject;
+        vp.object_id = target.ids.front();
+        break;
+    }
+    return vp;
+  }
+
+  // Viewpoints starting at `s`, with where each ends. Without `resolve` only the shape is checked
+  // (for telling where noun phrases may end) and nothing is recorded.
+  std::vector<std::pair<Viewpoint, std::size_t>> Viewpoints(std::size_t s, bool resolve) {
+    std::vector<std::pair<Viewpoint, std::size_t>> out;
+    if (s >= tokens_.size() || tokens_[s].separator) return out;
+    static const std::vector<std::pair<Pattern, Frame>> fixed = [] {
+      std::vector<std::pair<Pattern, Frame>> v;
+      for (const char* spec :
+           {"as you see it|them|things", "the way you see it", "as the robot sees it",
+            "from where you are|stand|sit|standing|sitting", "for you"}) {
+        v.emplace_back(Pattern(spec), Frame::kRobot);
+      }
+      for (const char* spec :
+           {"as i see it|them|things", "the way i see it",
+            "from where i am|stand|sit|standing|sitting", "from where i'm standing|sitting",
+            "for me", "from here", "from over here"}) {
+        v.emplace_back(Pattern(spec), Frame::kUser);
+      }
+      return v;
+    }();
+    for (const auto& [pattern, frame] : fixed) {
+      if (const auto end = pattern.Match(tokens_, s)) {
+        Viewpoint vp;
+        vp.frame = frame;
+        vp.said = Quote(s, *end);
+        out.emplace_back(vp, *end);
+      }
+    }
+    // "from my side", "from the robot's point of view", "in the plate's frame", "in its own frame".
+    static const std::vector<Pattern> frame_nouns = [] {
+      std::vector<Pattern> v;
+      for (const char* spec :
+           {"view|viewpoint|perspective|frame|axes|axis|coordinates|orientation|pov",
+            "point of view", "frame of reference", "reference frame", "coordinate frame|system",
+            "side|end|standpoint|position|angle", "vantage point"}) {
+        v.emplace_back(spec);
+      }
+      return v;
+    }();
+    std::size_t owner_begin = 0;
+    bool from = false;
+    if (Is(s, {"from"})) {
+      owner_begin = s + 1;
+      from = true;
+    } else if (Is(s, {"in"})) {
+      owner_begin = s + 1;
+    } else if (Is(s, {"seen", "viewed", "looking"}) && Is(s + 1, {"from"})) {
+      owner_begin = s + 2;
+      from = true;
+    }
+    if (owner_begin > 0) {
+      const std::size_t hard = HardEnd(owner_begin);
+      for (std::size_t owner_end = owner_begin + 1;
+           owner_end <= std::min(hard, owner_begin + kMaxOwnerWords); ++owner_end) {
+        if (Is(owner_end - 1, {"own"})) continue;
+        const std::size_t last = owner_end;
+        std::size_t noun = owner_end;
+        if (Is(noun, {"own"})) ++noun;
+        for (std::size_t k = 0; k < frame_nouns.size(); ++k) {
+          // Only the first patterns read well after "in": "in my view", not "in my side".
+          if (!from && k >= frame_nouns.size() - 2) continue;
+          const auto end = frame_nouns[k].Match(tokens_, noun);
+          if (!end) continue;
+          const std::string said = Quote(s, *end);
+          if (!resolve) {
+            out.emplace_back(Viewpoint{}, *end);
+            continue;
+          }
+          Viewpoint vp;
+          vp.said = said;
+          if (last == owner_begin + 1 && Is(owner_begin, {"my", "our"})) {
+            vp.frame = Frame::kUser;
+          } else if (last == owner_begin + 1 && Is(owner_begin, {"your"})) {
+            vp.frame = Frame::kRobot;
+          } else if (last == owner_begin + 1 && Is(owner_begin, {"its", "it's", "their"})) {
+            vp.frame = Frame::kObject;
+            vp.own = true;
+          } else {
+            const auto target = ResolveSlot(owner_begin, last, false, true);
+            if (!target) continue;
+            try {
+              vp = ViewpointOf(*target, said);
+            } catch (const PhraseError&) {
+              Fail(*end, std::current_exception());
+              continue;
+            }
+          }
+          out.emplace_back(vp, *end);
+        }
+      }
+    }
+    // "relative to the plate", "with respect to me", "in the frame of the bowl".
+    static const std::vector<Pattern> relative = [] {
+      std::vector<Pattern> v;
+      for (const char* spec :
+           {"relative to", "with respect|regard to", "in relation to",
+            "in the frame|axes|coordinates|orientation of", "in the coordinate frame|system of",
+            "in the reference frame of", "from the perspective|viewpoint|standpoint of",
+            "from the point of view of", "as seen from|by", "seen from|by"}) {
+        v.emplace_back(spec);
+      }
+      return v;
+    }();
+    for (const Pattern& pattern : relative) {
+      const auto start = pattern.Match(tokens_, s);
+      if (!start) continue;
+      if (!resolve) {
+        out.emplace_back(Viewpoint{}, *start);
+        continue;
+      }
+      for (std::size_t end : SlotEnds(*start)) {
+        const std::string said = Quote(s, end);
+        Viewpoint vp;
+        vp.said = said;
+        if (Is(*start, {"itself", "it", "its", "it's"})) {
+          bool own_words = true;
+          for (std::size_t i = *start + 1; i < end; ++i) {
+            own_words =
+                own_words && Is(i, {"own", "frame", "axes", "axis", "orientation", "coordinates"});
+          }
+          if (!own_words) continue;
+          vp.frame = Frame::kObject;
+          vp.own = true;
+        } else {
+          const auto target = ResolveSlot(*start, end, false);
+          if (!target) continue;
+          try {
+            vp = ViewpointOf(*target, said);
+          } catch (const PhraseError&) {
+            Fail(end, std::current_exception());
+            continue;
+          }
+        }
+        out.emplace_back(vp, end);
+      }
+    }
+    return out;
+  }
+
+  struct CompoundRegion {
+    std::vector<Region> regions;
+    std::optional<Frame> owner;
+    bool corner = false;
+    std::size_t end = 0;
+  };
+
+  // "in the front left corner", "at the back right", "on my front-left side".
+  std::optional<CompoundRegion> MatchCompoundRegion(std::size_t s) const {
+    std::size_t i = s;
+    if (Is(i, {"in", "at", "on", "into", "to", "toward", "towards"})) ++i;
+    CompoundRegion out;
+    if (Is(i, {"the", "a"})) {
+      ++i;
+    } else if (Is(i, {"my", "our"})) {
+      out.owner = Frame::kUser;
+      ++i;
+    } else if (Is(i, {"your"})) {
+      out.owner = Frame::kRobot;
+      ++i;
+    }
+    std::optional<Region> depth;
+    std::optional<Region> width;
+    const std::size_t words_begin = i;
+    bool conflict = false;
+    auto set = [&](std::optional<Region>& slot, Region region) {
+      if (slot && *slot != region) conflict = true;
+      slot = region;
+    };
+    while (i < words_begin + 3) {
+      if (Is(i, {"front", "near"})) {
+        set(depth, Region::kFrontSide);
+      } else if (Is(i, {"back", "rear", "far"})) {
+        set(depth, Region::kBackSide);
+      } else if (Is(i, {"left"})) {
+        set(width, Region::kLeftSide);
+      } else if (Is(i, {"right"})) {
+        set(width, Region::kRightSide);
+      } else {
+        break;
+      }
+      ++i;
+    }
+    if (conflict) return std::nullopt;
+    out.corner = Is(i, {"corner"});
+    // "near" and "far" are sides of the table only in front of "corner" ("on the far left").
+    const bool near_far = [&] {
+      for (std::size_t k = words_begin; k < i; ++k) {
+        if (Is(k, {"near", "far"})) return true;
+      }
+      return false;
+    }();
+    if (near_far && !out.corner) return std::nullopt;
+    if (out.corner ||
+        Is(i, {"side", "part", "area", "quarter", "half", "edge", "end", "section", "region"})) {
+      ++i;
+    }
+    if (!out.corner && !(depth && width)) return std::nullopt;
+    if (depth) out.regions.push_back(*depth);
+    if (width) out.regions.push_back(*width);
+    out.end = i;
+    return out;
+  }
+
+  Clause AnywhereClause() const {
+    Clause clause;
+    clause.items.push_back(RegionItem(Region::kAnywhere, Frame::kRobot, false));
+    return clause;
+  }
+
+  // Viewpoints said right after a clause belong to it ("left of the plate from my side").
+  void Attach(Clause clause, std::size_t end, std::vector<Alternative>& out) {
+    for (auto& [vp, vp_end] : Viewpoints(end, true)) {
+      Clause with = clause;
+      with.viewpoint = vp;
+      out.push_back({std::move(with), vp_end});
+    }
+    out.push_back({std::move(clause), end});
+  }
+
+  void ApplyDistance(Item& item, const Quantity& q, const std::string& said) const {
+    Constraint& c = item.constraint;
+    const Limits defaults = LimitsOf(c);
+    Thresholds& t = c.thresholds;
+    const double d = q.metres;
+    const std::string distance = Quoted(Quote(q.begin, q.end));
+    switch (q.bound) {
+      case Bound::kExact:
+        t.gap = d;
+        if (defaults.max_gap > 0.0 && defaults.max_gap < d + kDistanceSlack)
+          t.max_gap = d + kDistanceSlack;
+        if (c.relation == Relation::kFarFrom && d - kDistanceSlack < defaults.min_gap) {
+          t.min_gap = std::max(0.0, d - kDistanceSlack);
+        }
+        break;
+      case Bound::kAtMost:
+        if (c.relation == Relation::kFarFrom) {
+          throw PhraseError(distance + " contradicts " + Quoted(said) +
+                            " — say e.g. \"within 20 cm of the plate\"");
+        }
+        if (d <= 0.0) throw PhraseError(distance + ": the largest distance must be more than 0");
+        t.max_gap = d;
+        break;
+      case Bound::kAtLeast:
+        t.min_gap = d;
+        if (defaults.max_gap > 0.0 && defaults.max_gap < d + kDistanceSlack)
+          t.max_gap = d + kDistanceSlack;
+        break;
+    }
+    item.has_distance = true;
+  }
+
+  PhraseError NeedsObject(const Quantity& q) const {
+    return PhraseError(
+        Quoted(Quote(q.begin, q.end)) +
+        " needs an object to measure from — e.g. \"10 cm to the left of the plate\"");
+  }
+
+  // One relation form with its reference (or none) and distance (or none).
+  Clause Build(Prep prep, const Target* target, std::optional<Frame> owner,
+               const std::optional<Quantity>& q, std::size_t begin, std::size_t end) const {
+    Clause clause;
+    clause.begin = begin;
+    clause.end = end;
+    const std::string said = Quote(begin, end);
+    const Frame frame = owner.value_or(Frame::kRobot);
+    const bool sensitive = !owner.has_value();
+    const bool table = target && target->kind == Target::Kind::kTable;
+    const bool person = target && target->kind == Target::Kind::kPerson;
+    auto no_distance = [&] {
+      if (q) {
+        throw PhraseError(
+            Quoted(Quote(q->begin, q->end)) + " does not apply to " + Quoted(said) +
+            ": distances go with directions and nearness, e.g. \"10 cm to the left of the plate\"");
+      }
+    };
+    auto add = [&](Item item) { clause.items.push_back(std::move(item)); };
+    switch (prep) {
+      case Prep::kLeft:
+      case Prep::kRight:
+      case Prep::kFront:
+      case Prep::kBack: {
+        if (!target || table) {
+          if (q) throw NeedsObject(*q);
+          std::optional<Relation> bare;
+          if (!target && sensitive) bare = DirectionRelation(prep);
+          add(RegionItem(DirectionRegion(prep), frame, sensitive, bare));
+        } else if (person) {
+          no_distance();
+          if (prep == Prep::kBack) {
+            throw PhraseError(
+                Quoted(said) +
+                " is off the table — try \"in front of me\" or \"at the back of the table\"");
+          }
+          add(RegionItem(DirectionRegion(prep), target->person, false));
+        } else {
+          Item item = RelationItem(DirectionRelation(prep), target->ids, frame, sensitive);
+          item.takes_distance = true;
+          if (q) ApplyDistance(item, *q, said);
+          add(std::move(item));
+        }
+        break;
+      }
+      case Prep::kNextTo:
+      case Prep::kNear:
+      case Prep::kFar: {
+        if (table) {
+          if (prep == Prep::kFar) {
+            throw PhraseError(Quoted(said) +
+                              ": everything is on the table — try \"far from the plate\" or \"at "
+                              "the back of the table\"");
+          }
+          no_distance();
+          add(RegionItem(Region::kAnywhere, Frame::kRobot, false));
+        } else if (person) {
+          // Near a person is their side of the table, far from them the other side.
+          no_distance();
+          add(RegionItem(prep == Prep::kFar ? Region::kBackSide : Region::kFrontSide,
+                         target->person, false));
+        } else {
+          const Relation relation =
+              prep == Prep::kNextTo ? Relation::kNextTo
+                                    : (prep == Prep::kNear ? Relation::kNear : Relation::kFarFrom);
+          Item item = RelationItem(relation, target->ids, Frame::kRobot, false);
+          item.takes_distance = true;
+          if (q) ApplyDistance(item, *q, said);
+          add(std::move(item));
+        }
+        break;
+      }
+      case Prep::kOn:
+      case Prep::kIn:
+      case Prep::kMiddle: {
+        no_distance();
+        if (!target || table) {
+          add(RegionItem(prep == Prep::kMiddle ? Region::kCenter : Region::kAnywhere, Frame::kRobot,
+                         false));
+        } else if (person) {
+          throw PhraseError(Quoted(said) +
+                            ": a person is not a place on the table — try \"in front of me\"");
+        } else if (target->ids.size() == 1) {
+          const scene::Object& object = *scene_.Find(target->ids.front());
+          add(RelationItem(SupportOrContainer(prep, object), target->ids, Frame::kRobot, false));
+        } else if (prep == Prep::kMiddle) {
+          // The middle of two objects is between them; of more, among them.
+          add(RelationItem(target->ids.size() == 2 ? Relation::kBetween : Relation::kNear,
+                           target->ids, Frame::kRobot, false));
+        } else {
+          throw PhraseError(Quoted(said) + ": " + (prep == Prep::kOn ? "on" : "in") +
+                            " takes one object, but " + Quoted(target->phrase) + " names " +
+                            scene::JoinList(target->ids) + " — name one of them");
+        }
+        break;
+      }
+      case Prep::kAnywhere:
+        no_distance();
+        add(RegionItem(Region::kAnywhere, Frame::kRobot, false));
+        break;
+      case Prep::kBetween:
+        throw PhraseError(Quoted(said) + ": between needs two references");
+    }
+    return clause;
+  }
+
+  static std::string Names(const Target& target) {
+    switch (target.kind) {
+      case Target::Kind::kTable:
+        return "the table";
+      case Target::Kind::kPerson:
+        return "a person";
+      case Target::Kind::kObjects:
+        break;
+    }
+    return std::to_string(target.ids.size()) +
+           (target.ids.size() == 1 ? " object (" : " objects (") + scene::JoinList(target.ids) +
+           ")";
+  }
+
+  Clause BuildBetween(const Target& b, const Target& c, std::size_t begin, std::size_t end) const {
+    const std::string said = Quote(begin, end);
+    for (const Target* t : {&b, &c}) {
+      if (t->kind != Target::Kind::kObjects || t->ids.size() != 1) {
+        throw PhraseError(Quoted(said) +
+                          ": between needs two references, single objects on the table, but " +
+                          Quoted(t->phrase) + " names " + Names(*t));
+      }
+    }
+    if (b.ids.front() == c.ids.front()) {
+      throw PhraseError(Quoted(said) + ": between needs two references, but both name " +
+                        b.ids.front());
+    }
+    Clause clause;
+    clause.begin = begin;
+    clause.end = end;
+    clause.items.push_back(
+        RelationItem(Relation::kBetween, {b.ids.front(), c.ids.front()}, Frame::kRobot, false));
+    return clause;
+  }
+
+  // "between the apple and the orange", or "between the fruits" when they are two.
+  void AddBetween(std::size_t s, std::size_t begin, std::vector<Alternative>& out) {
+    const std::size_t hard = HardEnd(s);
+    std::vector<std::pair<std::size_t, std::size_t>> splits;  // (end of B, start of C)
+    for (std::size_t a = s + 1; a < hard; ++a) {
+      if (Is(a, {"and"})) splits.emplace_back(a, a + 1);
+    }
+    if (hard < tokens_.size() && tokens_[hard].text == "," && Is(hard + 1, {"and"}) && hard > s) {
+      splits.emplace_back(hard, hard + 2);  // "between the apple, and the orange"
+    }
+    for (const auto& [b_end, c_begin] : splits) {
+      const auto first = ResolveSlot(s, b_end, false);
+      if (!first) continue;
+      for (std::size_t end : SlotEnds(c_begin)) {
+        const auto second = ResolveSlot(c_begin, end, false);
+        if (!second) continue;
+        try {
+          Attach(BuildBetween(*first, *second, begin, end), end, out);
+        } catch (const PhraseError&) {
+          Fail(end, std::current_exception());
+        }
+      }
+    }
+    for (std::size_t end : SlotEnds(s)) {
+      const auto group = ResolveSlot(s, end, false);
+      if (!group) continue;
+      if (group->kind != Target::Kind::kObjects || group->ids.size() != 2) {
+        Fail(end, std::make_exception_ptr(PhraseError(
+                      Quoted(Quote(begin, end)) + ": between needs two references, but " +
+                      Quoted(group->phrase) + " names " + Names(*group) +
+                      " — say e.g. \"between the apple and the orange\"")));
+        continue;
+      }
+      Clause clause;
+      clause.begin = begin;
+      clause.end = end;
+      clause.items.push_back(RelationItem(Relation::kBetween, group->ids, Frame::kRobot, false));
+      Attach(std::move(clause), end, out);
+    }
+  }
+
+  void AddForms(std::size_t s, const std::optional<Quantity>& q, std::size_t begin,
+                std::vector<Alternative>& out) {
+    struct Hit {
+      const RelationForm* form;
+      std::size_t end;
+    };
+    std::vector<Hit> hits;
+    for (const RelationForm& form : RelationForms()) {
+      if (const auto end = form.pattern.Match(tokens_, s)) hits.push_back({&form, *end});
+    }
+    std::stable_sort(hits.begin(), hits.end(),
+                     [](const Hit& a, const Hit& b) { return a.end > b.end; });
+    for (const Hit& hit : hits) {
+      const RelationForm& form = *hit.form;
+      auto build = [&](const Target* target, std::size_t end) {
+        try {
+          Attach(Build(form.prep, target, form.owner, q, begin, end), end, out);
+        } catch (const PhraseError&) {
+          Fail(end, std::current_exception());
+        }
+      };
+      if (q && !TakesDistance(form.prep)) {
+        Fail(hit.end,
+             std::make_exception_ptr(PhraseError(Quoted(Quote(q->begin, q->end)) +
+                                                 " does not apply to " + Quoted(Quote(s, hit.end)) +
+                                                 ": distances go with directions and nearness, "
+                                                 "e.g. \"10 cm to the left of the plate\"")));
+        continue;
+      }
+      const bool has_slot = hit.end < tokens_.size() && !IsSoftBoundary(hit.end);
+      switch (form.mode) {
+        case RefMode::kNone:
+          if (Is(hit.end, {"of"})) break;  // "to the left" of something: the longer form reads it
+          build(nullptr, hit.end);
+          break;
+        case RefMode::kOptional:
+        case RefMode::kRequired: {
+          if (form.mode == RefMode::kOptional && !has_slot) {
+            build(nullptr, hit.end);
+            break;
+          }
+          if (form.prep == Prep::kBetween) {
+            AddBetween(hit.end, begin, out);
+            break;
+          }
+          const std::vector<std::size_t> ends = SlotEnds(hit.end);
+          if (ends.empty() && HardEnd(hit.end) > hit.end) {
+            Fail(hit.end,
+                 std::make_exception_ptr(PhraseError(
+                     Quoted(Quote(begin, HardEnd(hit.end))) + ": the reference is longer than " +
+                     std::to_string(kMaxReferenceWords) + " words")));
+          } else if (ends.empty()) {
+            Fail(hit.end, std::make_exception_ptr(PhraseError(
+                              Quoted(Quote(begin, hit.end)) + " needs an object — e.g. " +
+                              Quoted(Quote(s, hit.end) + " the plate"))));
+          }
+          for (std::size_t end : ends) {
+            const auto target = ResolveSlot(hit.end, end, true);
+            if (target) build(&*target, end);
+          }
+          break;
+        }
+      }
+    }
+  }
+
+  // "10 cm to the left of the plate", "within 20 cm of the bowl", "at least 40 cm away from X",
+  // and a distance on its own ("by 10 cm", "10 cm away").
+  void AddQuantity(std::size_t s, std::size_t begin, std::vector<Alternative>& out) {
+    const auto q = ParseQuantity(s);
+    if (!q) return;
+    std::size_t t = q->end;
+    if (Is(t, {"away", "off", "out"})) ++t;
+    if (Is(t, {"from", "of"})) {
+      for (std::size_t end : SlotEnds(t + 1)) {
+        const auto target = ResolveSlot(t + 1, end, true);
+        if (!target) continue;
+        try {
+          const std::string said = Quote(begin, end);
+          if (target->kind != Target::Kind::kObjects) {
+            throw PhraseError(
+                Quoted(said) +
+                ": distances are measured from objects — e.g. \"10 cm from the plate\"");
+          }
+          Constraint far;
+          far.relation = Relation::kFarFrom;
+          const bool is_far = q->bound == Bound::kAtLeast ||
+                              (q->bound == Bound::kExact && q->metres >= LimitsOf(far).min_gap);
+          Clause clause;
+          clause.begin = begin;
+          clause.end = end;
+          Item item = RelationItem(is_far ? Relation::kFarFrom : Relation::kNear, target->ids,
+                                   Frame::kRobot, false);
+          item.takes_distance = true;
+          ApplyDistance(item, *q, said);
+          clause.items.push_back(std::move(item));
+          Attach(std::move(clause), end, out);
+        } catch (const PhraseError&) {
+          Fail(end, std::current_exception());
+        }
+      }
+    }
+    AddForms(t, q, begin, out);
+    std::size_t u = t;
+    if (Is(u, {"apart"})) ++u;
+    if (u >= tokens_.size() || IsSoftBoundary(u)) {
+      Clause clause;
+      clause.begin = begin;
+      clause.end = u;
+      clause.distance = q;
+      clause.standalone = true;
+      out.push_back({std::move(clause), u});
+    }
+  }
+
+  void AddCompoundRegion(std::size_t s, std::size_t begin, std::vector<Alternative>& out) {
+    const auto region = MatchCompoundRegion(s);
+    if (!region) return;
+    if (region->regions.empty()) {
+      Fail(region->end, std::make_exception_ptr(
+                            PhraseError(Quoted(Quote(begin, region->end)) +
+                                        ": which corner? — try \"in the front left corner\"")));
+      return;
+    }
+    auto make = [&](std::size_t end) {
+      Clause clause;
+      clause.begin = begin;
+      clause.end = end;
+      for (Region r : region->regions) {
+        clause.items.push_back(
+            RegionItem(r, region->owner.value_or(Frame::kRobot), !region->owner));
+      }
+      return clause;
+    };
+    if (!Is(region->end, {"of"})) {
+      Attach(make(region->end), region->end, out);
+      return;
+    }
+    for (std::size_t end : SlotEnds(region->end + 1)) {
+      const auto target = ResolveSlot(region->end + 1, end, false);
+      if (!target) continue;
+      if (target->kind != Target::Kind::kTable) {
+        Fail(end, std::make_exception_ptr(PhraseError(
+                      Quoted(Quote(begin, end)) +
+                      ": corners are parts of the table — try e.g. \"to the left of " +
+                      target->phrase + "\" and \"in front of " + target->phrase + "\"")));
+        continue;
+      }
+      Attach(make(end), end, out);
+    }
+  }
+
+  std::vector<Alternative> ClauseAlternatives(std::size_t p) {
+    std::vector<Alternative> out;
+    for (std::size_t s : ModifierStarts(p)) {
+      AddQuantity(s, p, out);
+      AddCompoundRegion(s, p, out);
+      AddForms(s, std::nullopt, p, out);
+      for (auto& [vp, end] : Viewpoints(s, true)) {
+        Clause clause;
+        clause.begin = p;
+        clause.end = end;
+        clause.viewpoint = vp;
+        clause.standalone = true;
+        out.push_back({std::move(clause), end});
+      }
+    }
+    return out;
+  }
+
+  PhraseError CouldNotUnderstand(std::size_t p) {
+    std::size_t e = p + 1;
+    while (e < tokens_.size() && !IsSoftBoundary(e)) ++e;
+    const std::string part = Quote(p, e);
+    std::string message = "could not understand " + Quoted(part);
+    bool names_object = false;
+    try {
+      scene::ResolveOptions options;
+      options.exclude = {object_};
+      options.catalog = &catalog_;
+      names_object = !scene::ResolveReference(scene_, part, options).ids.empty();
+    } catch (const ReferenceError& error) {
+      names_object = error.kind() == ReferenceError::Kind::kAmbiguous;
+    }
+    if (ParseNumber(p) && !ParseQuantity(p)) {
+      message +=
+          ": a distance needs a unit (cm, mm, m or inches), e.g. \"10 cm to the left of the "
+          "plate\"";
+    } else if (names_object) {
+      message += ": it names an object but no place for " + object_ + " — try e.g. " +
+                 Quoted("near " + part);
+    } else {
+      message += " — try a location such as " + Quoted(Example());
+    }
+    return PhraseError(message);
+  }
+
+  // The clauses from `p` to the end of the text, or nothing when they cannot be read.
+  std::optional<std::vector<Clause>> Rest(std::size_t p) {
+    p = SkipFillers(p);
+    if (p >= tokens_.size()) return std::vector<Clause>{};
+    if (const auto it = memo_.find(p); it != memo_.end()) return it->second;
+    memo_[p] = std::nullopt;
+    std::vector<Alternative> alternatives = ClauseAlternatives(p);
+    if (alternatives.empty()) Fail(p, std::make_exception_ptr(CouldNotUnderstand(p)));
+    for (Alternative& alternative : alternatives) {
+      if (alternative.next <= p) continue;
+      if (auto rest = Rest(alternative.next)) {
+        std::vector<Clause> clauses;
+        clauses.push_back(std::move(alternative.clause));
+        clauses.insert(clauses.end(), std::make_move_iterator(rest->begin()),
+                       std::make_move_iterator(rest->end()));
+        memo_[p] = clauses;
+        return clauses;
+      }
+    }
+    return std::nullopt;
+  }
+
+  void ApplyViewpoint(Item& item, const Viewpoint& vp, const std::string& said) const {
+    if (!item.frame_sensitive) return;
+    Constraint& c = item.constraint;
+    if (vp.frame != Frame::kObject) {
+      c.frame = vp.frame;
+      return;
+    }
+    if (item.bare_direction) {
+      if (vp.own) {
+        throw PhraseError(Quoted(vp.said) + " needs an object for " + Quoted(said) +
+                          " — e.g. \"to the left of the plate, in its own frame\"");
+      }
+      c = Constraint{};
+      c.relation = *item.bare_direction;
+      c.reference = {vp.object_id};
+      c.frame = Frame::kObject;
+      return;
+    }
+    if (!IsDirectional(c.relation)) {
+      throw PhraseError(Quoted(vp.said) +
+                        " turns directions about an object; it does not apply to " + Quoted(said) +
+                        " — e.g. \"to the left of the plate, relative to the plate\"");
+    }
+    if (c.reference.size() != 1) {
+      throw PhraseError(Quoted(vp.said) + ": an object's frame needs one reference, but " +
+                        Quoted(said) + " has " + std::to_string(c.reference.size()));
+    }
+    if (!vp.own && c.reference.front() != vp.object_id) {
+      throw PhraseError(Quoted(vp.said) + " uses the axes of " + vp.object_id + ", but " +
+                        Quoted(said) + " is relative to " + c.reference.front() +
+                        " — an object's frame is that of the reference itself");
+    }
+    c.frame = Frame::kObject;
+  }
+
+  ConstraintSet Finish(std::vector<Clause> clauses) const {
+    // A distance said on its own goes with the clause before it ("left of the plate, by 10 cm"),
+    // or else the one after it.
+    for (std::size_t i = 0; i < clauses.size(); ++i) {
+      if (!clauses[i].distance) continue;
+      Item* target = nullptr;
+      std::size_t owner = 0;
+      auto find = [&](std::size_t j) {
+        for (Item& item : clauses[j].items) {
+          if (!target && item.takes_distance && !item.has_distance) {
+            target = &item;
+            owner = j;
+          }
+        }
+      };
+      for (std::size_t j = i; j-- > 0 && !target;) find(j);
+      for (std::size_t j = i + 1; j < clauses.size() && !target; ++j) find(j);
+      const Quantity& q = *clauses[i].distance;
+      if (!target) {
+        throw PhraseError(
+            Quoted(Quote(q.begin, q.end)) +
+            " needs an object to measure from — e.g. \"10 cm to the left of the plate\"");
+      }
+      ApplyDistance(*target, q, Quote(clauses[owner].begin, clauses[owner].end));
+    }
+    // Viewpoints: one said on its own covers the phrase; one said with a clause covers that clause,
+    // and the whole phrase when it is the only one.
+    std::optional<Viewpoint> phrase_viewpoint;
+    std::optional<Viewpoint> shared;
+    bool agree = true;
+    for (const Clause& clause : clauses) {
+      if (!clause.viewpoint) continue;
+      std::optional<Viewpoint>& slot = clause.standalone ? phrase_viewpoint : shared;
+      if (slot && !slot->SameAs(*clause.viewpoint)) {
+        if (clause.standalone) {
+          throw PhraseError("conflicting viewpoints: " + Quoted(slot->said) + " and " +
+                            Quoted(clause.viewpoint->said));
+        }
+        agree = false;
+      }
+      slot = clause.viewpoint;
+    }
+    const std::optional<Viewpoint> fallback =
+        phrase_viewpoint ? phrase_viewpoint : (agree ? shared : std::nullopt);
+    for (Clause& clause : clauses) {
+      const std::optional<Viewpoint>& vp =
+          (!clause.standalone && clause.viewpoint) ? clause.viewpoint : fallback;
+      if (!vp) continue;
+      for (Item& item : clause.items) ApplyViewpoint(item, *vp, Quote(clause.begin, clause.end));
+    }
+    ConstraintSet set;
+    set.object = object_;
+    for (const Clause& clause : clauses) {
+      for (const Item& item : clause.items) {
+        if (std::find(set.constraints.begin(), set.constraints.end(), item.constraint) ==
+            set.constraints.end()) {
+          set.constraints.push_back(item.constraint);
+        }
+      }
+    }
+    // "anywhere" adds nothing to another constraint ("somewhere near the apple").
+    if (set.constraints.size() > 1) {
+      std::erase_if(set.constraints, [](const Constraint& c) {
+        return c.relation == Relation::kInRegion && c.region == Region::kAnywhere;
+      });
+    }
+    if (set.constraints.empty()) {
+      throw PhraseError("no location in " + Quoted(std::string(text_)) +
+                        " — try a location such as " + Quoted(Example()));
+    }
+    ValidateConstraintSet(set, scene_);
+    return set;
+  }
+
+  std::string_view text_;
+  const scene::Scene& scene_;
+  std::string object_;
+  const scene::Catalog& catalog_;
+  std::vector<Token> tokens_;
+  std::optional<scene::Object> placed_;
+  std::vector<signed char> starts_clause_;  // StartsClause, once computed
+  // ResolveReference by phrase: a match, or the error it threw.
+  std::map<std::string, std::pair<scene::ReferenceMatch, std::exception_ptr>, std::less<>>
+      resolved_;
+  std::map<std::size_t, std::optional<std::vector<Clause>>> memo_;
+  std::exception_ptr best_error_;
+  std::size_t best_position_ = 0;
+};
+
+}  // namespace
+
+ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene,
+                                   std::string_view object, const PhraseOptions& options) {
+  PhraseParser parser(text, scene, object, options);
+  return parser.Parse();
+}
+
+}  // namespace placewise::constraints

@@ -1,0 +1,224 @@
+// The `placewise` binary as a user meets it: commands, flags, JSON fields and exit codes of
+// ../DESIGN.md's CLI contract.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "scene/scene_io.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+  nlohmann::json json() const { return nlohmann::json::parse(out); }
+};
+
+std::string Quote(const std::string& arg) {
+  std::string out = "'";
+  for (char c : arg) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("placewise_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+    Write("scene.json", R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "029_plate", "position": [0.05, 0.0, 0.0]},
+                  {"id": "011_banana", "position": [-0.2, -0.15, 0.0], "yaw": 0.3},
+                  {"id": "apple_1", "class": "013_apple", "position": [0.3, 0.2, 0.0]},
+                  {"id": "apple_2", "class": "013_apple", "position": [0.3, -0.2, 0.0]}], "held": null})");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string Write(const std::string& name, const std::string& text) const {
+    std::ofstream(Path(name)) << text;
+    return Path(name);
+  }
+
+  RunResult Exec(const std::vector<std::string>& args) const {
+    std::string command = Quote(PLACEWISE_BINARY);
+    for (const std::string& arg : args) command += " " + Quote(arg);
+    const std::string err_path = Path("stderr.txt");
+    command += " 2>" + Quote(err_path);
+    RunResult run;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (!pipe) return run;
+    char buffer[4096];
+    while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) run.out.append(buffer, n);
+    const int status = ::pclose(pipe);
+    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream err(err_path);
+    std::stringstream text;
+    text << err.rdbuf();
+    run.err = text.str();
+    return run;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, PlaceWhereAnswersWithTheContractFields) {
+  const RunResult run = Exec({"place", "--scene", Path("scene.json"), "--object", "025_mug",
+                              "--where", "to the left of the plate", "--json"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json d = run.json();
+  for (const char* key : {"object", "position", "yaw", "constraints", "clearance", "solve_ms"}) {
+    EXPECT_TRUE(d.contains(key)) << key;
+  }
+  EXPECT_EQ(d["object"], "025_mug");
+  ASSERT_EQ(d["position"].size(), 3u);
+  EXPECT_GT(d["position"][1].get<double>(), 0.13);  // left of the plate = +y
+  ASSERT_EQ(d["constraints"].size(), 1u);
+  EXPECT_EQ(d["constraints"][0]["relation"], "left_of");
+  EXPECT_EQ(d["constraints"][0]["reference"], "029_plate");
+  EXPECT_TRUE(d["constraints"][0]["holds"].get<bool>());
+  EXPECT_GT(d["constraints"][0]["margin"].get<double>(), 0.0);
+  EXPECT_GE(d["clearance"].get<double>(), 0.01);
+}
+
+TEST_F(Cli, PlaceConstraintsFileAndTheSameAnswerTwice) {
+  const std::string constraints = Write(
+      "c.json",
+      R"({"object": "025_mug", "constraints": [{"relation": "behind", "reference": "029_plate"}]})");
+  const std::vector<std::string> args = {"place",   "--scene",       Path("scene.json"), "--object",
+                                         "025_mug", "--constraints", constraints,        "--json"};
+  const RunResult first = Exec(args);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_GT(first.json()["position"][0].get<double>(), 0.18);  // behind = +x beyond the plate
+  const RunResult second = Exec(args);
+  EXPECT_EQ(first.json()["position"], second.json()["position"]);
+  EXPECT_EQ(first.json()["yaw"], second.json()["yaw"]);
+}
+
+TEST_F(Cli, HumanOutputSaysWhatHolds) {
+  const RunResult run = Exec(
+      {"place", "--scene", Path("scene.json"), "--object", "mug", "--where", "next to the banana"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("025_mug placed at"));
+  EXPECT_THAT(run.out, HasSubstr("holds next to 011_banana"));
+}
+
+TEST_F(Cli, UnknownReferenceIsBadInputWithAnErrorObject) {
+  const RunResult run = Exec({"place", "--scene", Path("scene.json"), "--object", "011_banana",
+                              "--where", "on top of the pineapple", "--json"});
+  EXPECT_EQ(run.exit_code, 2);
+  const nlohmann::json d = run.json();
+  EXPECT_EQ(d["error"]["code"], "unknown_reference");
+  EXPECT_THAT(d["error"]["message"].get<std::string>(), HasSubstr("not in the scene"));
+  EXPECT_THAT(run.err, HasSubstr("pineapple"));
+}
+
+TEST_F(Cli, AmbiguousReferenceListsTheCandidates) {
+  const RunResult run = Exec({"place", "--scene", Path("scene.json"), "--object", "025_mug",
+                              "--where", "next to the apple", "--json"});
+  EXPECT_EQ(run.exit_code, 2);
+  const nlohmann::json d = run.json();
+  EXPECT_EQ(d["error"]["code"], "ambiguous_reference");
+  EXPECT_EQ(d["candidates"], nlohmann::json::array({"apple_1", "apple_2"}));
+}
+
+TEST_F(Cli, InfeasibleIsExitThreeWithTheReason) {
+  const RunResult run = Exec({"place", "--scene", Path("scene.json"), "--object", "025_mug",
+                              "--where", "on top of the banana", "--json"});
+  EXPECT_EQ(run.exit_code, 3);
+  const nlohmann::json d = run.json();
+  EXPECT_EQ(d["error"]["code"], "infeasible");
+  EXPECT_THAT(d["error"]["message"].get<std::string>(), HasSubstr("011_banana is not a support"));
+  EXPECT_EQ(d["blocking"], nlohmann::json::array({0}));
+}
+
+TEST_F(Cli, BadSceneFilesAreExitTwoNamingTheField) {
+  const std::string bad =
+      Write("bad.json", R"({"version": 1, "table": {"size": [0.9, -1]}, "objects": []})");
+  const RunResult run =
+      Exec({"place", "--scene", bad, "--object", "025_mug", "--where", "anywhere", "--json"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(run.json()["error"]["field"], "table.size[1]");
+  const RunResult missing =
+      Exec({"place", "--scene", Path("nope.json"), "--object", "025_mug", "--where", "anywhere"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("nope.json"));
+  const RunResult object = Exec(
+      {"place", "--scene", Path("scene.json"), "--object", "pineapple", "--where", "anywhere"});
+  EXPECT_EQ(object.exit_code, 2);
+  EXPECT_THAT(object.err, HasSubstr("unknown object 'pineapple'"));
+}
+
+TEST_F(Cli, UsageErrorsAreExitOne) {
+  EXPECT_EQ(Exec({}).exit_code, 1);
+  EXPECT_EQ(Exec({"place", "--object", "025_mug", "--where", "anywhere"}).exit_code, 1);
+  EXPECT_EQ(Exec({"place", "--scene", Path("scene.json"), "--object", "025_mug"}).exit_code, 1);
+  EXPECT_EQ(Exec({"place", "--scene", Path("scene.json"), "--object", "025_mug", "--where",
+                  "anywhere", "--constraints", Path("c.json")})
+                .exit_code,
+            1);
+  EXPECT_EQ(Exec({"levitate"}).exit_code, 1);
+}
+
+TEST_F(Cli, OutSceneHoldsThePlacedObject) {
+  const RunResult run = Exec({"place", "--scene", Path("scene.json"), "--object", "017_orange",
+                              "--where", "on the plate", "--out-scene", Path("after.json")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const placewise::scene::Scene after = placewise::scene::ReadSceneFile(Path("after.json"));
+  const placewise::scene::Object* orange = after.Find("017_orange");
+  ASSERT_NE(orange, nullptr);
+  EXPECT_EQ(after.RestingOn(*orange).id, "029_plate");
+}
+
+TEST_F(Cli, RenderWritesAPng) {
+  const RunResult placed =
+      Exec({"place", "--scene", Path("scene.json"), "--object", "025_mug", "--where",
+            "behind the plate", "--json", "--render", Path("place.png")});
+  ASSERT_EQ(placed.exit_code, 0) << placed.err;
+  Write("result.json", placed.out);
+  const RunResult render =
+      Exec({"render", Path("scene.json"), "--result", Path("result.json"), "-o", Path("out.png")});
+  ASSERT_EQ(render.exit_code, 0) << render.err;
+  for (const char* name : {"place.png", "out.png"}) {
+    std::ifstream png(Path(name), std::ios::binary);
+    char signature[8] = {};
+    png.read(signature, 8);
+    EXPECT_EQ(std::string(signature + 1, 3), "PNG") << name;
+  }
+  EXPECT_EQ(Exec({"render", Path("scene.json"), "-o", Path("missing_dir/x.png")}).exit_code, 2);
+}
+
+TEST_F(Cli, SceneCheckReportsOkOrTheField) {
+  const RunResult ok = Exec({"scene", "check", Path("scene.json"), "--json"});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_TRUE(ok.json()["ok"].get<bool>());
+  EXPECT_EQ(ok.json()["objects"].size(), 4u);
+  const std::string bad = Write("dup.json", R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "a", "class": "013_apple", "position": [0, 0, 0]},
+                  {"id": "a", "class": "013_apple", "position": [0.2, 0, 0]}]})");
+  const RunResult dup = Exec({"scene", "check", bad});
+  EXPECT_EQ(dup.exit_code, 2);
+  EXPECT_THAT(dup.err, HasSubstr("objects[1].id"));
+  EXPECT_THAT(dup.err, HasSubstr("duplicate id"));
+}
+
+}  // namespace

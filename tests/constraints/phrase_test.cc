@@ -1,0 +1,574 @@
+#include "constraints/phrase.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "constraints/constraint.h"
+#include "scene/resolve.h"
+#include "scene/scene_io.h"
+
+namespace placewise::constraints {
+
+// Readable failures: "to the left of 029_plate (from the user's side) frame=user gap=0.1".
+void PrintTo(const Constraint& c, std::ostream* os) {
+  *os << Describe(c) << " frame=" << FrameName(c.frame);
+  if (c.thresholds.gap) *os << " gap=" << *c.thresholds.gap;
+  if (c.thresholds.min_gap) *os << " min_gap=" << *c.thresholds.min_gap;
+  if (c.thresholds.max_gap) *os << " max_gap=" << *c.thresholds.max_gap;
+}
+
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::UnorderedElementsAre;
+
+// Plate in the middle, bowl back left, banana front left, apple back right, orange front right,
+// cracker box at the back, a custom box in front; the mug is held.
+//   x: back = +x, front = −x;  y: left = +y, right = −y (robot's view).
+const scene::Scene& Breakfast() {
+  static const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [0.9, 0.6]},
+    "objects": [
+      {"id": "029_plate", "position": [0.0, 0.0, 0.0]},
+      {"id": "024_bowl", "position": [0.28, 0.17, 0.0]},
+      {"id": "011_banana", "position": [-0.3, 0.18, 0.0]},
+      {"id": "013_apple", "position": [0.3, -0.2, 0.0]},
+      {"id": "017_orange", "position": [-0.3, -0.2, 0.0]},
+      {"id": "003_cracker_box", "position": [0.38, -0.02, 0.0]},
+      {"id": "box_a", "class": "custom", "shape": {"box": [0.1, 0.1, 0.05]}, "position": [-0.1, -0.22, 0]}
+    ],
+    "held": {"id": "025_mug"}})");
+  return scene;
+}
+
+// Two apples (ambiguous), a lemon and a banana (both yellow), the mug on the table.
+const scene::Scene& TwoApples() {
+  static const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [0.9, 0.6]},
+    "objects": [
+      {"id": "029_plate", "position": [0.0, 0.0, 0.0]},
+      {"id": "013_apple", "position": [0.3, -0.2, 0.0]},
+      {"id": "apple_2", "class": "013_apple", "position": [0.3, 0.2, 0.0]},
+      {"id": "014_lemon", "position": [-0.3, 0.2, 0.0]},
+      {"id": "011_banana", "position": [-0.3, -0.15, 0.0]},
+      {"id": "025_mug", "position": [0.0, 0.22, 0.0]}
+    ],
+    "held": null})");
+  return scene;
+}
+
+ConstraintSet Parse(std::string_view text, std::string_view object = "025_mug",
+                    const scene::Scene& scene = Breakfast()) {
+  return ParsePlacementPhrase(text, scene, object);
+}
+
+// The phrase's one constraint; fails the test when there are more or none.
+Constraint One(std::string_view text, std::string_view object = "025_mug",
+               const scene::Scene& scene = Breakfast()) {
+  const ConstraintSet set = Parse(text, object, scene);
+  EXPECT_EQ(set.constraints.size(), 1u) << text;
+  return set.constraints.empty() ? Constraint{} : set.constraints.front();
+}
+
+Constraint Relates(Relation relation, std::vector<std::string> reference,
+                   Frame frame = Frame::kRobot) {
+  Constraint c;
+  c.relation = relation;
+  c.reference = std::move(reference);
+  c.frame = frame;
+  return c;
+}
+
+Constraint InRegion(Region region, Frame frame = Frame::kRobot) {
+  Constraint c;
+  c.relation = Relation::kInRegion;
+  c.region = region;
+  c.frame = frame;
+  return c;
+}
+
+std::string TestName(const std::string& text, std::size_t index) {
+  std::string name;
+  for (char c : text) name.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
+  return name + "_" + std::to_string(index);
+}
+
+struct FormCase {
+  std::string text;
+  Constraint expected;
+};
+
+void PrintTo(const FormCase& c, std::ostream* os) { *os << '"' << c.text << '"'; }
+
+class PhraseForms : public ::testing::TestWithParam<FormCase> {};
+
+TEST_P(PhraseForms, ReadsTheRelationAndItsReference) {
+  const FormCase& c = GetParam();
+  const ConstraintSet set = Parse(c.text);
+  EXPECT_EQ(set.object, "025_mug");
+  EXPECT_THAT(set.constraints, ElementsAre(c.expected)) << Describe(set.constraints.at(0));
+}
+
+const std::vector<std::string> kPlate = {"029_plate"};
+const std::vector<std::string> kBowl = {"024_bowl"};
+
+INSTANTIATE_TEST_SUITE_P(
+    Directions, PhraseForms,
+    ::testing::Values(
+        FormCase{"to the left of the plate", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"on the left side of the plate", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"left of the plate", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"on the left of the plate", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"on the left-hand side of the plate", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"to the right of the plate", Relates(Relation::kRightOf, kPlate)},
+        FormCase{"on the right side of the plate", Relates(Relation::kRightOf, kPlate)},
+        FormCase{"right of the plate", Relates(Relation::kRightOf, kPlate)},
+        FormCase{"on the right of the plate", Relates(Relation::kRightOf, kPlate)},
+        FormCase{"in front of the plate", Relates(Relation::kInFrontOf, kPlate)},
+        FormCase{"at the front of the plate", Relates(Relation::kInFrontOf, kPlate)},
+        FormCase{"behind the plate", Relates(Relation::kBehind, kPlate)},
+        FormCase{"in back of the plate", Relates(Relation::kBehind, kPlate)},
+        FormCase{"at the back of the plate", Relates(Relation::kBehind, kPlate)}),
+    [](const auto& info) { return TestName(info.param.text, info.index); });
+
+INSTANTIATE_TEST_SUITE_P(
+    SupportAndContainment, PhraseForms,
+    ::testing::Values(FormCase{"on the plate", Relates(Relation::kOnTopOf, kPlate)},
+                      FormCase{"onto the plate", Relates(Relation::kOnTopOf, kPlate)},
+                      FormCase{"on top of the plate", Relates(Relation::kOnTopOf, kPlate)},
+                      FormCase{"atop the plate", Relates(Relation::kOnTopOf, kPlate)},
+                      FormCase{"in the bowl", Relates(Relation::kInside, kBowl)},
+                      FormCase{"into the bowl", Relates(Relation::kInside, kBowl)},
+                      FormCase{"inside the bowl", Relates(Relation::kInside, kBowl)},
+                      FormCase{"inside of the bowl", Relates(Relation::kInside, kBowl)},
+                      FormCase{"within the bowl", Relates(Relation::kInside, kBowl)}),
+    [](const auto& info) { return TestName(info.param.text, info.index); });
+
+INSTANTIATE_TEST_SUITE_P(
+    Proximity, PhraseForms,
+    ::testing::Values(FormCase{"beside the plate", Relates(Relation::kNextTo, kPlate)},
+                      FormCase{"next to the plate", Relates(Relation::kNextTo, kPlate)},
+                      FormCase{"by the plate", Relates(Relation::kNextTo, kPlate)},
+                      FormCase{"alongside the plate", Relates(Relation::kNextTo, kPlate)},
+                      FormCase{"close to the plate", Relates(Relation::kNear, kPlate)},
+                      FormCase{"near the plate", Relates(Relation::kNear, kPlate)},
+                      FormCase{"nearby the plate", Relates(Relation::kNear, kPlate)},
+                      FormCase{"not far from the plate", Relates(Relation::kNear, kPlate)},
+                      FormCase{"far from the plate", Relates(Relation::kFarFrom, kPlate)},
+                      FormCase{"away from the plate", Relates(Relation::kFarFrom, kPlate)},
+                      FormCase{"far away from the plate", Relates(Relation::kFarFrom, kPlate)}),
+    [](const auto& info) { return TestName(info.param.text, info.index); });
+
+INSTANTIATE_TEST_SUITE_P(
+    TableRegions, PhraseForms,
+    ::testing::Values(FormCase{"in the middle of the table", InRegion(Region::kCenter)},
+                      FormCase{"in the centre of the table", InRegion(Region::kCenter)},
+                      FormCase{"in the center of the table", InRegion(Region::kCenter)},
+                      FormCase{"in the middle", InRegion(Region::kCenter)},
+                      FormCase{"on the left side of the table", InRegion(Region::kLeftSide)},
+                      FormCase{"on the right side of the table", InRegion(Region::kRightSide)},
+                      FormCase{"at the front of the table", InRegion(Region::kFrontSide)},
+                      FormCase{"at the back of the table", InRegion(Region::kBackSide)},
+                      FormCase{"on the left", InRegion(Region::kLeftSide)},
+                      FormCase{"anywhere", InRegion(Region::kAnywhere)},
+                      FormCase{"somewhere", InRegion(Region::kAnywhere)},
+                      FormCase{"on the table", InRegion(Region::kAnywhere)}),
+    [](const auto& info) { return TestName(info.param.text, info.index); });
+
+// Words that do not change the constraint.
+INSTANTIATE_TEST_SUITE_P(
+    IgnoredModifiers, PhraseForms,
+    ::testing::Values(
+        FormCase{"right next to the plate", Relates(Relation::kNextTo, kPlate)},
+        FormCase{"directly behind the plate", Relates(Relation::kBehind, kPlate)},
+        FormCase{"just in front of the plate", Relates(Relation::kInFrontOf, kPlate)},
+        FormCase{"slightly to the left of the plate", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"a bit to the right of the plate", Relates(Relation::kRightOf, kPlate)},
+        FormCase{"somewhere near the plate", Relates(Relation::kNear, kPlate)}),
+    [](const auto& info) { return TestName(info.param.text, info.index); });
+
+INSTANTIATE_TEST_SUITE_P(
+    Tolerance, PhraseForms,
+    ::testing::Values(
+        FormCase{"LEFT OF THE PLATE", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"  left of the plate.  ", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"it left of the plate", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"Put it to the left of the plate!", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"place it next to the 'bowl'", Relates(Relation::kNextTo, kBowl)},
+        FormCase{"Please, \"in the bowl\".", Relates(Relation::kInside, kBowl)},
+        FormCase{"please put it in front of the plate, thanks",
+                 Relates(Relation::kInFrontOf, kPlate)},
+        FormCase{"the mug to the left of the plate", Relates(Relation::kLeftOf, kPlate)},
+        FormCase{"put the red cup behind the plate", Relates(Relation::kBehind, kPlate)},
+        FormCase{"next to 029_plate", Relates(Relation::kNextTo, kPlate)},
+        FormCase{"next to the dinner plate", Relates(Relation::kNextTo, kPlate)}),
+    [](const auto& info) { return TestName(info.param.text, info.index); });
+
+TEST(PhraseGrammar, BetweenTwoReferencesKeepsTheirOrder) {
+  EXPECT_EQ(One("between the banana and the orange"),
+            Relates(Relation::kBetween, {"011_banana", "017_orange"}));
+  EXPECT_EQ(One("in between the orange and the banana"),
+            Relates(Relation::kBetween, {"017_orange", "011_banana"}));
+}
+
+TEST(PhraseGrammar, BetweenConsumesItsAndButNotTheNextClause) {
+  const ConstraintSet set = Parse("between the banana and the orange and near the plate");
+  EXPECT_THAT(set.constraints,
+              ElementsAre(Relates(Relation::kBetween, {"011_banana", "017_orange"}),
+                          Relates(Relation::kNear, kPlate)));
+}
+
+TEST(PhraseGrammar, BetweenAGroupOfExactlyTwo) {
+  // Placing the apple leaves two fruits.
+  EXPECT_EQ(One("between the fruits", "013_apple"),
+            Relates(Relation::kBetween, {"011_banana", "017_orange"}));
+  EXPECT_EQ(One("between the dishes"), Relates(Relation::kBetween, {"029_plate", "024_bowl"}));
+}
+
+TEST(PhraseGrammar, BetweenNeedsTwoReferences) {
+  try {
+    Parse("between the fruits");  // three fruits
+    FAIL() << "expected a PhraseError";
+  } catch (const PhraseError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("between needs two references"));
+    EXPECT_THAT(e.what(), HasSubstr("011_banana"));
+  }
+  EXPECT_THROW(Parse("between the plate"), PhraseError);
+}
+
+TEST(PhraseGrammar, FrontLeftCornerIsTwoRegions) {
+  EXPECT_THAT(Parse("in the front left corner").constraints,
+              ElementsAre(InRegion(Region::kFrontSide), InRegion(Region::kLeftSide)));
+  EXPECT_THAT(Parse("at the back-right corner of the table").constraints,
+              ElementsAre(InRegion(Region::kBackSide), InRegion(Region::kRightSide)));
+  EXPECT_THROW(Parse("in the corner"), PhraseError);
+}
+
+TEST(PhraseGrammar, ClausesJoinedByAndOrCommas) {
+  const std::vector<Constraint> expected = {Relates(Relation::kLeftOf, kPlate),
+                                            Relates(Relation::kNear, {"013_apple"})};
+  EXPECT_EQ(Parse("left of the plate and near the apple").constraints, expected);
+  EXPECT_EQ(Parse("left of the plate, near the apple").constraints, expected);
+  EXPECT_EQ(Parse("left of the plate near the apple").constraints, expected);
+  EXPECT_THAT(
+      Parse("on the plate; behind the banana, and far from the orange").constraints,
+      ElementsAre(Relates(Relation::kOnTopOf, kPlate), Relates(Relation::kBehind, {"011_banana"}),
+                  Relates(Relation::kFarFrom, {"017_orange"})));
+}
+
+TEST(PhraseGrammar, AnywhereAddsNothingToAnotherConstraint) {
+  EXPECT_EQ(One("on the table, near the bowl"), Relates(Relation::kNear, kBowl));
+  EXPECT_EQ(One("put it down"), InRegion(Region::kAnywhere));
+}
+
+TEST(PhraseGrammar, OnAContainerMeansInsideAndInASupportMeansOnTop) {
+  EXPECT_EQ(One("on the bowl"), Relates(Relation::kInside, kBowl));
+  EXPECT_EQ(One("onto the bowl"), Relates(Relation::kInside, kBowl));
+  EXPECT_EQ(One("in the plate"), Relates(Relation::kOnTopOf, kPlate));
+  EXPECT_EQ(One("into the cracker box"), Relates(Relation::kOnTopOf, {"003_cracker_box"}));
+}
+
+TEST(PhraseGrammar, MiddleOfTheTableASupportOrAContainer) {
+  EXPECT_EQ(One("in the middle of the table"), InRegion(Region::kCenter));
+  EXPECT_EQ(One("in the middle of the plate"), Relates(Relation::kOnTopOf, kPlate));
+  EXPECT_EQ(One("in the centre of box_a"), Relates(Relation::kOnTopOf, {"box_a"}));
+  EXPECT_EQ(One("in the middle of the bowl"), Relates(Relation::kInside, kBowl));
+}
+
+TEST(PhraseGrammar, OnOrInAGroupIsAnError) {
+  try {
+    Parse("on the dishes");
+    FAIL() << "expected a PhraseError";
+  } catch (const PhraseError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("takes one object"));
+  }
+}
+
+TEST(PhraseGrammar, OutputIsAValidConstraintSet) {
+  const ConstraintSet set = Parse(
+      "10 cm to the left of the plate from my side, near the fruits and between the bowl and the "
+      "apple");
+  ASSERT_EQ(set.constraints.size(), 3u);
+  EXPECT_NO_THROW(ValidateConstraintSet(set, Breakfast()));
+  EXPECT_EQ(ParseConstraintSet(WriteConstraintSet(set), &Breakfast()), set);
+}
+
+TEST(PhraseReferences, IdNameSynonymAndColour) {
+  EXPECT_EQ(One("near 024_bowl"), Relates(Relation::kNear, kBowl));
+  EXPECT_EQ(One("near the banana"), Relates(Relation::kNear, {"011_banana"}));
+  EXPECT_EQ(One("near the salad bowl"), Relates(Relation::kNear, kBowl));
+  EXPECT_EQ(One("next to the yellow object"), Relates(Relation::kNextTo, {"011_banana"}));
+  EXPECT_EQ(One("behind the cup", "029_plate", TwoApples()),
+            Relates(Relation::kBehind, {"025_mug"}));
+}
+
+TEST(PhraseReferences, CategoriesAndOtherObjectsAreGroups) {
+  EXPECT_EQ(One("near the fruits"),
+            Relates(Relation::kNear, {"011_banana", "013_apple", "017_orange"}));
+  EXPECT_EQ(One("left of the dishes"), Relates(Relation::kLeftOf, {"029_plate", "024_bowl"}));
+  EXPECT_EQ(One("far from the yellow objects", "029_plate", TwoApples()),
+            Relates(Relation::kFarFrom, {"014_lemon", "011_banana"}));
+  EXPECT_EQ(One("near the other objects", "013_apple"),
+            Relates(Relation::kNear, {"029_plate", "024_bowl", "011_banana", "017_orange",
+                                      "003_cracker_box", "box_a"}));
+}
+
+TEST(PhraseReferences, AndJoinsReferencesIntoAGroup) {
+  EXPECT_EQ(One("next to the plate and the bowl"),
+            Relates(Relation::kNextTo, {"029_plate", "024_bowl"}));
+}
+
+TEST(PhraseReferences, AndBeforeARelationStartsAClause) {
+  // The resolver alone would read "left of the plate" as a plate ("left" selects, "of" is an
+  // article).
+  EXPECT_THAT(
+      Parse("behind the banana and left of the plate").constraints,
+      ElementsAre(Relates(Relation::kBehind, {"011_banana"}), Relates(Relation::kLeftOf, kPlate)));
+}
+
+TEST(PhraseReferences, LeadingMentionEndsBeforeTheFirstRelation) {
+  // With the apple placed, "left of the fruits" must not be taken for a mention of the apple.
+  try {
+    Parse("left of the fruits in its own frame", "013_apple");
+    FAIL() << "expected a PhraseError";
+  } catch (const PhraseError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("needs one reference"));
+  }
+  EXPECT_EQ(One("the apple near the plate", "013_apple"), Relates(Relation::kNear, kPlate));
+  EXPECT_EQ(One("put the apple down", "013_apple"), InRegion(Region::kAnywhere));
+}
+
+TEST(PhraseReferences, SelectorsAreLeftToTheResolver) {
+  EXPECT_EQ(One("near the leftmost apple", "029_plate", TwoApples()),
+            Relates(Relation::kNear, {"apple_2"}));
+  EXPECT_EQ(One("near the apple on the right", "029_plate", TwoApples()),
+            Relates(Relation::kNear, {"013_apple"}));
+  EXPECT_EQ(One("between the two apples", "029_plate", TwoApples()),
+            Relates(Relation::kBetween, {"013_apple", "apple_2"}));
+}
+
+TEST(PhraseReferences, ThePlacedObjectIsNeverAReference) {
+  EXPECT_EQ(One("near the fruits", "011_banana"),
+            Relates(Relation::kNear, {"013_apple", "017_orange"}));
+  const Constraint others = One("far from the other objects", "029_plate");
+  EXPECT_THAT(others.reference, ::testing::Not(::testing::Contains("029_plate")));
+  EXPECT_EQ(others.reference.size(), 6u);
+}
+
+TEST(PhraseReferences, AmbiguousReferenceListsBothCandidates) {
+  try {
+    Parse("near the apple", "029_plate", TwoApples());
+    FAIL() << "expected a ReferenceError";
+  } catch (const scene::ReferenceError& e) {
+    EXPECT_EQ(e.kind(), scene::ReferenceError::Kind::kAmbiguous);
+    EXPECT_THAT(e.candidates(), UnorderedElementsAre("013_apple", "apple_2"));
+  }
+  // Also when another clause follows.
+  EXPECT_THROW(Parse("left of the plate and near the apple", "025_mug", TwoApples()),
+               scene::ReferenceError);
+}
+
+TEST(PhraseReferences, UnknownReferenceIsNotInTheScene) {
+  for (const char* text : {"near the pineapple", "left of the plate and near the pineapple",
+                           "between the pineapple and the plate"}) {
+    try {
+      Parse(text);
+      FAIL() << "expected a ReferenceError for " << text;
+    } catch (const scene::ReferenceError& e) {
+      EXPECT_EQ(e.kind(), scene::ReferenceError::Kind::kUnknown) << text;
+      EXPECT_THAT(e.what(), HasSubstr("not in the scene")) << text;
+      EXPECT_THAT(e.phrase(), HasSubstr("pineapple")) << text;
+    }
+  }
+}
+
+TEST(PhraseViewpoint, RobotFrameByDefault) {
+  EXPECT_EQ(One("left of the plate").frame, Frame::kRobot);
+  EXPECT_EQ(One("to your left"), InRegion(Region::kLeftSide, Frame::kRobot));
+  for (const char* text :
+       {"left of the plate from your side", "left of the plate from your point of view",
+        "left of the plate from the robot's side", "from your perspective, left of the plate"}) {
+    EXPECT_EQ(One(text), Relates(Relation::kLeftOf, kPlate, Frame::kRobot)) << text;
+  }
+}
+
+TEST(PhraseViewpoint, UserFrame) {
+  EXPECT_EQ(One("on my left"), InRegion(Region::kLeftSide, Frame::kUser));
+  EXPECT_EQ(One("to my left"), InRegion(Region::kLeftSide, Frame::kUser));
+  for (const char* text :
+       {"left of the plate from my side", "left of the plate from my point of view",
+        "left of the plate from my perspective", "left of the plate, as I see it",
+        "from my side: left of the plate"}) {
+    EXPECT_EQ(One(text), Relates(Relation::kLeftOf, kPlate, Frame::kUser)) << text;
+  }
+}
+
+TEST(PhraseViewpoint, ObjectFrameNeedsItsOwnSingleReference) {
+  for (const char* text :
+       {"behind the plate relative to the plate", "behind the plate in the plate's frame",
+        "behind the plate in its own frame", "behind relative to the plate"}) {
+    EXPECT_EQ(One(text), Relates(Relation::kBehind, kPlate, Frame::kObject)) << text;
+  }
+  EXPECT_THROW(Parse("left of the dishes in its own frame"), PhraseError);
+  EXPECT_THROW(Parse("left of the plate relative to the bowl"), PhraseError);
+}
+
+TEST(PhraseViewpoint, PeopleAsReferencesAreTheirSidesOfTheTable) {
+  EXPECT_EQ(One("in front of me"), InRegion(Region::kFrontSide, Frame::kUser));
+  EXPECT_EQ(One("in front of you"), InRegion(Region::kFrontSide, Frame::kRobot));
+  EXPECT_EQ(One("on my side of the table"), InRegion(Region::kFrontSide, Frame::kUser));
+  EXPECT_THROW(Parse("behind me"), PhraseError);
+}
+
+TEST(PhraseViewpoint, AppliesToDirectionsAndSideRegionsOfThePhrase) {
+  const ConstraintSet set = Parse(
+      "from my point of view, left of the plate, behind the banana, near the bowl and in the front "
+      "left corner");
+  EXPECT_THAT(set.constraints, ElementsAre(Relates(Relation::kLeftOf, kPlate, Frame::kUser),
+                                           Relates(Relation::kBehind, {"011_banana"}, Frame::kUser),
+                                           Relates(Relation::kNear, kBowl, Frame::kRobot),
+                                           InRegion(Region::kFrontSide, Frame::kUser),
+                                           InRegion(Region::kLeftSide, Frame::kUser)));
+  EXPECT_EQ(One("in the middle of the table from my side"),
+            InRegion(Region::kCenter, Frame::kRobot));
+}
+
+TEST(PhraseViewpoint, EachClauseMayHaveItsOwn) {
+  EXPECT_THAT(
+      Parse("left of the plate from my side and behind the bowl from your side").constraints,
+      ElementsAre(Relates(Relation::kLeftOf, kPlate, Frame::kUser),
+                  Relates(Relation::kBehind, kBowl, Frame::kRobot)));
+  EXPECT_THROW(Parse("from my side, left of the plate, from your side"), PhraseError);
+}
+
+void ExpectThresholds(const Constraint& c, std::optional<double> gap, std::optional<double> min_gap,
+                      std::optional<double> max_gap) {
+  const Thresholds& t = c.thresholds;
+  ASSERT_EQ(t.gap.has_value(), gap.has_value());
+  ASSERT_EQ(t.min_gap.has_value(), min_gap.has_value());
+  ASSERT_EQ(t.max_gap.has_value(), max_gap.has_value());
+  if (gap) {
+    EXPECT_DOUBLE_EQ(*t.gap, *gap);
+  }
+  if (min_gap) {
+    EXPECT_DOUBLE_EQ(*t.min_gap, *min_gap);
+  }
+  if (max_gap) {
+    EXPECT_DOUBLE_EQ(*t.max_gap, *max_gap);
+  }
+}
+
+TEST(PhraseDistance, ExactDistanceIsThePreferredGap) {
+  const Constraint left = One("10 cm to the left of the plate");
+  EXPECT_EQ(left.relation, Relation::kLeftOf);
+  ExpectThresholds(left, 0.10, std::nullopt, std::nullopt);
+  // Beyond the relation's default largest gap (0.25 m) the limit moves with it.
+  ExpectThresholds(One("30 cm behind the plate"), 0.30, std::nullopt, 0.35);
+  ExpectThresholds(One("left of the plate by 10 cm"), 0.10, std::nullopt, std::nullopt);
+}
+
+TEST(PhraseDistance, WithinIsALargestGap) {
+  const Constraint c = One("within 20 cm of the bowl");
+  EXPECT_EQ(c.relation, Relation::kNear);
+  EXPECT_EQ(c.reference, kBowl);
+  ExpectThresholds(c, std::nullopt, std::nullopt, 0.20);
+  ExpectThresholds(One("no more than 15 cm from the bowl"), std::nullopt, std::nullopt, 0.15);
+}
+
+TEST(PhraseDistance, AtLeastIsFarFromWithASmallestGap) {
+  for (const char* text : {"at least 40 cm from the bowl", "at least 40 cm away from the bowl"}) {
+    const Constraint c = One(text);
+    EXPECT_EQ(c.relation, Relation::kFarFrom) << text;
+    ExpectThresholds(c, std::nullopt, 0.40, std::nullopt);
+  }
+}
+
+TEST(PhraseDistance, ContradictionsAndMissingParts) {
+  EXPECT_THROW(Parse("10 cm on the plate"), PhraseError);
+  EXPECT_THROW(Parse("10 cm to the left"), PhraseError);
+  try {
+    Parse("10 to the left of the plate");
+    FAIL() << "expected a PhraseError";
+  } catch (const PhraseError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("needs a unit"));
+  }
+}
+
+struct UnitCase {
+  std::string text;
+  double metres;
+};
+
+void PrintTo(const UnitCase& c, std::ostream* os) { *os << '"' << c.text << '"'; }
+
+class PhraseUnits : public ::testing::TestWithParam<UnitCase> {};
+
+TEST_P(PhraseUnits, ConvertToMetres) {
+  const Constraint c = One(GetParam().text + " to the right of the plate");
+  EXPECT_EQ(c.relation, Relation::kRightOf);
+  ASSERT_TRUE(c.thresholds.gap.has_value());
+  EXPECT_DOUBLE_EQ(*c.thresholds.gap, GetParam().metres);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Units, PhraseUnits,
+    ::testing::Values(UnitCase{"12 cm", 0.12}, UnitCase{"12cm", 0.12}, UnitCase{"80 mm", 0.08},
+                      UnitCase{"0.15 m", 0.15}, UnitCase{"12 centimetres", 0.12},
+                      UnitCase{"12 centimeters", 0.12}, UnitCase{"80 millimetres", 0.08},
+                      UnitCase{"0.15 metres", 0.15}, UnitCase{"0.15 meters", 0.15},
+                      UnitCase{"4 inches", 0.1016}, UnitCase{"twenty cm", 0.20}),
+    [](const auto& info) { return TestName(info.param.text, info.index); });
+
+TEST(PhraseErrors, NotALocationQuotesThePartAndGivesAnExample) {
+  try {
+    Parse("xyzzy");
+    FAIL() << "expected a PhraseError";
+  } catch (const PhraseError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("could not understand \"xyzzy\""));
+    EXPECT_THAT(e.what(), HasSubstr("try a location such as \"to the left of the plate\""));
+    EXPECT_EQ(e.field(), "where");
+  }
+  try {
+    Parse("left of the plate and frobnicate");
+    FAIL() << "expected a PhraseError";
+  } catch (const PhraseError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("could not understand \"frobnicate\""));
+  }
+}
+
+TEST(PhraseErrors, EmptyOrNoLocation) {
+  for (const char* text : {"", "   ", ",.", "put it", "from my side", "the mug"}) {
+    EXPECT_THROW(Parse(text), PhraseError) << '"' << text << '"';
+  }
+}
+
+TEST(PhraseErrors, RelationWithoutObject) {
+  try {
+    Parse("near");
+    FAIL() << "expected a PhraseError";
+  } catch (const PhraseError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("needs an object"));
+  }
+}
+
+TEST(PhraseErrors, ReferenceErrorsAreNotPhraseErrors) {
+  // The resolver's error comes through as it is, not wrapped.
+  try {
+    Parse("on the pineapple");
+    FAIL() << "expected a ReferenceError";
+  } catch (const PhraseError&) {
+    FAIL() << "a ReferenceError became a PhraseError";
+  } catch (const scene::ReferenceError& e) {
+    EXPECT_EQ(e.field(), "reference");
+  }
+}
+
+}  // namespace
+}  // namespace placewise::constraints

@@ -1,0 +1,378 @@
+#include "scene/catalog.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "scene/error.h"
+
+namespace placewise::scene {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+nlohmann::json ReadModelsFile() {
+  const std::string path = PLACEWISE_SOURCE_DIR "/scene/data/ycb_models.json";
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << "cannot open " << path;
+  std::stringstream text;
+  text << in.rdbuf();
+  return nlohmann::json::parse(text.str());
+}
+
+const CatalogEntry& Entry(const std::string& class_id) {
+  const CatalogEntry* entry = Catalog::Builtin().Find(class_id);
+  if (entry == nullptr) throw std::runtime_error("no catalog entry " + class_id);
+  return *entry;
+}
+
+TEST(Catalog, EveryClassOfBothModelSetsIsPresent) {
+  const nlohmann::json models = ReadModelsFile();
+  const Catalog& catalog = Catalog::Builtin();
+  int classes = 0;
+  for (const std::string set_name : {"ycbv", "ycb_ichores"}) {
+    ASSERT_TRUE(models.at("sets").contains(set_name));
+    for (const auto& [class_id, model] : models.at("sets").at(set_name).items()) {
+      const CatalogEntry* entry = catalog.Find(class_id);
+      ASSERT_NE(entry, nullptr) << set_name << " class " << class_id << " is missing";
+      EXPECT_EQ(entry->class_id, class_id);
+      ASSERT_TRUE(entry->model_frames.count(set_name))
+          << class_id << " lacks its " << set_name << " box";
+      const ModelFrame& frame = entry->model_frames.at(set_name);
+      EXPECT_EQ(frame.bop_id, model.at("bop_id").get<int>()) << class_id;
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(frame.size[i], model.at("size")[i].get<double>()) << class_id << " size " << i;
+        EXPECT_EQ(frame.bbox_min[i], model.at("bbox_min")[i].get<double>()) << class_id;
+      }
+      ++classes;
+    }
+  }
+  EXPECT_EQ(classes, 41);
+  // 21 ycbv classes and 20 ycb_ichores classes, 29 distinct.
+  EXPECT_EQ(catalog.entries().size(), 29u);
+  EXPECT_EQ(catalog.class_ids().size(), catalog.entries().size());
+  EXPECT_EQ(catalog.Find("999_unicorn"), nullptr);
+}
+
+TEST(Catalog, SizesComeFromYcbIchoresWhereItHasTheClassElseYcbv) {
+  const nlohmann::json sets = ReadModelsFile().at("sets");
+  for (const CatalogEntry& entry : Catalog::Builtin().entries()) {
+    const bool in_ichores = sets.at("ycb_ichores").contains(entry.class_id);
+    const nlohmann::json& model =
+        sets.at(in_ichores ? "ycb_ichores" : "ycbv").at(entry.class_id).at("size");
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(entry.shape.size[i], model[i].get<double>()) << entry.class_id << " axis " << i;
+    }
+  }
+  // Spot checks: the plate is only in ycb_ichores, the drill only in ycbv, the mug's height
+  // differs between the sets.
+  EXPECT_DOUBLE_EQ(Entry("029_plate").shape.size.x(), 0.2601);
+  EXPECT_DOUBLE_EQ(Entry("035_power_drill").shape.size.y(), 0.1874);
+  EXPECT_DOUBLE_EQ(Entry("025_mug").shape.size.z(), 0.0813);
+  EXPECT_DOUBLE_EQ(Entry("002_master_chef_can").shape.size.x(), 0.1025);
+}
+
+TEST(Catalog, PrimitivesFitTheObjects) {
+  EXPECT_EQ(Entry("011_banana").shape.kind, ShapeKind::kEllipsoid);
+  EXPECT_EQ(Entry("029_plate").shape.kind, ShapeKind::kCylinder);
+  EXPECT_EQ(Entry("003_cracker_box").shape.kind, ShapeKind::kBox);
+}
+
+TEST(Catalog, CategoryIdsAreTheTenCategories) {
+  EXPECT_THAT(
+      Catalog::Builtin().category_ids(),
+      ::testing::UnorderedElementsAre("fruit", "citrus", "dish", "container", "drink ware",
+                                      "condiment", "canned food", "snack box", "cleaning", "tool"));
+}
+
+TEST(Catalog, CategoriesAreAssignedSensibly) {
+  EXPECT_TRUE(Entry("011_banana").HasCategory("fruit"));
+  EXPECT_FALSE(Entry("011_banana").HasCategory("citrus"));
+  for (const char* id : {"013_apple", "015_peach", "016_pear", "018_plum"}) {
+    EXPECT_TRUE(Entry(id).HasCategory("fruit")) << id;
+    EXPECT_FALSE(Entry(id).HasCategory("citrus")) << id;
+  }
+  for (const char* id : {"014_lemon", "017_orange"}) {
+    EXPECT_TRUE(Entry(id).HasCategory("fruit")) << id;
+    EXPECT_TRUE(Entry(id).HasCategory("citrus")) << id;
+  }
+  EXPECT_TRUE(Entry("029_plate").HasCategory("dish"));
+  EXPECT_TRUE(Entry("024_bowl").HasCategory("dish"));
+  EXPECT_TRUE(Entry("024_bowl").HasCategory("container"));
+  EXPECT_TRUE(Entry("025_mug").HasCategory("drink ware"));
+  EXPECT_TRUE(Entry("025_mug").HasCategory("container"));
+  EXPECT_FALSE(Entry("025_mug").HasCategory("dish"));
+  EXPECT_TRUE(Entry("006_mustard_bottle").HasCategory("condiment"));
+  EXPECT_TRUE(Entry("005_tomato_soup_can").HasCategory("canned food"));
+  EXPECT_TRUE(Entry("010_potted_meat_can").HasCategory("canned food"));
+  EXPECT_TRUE(Entry("003_cracker_box").HasCategory("snack box"));
+  EXPECT_TRUE(Entry("021_bleach_cleanser").HasCategory("cleaning"));
+  EXPECT_TRUE(Entry("035_power_drill").HasCategory("tool"));
+  EXPECT_TRUE(Entry("037_scissors").HasCategory("tool"));
+  EXPECT_FALSE(Entry("035_power_drill").HasCategory("fruit"));
+}
+
+TEST(Catalog, EveryCategoryHasAMember) {
+  const Catalog& catalog = Catalog::Builtin();
+  for (const std::string& category : catalog.category_ids()) {
+    int members = 0;
+    for (const CatalogEntry& entry : catalog.entries()) members += entry.HasCategory(category);
+    EXPECT_GT(members, 0) << category;
+  }
+}
+
+TEST(Catalog, SynonymsResolve) {
+  const Catalog& catalog = Catalog::Builtin();
+  EXPECT_THAT(catalog.ClassesNamed("spam"), ElementsAre("010_potted_meat_can"));
+  EXPECT_THAT(catalog.ClassesNamed("canned meat"), ElementsAre("010_potted_meat_can"));
+  EXPECT_THAT(catalog.ClassesNamed("mustard"), ElementsAre("006_mustard_bottle"));
+  EXPECT_THAT(catalog.ClassesNamed("cup"), ElementsAre("025_mug"));
+  EXPECT_THAT(catalog.ClassesNamed("banana"), ElementsAre("011_banana"));
+  EXPECT_THAT(catalog.ClassesNamed("011_banana"), ElementsAre("011_banana"));
+  EXPECT_THAT(catalog.ClassesNamed("Spam"), ElementsAre("010_potted_meat_can"));
+  EXPECT_TRUE(catalog.ClassesNamed("pineapple").empty());
+  EXPECT_TRUE(catalog.ClassesNamed("").empty());
+}
+
+TEST(Catalog, PluralNamesResolveAndSayTheyArePlural) {
+  const Catalog& catalog = Catalog::Builtin();
+  bool plural = false;
+  EXPECT_THAT(catalog.ClassesNamed("bananas", &plural), ElementsAre("011_banana"));
+  EXPECT_TRUE(plural);
+  EXPECT_THAT(catalog.ClassesNamed("banana", &plural), ElementsAre("011_banana"));
+  EXPECT_FALSE(plural);
+  EXPECT_THAT(catalog.ClassesNamed("peaches", &plural), ElementsAre("015_peach"));
+  EXPECT_TRUE(plural);
+  EXPECT_THAT(catalog.ClassesNamed("soup cans", &plural), ElementsAre("005_tomato_soup_can"));
+  EXPECT_TRUE(plural);
+  // "scissors" is its own name, not the plural of "scissor".
+  EXPECT_THAT(catalog.ClassesNamed("scissors", &plural), ElementsAre("037_scissors"));
+  EXPECT_FALSE(plural);
+}
+
+TEST(Catalog, CategoryNamed) {
+  const Catalog& catalog = Catalog::Builtin();
+  EXPECT_EQ(catalog.CategoryNamed("dishes"), "dish");
+  EXPECT_EQ(catalog.CategoryNamed("dish"), "dish");
+  EXPECT_EQ(catalog.CategoryNamed("fruits"), "fruit");
+  EXPECT_EQ(catalog.CategoryNamed("Fruit"), "fruit");
+  EXPECT_EQ(catalog.CategoryNamed("citrus fruits"), "citrus");
+  EXPECT_EQ(catalog.CategoryNamed("drinkware"), "drink ware");
+  EXPECT_EQ(catalog.CategoryNamed("tins"), "canned food");
+  EXPECT_EQ(catalog.CategoryNamed("cleaning supplies"), "cleaning");
+  EXPECT_EQ(catalog.CategoryNamed("tools"), "tool");
+  EXPECT_EQ(catalog.CategoryNamed("pineapple"), std::nullopt);
+  EXPECT_EQ(catalog.CategoryNamed("banana"), std::nullopt);
+}
+
+TEST(Catalog, Colours) {
+  const Catalog& catalog = Catalog::Builtin();
+  EXPECT_EQ(Entry("011_banana").color, "yellow");
+  EXPECT_EQ(Entry("014_lemon").color, "yellow");
+  EXPECT_EQ(Entry("017_orange").color, "orange");
+  EXPECT_EQ(Entry("013_apple").color, "red");
+  EXPECT_EQ(Entry("016_pear").color, "green");
+  EXPECT_EQ(Entry("035_power_drill").color, "black");
+  EXPECT_EQ(catalog.ColorNamed("yellow"), "yellow");
+  EXPECT_EQ(catalog.ColorNamed("Yellow"), "yellow");
+  EXPECT_EQ(catalog.ColorNamed("gray"), "grey");
+  EXPECT_EQ(catalog.ColorNamed("violet"), "purple");
+  EXPECT_EQ(catalog.ColorNamed("pink"), std::nullopt);
+  EXPECT_EQ(catalog.ColorNamed("banana"), std::nullopt);
+  EXPECT_EQ(catalog.ColorRgb("yellow"), Eigen::Vector3i(240, 210, 40));
+  EXPECT_EQ(catalog.ColorRgb("red"), Eigen::Vector3i(200, 45, 40));
+  // An unknown colour draws in neutral grey rather than failing.
+  EXPECT_EQ(catalog.ColorRgb("pink"), Eigen::Vector3i(160, 160, 160));
+  EXPECT_EQ(catalog.color_names().size(), 10u);
+  for (const CatalogEntry& entry : catalog.entries()) {
+    EXPECT_EQ(catalog.ColorNamed(entry.color), entry.color) << entry.class_id;
+  }
+}
+
+TEST(Catalog, SupportAndContainerFlags) {
+  const CatalogEntry& plate = Entry("029_plate");
+  EXPECT_TRUE(plate.is_support());
+  EXPECT_DOUBLE_EQ(*plate.support_inset, 0.03);
+  EXPECT_FALSE(plate.container.has_value());
+
+  EXPECT_FALSE(Entry("013_apple").is_support());
+  EXPECT_FALSE(Entry("013_apple").container.has_value());
+  EXPECT_FALSE(Entry("011_banana").is_support());
+  EXPECT_TRUE(Entry("003_cracker_box").is_support());
+
+  const CatalogEntry& bowl = Entry("024_bowl");
+  ASSERT_TRUE(bowl.container.has_value());
+  EXPECT_FALSE(bowl.is_support());
+  EXPECT_DOUBLE_EQ(bowl.container->opening.x(), 0.15);
+  EXPECT_DOUBLE_EQ(bowl.container->opening.y(), 0.15);
+  EXPECT_DOUBLE_EQ(bowl.container->depth, 0.05);
+  EXPECT_LT(bowl.container->depth, bowl.shape.size.z());
+  EXPECT_LT(bowl.container->opening.x(), bowl.shape.size.x());
+
+  const CatalogEntry& mug = Entry("025_mug");
+  ASSERT_TRUE(mug.container.has_value());
+  EXPECT_DOUBLE_EQ(mug.container->center.x(), -0.0135);
+  EXPECT_DOUBLE_EQ(mug.container->depth, 0.075);
+  EXPECT_TRUE(mug.graspable);
+}
+
+TEST(Catalog, AllNamesHoldsClassNamesSynonymsAndCategoryPhrases) {
+  const std::vector<std::string> names = Catalog::Builtin().AllNames();
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
+  EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end());
+  for (const char* name : {"banana", "canned meat", "dishes", "011_banana", "piece of fruit"}) {
+    EXPECT_TRUE(std::binary_search(names.begin(), names.end(), std::string(name))) << name;
+  }
+}
+
+TEST(Catalog, Singular) {
+  EXPECT_EQ(Singular("dishes"), "dish");
+  EXPECT_EQ(Singular("berries"), "berry");
+  EXPECT_EQ(Singular("boxes"), "box");
+  EXPECT_EQ(Singular("fruits"), "fruit");
+  EXPECT_EQ(Singular("peaches"), "peach");
+  EXPECT_EQ(Singular("glasses"), "glass");
+  EXPECT_EQ(Singular("scissors"), "scissors");
+  EXPECT_EQ(Singular("glass"), "glass");
+  EXPECT_EQ(Singular("citrus"), "citrus");
+  EXPECT_EQ(Singular("apple"), "apple");
+}
+
+// A minimal pair of documents that parses; each malformed variant below breaks one thing.
+constexpr const char* kModels = R"({"sets": {"s": {"1_thing": {"bop_id": 1,
+    "size": [0.1, 0.2, 0.3], "bbox_min": [-0.05, -0.1, 0.0]}}}})";
+
+std::string Annotations(const std::string& class_spec,
+                        const std::string& categories = R"({"fruit": ["fruits"]})") {
+  return R"({"colors": {"red": [200, 45, 40]}, "categories": )" + categories +
+         R"(, "classes": {"1_thing": )" + class_spec + "}}";
+}
+
+constexpr const char* kGoodClass =
+    R"({"name": "thing", "synonyms": ["gadget"], "categories": ["fruit"], "color": "red",
+        "primitive": "box", "container": {"opening": [0.05, 0.04], "depth": 0.02}})";
+
+InputError ParseError(const std::string& models, const std::string& annotations) {
+  try {
+    (void)Catalog::Parse(models, annotations);
+  } catch (const InputError& e) {
+    return e;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not an InputError: " << e.what();
+    return InputError("", "");
+  }
+  ADD_FAILURE() << "parsed without error:\n" << models << "\n" << annotations;
+  return InputError("", "");
+}
+
+TEST(CatalogParse, MinimalDocumentsParse) {
+  const Catalog catalog = Catalog::Parse(kModels, Annotations(kGoodClass));
+  ASSERT_EQ(catalog.entries().size(), 1u);
+  const CatalogEntry* thing = catalog.Find("1_thing");
+  ASSERT_NE(thing, nullptr);
+  EXPECT_EQ(thing->shape.size, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_THAT(catalog.ClassesNamed("gadgets"), ElementsAre("1_thing"));
+  EXPECT_EQ(catalog.CategoryNamed("fruits"), "fruit");
+  ASSERT_TRUE(thing->container.has_value());
+  EXPECT_EQ(thing->container->opening, Eigen::Vector2d(0.05, 0.04));
+  EXPECT_EQ(thing->container->center, Eigen::Vector2d::Zero());
+}
+
+TEST(CatalogParse, MalformedJson) {
+  EXPECT_THAT(ParseError("{\"sets\": ", Annotations(kGoodClass)).what(),
+              HasSubstr("malformed JSON"));
+  EXPECT_THAT(ParseError(kModels, "{\"colors\": [}").what(), HasSubstr("malformed JSON"));
+}
+
+TEST(CatalogParse, NumberTooLargeForADouble) {
+  const InputError e = ParseError(R"({"sets": {"s": {"1_thing": {"bop_id": 1,
+      "size": [1e999, 0.2, 0.3], "bbox_min": [-0.05, -0.1, 0.0]}}}})",
+                                  Annotations(kGoodClass));
+  EXPECT_EQ(e.field(), "catalog");
+  EXPECT_THAT(e.what(), HasSubstr("1e999"));
+}
+
+TEST(CatalogParse, MissingSections) {
+  EXPECT_THAT(ParseError(kModels, R"({"categories": {}, "classes": {}})").what(),
+              HasSubstr("colors"));
+  EXPECT_THAT(ParseError(kModels, R"({"colors": {}, "classes": {}})").what(),
+              HasSubstr("categories"));
+  EXPECT_THAT(ParseError(kModels, R"({"colors": {}, "categories": {}})").what(),
+              HasSubstr("classes"));
+  EXPECT_THAT(ParseError("{}", Annotations(kGoodClass)).what(), HasSubstr("sets"));
+  EXPECT_THAT(ParseError("[]", Annotations(kGoodClass)).what(), HasSubstr("catalog"));
+}
+
+TEST(CatalogParse, ModelsWithoutSetsAndNoClassesIsAnInputError) {
+  const std::string empty = R"({"colors": {}, "categories": {}, "classes": {}})";
+  EXPECT_THAT(ParseError("{}", empty).what(), HasSubstr("sets"));
+  EXPECT_THAT(ParseError("[1, 2]", empty).what(), HasSubstr("catalog"));
+}
+
+TEST(CatalogParse, BadClassSpecs) {
+  EXPECT_EQ(ParseError(kModels, Annotations(R"({"name": "thing", "categories": [], "color": "mauve",
+                                                "primitive": "box"})"))
+                .field(),
+            "classes.1_thing.color");
+  EXPECT_EQ(ParseError(kModels, Annotations(R"({"name": "thing", "categories": ["veg"],
+                                                "color": "red", "primitive": "box"})"))
+                .field(),
+            "classes.1_thing.categories");
+  EXPECT_EQ(ParseError(kModels, Annotations(R"({"name": "thing", "color": "red",
+                                                "primitive": "cone"})"))
+                .field(),
+            "classes.1_thing.primitive");
+  EXPECT_EQ(ParseError(kModels, Annotations(R"({"name": "thing", "synonyms": [3], "color": "red",
+                                                "primitive": "box"})"))
+                .field(),
+            "classes.1_thing.synonyms");
+  EXPECT_EQ(ParseError(kModels, Annotations(R"({"name": "thing", "color": "red", "primitive": "box",
+                                                "container": {"opening": [0.1], "depth": 0.02}})"))
+                .field(),
+            "classes.1_thing.container.opening");
+  EXPECT_THAT(ParseError(kModels, Annotations(R"({"color": "red", "primitive": "box"})")).what(),
+              HasSubstr("name"));
+  EXPECT_THAT(
+      ParseError(kModels, Annotations(R"({"name": 5, "color": "red", "primitive": "box"})")).what(),
+      HasSubstr("catalog"));
+}
+
+TEST(CatalogParse, BadModelBoxes) {
+  const std::string good = Annotations(kGoodClass);
+  EXPECT_EQ(ParseError(R"({"sets": {"s": {"1_thing": {"bop_id": 1, "size": [0.1, 0.2],
+                           "bbox_min": [0, 0, 0]}}}})",
+                       good)
+                .field(),
+            "s.1_thing.size");
+  EXPECT_EQ(ParseError(R"({"sets": {"s": {"1_thing": {"bop_id": 1, "size": [0.1, "x", 0.3],
+                           "bbox_min": [0, 0, 0]}}}})",
+                       good)
+                .field(),
+            "s.1_thing.size");
+  EXPECT_THAT(ParseError(R"({"sets": {"s": {"1_thing": {"size": [0.1, 0.2, 0.3],
+                             "bbox_min": [0, 0, 0]}}}})",
+                         good)
+                  .what(),
+              HasSubstr("bop_id"));
+}
+
+TEST(CatalogParse, EveryModelClassNeedsAnAnnotationAndViceVersa) {
+  const InputError unannotated = ParseError(
+      R"({"sets": {"s": {"1_thing": {"bop_id": 1, "size": [0.1, 0.2, 0.3], "bbox_min": [0, 0, 0]},
+                         "2_other": {"bop_id": 2, "size": [0.1, 0.2, 0.3], "bbox_min": [0, 0, 0]}}}})",
+      Annotations(kGoodClass));
+  EXPECT_EQ(unannotated.field(), "catalog.classes");
+  EXPECT_THAT(unannotated.what(), HasSubstr("2_other"));
+
+  const InputError no_box = ParseError(R"({"sets": {"s": {}}})", Annotations(kGoodClass));
+  EXPECT_EQ(no_box.field(), "classes.1_thing");
+  EXPECT_THAT(no_box.what(), HasSubstr("no model set"));
+}
+
+}  // namespace
+}  // namespace placewise::scene

@@ -1,0 +1,282 @@
+#include "scene/resolve.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace placewise::scene {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using Ids = std::vector<std::string>;
+
+Object At(Object object, double x, double y) {
+  object.position = Eigen::Vector3d(x, y, 0.0);
+  return object;
+}
+
+// Robot's view: left = +y, front = −x.
+Scene Breakfast() {
+  Scene scene;
+  scene.objects.push_back(At(MakeObject("029_plate", "029_plate"), 0.1, 0.0));
+  scene.objects.push_back(At(MakeObject("013_apple", "013_apple"), -0.1, 0.2));
+  scene.objects.push_back(At(MakeObject("apple_2", "013_apple"), -0.05, -0.2));
+  scene.objects.push_back(At(MakeObject("011_banana", "011_banana"), 0.25, 0.2));
+  scene.objects.push_back(At(MakeObject("017_orange", "017_orange"), -0.25, 0.0));
+  scene.objects.push_back(At(MakeObject("025_mug", "025_mug"), 0.3, -0.2));
+  return scene;
+}
+
+Ids Resolve(const Scene& scene, const std::string& phrase, const Ids& exclude = {}) {
+  ResolveOptions options;
+  options.exclude = exclude;
+  return ResolveReference(scene, phrase, options).ids;
+}
+
+// The ReferenceError that resolving `phrase` throws.
+ReferenceError ResolveError(const Scene& scene, const std::string& phrase,
+                            const Ids& exclude = {}) {
+  ResolveOptions options;
+  options.exclude = exclude;
+  try {
+    const ReferenceMatch match = ResolveReference(scene, phrase, options);
+    ADD_FAILURE() << "'" << phrase << "' resolved to " << ::testing::PrintToString(match.ids);
+  } catch (const ReferenceError& e) {
+    return e;
+  }
+  return ReferenceError(ReferenceError::Kind::kUnknown, "", {}, "");
+}
+
+TEST(ResolveReference, Id) {
+  const Scene scene = Breakfast();
+  const ReferenceMatch match = ResolveReference(scene, "011_banana");
+  EXPECT_THAT(match.ids, ElementsAre("011_banana"));
+  EXPECT_FALSE(match.group);
+  EXPECT_EQ(match.phrase, "011_banana");
+  EXPECT_THAT(Resolve(scene, "apple_2"), ElementsAre("apple_2"));
+  EXPECT_THAT(Resolve(scene, "the Apple_2"), ElementsAre("apple_2"));
+}
+
+TEST(ResolveReference, IdWrittenAsWords) {
+  Scene scene;
+  scene.objects.push_back(At(MakeCustomObject("box_a", Shape::Box(0.1, 0.1, 0.1)), 0.0, 0.0));
+  EXPECT_THAT(Resolve(scene, "the box a"), ElementsAre("box_a"));
+  EXPECT_THAT(Resolve(scene, "box_a"), ElementsAre("box_a"));
+}
+
+TEST(ResolveReference, ClassName) {
+  const Scene scene = Breakfast();
+  EXPECT_THAT(Resolve(scene, "the banana"), ElementsAre("011_banana"));
+  EXPECT_THAT(Resolve(scene, "the plate"), ElementsAre("029_plate"));
+  EXPECT_THAT(Resolve(scene, "The Mug"), ElementsAre("025_mug"));
+  EXPECT_THAT(Resolve(scene, "a banana"), ElementsAre("011_banana"));
+}
+
+TEST(ResolveReference, Synonym) {
+  const Scene scene = Breakfast();
+  EXPECT_THAT(Resolve(scene, "the cup"), ElementsAre("025_mug"));
+  EXPECT_THAT(Resolve(scene, "the coffee mug"), ElementsAre("025_mug"));
+  EXPECT_THAT(Resolve(scene, "the dinner plate"), ElementsAre("029_plate"));
+  Scene pantry;
+  pantry.objects.push_back(At(MakeObject("010_potted_meat_can", "010_potted_meat_can"), 0, 0));
+  EXPECT_THAT(Resolve(pantry, "the spam"), ElementsAre("010_potted_meat_can"));
+  EXPECT_THAT(Resolve(pantry, "canned meat"), ElementsAre("010_potted_meat_can"));
+}
+
+TEST(ResolveReference, CustomObjectByName) {
+  Scene scene = Breakfast();
+  scene.objects.push_back(At(MakeCustomObject("crate", Shape::Box(0.1, 0.1, 0.1)), 0.0, -0.1));
+  EXPECT_THAT(Resolve(scene, "the crate"), ElementsAre("crate"));
+}
+
+TEST(ResolveReference, PluralNamesAGroup) {
+  const ReferenceMatch match = ResolveReference(Breakfast(), "the apples");
+  EXPECT_THAT(match.ids, ElementsAre("013_apple", "apple_2"));
+  EXPECT_TRUE(match.group);
+  EXPECT_THAT(Resolve(Breakfast(), "both apples"), ElementsAre("013_apple", "apple_2"));
+}
+
+TEST(ResolveReference, CategoryNamesAGroupWithoutTheExcludedObject) {
+  const Scene scene = Breakfast();
+  ResolveOptions options;
+  options.exclude = {"011_banana"};
+  const ReferenceMatch match = ResolveReference(scene, "the fruits", options);
+  EXPECT_THAT(match.ids, ElementsAre("013_apple", "apple_2", "017_orange"));
+  EXPECT_TRUE(match.group);
+  EXPECT_THAT(Resolve(scene, "the fruits"),
+              ElementsAre("013_apple", "apple_2", "011_banana", "017_orange"));
+  // "fruit" is a mass noun: a group even in the singular.
+  const ReferenceMatch fruit = ResolveReference(scene, "the fruit");
+  EXPECT_TRUE(fruit.group);
+  EXPECT_EQ(fruit.ids.size(), 4u);
+  EXPECT_THAT(Resolve(scene, "the citrus fruits"), ElementsAre("017_orange"));
+  EXPECT_THAT(Resolve(scene, "the dishes"), ElementsAre("029_plate"));
+  EXPECT_THAT(Resolve(scene, "the drinkware"), ElementsAre("025_mug"));
+  EXPECT_THAT(Resolve(scene, "the other fruits", {"011_banana"}),
+              ElementsAre("013_apple", "apple_2", "017_orange"));
+}
+
+TEST(ResolveReference, SingularCategoryMustBeUnique) {
+  Scene scene = Breakfast();
+  EXPECT_THAT(Resolve(scene, "the dish"), ElementsAre("029_plate"));
+  scene.objects.push_back(At(MakeObject("024_bowl", "024_bowl"), 0.0, -0.1));
+  const ReferenceError e = ResolveError(scene, "the dish");
+  EXPECT_EQ(e.kind(), ReferenceError::Kind::kAmbiguous);
+  EXPECT_THAT(e.candidates(), ElementsAre("029_plate", "024_bowl"));
+  EXPECT_THAT(Resolve(scene, "the containers"), ElementsAre("025_mug", "024_bowl"));
+}
+
+TEST(ResolveReference, Colour) {
+  const Scene scene = Breakfast();
+  EXPECT_THAT(Resolve(scene, "the yellow object"), ElementsAre("011_banana"));
+  EXPECT_THAT(Resolve(scene, "the yellow thing"), ElementsAre("011_banana"));
+  const ReferenceMatch red = ResolveReference(scene, "the red objects");
+  EXPECT_THAT(red.ids, ElementsAre("029_plate", "013_apple", "apple_2", "025_mug"));
+  EXPECT_TRUE(red.group);
+  EXPECT_THAT(Resolve(scene, "the red fruits"), ElementsAre("013_apple", "apple_2"));
+  EXPECT_THAT(Resolve(scene, "the yellow fruit"), ElementsAre("011_banana"));
+}
+
+TEST(ResolveReference, OrangeTheFruitAndOrangeTheColour) {
+  Scene scene;
+  scene.objects.push_back(At(MakeObject("017_orange", "017_orange"), 0.0, 0.2));
+  Object crate = At(MakeCustomObject("crate", Shape::Box(0.1, 0.1, 0.1)), 0.0, -0.2);
+  crate.color = "orange";
+  scene.objects.push_back(crate);
+  scene.objects.push_back(At(MakeObject("011_banana", "011_banana"), 0.2, 0.0));
+
+  EXPECT_THAT(Resolve(scene, "the orange"), ElementsAre("017_orange"));
+  const ReferenceError e = ResolveError(scene, "the orange object");
+  EXPECT_EQ(e.kind(), ReferenceError::Kind::kAmbiguous);
+  EXPECT_THAT(e.candidates(), ElementsAre("017_orange", "crate"));
+  EXPECT_THAT(Resolve(scene, "the orange objects"), ElementsAre("017_orange", "crate"));
+  EXPECT_THAT(Resolve(scene, "the orange object", {"017_orange"}), ElementsAre("crate"));
+}
+
+TEST(ResolveReference, OrangeObjectWithoutAnOrange) {
+  Scene scene;
+  scene.objects.push_back(At(MakeObject("015_peach", "015_peach"), 0.0, 0.2));
+  scene.objects.push_back(At(MakeObject("011_banana", "011_banana"), 0.2, 0.0));
+  EXPECT_THAT(Resolve(scene, "the orange object"), ElementsAre("015_peach"));
+  const ReferenceError e = ResolveError(scene, "the orange");
+  EXPECT_EQ(e.kind(), ReferenceError::Kind::kUnknown);
+  EXPECT_THAT(e.what(), HasSubstr("there is no orange"));
+}
+
+TEST(ResolveReference, TheOtherObjects) {
+  const Scene scene = Breakfast();
+  const ReferenceMatch match =
+      ResolveReference(scene, "the other objects", ResolveOptions{.exclude = {"011_banana"}});
+  EXPECT_THAT(match.ids, ElementsAre("029_plate", "013_apple", "apple_2", "017_orange", "025_mug"));
+  EXPECT_TRUE(match.group);
+  EXPECT_THAT(Resolve(scene, "the others", {"011_banana", "025_mug"}),
+              ElementsAre("029_plate", "013_apple", "apple_2", "017_orange"));
+}
+
+TEST(ResolveReference, Tags) {
+  EXPECT_THAT(Resolve(Breakfast(), "the sweet things"),
+              ElementsAre("013_apple", "apple_2", "011_banana", "017_orange"));
+}
+
+TEST(ResolveReference, Selectors) {
+  const Scene scene = Breakfast();
+  EXPECT_THAT(Resolve(scene, "the leftmost apple"), ElementsAre("013_apple"));
+  EXPECT_THAT(Resolve(scene, "the rightmost apple"), ElementsAre("apple_2"));
+  EXPECT_THAT(Resolve(scene, "the apple on the right"), ElementsAre("apple_2"));
+  EXPECT_THAT(Resolve(scene, "the apple on the left"), ElementsAre("013_apple"));
+  EXPECT_THAT(Resolve(scene, "the apple in front"), ElementsAre("013_apple"));
+  EXPECT_THAT(Resolve(scene, "the apple at the back"), ElementsAre("apple_2"));
+  EXPECT_THAT(Resolve(scene, "the nearest fruit"), ElementsAre("017_orange"));
+  EXPECT_THAT(Resolve(scene, "the biggest fruit"), ElementsAre("011_banana"));
+  EXPECT_THAT(Resolve(scene, "the smallest fruit"), ElementsAre("017_orange"));
+  EXPECT_THAT(Resolve(scene, "the tallest object"), ElementsAre("025_mug"));
+  const ReferenceMatch match = ResolveReference(scene, "the leftmost apple");
+  EXPECT_FALSE(match.group);
+  // The selector applies after exclusion.
+  EXPECT_THAT(Resolve(scene, "the leftmost apple", {"013_apple"}), ElementsAre("apple_2"));
+}
+
+TEST(ResolveReference, AmbiguousSingular) {
+  const Scene scene = Breakfast();
+  const ReferenceError e = ResolveError(scene, "the apple");
+  EXPECT_EQ(e.kind(), ReferenceError::Kind::kAmbiguous);
+  EXPECT_THAT(e.candidates(), ElementsAre("013_apple", "apple_2"));
+  EXPECT_EQ(e.phrase(), "the apple");
+  EXPECT_EQ(e.field(), "reference");
+  EXPECT_THAT(e.what(), HasSubstr("ambiguous"));
+  EXPECT_THAT(e.what(), HasSubstr("013_apple"));
+  EXPECT_THAT(e.what(), HasSubstr("apple_2"));
+  // Not ambiguous once one of them is the object being placed.
+  EXPECT_THAT(Resolve(scene, "the apple", {"apple_2"}), ElementsAre("013_apple"));
+  // A ReferenceError is an InputError.
+  EXPECT_THROW((void)ResolveReference(scene, "the red object"), InputError);
+}
+
+TEST(ResolveReference, UnknownObject) {
+  const Scene scene = Breakfast();
+  const ReferenceError e = ResolveError(scene, "the pineapple");
+  EXPECT_EQ(e.kind(), ReferenceError::Kind::kUnknown);
+  EXPECT_EQ(e.phrase(), "the pineapple");
+  EXPECT_THAT(e.what(), HasSubstr("not in the scene"));
+  for (const std::string& id : scene.ids()) EXPECT_THAT(e.what(), HasSubstr(id));
+  EXPECT_EQ(e.candidates(), scene.ids());
+}
+
+TEST(ResolveReference, KnownClassAbsentFromTheScene) {
+  const ReferenceError e = ResolveError(Breakfast(), "the bowl");
+  EXPECT_EQ(e.kind(), ReferenceError::Kind::kUnknown);
+  EXPECT_THAT(e.what(), HasSubstr("not in the scene"));
+  EXPECT_THAT(e.what(), HasSubstr("there is no bowl"));
+  EXPECT_EQ(ResolveError(Breakfast(), "the tools").kind(), ReferenceError::Kind::kUnknown);
+}
+
+TEST(ResolveReference, OnlyMatchIsTheExcludedObject) {
+  const ReferenceError e = ResolveError(Breakfast(), "the banana", {"011_banana"});
+  EXPECT_EQ(e.kind(), ReferenceError::Kind::kUnknown);
+  EXPECT_THAT(e.what(), HasSubstr("the object being placed"));
+  EXPECT_EQ(ResolveError(Breakfast(), "011_banana", {"011_banana"}).kind(),
+            ReferenceError::Kind::kUnknown);
+}
+
+TEST(ResolveReference, WordsThatFitNothing) {
+  const Scene scene = Breakfast();
+  const ReferenceError purple = ResolveError(scene, "the purple banana");
+  EXPECT_EQ(purple.kind(), ReferenceError::Kind::kUnknown);
+  EXPECT_THAT(purple.what(), HasSubstr("purple banana"));
+  const ReferenceError shiny = ResolveError(scene, "the shiny apple");
+  EXPECT_EQ(shiny.kind(), ReferenceError::Kind::kUnknown);
+  EXPECT_THAT(shiny.what(), HasSubstr("shiny"));
+  EXPECT_EQ(ResolveError(scene, "").kind(), ReferenceError::Kind::kUnknown);
+  EXPECT_EQ(ResolveError(scene, "the").kind(), ReferenceError::Kind::kUnknown);
+  EXPECT_THAT(ResolveError(Scene{}, "the apple").what(), HasSubstr("the table is empty"));
+}
+
+TEST(Words, LowerCaseWordsWithoutPunctuation) {
+  EXPECT_THAT(Words("Place the MUG, next to 'the plate's rim'."),
+              ElementsAre("place", "the", "mug", "next", "to", "the", "plate's", "rim"));
+  EXPECT_THAT(Words("put 029_plate left-of the extra-large clamp"),
+              ElementsAre("put", "029_plate", "left-of", "the", "extra-large", "clamp"));
+  EXPECT_THAT(Words("\t3 apples\n"), ElementsAre("3", "apples"));
+  EXPECT_THAT(Words("-dash- 'quoted' \"double\""), ElementsAre("dash", "quoted", "double"));
+  EXPECT_TRUE(Words("").empty());
+  EXPECT_TRUE(Words(" ,;!? ").empty());
+  EXPECT_TRUE(Words("'' -- '").empty());
+}
+
+TEST(IsReferenceWord, KnowsDeterminersNamesColoursAndSelectors) {
+  for (const char* word : {"the", "those", "other", "object", "things", "leftmost", "yellow",
+                           "apple", "bananas", "fruits", "spam"}) {
+    EXPECT_TRUE(IsReferenceWord(word)) << word;
+  }
+  for (const char* word : {"quickly", "place", "between", "pineapple"}) {
+    EXPECT_FALSE(IsReferenceWord(word)) << word;
+  }
+}
+
+}  // namespace
+}  // namespace placewise::scene

@@ -1,0 +1,284 @@
+#include "solver/placement_solver.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "scene/error.h"
+#include "scene/scene_io.h"
+#include "tests/solver/solver_test_util.h"
+
+namespace placewise::solver {
+namespace {
+
+using constraints::Constraint;
+using constraints::ConstraintSet;
+using constraints::Frame;
+using constraints::Region;
+using constraints::Relation;
+using testing::ExpectValidPlacement;
+using ::testing::HasSubstr;
+
+scene::Scene Breakfast() {
+  return scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+    "objects": [
+      {"id": "029_plate", "position": [0.05, 0.0, 0.0]},
+      {"id": "011_banana", "position": [-0.25, -0.18, 0.0], "yaw": 0.3},
+      {"id": "013_apple", "position": [0.3, 0.18, 0.0]},
+      {"id": "024_bowl", "position": [-0.25, 0.17, 0.0]},
+      {"id": "003_cracker_box", "position": [0.33, -0.2, 0.0]}],
+    "held": null})");
+}
+
+Constraint Make(Relation relation, std::vector<std::string> reference,
+                Frame frame = Frame::kRobot) {
+  Constraint c;
+  c.relation = relation;
+  c.reference = std::move(reference);
+  c.frame = frame;
+  return c;
+}
+
+Constraint InRegion(Region region) {
+  Constraint c;
+  c.relation = Relation::kInRegion;
+  c.region = region;
+  return c;
+}
+
+ConstraintSet Request(const std::string& object, std::vector<Constraint> constraints) {
+  ConstraintSet set;
+  set.object = object;
+  set.constraints = std::move(constraints);
+  return set;
+}
+
+double GapTo(const scene::Scene& scene, const std::string& object, const PlacementResult& r,
+             const std::string& reference) {
+  const scene::Object placed =
+      scene.Find(object) ? *scene.Find(object) : scene::MakeObject(object, object);
+  return scene::SignedDistance(
+      scene::Transformed(placed.model->footprint, r.pose.x, r.pose.y, r.pose.yaw),
+      scene.Find(reference)->Footprint());
+}
+
+TEST(PlacementSolver, EveryRelationHoldsWithoutCollision) {
+  const scene::Scene scene = Breakfast();
+  const PlacementSolver solver;
+  const std::vector<ConstraintSet> requests = {
+      Request("025_mug", {Make(Relation::kLeftOf, {"029_plate"})}),
+      Request("025_mug", {Make(Relation::kRightOf, {"029_plate"})}),
+      Request("025_mug", {Make(Relation::kInFrontOf, {"029_plate"})}),
+      Request("025_mug", {Make(Relation::kBehind, {"029_plate"})}),
+      Request("025_mug", {Make(Relation::kLeftOf, {"029_plate"}, Frame::kUser)}),
+      Request("025_mug", {Make(Relation::kBehind, {"011_banana"}, Frame::kObject)}),
+      Request("017_orange", {Make(Relation::kNextTo, {"013_apple"})}),
+      Request("017_orange", {Make(Relation::kNear, {"013_apple", "011_banana"})}),
+      Request("017_orange", {Make(Relation::kFarFrom, {"024_bowl"})}),
+      Request("017_orange", {Make(Relation::kOnTopOf, {"029_plate"})}),
+      Request("017_orange", {Make(Relation::kInside, {"024_bowl"})}),
+      Request("017_orange", {Make(Relation::kOnTopOf, {"003_cracker_box"})}),
+      Request("025_mug", {Make(Relation::kBetween, {"029_plate", "011_banana"})}),
+      Request("025_mug", {InRegion(Region::kCenter)}),
+      Request("025_mug", {InRegion(Region::kLeftSide)}),
+      Request("025_mug", {InRegion(Region::kFrontSide)}),
+      Request("025_mug", {InRegion(Region::kAnywhere)}),
+      Request("013_apple",
+              {Make(Relation::kLeftOf, {"029_plate"}), Make(Relation::kNear, {"024_bowl"})}),
+      Request("011_banana", {Make(Relation::kBehind, {"029_plate"})}),
+      Request("025_mug", {}),
+  };
+  for (const ConstraintSet& set : requests) {
+    SCOPED_TRACE(constraints::WriteConstraintSet(set));
+    const PlacementResult result = solver.Solve(scene, set);
+    ExpectValidPlacement(scene, set, result);
+  }
+}
+
+TEST(PlacementSolver, DirectionalAnswersKeepAFewCentimetresOnTheAxis) {
+  const scene::Scene scene = Breakfast();
+  const PlacementSolver solver;
+  const scene::Point2 plate = scene.Find("029_plate")->FootprintCentroid();
+  struct Case {
+    Relation relation;
+    scene::Point2 axis;
+  };
+  for (const Case& c : {Case{Relation::kLeftOf, {0, 1}}, Case{Relation::kRightOf, {0, -1}},
+                        Case{Relation::kInFrontOf, {-1, 0}}, Case{Relation::kBehind, {1, 0}}}) {
+    const ConstraintSet set = Request("025_mug", {Make(c.relation, {"029_plate"})});
+    const PlacementResult r = solver.Solve(scene, set);
+    ASSERT_TRUE(r.placed()) << constraints::RelationName(c.relation) << ": " << r.message;
+    const double gap = GapTo(scene, "025_mug", r, "029_plate");
+    EXPECT_GE(gap, 0.02) << constraints::RelationName(c.relation);
+    EXPECT_LE(gap, 0.08) << constraints::RelationName(c.relation);
+    const scene::Point2 offset = scene::Point2(r.pose.x, r.pose.y) - plate;
+    EXPECT_GT(offset.dot(c.axis), 0.1);
+    EXPECT_LT(std::abs(offset.x() * c.axis.y() - offset.y() * c.axis.x()), 0.03)
+        << constraints::RelationName(c.relation) << " is off the plate's axis";
+  }
+}
+
+TEST(PlacementSolver, OnTopAndInsideGoNearTheMiddle) {
+  const scene::Scene scene = Breakfast();
+  const PlacementSolver solver;
+  const PlacementResult on =
+      solver.Solve(scene, Request("017_orange", {Make(Relation::kOnTopOf, {"029_plate"})}));
+  ASSERT_TRUE(on.placed());
+  EXPECT_LT(
+      (scene::Point2(on.pose.x, on.pose.y) - scene.Find("029_plate")->FootprintCentroid()).norm(),
+      0.02);
+  EXPECT_NEAR(on.position().z(), scene.Find("029_plate")->top(), 1e-9);
+  const PlacementResult in =
+      solver.Solve(scene, Request("017_orange", {Make(Relation::kInside, {"024_bowl"})}));
+  ASSERT_TRUE(in.placed());
+  EXPECT_LT(
+      (scene::Point2(in.pose.x, in.pose.y) - scene.Find("024_bowl")->FootprintCentroid()).norm(),
+      0.02);
+  EXPECT_NEAR(in.position().z(), scene.Find("024_bowl")->InnerBottom(), 1e-9);
+}
+
+TEST(PlacementSolver, ANeighbourIsGivenRoomWhenThereIsRoom) {
+  // A can just left of the plate, off its axis: the mug goes left of the plate but not wedged.
+  const scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+    "objects": [{"id": "029_plate", "position": [0.0, -0.05, 0.0]},
+                {"id": "005_tomato_soup_can", "position": [-0.1, 0.16, 0.0]}], "held": null})");
+  const PlacementResult r =
+      PlacementSolver().Solve(scene, Request("025_mug", {Make(Relation::kLeftOf, {"029_plate"})}));
+  ASSERT_TRUE(r.placed()) << r.message;
+  EXPECT_GE(GapTo(scene, "025_mug", r, "005_tomato_soup_can"), 0.02);
+}
+
+TEST(PlacementSolver, TurnsALongObjectToFitAndSaysWhyWhenItMayNot) {
+  // 0.15 m between a long block and the left edge of the table: the banana (0.18 m long along
+  // its y) fits only when turned a quarter turn.
+  const scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+    "objects": [{"id": "block", "class": "custom", "shape": {"box": [0.5, 0.3, 0.05]}, "position": [0, 0, 0]}],
+    "held": null})");
+  const ConstraintSet set = Request("011_banana", {Make(Relation::kLeftOf, {"block"})});
+  const PlacementResult turned = PlacementSolver().Solve(scene, set);
+  ExpectValidPlacement(scene, set, turned);
+  EXPECT_NEAR(std::abs(std::cos(turned.pose.yaw)), 0.0, 0.35) << "yaw " << turned.pose.yaw;
+  ConstraintSet fixed = set;
+  fixed.yaw = 0.0;
+  const PlacementResult refused = PlacementSolver().Solve(scene, fixed);
+  EXPECT_FALSE(refused.placed());
+  EXPECT_EQ(refused.message, "no free space to the left of block on the table");
+  EXPECT_EQ(refused.blocking, std::vector<std::size_t>{0});
+}
+
+TEST(PlacementSolver, InfeasibleRequestsNameTheConstraint) {
+  const scene::Scene scene = Breakfast();
+  const PlacementSolver solver;
+  {
+    const PlacementResult r =
+        solver.Solve(scene, Request("025_mug", {Make(Relation::kOnTopOf, {"013_apple"})}));
+    EXPECT_FALSE(r.placed());
+    EXPECT_THAT(r.message, HasSubstr("013_apple is not a support"));
+  }
+  {
+    const PlacementResult r =
+        solver.Solve(scene, Request("029_plate", {Make(Relation::kInside, {"024_bowl"})}));
+    EXPECT_FALSE(r.placed());
+    EXPECT_THAT(r.message, HasSubstr("the bowl (024_bowl) is too small for 029_plate"));
+  }
+  {
+    const PlacementResult r =
+        solver.Solve(scene, Request("025_mug", {Make(Relation::kNear, {"003_cracker_box"}),
+                                                Make(Relation::kFarFrom, {"003_cracker_box"})}));
+    EXPECT_FALSE(r.placed());
+    EXPECT_EQ(r.message,
+              "025_mug cannot be both near 003_cracker_box and far from 003_cracker_box (each "
+              "alone is possible)");
+    EXPECT_EQ(r.blocking, (std::vector<std::size_t>{0, 1}));
+  }
+  try {
+    (void)solver.Solve(scene, Request("025_mug", {Make(Relation::kNear, {"dishes"})}));
+    ADD_FAILURE() << "an unknown reference must be an input error";
+  } catch (const scene::InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("reference 'dishes' is not in the scene"));
+  }
+}
+
+TEST(PlacementSolver, AFullSupportHasNoFreeSpace) {
+  // Four apples leave no room for an orange on the plate's flat top.
+  const scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+    "objects": [{"id": "029_plate", "position": [0.0, 0.0, 0.0]},
+                {"id": "a", "class": "013_apple", "position": [0.05, 0.05, 0.0267]},
+                {"id": "b", "class": "013_apple", "position": [-0.05, 0.05, 0.0267]},
+                {"id": "c", "class": "013_apple", "position": [0.05, -0.05, 0.0267]},
+                {"id": "d", "class": "013_apple", "position": [-0.05, -0.05, 0.0267]}], "held": null})");
+  const PlacementResult r = PlacementSolver().Solve(
+      scene, Request("017_orange", {Make(Relation::kOnTopOf, {"029_plate"})}));
+  EXPECT_FALSE(r.placed());
+  EXPECT_THAT(r.message, HasSubstr("no free space on top of 029_plate"));
+  EXPECT_TRUE(r.stats.fallback);
+}
+
+TEST(PlacementSolver, SameInputSameOutputBitForBit) {
+  const scene::Scene scene = Breakfast();
+  const ConstraintSet set =
+      Request("025_mug", {Make(Relation::kBetween, {"029_plate", "011_banana"})});
+  const PlacementResult a = PlacementSolver().Solve(scene, set);
+  const PlacementResult b = PlacementSolver().Solve(scene, set);
+  const PlacementResult c =
+      PlacementSolver().Solve(scene::ParseScene(scene::WriteScene(scene)), set);
+  ASSERT_TRUE(a.placed());
+  for (const PlacementResult* other : {&b, &c}) {
+    EXPECT_EQ(std::memcmp(&a.pose, &other->pose, sizeof a.pose), 0);
+    EXPECT_EQ(
+        std::memcmp(&a.verification.objective, &other->verification.objective, sizeof(double)), 0);
+    EXPECT_EQ(a.stats.seeds, other->stats.seeds);
+    EXPECT_EQ(a.stats.ceres_iterations, other->stats.ceres_iterations);
+  }
+}
+
+TEST(PlacementSolver, MatchesOrBeatsTheGridObjective) {
+  const scene::Scene scene = Breakfast();
+  const PlacementSolver solver;
+  for (const ConstraintSet& set :
+       {Request("025_mug", {Make(Relation::kLeftOf, {"029_plate"})}),
+        Request("017_orange", {Make(Relation::kNextTo, {"013_apple"})}),
+        Request("025_mug", {Make(Relation::kBetween, {"029_plate", "011_banana"})})}) {
+    const constraints::PlacementProblem problem(scene, set);
+    const PlacementResult ours = solver.Solve(problem);
+    const PlacementResult grid = GridSearch(problem, {0.01, 8});
+    ASSERT_TRUE(ours.placed());
+    ASSERT_TRUE(grid.placed());
+    EXPECT_LE(ours.verification.objective, grid.verification.objective + 1e-12);
+  }
+}
+
+TEST(PlacementSolver, OptionsAreValidated) {
+  PlacementSolver::Options options;
+  std::string error;
+  EXPECT_TRUE(options.IsValid(&error));
+  options.refine_candidates = 0;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_THAT(error, HasSubstr("refine_candidates"));
+  EXPECT_THROW(PlacementSolver{options}, std::invalid_argument);
+}
+
+TEST(PlacementSolver, AppliedPlacementIsAValidScene) {
+  const scene::Scene scene = Breakfast();
+  const ConstraintSet set = Request("025_mug", {Make(Relation::kLeftOf, {"029_plate"})});
+  const constraints::PlacementProblem problem(scene, set);
+  const PlacementResult r = PlacementSolver().Solve(problem);
+  const scene::Scene after = ApplyPlacement(scene, problem, r);
+  ASSERT_EQ(after.objects.size(), scene.objects.size() + 1);
+  EXPECT_NO_THROW(scene::ValidateScene(after));
+  EXPECT_DOUBLE_EQ(after.Find("025_mug")->position.y(), r.pose.y);
+  // Moving an object of the scene keeps the count.
+  const ConstraintSet move = Request("013_apple", {Make(Relation::kOnTopOf, {"029_plate"})});
+  const constraints::PlacementProblem move_problem(scene, move);
+  const scene::Scene moved =
+      ApplyPlacement(scene, move_problem, PlacementSolver().Solve(move_problem));
+  EXPECT_EQ(moved.objects.size(), scene.objects.size());
+  EXPECT_EQ(moved.RestingOn(*moved.Find("013_apple")).id, "029_plate");
+  EXPECT_NO_THROW(scene::ValidateScene(moved));
+}
+
+}  // namespace
+}  // namespace placewise::solver

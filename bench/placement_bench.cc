@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--refine")) options.refine_candidates = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--iterations")) options.ceres_iterations = std::atoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--visits")) options.free_space_visits = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--cells")) options.free_space_cells = std::atoi(argv[i + 1]);
   }
   const PlacementSolver solver(options);
   std::printf(

@@ -403,7 +403,6 @@ void PlacementProblem::CollectNear(const Point2& center, double reach,
       }
     }
   }
-  std::sort(out->begin(), out->end());
 }
 
 std::vector<int> PlacementProblem::ObstaclesNear(const Point2& center, double reach) const {
@@ -440,8 +439,12 @@ Box2 PlacementProblem::OriginBox() const {
 double PlacementProblem::SumOfSquares(const Pose2& pose, bool with_required_violations) const {
   const Point2 centroid = pose_centroid(pose);
   const double reach = object_.model->radius + options_.clearance + options_.weights.wedge_range;
-  const std::vector<int> active = ObstaclesNear(centroid, reach);
-  std::vector<double> residuals(ResidualCount(static_cast<int>(active.size())));
+  // Scratch buffers: the searches call this thousands of times per solve.
+  thread_local std::vector<int> active;
+  thread_local std::vector<double> residuals;
+  active.clear();
+  CollectNear(centroid, reach, &active);
+  residuals.resize(ResidualCount(static_cast<int>(active.size())));
   Residuals(pose.x, pose.y, pose.yaw, active, residuals.data());
   double sum = 0.0;
   int k = 0;
@@ -545,12 +548,25 @@ double PlacementProblem::CentroidLowerBound(const Point2& centroid) const {
         break;
     }
   }
+  // The footprint reaches at least `inner` beyond its centroid towards the nearest table edge.
+  const Point2 half = 0.5 * scene_->table.size;
+  const double edge = std::min({half.x() - centroid.x(), centroid.x() + half.x(), half.y() - centroid.y(),
+                                centroid.y() + half.y()}) - inner;
+  const double close = std::max(0.0, options_.weights.edge_range - edge);
   const double home = options_.weights.home;
-  return bound + home * home * (centroid - home_).squaredNorm();
+  return bound + options_.weights.edge * options_.weights.edge * close * close +
+         home * home * (centroid - home_).squaredNorm();
 }
 
-std::vector<int> PlacementProblem::ObstaclesAround(const Point2& centroid) const {
-  return ObstaclesNear(centroid, object_.model->radius + options_.clearance);
+void PlacementProblem::ObstaclesAround(const Point2& centroid, std::vector<int>* out) const {
+  CollectNear(centroid, object_.model->radius + options_.clearance, out);
+}
+
+double PlacementProblem::YawCost(double yaw) const {
+  const double w = options_.weights.yaw;
+  const double turn = yaw - preferred_yaw_;
+  const double r = yaw_period_ < 4.0 ? w * std::sin(turn) : 2.0 * w * std::sin(0.5 * turn);
+  return r * r;
 }
 
 bool PlacementProblem::CentroidMayHold(const Point2& centroid, const std::vector<int>* near) const {
@@ -609,7 +625,11 @@ bool PlacementProblem::CentroidMayHold(const Point2& centroid, const std::vector
         break;
     }
   }
-  const std::vector<int> gathered = near ? std::vector<int>() : ObstaclesAround(centroid);
+  thread_local std::vector<int> gathered;
+  if (!near) {
+    gathered.clear();
+    ObstaclesAround(centroid, &gathered);
+  }
   for (int index : near ? *near : gathered) {
     if (scene::PointSignedDistance(obstacles_[index].footprint, centroid) <
         inner + options_.clearance)
@@ -633,7 +653,11 @@ bool PlacementProblem::Holds(const Pose2& pose, const std::vector<int>* near) co
   const Polygon2 footprint(moving.footprint.value.v.begin(),
                            moving.footprint.value.v.begin() + moving.footprint.value.n);
   if (scene_->table.InsideMargin(footprint) < 0.0) return false;
-  const std::vector<int> gathered = near ? std::vector<int>() : ObstaclesAround(moving.centroid);
+  thread_local std::vector<int> gathered;
+  if (!near) {
+    gathered.clear();
+    ObstaclesAround(moving.centroid, &gathered);
+  }
   for (int index : near ? *near : gathered) {
     if (scene::SignedDistanceT(moving.footprint, obstacles_[index].footprint) < options_.clearance)
       return false;

@@ -106,11 +106,13 @@ class PlacementProblem {
   // the yaw: the centroid-only terms exactly, the gap terms from the object's inner and outer
   // radius. Lets a search visit positions best-first and stop early.
   double CentroidLowerBound(const scene::Point2& centroid) const;
+  // The objective's yaw term alone (exact), to add to CentroidLowerBound for a given yaw.
+  double YawCost(double yaw) const;
   // False only when no yaw can hold with the footprint centroid at `centroid`: tested with the
   // discs the footprint contains and is contained in.
   bool CentroidMayHold(const scene::Point2& centroid, const std::vector<int>* near = nullptr) const;
-  // The obstacles a footprint centred at `centroid` could touch, whatever its yaw.
-  std::vector<int> ObstaclesAround(const scene::Point2& centroid) const;
+  // Appends the obstacles a footprint centred at `centroid` could touch, whatever its yaw.
+  void ObstaclesAround(const scene::Point2& centroid, std::vector<int>* out) const;
 
   const scene::Object& object() const { return object_; }
   const scene::Scene& scene() const { return *scene_; }

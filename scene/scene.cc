@@ -122,10 +122,14 @@ Resting Scene::RestingOn(const Object& object) const {
 
 std::vector<std::string> Scene::ObjectsOn(std::string_view id) const {
   std::vector<std::string> out;
+  const Object* base = Find(id);
+  if (!base) return out;
   for (const Object& object : objects) {
     if (object.id == id) continue;
-    const Resting resting = RestingOn(object);
-    if (resting.id == id) out.push_back(object.id);
+    // Only an object at the base's top or inner bottom can rest on it.
+    const double z = object.position.z();
+    if (std::abs(z - base->top()) > kHeightTolerance && std::abs(z - base->InnerBottom()) > kHeightTolerance) continue;
+    if (RestingOn(object).id == id) out.push_back(object.id);
   }
   return out;
 }

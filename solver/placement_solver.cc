@@ -143,17 +143,23 @@ class Searcher {
         cells.emplace_back(problem_.CentroidLowerBound(c), c);
       }
     }
-    std::stable_sort(cells.begin(), cells.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    // Ties are broken by position: a total order, so the visits are the same on every run.
+    std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
+      return a.first < b.first || (a.first == b.first && (a.second.x() < b.second.x() ||
+                                                         (a.second.x() == b.second.x() && a.second.y() < b.second.y())));
+    });
     const std::vector<double> yaws = SearchYaws(8);
     double best = std::numeric_limits<double>::infinity();
     int visits = 0;
+    std::vector<int> near;
     for (const auto& [bound, centroid] : cells) {
       if (bound >= best || visits >= options_.free_space_visits) break;
       ++visits;
-      const std::vector<int> near = problem_.ObstaclesAround(centroid);
+      near.clear();
+      problem_.ObstaclesAround(centroid, &near);
       if (!problem_.CentroidMayHold(centroid, &near)) continue;
       for (double yaw : yaws) {
+        if (bound + problem_.YawCost(yaw) >= best) continue;
         ++visits;
         const Point2 origin = problem_.OriginFor(centroid, yaw);
         const Pose2 pose{origin.x(), origin.y(), yaw};

@@ -21,3 +21,9 @@ add_subdirectory(constraints)
 add_subdirectory(solver)
 add_subdirectory(render)
 add_subdirectory(cli)
+
+# STYLE.md: a small downstream project uses the installed package through find_package.
+add_test(NAME downstream.find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/downstream -P ${PROJECT_SOURCE_DIR}/tests/downstream.cmake)
+set_tests_properties(downstream.find_package PROPERTIES TIMEOUT 600)

@@ -27,6 +27,7 @@ scene::Scene RandomScenes::Scene(const RandomSceneOptions& options) {
                         Uniform(options.min_table.y(), options.max_table.y())};
   }
   const auto& entries = scene::Catalog::Builtin().entries();
+  std::vector<scene::Polygon2> footprints;  // of scene.objects, computed once
   for (int attempt = 0; attempt < 40 * wanted && static_cast<int>(scene.objects.size()) < wanted;
        ++attempt) {
     scene::Object object;
@@ -57,23 +58,27 @@ scene::Scene RandomScenes::Scene(const RandomSceneOptions& options) {
       const Eigen::Vector2d half = 0.5 * scene.table.size;
       object.position = {Uniform(-half.x(), half.x()), Uniform(-half.y(), half.y()), 0.0};
     }
-    if (Fits(scene, object, options.min_gap)) scene.objects.push_back(std::move(object));
+    if (Fits(scene, footprints, object, options.min_gap)) {
+      footprints.push_back(object.Footprint());
+      scene.objects.push_back(std::move(object));
+    }
   }
   return scene;
 }
 
-bool RandomScenes::Fits(const scene::Scene& scene, const scene::Object& object,
-                        double min_gap) const {
+bool RandomScenes::Fits(const scene::Scene& scene, const std::vector<scene::Polygon2>& footprints,
+                        const scene::Object& object, double min_gap) const {
   const scene::Polygon2 footprint = object.Footprint();
   if (scene.table.InsideMargin(footprint) < 0.0) return false;
   if (object.position.z() > 0.0 && scene.RestingOn(object).kind == scene::Resting::Kind::kNothing)
     return false;
   const scene::Box2 box = scene::BoundingBox(footprint).Expanded(min_gap);
-  for (const scene::Object& other : scene.objects) {
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const scene::Object& other = scene.objects[i];
     const bool overlap = object.position.z() < other.top() - scene::kHeightTolerance &&
                          other.position.z() < object.top() - scene::kHeightTolerance;
     if (!overlap) continue;
-    const scene::Polygon2 other_footprint = other.Footprint();
+    const scene::Polygon2& other_footprint = footprints[i];
     if (box.Intersection(scene::BoundingBox(other_footprint)).empty()) continue;
     if (scene::SignedDistance(footprint, other_footprint) < min_gap) return false;
   }
@@ -86,13 +91,16 @@ ConstraintSet RandomScenes::Request(const scene::Scene& scene) {
   for (const scene::Object& object : scene.objects) {
     if (scene.ObjectsOn(object.id).empty()) movable.push_back(object.id);
   }
-  if (!movable.empty() && Chance(0.3)) {
+  std::vector<std::string> absent;  // catalog classes not in the scene: placed as held objects
+  for (const scene::CatalogEntry& entry : scene::Catalog::Builtin().entries()) {
+    if (!scene.Find(entry.class_id)) absent.push_back(entry.class_id);
+  }
+  if (!movable.empty() && (absent.empty() || Chance(0.3))) {
     set.object = movable[Integer(0, static_cast<int>(movable.size()) - 1)];
+  } else if (!absent.empty()) {
+    set.object = absent[Integer(0, static_cast<int>(absent.size()) - 1)];
   } else {
-    const auto& entries = scene::Catalog::Builtin().entries();
-    do {
-      set.object = entries[Integer(0, static_cast<int>(entries.size()) - 1)].class_id;
-    } while (scene.Find(set.object));
+    set.object = "025_mug";  // everything carries something: place a mug anyway (it is in the scene)
   }
   std::vector<std::string> others;
   for (const scene::Object& object : scene.objects) {

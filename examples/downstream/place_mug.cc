@@ -1,0 +1,22 @@
+// Places a mug to the left of a plate with the library, the way a researcher's own code would.
+#include <cstdio>
+
+#include "constraints/phrase.h"
+#include "scene/scene_io.h"
+#include "solver/placement_solver.h"
+
+int main() {
+  using namespace placewise;
+  const scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "029_plate", "position": [0.05, 0.0, 0.0]}], "held": null})");
+  const constraints::ConstraintSet request =
+      constraints::ParsePlacementPhrase("to the left of the plate", scene, "025_mug");
+  const solver::PlacementResult result = solver::PlacementSolver().Solve(scene, request);
+  if (!result.placed()) {
+    std::printf("infeasible: %s\n", result.message.c_str());
+    return 1;
+  }
+  std::printf("025_mug at (%.3f, %.3f, %.3f), yaw %.3f\n", result.pose.x, result.pose.y,
+              result.position().z(), result.pose.yaw);
+  return result.pose.y > 0.0 ? 0 : 1;  // left of the plate is +y
+}

@@ -1,3 +1,9 @@
 add_executable(placement_bench placement_bench.cc)
 target_link_libraries(placement_bench PRIVATE placewise::solver placewise_testing)
 target_compile_options(placement_bench PRIVATE ${PLACEWISE_WARNINGS})
+
+add_executable(primitives_bench primitives_bench.cc)
+target_link_libraries(primitives_bench PRIVATE placewise::solver placewise_testing Ceres::ceres
+                                               benchmark::benchmark)
+target_compile_options(primitives_bench PRIVATE ${PLACEWISE_WARNINGS})
+target_compile_definitions(primitives_bench PRIVATE PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

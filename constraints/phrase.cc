@@ -345,6 +345,7 @@ const std::vector<RelationForm>& RelationForms() {
     const std::string at = "in|at|to|on|toward|towards";
     add("in front of", Prep::kFront, M::kRequired);
     add(at + " the front " + part + "? of", Prep::kFront, M::kRequired);
+    add(at + " the near side|end|edge of", Prep::kFront, M::kRequired);
     add("in front", Prep::kFront, M::kNone);
     add(at + " the front " + part + "?", Prep::kFront, M::kNone);
     for (const auto& [owner, frame] : owners) {

@@ -550,8 +550,9 @@ double PlacementProblem::CentroidLowerBound(const Point2& centroid) const {
   }
   // The footprint reaches at least `inner` beyond its centroid towards the nearest table edge.
   const Point2 half = 0.5 * scene_->table.size;
-  const double edge = std::min({half.x() - centroid.x(), centroid.x() + half.x(), half.y() - centroid.y(),
-                                centroid.y() + half.y()}) - inner;
+  const double edge = std::min({half.x() - centroid.x(), centroid.x() + half.x(),
+                                half.y() - centroid.y(), centroid.y() + half.y()}) -
+                      inner;
   const double close = std::max(0.0, options_.weights.edge_range - edge);
   const double home = options_.weights.home;
   return bound + options_.weights.edge * options_.weights.edge * close * close +

@@ -128,7 +128,9 @@ std::vector<std::string> Scene::ObjectsOn(std::string_view id) const {
     if (object.id == id) continue;
     // Only an object at the base's top or inner bottom can rest on it.
     const double z = object.position.z();
-    if (std::abs(z - base->top()) > kHeightTolerance && std::abs(z - base->InnerBottom()) > kHeightTolerance) continue;
+    if (std::abs(z - base->top()) > kHeightTolerance &&
+        std::abs(z - base->InnerBottom()) > kHeightTolerance)
+      continue;
     if (RestingOn(object).id == id) out.push_back(object.id);
   }
   return out;

@@ -176,6 +176,32 @@ ordered_json ObjectJson(const Object& object, bool with_position) {
   return out;
 }
 
+// Compact JSON with a space after every ',' and ':' outside strings.
+std::string OneLine(const ordered_json& value) {
+  const std::string compact = value.dump();
+  std::string out;
+  out.reserve(compact.size() + compact.size() / 4);
+  bool in_string = false;
+  bool escaped = false;
+  for (const char c : compact) {
+    out.push_back(c);
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == ',' || c == ':') {
+      out.push_back(' ');
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string ReadTextFile(const std::string& path, const std::string& what) {
@@ -306,13 +332,17 @@ void ValidateScene(const Scene& scene) {
 }
 
 std::string WriteScene(const Scene& scene) {
-  ordered_json out;
-  out["version"] = 1;
-  out["table"]["size"] = {scene.table.size.x(), scene.table.size.y()};
-  out["objects"] = ordered_json::array();
-  for (const Object& object : scene.objects) out["objects"].push_back(ObjectJson(object, true));
-  out["held"] = scene.held ? ObjectJson(*scene.held, false) : ordered_json(nullptr);
-  return out.dump(2) + "\n";
+  // One object per line, as people write scene files.
+  ordered_json table;
+  table["size"] = {scene.table.size.x(), scene.table.size.y()};
+  std::string out = "{\n  \"version\": 1,\n  \"table\": " + OneLine(table) + ",\n  \"objects\": [";
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    out += (i == 0 ? "\n    " : ",\n    ") + OneLine(ObjectJson(scene.objects[i], true));
+  }
+  out += scene.objects.empty() ? "]" : "\n  ]";
+  out += ",\n  \"held\": " +
+         (scene.held ? OneLine(ObjectJson(*scene.held, false)) : std::string("null"));
+  return out + "\n}\n";
 }
 
 void WriteSceneFile(const Scene& scene, const std::string& path) {

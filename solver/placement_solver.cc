@@ -145,8 +145,9 @@ class Searcher {
     }
     // Ties are broken by position: a total order, so the visits are the same on every run.
     std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
-      return a.first < b.first || (a.first == b.first && (a.second.x() < b.second.x() ||
-                                                         (a.second.x() == b.second.x() && a.second.y() < b.second.y())));
+      return a.first < b.first ||
+             (a.first == b.first && (a.second.x() < b.second.x() || (a.second.x() == b.second.x() &&
+                                                                     a.second.y() < b.second.y())));
     });
     const std::vector<double> yaws = SearchYaws(8);
     double best = std::numeric_limits<double>::infinity();
@@ -317,7 +318,10 @@ class Searcher {
   SolveStats* stats_;
 };
 
-std::string NoSpaceReason(const constraints::Constraint& c, const std::string& object) {
+// "no free space to the left of 029_plate on the table"; `support` is the on_top_of / inside
+// constraint the object would stand on, if any.
+std::string NoSpaceReason(const constraints::Constraint& c, const std::string& object,
+                          const constraints::Constraint* support = nullptr) {
   using constraints::Relation;
   switch (c.relation) {
     case Relation::kOnTopOf:
@@ -327,6 +331,13 @@ std::string NoSpaceReason(const constraints::Constraint& c, const std::string& o
     case Relation::kInRegion:
       return "no free space " + constraints::Describe(c) + " for " + object;
     default:
+      if (support && support->relation == Relation::kOnTopOf) {
+        return "no free space " + constraints::Describe(c) + " on top of " +
+               support->reference.front();
+      }
+      if (support)
+        return "no free space " + constraints::Describe(c) + " inside " +
+               support->reference.front();
       return "no free space " + constraints::Describe(c) + " on the table";
   }
 }
@@ -482,7 +493,8 @@ void PlacementSolver::Diagnose(const PlacementProblem& problem, PlacementResult*
   for (std::size_t i : required) {
     if (static_cast<int>(i) == support) continue;
     if (!feasible_with({i})) {
-      result->message = NoSpaceReason(request.constraints[i], object);
+      result->message = NoSpaceReason(request.constraints[i], object,
+                                      support >= 0 ? &request.constraints[support] : nullptr);
       result->blocking = {i};
       return;
     }

@@ -61,9 +61,13 @@ class Cli : public ::testing::Test {
 
   RunResult Exec(const std::vector<std::string>& args) const {
     std::string command = Quote(PLACEWISE_BINARY);
-    for (const std::string& arg : args) command += " " + Quote(arg);
+    for (const std::string& arg : args) {
+      command += ' ';
+      command += Quote(arg);
+    }
     const std::string err_path = Path("stderr.txt");
-    command += " 2>" + Quote(err_path);
+    command += " 2>";
+    command += Quote(err_path);
     RunResult run;
     FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) return run;

@@ -135,7 +135,9 @@ INSTANTIATE_TEST_SUITE_P(
         FormCase{"at the front of the plate", Relates(Relation::kInFrontOf, kPlate)},
         FormCase{"behind the plate", Relates(Relation::kBehind, kPlate)},
         FormCase{"in back of the plate", Relates(Relation::kBehind, kPlate)},
-        FormCase{"at the back of the plate", Relates(Relation::kBehind, kPlate)}),
+        FormCase{"at the back of the plate", Relates(Relation::kBehind, kPlate)},
+        FormCase{"on the far side of the plate", Relates(Relation::kBehind, kPlate)},
+        FormCase{"on the near side of the plate", Relates(Relation::kInFrontOf, kPlate)}),
     [](const auto& info) { return TestName(info.param.text, info.index); });
 
 INSTANTIATE_TEST_SUITE_P(

@@ -622,5 +622,18 @@ TEST(Table, InsideMargin) {
   EXPECT_EQ(Area(table.Polygon()), 0.5);
 }
 
+// The scenes the README and the demos use must stay valid as the checks evolve.
+TEST(ShippedScenes, EveryFileUnderScenesIsValid) {
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(PLACEWISE_SOURCE_DIR "/scenes")) {
+    if (entry.path().extension() != ".json") continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scene scene = ReadSceneFile(entry.path().string());
+    EXPECT_FALSE(scene.objects.empty());
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+
 }  // namespace
 }  // namespace placewise::scene

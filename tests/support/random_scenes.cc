@@ -100,7 +100,8 @@ ConstraintSet RandomScenes::Request(const scene::Scene& scene) {
   } else if (!absent.empty()) {
     set.object = absent[Integer(0, static_cast<int>(absent.size()) - 1)];
   } else {
-    set.object = "025_mug";  // everything carries something: place a mug anyway (it is in the scene)
+    set.object =
+        "025_mug";  // everything carries something: place a mug anyway (it is in the scene)
   }
   std::vector<std::string> others;
   for (const scene::Object& object : scene.objects) {

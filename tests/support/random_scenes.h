@@ -42,8 +42,8 @@ class RandomScenes {
 
  private:
   constraints::Constraint RandomConstraint(const std::vector<std::string>& others);
-  bool Fits(const scene::Scene& scene, const std::vector<scene::Polygon2>& footprints, const scene::Object& object,
-            double min_gap) const;
+  bool Fits(const scene::Scene& scene, const std::vector<scene::Polygon2>& footprints,
+            const scene::Object& object, double min_gap) const;
 
   std::mt19937 rng_;
   int counter_ = 0;

@@ -191,6 +191,30 @@ const char* RegionPhrase(Region region) {
 
 }  // namespace
 
+Constraint Constraint::Relative(Relation relation, std::vector<std::string> reference,
+                                Frame frame) {
+  Constraint c;
+  c.relation = relation;
+  c.reference = std::move(reference);
+  c.frame = frame;
+  return c;
+}
+
+Constraint Constraint::InRegion(Region region, Frame frame) {
+  Constraint c;
+  c.relation = Relation::kInRegion;
+  c.region = region;
+  c.frame = frame;
+  return c;
+}
+
+ConstraintSet ConstraintSet::For(std::string object, std::vector<Constraint> constraints) {
+  ConstraintSet set;
+  set.object = std::move(object);
+  set.constraints = std::move(constraints);
+  return set;
+}
+
 std::span<const Relation> AllRelations() { return kRelations; }
 
 const char* RelationName(Relation relation) {

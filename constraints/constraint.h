@@ -77,6 +77,11 @@ struct Constraint {
   bool required = true;               // false: preferred, reported, but not needed to place
   Thresholds thresholds;
 
+  // A relation to one reference or a group, and a region of the table: the common cases.
+  static Constraint Relative(Relation relation, std::vector<std::string> reference,
+                             Frame frame = Frame::kRobot);
+  static Constraint InRegion(Region region, Frame frame = Frame::kRobot);
+
   bool operator==(const Constraint&) const = default;
 };
 
@@ -84,6 +89,8 @@ struct ConstraintSet {
   std::string object;  // id in the scene, or a catalog class for a held object
   std::vector<Constraint> constraints;
   std::optional<double> yaw;  // fixes the yaw; otherwise the solver may turn the object
+
+  static ConstraintSet For(std::string object, std::vector<Constraint> constraints = {});
 
   bool operator==(const ConstraintSet&) const = default;
 };

@@ -529,13 +529,9 @@ double PlacementProblem::CentroidLowerBound(const Point2& centroid) const {
         break;
       }
       case Relation::kBetween: {
-        const Point2 segment = c.c - c.b;
-        const double length = segment.norm();
-        const Point2 u = segment / length;
-        const Point2 d = centroid - c.b;
-        const double along = d.dot(u) - 0.5 * length;
-        const double off = d.x() * u.y() - d.y() * u.x();
-        bound += w * w * (along * along + off * off);
+        const SegmentCoordinates<double> s = OnSegment(c, centroid);
+        const double along = s.along - 0.5 * s.length;
+        bound += w * w * (along * along + s.off * s.off);
         break;
       }
       case Relation::kOnTopOf:
@@ -606,13 +602,9 @@ bool PlacementProblem::CentroidMayHold(const Point2& centroid, const std::vector
         if (scene::PointSignedDistance(c.footprint, centroid) - inner < l.min_gap) return false;
         break;
       case Relation::kBetween: {
-        const Point2 segment = c.c - c.b;
-        const double length = segment.norm();
-        const Point2 u = segment / length;
-        const Point2 d = centroid - c.b;
-        const double along = d.dot(u);
-        if (along < l.t_min * length || along > l.t_max * length) return false;
-        if (std::abs(d.x() * u.y() - d.y() * u.x()) > l.max_offset) return false;
+        const SegmentCoordinates<double> s = OnSegment(c, centroid);
+        if (s.along < l.t_min * s.length || s.along > l.t_max * s.length) return false;
+        if (std::abs(s.off) > l.max_offset) return false;
         break;
       }
       case Relation::kOnTopOf:

@@ -69,6 +69,23 @@ MovingT<T> PlaceFootprint(const scene::Polygon2& local, const scene::Point2& loc
   return out;
 }
 
+// A point in the frame of between's segment B→C: how far along it, how far off it (signed).
+template <typename T>
+struct SegmentCoordinates {
+  T along;
+  T off;
+  double length;
+};
+
+template <typename T>
+SegmentCoordinates<T> OnSegment(const CompiledConstraint& k, const scene::Vec2T<T>& point) {
+  const scene::Point2 segment = k.c - k.b;
+  const double length = segment.norm();
+  const scene::Point2 u = segment / length;
+  const scene::Vec2T<T> d = point - k.b.cast<T>();
+  return {d.x() * u.x() + d.y() * u.y(), d.x() * u.y() - d.y() * u.x(), length};
+}
+
 // The relation's sub-margins (MarginCount of them: the predicate holds ⇔ all ≥ 0) and its
 // preference residuals (PreferenceCount of them), sharing the distance computations.
 template <typename T>
@@ -109,19 +126,14 @@ void RelationTerms(const CompiledConstraint& k, const MovingT<T>& m, T* margins,
       return;
     }
     case Relation::kBetween: {
-      const scene::Point2 segment = k.c - k.b;
-      const double length = segment.norm();
-      const scene::Point2 u = segment / length;
-      const scene::Vec2T<T> d = m.centroid - k.b.cast<T>();
-      const T along = d.x() * u.x() + d.y() * u.y();
-      const T off = d.x() * u.y() - d.y() * u.x();
-      margins[0] = along - l.t_min * length;
-      margins[1] = l.t_max * length - along;
-      margins[2] = l.max_offset - abs(off);
+      const SegmentCoordinates<T> s = OnSegment(k, m.centroid);
+      margins[0] = s.along - l.t_min * s.length;
+      margins[1] = l.t_max * s.length - s.along;
+      margins[2] = l.max_offset - abs(s.off);
       margins[3] = scene::SignedDistanceT(m.footprint, k.footprint_b) - l.min_gap;
       margins[4] = scene::SignedDistanceT(m.footprint, k.footprint_c) - l.min_gap;
-      preferences[0] = w * (along - 0.5 * length);
-      preferences[1] = w * off;
+      preferences[0] = w * (s.along - 0.5 * s.length);
+      preferences[1] = w * s.off;
       return;
     }
     case Relation::kOnTopOf:

@@ -77,23 +77,6 @@ Constraint One(std::string_view text, std::string_view object = "025_mug",
   return set.constraints.empty() ? Constraint{} : set.constraints.front();
 }
 
-Constraint Relates(Relation relation, std::vector<std::string> reference,
-                   Frame frame = Frame::kRobot) {
-  Constraint c;
-  c.relation = relation;
-  c.reference = std::move(reference);
-  c.frame = frame;
-  return c;
-}
-
-Constraint InRegion(Region region, Frame frame = Frame::kRobot) {
-  Constraint c;
-  c.relation = Relation::kInRegion;
-  c.region = region;
-  c.frame = frame;
-  return c;
-}
-
 std::string TestName(const std::string& text, std::size_t index) {
   std::string name;
   for (char c : text) name.push_back(std::isalnum(static_cast<unsigned char>(c)) ? c : '_');
@@ -122,116 +105,128 @@ const std::vector<std::string> kBowl = {"024_bowl"};
 INSTANTIATE_TEST_SUITE_P(
     Directions, PhraseForms,
     ::testing::Values(
-        FormCase{"to the left of the plate", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"on the left side of the plate", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"left of the plate", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"on the left of the plate", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"on the left-hand side of the plate", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"to the right of the plate", Relates(Relation::kRightOf, kPlate)},
-        FormCase{"on the right side of the plate", Relates(Relation::kRightOf, kPlate)},
-        FormCase{"right of the plate", Relates(Relation::kRightOf, kPlate)},
-        FormCase{"on the right of the plate", Relates(Relation::kRightOf, kPlate)},
-        FormCase{"in front of the plate", Relates(Relation::kInFrontOf, kPlate)},
-        FormCase{"at the front of the plate", Relates(Relation::kInFrontOf, kPlate)},
-        FormCase{"behind the plate", Relates(Relation::kBehind, kPlate)},
-        FormCase{"in back of the plate", Relates(Relation::kBehind, kPlate)},
-        FormCase{"at the back of the plate", Relates(Relation::kBehind, kPlate)},
-        FormCase{"on the far side of the plate", Relates(Relation::kBehind, kPlate)},
-        FormCase{"on the near side of the plate", Relates(Relation::kInFrontOf, kPlate)}),
+        FormCase{"to the left of the plate", Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"on the left side of the plate", Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"left of the plate", Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"on the left of the plate", Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"on the left-hand side of the plate",
+                 Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"to the right of the plate", Constraint::Relative(Relation::kRightOf, kPlate)},
+        FormCase{"on the right side of the plate",
+                 Constraint::Relative(Relation::kRightOf, kPlate)},
+        FormCase{"right of the plate", Constraint::Relative(Relation::kRightOf, kPlate)},
+        FormCase{"on the right of the plate", Constraint::Relative(Relation::kRightOf, kPlate)},
+        FormCase{"in front of the plate", Constraint::Relative(Relation::kInFrontOf, kPlate)},
+        FormCase{"at the front of the plate", Constraint::Relative(Relation::kInFrontOf, kPlate)},
+        FormCase{"behind the plate", Constraint::Relative(Relation::kBehind, kPlate)},
+        FormCase{"in back of the plate", Constraint::Relative(Relation::kBehind, kPlate)},
+        FormCase{"at the back of the plate", Constraint::Relative(Relation::kBehind, kPlate)},
+        FormCase{"on the far side of the plate", Constraint::Relative(Relation::kBehind, kPlate)},
+        FormCase{"on the near side of the plate",
+                 Constraint::Relative(Relation::kInFrontOf, kPlate)}),
     [](const auto& info) { return TestName(info.param.text, info.index); });
 
 INSTANTIATE_TEST_SUITE_P(
     SupportAndContainment, PhraseForms,
-    ::testing::Values(FormCase{"on the plate", Relates(Relation::kOnTopOf, kPlate)},
-                      FormCase{"onto the plate", Relates(Relation::kOnTopOf, kPlate)},
-                      FormCase{"on top of the plate", Relates(Relation::kOnTopOf, kPlate)},
-                      FormCase{"atop the plate", Relates(Relation::kOnTopOf, kPlate)},
-                      FormCase{"in the bowl", Relates(Relation::kInside, kBowl)},
-                      FormCase{"into the bowl", Relates(Relation::kInside, kBowl)},
-                      FormCase{"inside the bowl", Relates(Relation::kInside, kBowl)},
-                      FormCase{"inside of the bowl", Relates(Relation::kInside, kBowl)},
-                      FormCase{"within the bowl", Relates(Relation::kInside, kBowl)}),
+    ::testing::Values(
+        FormCase{"on the plate", Constraint::Relative(Relation::kOnTopOf, kPlate)},
+        FormCase{"onto the plate", Constraint::Relative(Relation::kOnTopOf, kPlate)},
+        FormCase{"on top of the plate", Constraint::Relative(Relation::kOnTopOf, kPlate)},
+        FormCase{"atop the plate", Constraint::Relative(Relation::kOnTopOf, kPlate)},
+        FormCase{"in the bowl", Constraint::Relative(Relation::kInside, kBowl)},
+        FormCase{"into the bowl", Constraint::Relative(Relation::kInside, kBowl)},
+        FormCase{"inside the bowl", Constraint::Relative(Relation::kInside, kBowl)},
+        FormCase{"inside of the bowl", Constraint::Relative(Relation::kInside, kBowl)},
+        FormCase{"within the bowl", Constraint::Relative(Relation::kInside, kBowl)}),
     [](const auto& info) { return TestName(info.param.text, info.index); });
 
 INSTANTIATE_TEST_SUITE_P(
     Proximity, PhraseForms,
-    ::testing::Values(FormCase{"beside the plate", Relates(Relation::kNextTo, kPlate)},
-                      FormCase{"next to the plate", Relates(Relation::kNextTo, kPlate)},
-                      FormCase{"by the plate", Relates(Relation::kNextTo, kPlate)},
-                      FormCase{"alongside the plate", Relates(Relation::kNextTo, kPlate)},
-                      FormCase{"close to the plate", Relates(Relation::kNear, kPlate)},
-                      FormCase{"near the plate", Relates(Relation::kNear, kPlate)},
-                      FormCase{"nearby the plate", Relates(Relation::kNear, kPlate)},
-                      FormCase{"not far from the plate", Relates(Relation::kNear, kPlate)},
-                      FormCase{"far from the plate", Relates(Relation::kFarFrom, kPlate)},
-                      FormCase{"away from the plate", Relates(Relation::kFarFrom, kPlate)},
-                      FormCase{"far away from the plate", Relates(Relation::kFarFrom, kPlate)}),
+    ::testing::Values(
+        FormCase{"beside the plate", Constraint::Relative(Relation::kNextTo, kPlate)},
+        FormCase{"next to the plate", Constraint::Relative(Relation::kNextTo, kPlate)},
+        FormCase{"by the plate", Constraint::Relative(Relation::kNextTo, kPlate)},
+        FormCase{"alongside the plate", Constraint::Relative(Relation::kNextTo, kPlate)},
+        FormCase{"close to the plate", Constraint::Relative(Relation::kNear, kPlate)},
+        FormCase{"near the plate", Constraint::Relative(Relation::kNear, kPlate)},
+        FormCase{"nearby the plate", Constraint::Relative(Relation::kNear, kPlate)},
+        FormCase{"not far from the plate", Constraint::Relative(Relation::kNear, kPlate)},
+        FormCase{"far from the plate", Constraint::Relative(Relation::kFarFrom, kPlate)},
+        FormCase{"away from the plate", Constraint::Relative(Relation::kFarFrom, kPlate)},
+        FormCase{"far away from the plate", Constraint::Relative(Relation::kFarFrom, kPlate)}),
     [](const auto& info) { return TestName(info.param.text, info.index); });
 
 INSTANTIATE_TEST_SUITE_P(
     TableRegions, PhraseForms,
-    ::testing::Values(FormCase{"in the middle of the table", InRegion(Region::kCenter)},
-                      FormCase{"in the centre of the table", InRegion(Region::kCenter)},
-                      FormCase{"in the center of the table", InRegion(Region::kCenter)},
-                      FormCase{"in the middle", InRegion(Region::kCenter)},
-                      FormCase{"on the left side of the table", InRegion(Region::kLeftSide)},
-                      FormCase{"on the right side of the table", InRegion(Region::kRightSide)},
-                      FormCase{"at the front of the table", InRegion(Region::kFrontSide)},
-                      FormCase{"at the back of the table", InRegion(Region::kBackSide)},
-                      FormCase{"on the left", InRegion(Region::kLeftSide)},
-                      FormCase{"anywhere", InRegion(Region::kAnywhere)},
-                      FormCase{"somewhere", InRegion(Region::kAnywhere)},
-                      FormCase{"on the table", InRegion(Region::kAnywhere)}),
+    ::testing::Values(
+        FormCase{"in the middle of the table", Constraint::InRegion(Region::kCenter)},
+        FormCase{"in the centre of the table", Constraint::InRegion(Region::kCenter)},
+        FormCase{"in the center of the table", Constraint::InRegion(Region::kCenter)},
+        FormCase{"in the middle", Constraint::InRegion(Region::kCenter)},
+        FormCase{"on the left side of the table", Constraint::InRegion(Region::kLeftSide)},
+        FormCase{"on the right side of the table", Constraint::InRegion(Region::kRightSide)},
+        FormCase{"at the front of the table", Constraint::InRegion(Region::kFrontSide)},
+        FormCase{"at the back of the table", Constraint::InRegion(Region::kBackSide)},
+        FormCase{"on the left", Constraint::InRegion(Region::kLeftSide)},
+        FormCase{"anywhere", Constraint::InRegion(Region::kAnywhere)},
+        FormCase{"somewhere", Constraint::InRegion(Region::kAnywhere)},
+        FormCase{"on the table", Constraint::InRegion(Region::kAnywhere)}),
     [](const auto& info) { return TestName(info.param.text, info.index); });
 
 // Words that do not change the constraint.
 INSTANTIATE_TEST_SUITE_P(
     IgnoredModifiers, PhraseForms,
     ::testing::Values(
-        FormCase{"right next to the plate", Relates(Relation::kNextTo, kPlate)},
-        FormCase{"directly behind the plate", Relates(Relation::kBehind, kPlate)},
-        FormCase{"just in front of the plate", Relates(Relation::kInFrontOf, kPlate)},
-        FormCase{"slightly to the left of the plate", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"a bit to the right of the plate", Relates(Relation::kRightOf, kPlate)},
-        FormCase{"somewhere near the plate", Relates(Relation::kNear, kPlate)}),
+        FormCase{"right next to the plate", Constraint::Relative(Relation::kNextTo, kPlate)},
+        FormCase{"directly behind the plate", Constraint::Relative(Relation::kBehind, kPlate)},
+        FormCase{"just in front of the plate", Constraint::Relative(Relation::kInFrontOf, kPlate)},
+        FormCase{"slightly to the left of the plate",
+                 Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"a bit to the right of the plate",
+                 Constraint::Relative(Relation::kRightOf, kPlate)},
+        FormCase{"somewhere near the plate", Constraint::Relative(Relation::kNear, kPlate)}),
     [](const auto& info) { return TestName(info.param.text, info.index); });
 
 INSTANTIATE_TEST_SUITE_P(
     Tolerance, PhraseForms,
     ::testing::Values(
-        FormCase{"LEFT OF THE PLATE", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"  left of the plate.  ", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"it left of the plate", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"Put it to the left of the plate!", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"place it next to the 'bowl'", Relates(Relation::kNextTo, kBowl)},
-        FormCase{"Please, \"in the bowl\".", Relates(Relation::kInside, kBowl)},
+        FormCase{"LEFT OF THE PLATE", Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"  left of the plate.  ", Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"it left of the plate", Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"Put it to the left of the plate!",
+                 Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"place it next to the 'bowl'", Constraint::Relative(Relation::kNextTo, kBowl)},
+        FormCase{"Please, \"in the bowl\".", Constraint::Relative(Relation::kInside, kBowl)},
         FormCase{"please put it in front of the plate, thanks",
-                 Relates(Relation::kInFrontOf, kPlate)},
-        FormCase{"the mug to the left of the plate", Relates(Relation::kLeftOf, kPlate)},
-        FormCase{"put the red cup behind the plate", Relates(Relation::kBehind, kPlate)},
-        FormCase{"next to 029_plate", Relates(Relation::kNextTo, kPlate)},
-        FormCase{"next to the dinner plate", Relates(Relation::kNextTo, kPlate)}),
+                 Constraint::Relative(Relation::kInFrontOf, kPlate)},
+        FormCase{"the mug to the left of the plate",
+                 Constraint::Relative(Relation::kLeftOf, kPlate)},
+        FormCase{"put the red cup behind the plate",
+                 Constraint::Relative(Relation::kBehind, kPlate)},
+        FormCase{"next to 029_plate", Constraint::Relative(Relation::kNextTo, kPlate)},
+        FormCase{"next to the dinner plate", Constraint::Relative(Relation::kNextTo, kPlate)}),
     [](const auto& info) { return TestName(info.param.text, info.index); });
 
 TEST(PhraseGrammar, BetweenTwoReferencesKeepsTheirOrder) {
   EXPECT_EQ(One("between the banana and the orange"),
-            Relates(Relation::kBetween, {"011_banana", "017_orange"}));
+            Constraint::Relative(Relation::kBetween, {"011_banana", "017_orange"}));
   EXPECT_EQ(One("in between the orange and the banana"),
-            Relates(Relation::kBetween, {"017_orange", "011_banana"}));
+            Constraint::Relative(Relation::kBetween, {"017_orange", "011_banana"}));
 }
 
 TEST(PhraseGrammar, BetweenConsumesItsAndButNotTheNextClause) {
   const ConstraintSet set = Parse("between the banana and the orange and near the plate");
   EXPECT_THAT(set.constraints,
-              ElementsAre(Relates(Relation::kBetween, {"011_banana", "017_orange"}),
-                          Relates(Relation::kNear, kPlate)));
+              ElementsAre(Constraint::Relative(Relation::kBetween, {"011_banana", "017_orange"}),
+                          Constraint::Relative(Relation::kNear, kPlate)));
 }
 
 TEST(PhraseGrammar, BetweenAGroupOfExactlyTwo) {
   // Placing the apple leaves two fruits.
   EXPECT_EQ(One("between the fruits", "013_apple"),
-            Relates(Relation::kBetween, {"011_banana", "017_orange"}));
-  EXPECT_EQ(One("between the dishes"), Relates(Relation::kBetween, {"029_plate", "024_bowl"}));
+            Constraint::Relative(Relation::kBetween, {"011_banana", "017_orange"}));
+  EXPECT_EQ(One("between the dishes"),
+            Constraint::Relative(Relation::kBetween, {"029_plate", "024_bowl"}));
 }
 
 TEST(PhraseGrammar, BetweenNeedsTwoReferences) {
@@ -247,41 +242,44 @@ TEST(PhraseGrammar, BetweenNeedsTwoReferences) {
 
 TEST(PhraseGrammar, FrontLeftCornerIsTwoRegions) {
   EXPECT_THAT(Parse("in the front left corner").constraints,
-              ElementsAre(InRegion(Region::kFrontSide), InRegion(Region::kLeftSide)));
+              ElementsAre(Constraint::InRegion(Region::kFrontSide),
+                          Constraint::InRegion(Region::kLeftSide)));
   EXPECT_THAT(Parse("at the back-right corner of the table").constraints,
-              ElementsAre(InRegion(Region::kBackSide), InRegion(Region::kRightSide)));
+              ElementsAre(Constraint::InRegion(Region::kBackSide),
+                          Constraint::InRegion(Region::kRightSide)));
   EXPECT_THROW(Parse("in the corner"), PhraseError);
 }
 
 TEST(PhraseGrammar, ClausesJoinedByAndOrCommas) {
-  const std::vector<Constraint> expected = {Relates(Relation::kLeftOf, kPlate),
-                                            Relates(Relation::kNear, {"013_apple"})};
+  const std::vector<Constraint> expected = {Constraint::Relative(Relation::kLeftOf, kPlate),
+                                            Constraint::Relative(Relation::kNear, {"013_apple"})};
   EXPECT_EQ(Parse("left of the plate and near the apple").constraints, expected);
   EXPECT_EQ(Parse("left of the plate, near the apple").constraints, expected);
   EXPECT_EQ(Parse("left of the plate near the apple").constraints, expected);
-  EXPECT_THAT(
-      Parse("on the plate; behind the banana, and far from the orange").constraints,
-      ElementsAre(Relates(Relation::kOnTopOf, kPlate), Relates(Relation::kBehind, {"011_banana"}),
-                  Relates(Relation::kFarFrom, {"017_orange"})));
+  EXPECT_THAT(Parse("on the plate; behind the banana, and far from the orange").constraints,
+              ElementsAre(Constraint::Relative(Relation::kOnTopOf, kPlate),
+                          Constraint::Relative(Relation::kBehind, {"011_banana"}),
+                          Constraint::Relative(Relation::kFarFrom, {"017_orange"})));
 }
 
 TEST(PhraseGrammar, AnywhereAddsNothingToAnotherConstraint) {
-  EXPECT_EQ(One("on the table, near the bowl"), Relates(Relation::kNear, kBowl));
-  EXPECT_EQ(One("put it down"), InRegion(Region::kAnywhere));
+  EXPECT_EQ(One("on the table, near the bowl"), Constraint::Relative(Relation::kNear, kBowl));
+  EXPECT_EQ(One("put it down"), Constraint::InRegion(Region::kAnywhere));
 }
 
 TEST(PhraseGrammar, OnAContainerMeansInsideAndInASupportMeansOnTop) {
-  EXPECT_EQ(One("on the bowl"), Relates(Relation::kInside, kBowl));
-  EXPECT_EQ(One("onto the bowl"), Relates(Relation::kInside, kBowl));
-  EXPECT_EQ(One("in the plate"), Relates(Relation::kOnTopOf, kPlate));
-  EXPECT_EQ(One("into the cracker box"), Relates(Relation::kOnTopOf, {"003_cracker_box"}));
+  EXPECT_EQ(One("on the bowl"), Constraint::Relative(Relation::kInside, kBowl));
+  EXPECT_EQ(One("onto the bowl"), Constraint::Relative(Relation::kInside, kBowl));
+  EXPECT_EQ(One("in the plate"), Constraint::Relative(Relation::kOnTopOf, kPlate));
+  EXPECT_EQ(One("into the cracker box"),
+            Constraint::Relative(Relation::kOnTopOf, {"003_cracker_box"}));
 }
 
 TEST(PhraseGrammar, MiddleOfTheTableASupportOrAContainer) {
-  EXPECT_EQ(One("in the middle of the table"), InRegion(Region::kCenter));
-  EXPECT_EQ(One("in the middle of the plate"), Relates(Relation::kOnTopOf, kPlate));
-  EXPECT_EQ(One("in the centre of box_a"), Relates(Relation::kOnTopOf, {"box_a"}));
-  EXPECT_EQ(One("in the middle of the bowl"), Relates(Relation::kInside, kBowl));
+  EXPECT_EQ(One("in the middle of the table"), Constraint::InRegion(Region::kCenter));
+  EXPECT_EQ(One("in the middle of the plate"), Constraint::Relative(Relation::kOnTopOf, kPlate));
+  EXPECT_EQ(One("in the centre of box_a"), Constraint::Relative(Relation::kOnTopOf, {"box_a"}));
+  EXPECT_EQ(One("in the middle of the bowl"), Constraint::Relative(Relation::kInside, kBowl));
 }
 
 TEST(PhraseGrammar, OnOrInAGroupIsAnError) {
@@ -303,36 +301,38 @@ TEST(PhraseGrammar, OutputIsAValidConstraintSet) {
 }
 
 TEST(PhraseReferences, IdNameSynonymAndColour) {
-  EXPECT_EQ(One("near 024_bowl"), Relates(Relation::kNear, kBowl));
-  EXPECT_EQ(One("near the banana"), Relates(Relation::kNear, {"011_banana"}));
-  EXPECT_EQ(One("near the salad bowl"), Relates(Relation::kNear, kBowl));
-  EXPECT_EQ(One("next to the yellow object"), Relates(Relation::kNextTo, {"011_banana"}));
+  EXPECT_EQ(One("near 024_bowl"), Constraint::Relative(Relation::kNear, kBowl));
+  EXPECT_EQ(One("near the banana"), Constraint::Relative(Relation::kNear, {"011_banana"}));
+  EXPECT_EQ(One("near the salad bowl"), Constraint::Relative(Relation::kNear, kBowl));
+  EXPECT_EQ(One("next to the yellow object"),
+            Constraint::Relative(Relation::kNextTo, {"011_banana"}));
   EXPECT_EQ(One("behind the cup", "029_plate", TwoApples()),
-            Relates(Relation::kBehind, {"025_mug"}));
+            Constraint::Relative(Relation::kBehind, {"025_mug"}));
 }
 
 TEST(PhraseReferences, CategoriesAndOtherObjectsAreGroups) {
   EXPECT_EQ(One("near the fruits"),
-            Relates(Relation::kNear, {"011_banana", "013_apple", "017_orange"}));
-  EXPECT_EQ(One("left of the dishes"), Relates(Relation::kLeftOf, {"029_plate", "024_bowl"}));
+            Constraint::Relative(Relation::kNear, {"011_banana", "013_apple", "017_orange"}));
+  EXPECT_EQ(One("left of the dishes"),
+            Constraint::Relative(Relation::kLeftOf, {"029_plate", "024_bowl"}));
   EXPECT_EQ(One("far from the yellow objects", "029_plate", TwoApples()),
-            Relates(Relation::kFarFrom, {"014_lemon", "011_banana"}));
+            Constraint::Relative(Relation::kFarFrom, {"014_lemon", "011_banana"}));
   EXPECT_EQ(One("near the other objects", "013_apple"),
-            Relates(Relation::kNear, {"029_plate", "024_bowl", "011_banana", "017_orange",
-                                      "003_cracker_box", "box_a"}));
+            Constraint::Relative(Relation::kNear, {"029_plate", "024_bowl", "011_banana",
+                                                   "017_orange", "003_cracker_box", "box_a"}));
 }
 
 TEST(PhraseReferences, AndJoinsReferencesIntoAGroup) {
   EXPECT_EQ(One("next to the plate and the bowl"),
-            Relates(Relation::kNextTo, {"029_plate", "024_bowl"}));
+            Constraint::Relative(Relation::kNextTo, {"029_plate", "024_bowl"}));
 }
 
 TEST(PhraseReferences, AndBeforeARelationStartsAClause) {
   // The resolver alone would read "left of the plate" as a plate ("left" selects, "of" is an
   // article).
-  EXPECT_THAT(
-      Parse("behind the banana and left of the plate").constraints,
-      ElementsAre(Relates(Relation::kBehind, {"011_banana"}), Relates(Relation::kLeftOf, kPlate)));
+  EXPECT_THAT(Parse("behind the banana and left of the plate").constraints,
+              ElementsAre(Constraint::Relative(Relation::kBehind, {"011_banana"}),
+                          Constraint::Relative(Relation::kLeftOf, kPlate)));
 }
 
 TEST(PhraseReferences, LeadingMentionEndsBeforeTheFirstRelation) {
@@ -343,22 +343,23 @@ TEST(PhraseReferences, LeadingMentionEndsBeforeTheFirstRelation) {
   } catch (const PhraseError& e) {
     EXPECT_THAT(e.what(), HasSubstr("needs one reference"));
   }
-  EXPECT_EQ(One("the apple near the plate", "013_apple"), Relates(Relation::kNear, kPlate));
-  EXPECT_EQ(One("put the apple down", "013_apple"), InRegion(Region::kAnywhere));
+  EXPECT_EQ(One("the apple near the plate", "013_apple"),
+            Constraint::Relative(Relation::kNear, kPlate));
+  EXPECT_EQ(One("put the apple down", "013_apple"), Constraint::InRegion(Region::kAnywhere));
 }
 
 TEST(PhraseReferences, SelectorsAreLeftToTheResolver) {
   EXPECT_EQ(One("near the leftmost apple", "029_plate", TwoApples()),
-            Relates(Relation::kNear, {"apple_2"}));
+            Constraint::Relative(Relation::kNear, {"apple_2"}));
   EXPECT_EQ(One("near the apple on the right", "029_plate", TwoApples()),
-            Relates(Relation::kNear, {"013_apple"}));
+            Constraint::Relative(Relation::kNear, {"013_apple"}));
   EXPECT_EQ(One("between the two apples", "029_plate", TwoApples()),
-            Relates(Relation::kBetween, {"013_apple", "apple_2"}));
+            Constraint::Relative(Relation::kBetween, {"013_apple", "apple_2"}));
 }
 
 TEST(PhraseReferences, ThePlacedObjectIsNeverAReference) {
   EXPECT_EQ(One("near the fruits", "011_banana"),
-            Relates(Relation::kNear, {"013_apple", "017_orange"}));
+            Constraint::Relative(Relation::kNear, {"013_apple", "017_orange"}));
   const Constraint others = One("far from the other objects", "029_plate");
   EXPECT_THAT(others.reference, ::testing::Not(::testing::Contains("029_plate")));
   EXPECT_EQ(others.reference.size(), 6u);
@@ -393,22 +394,22 @@ TEST(PhraseReferences, UnknownReferenceIsNotInTheScene) {
 
 TEST(PhraseViewpoint, RobotFrameByDefault) {
   EXPECT_EQ(One("left of the plate").frame, Frame::kRobot);
-  EXPECT_EQ(One("to your left"), InRegion(Region::kLeftSide, Frame::kRobot));
+  EXPECT_EQ(One("to your left"), Constraint::InRegion(Region::kLeftSide, Frame::kRobot));
   for (const char* text :
        {"left of the plate from your side", "left of the plate from your point of view",
         "left of the plate from the robot's side", "from your perspective, left of the plate"}) {
-    EXPECT_EQ(One(text), Relates(Relation::kLeftOf, kPlate, Frame::kRobot)) << text;
+    EXPECT_EQ(One(text), Constraint::Relative(Relation::kLeftOf, kPlate, Frame::kRobot)) << text;
   }
 }
 
 TEST(PhraseViewpoint, UserFrame) {
-  EXPECT_EQ(One("on my left"), InRegion(Region::kLeftSide, Frame::kUser));
-  EXPECT_EQ(One("to my left"), InRegion(Region::kLeftSide, Frame::kUser));
+  EXPECT_EQ(One("on my left"), Constraint::InRegion(Region::kLeftSide, Frame::kUser));
+  EXPECT_EQ(One("to my left"), Constraint::InRegion(Region::kLeftSide, Frame::kUser));
   for (const char* text :
        {"left of the plate from my side", "left of the plate from my point of view",
         "left of the plate from my perspective", "left of the plate, as I see it",
         "from my side: left of the plate"}) {
-    EXPECT_EQ(One(text), Relates(Relation::kLeftOf, kPlate, Frame::kUser)) << text;
+    EXPECT_EQ(One(text), Constraint::Relative(Relation::kLeftOf, kPlate, Frame::kUser)) << text;
   }
 }
 
@@ -416,16 +417,16 @@ TEST(PhraseViewpoint, ObjectFrameNeedsItsOwnSingleReference) {
   for (const char* text :
        {"behind the plate relative to the plate", "behind the plate in the plate's frame",
         "behind the plate in its own frame", "behind relative to the plate"}) {
-    EXPECT_EQ(One(text), Relates(Relation::kBehind, kPlate, Frame::kObject)) << text;
+    EXPECT_EQ(One(text), Constraint::Relative(Relation::kBehind, kPlate, Frame::kObject)) << text;
   }
   EXPECT_THROW(Parse("left of the dishes in its own frame"), PhraseError);
   EXPECT_THROW(Parse("left of the plate relative to the bowl"), PhraseError);
 }
 
 TEST(PhraseViewpoint, PeopleAsReferencesAreTheirSidesOfTheTable) {
-  EXPECT_EQ(One("in front of me"), InRegion(Region::kFrontSide, Frame::kUser));
-  EXPECT_EQ(One("in front of you"), InRegion(Region::kFrontSide, Frame::kRobot));
-  EXPECT_EQ(One("on my side of the table"), InRegion(Region::kFrontSide, Frame::kUser));
+  EXPECT_EQ(One("in front of me"), Constraint::InRegion(Region::kFrontSide, Frame::kUser));
+  EXPECT_EQ(One("in front of you"), Constraint::InRegion(Region::kFrontSide, Frame::kRobot));
+  EXPECT_EQ(One("on my side of the table"), Constraint::InRegion(Region::kFrontSide, Frame::kUser));
   EXPECT_THROW(Parse("behind me"), PhraseError);
 }
 
@@ -433,20 +434,21 @@ TEST(PhraseViewpoint, AppliesToDirectionsAndSideRegionsOfThePhrase) {
   const ConstraintSet set = Parse(
       "from my point of view, left of the plate, behind the banana, near the bowl and in the front "
       "left corner");
-  EXPECT_THAT(set.constraints, ElementsAre(Relates(Relation::kLeftOf, kPlate, Frame::kUser),
-                                           Relates(Relation::kBehind, {"011_banana"}, Frame::kUser),
-                                           Relates(Relation::kNear, kBowl, Frame::kRobot),
-                                           InRegion(Region::kFrontSide, Frame::kUser),
-                                           InRegion(Region::kLeftSide, Frame::kUser)));
+  EXPECT_THAT(set.constraints,
+              ElementsAre(Constraint::Relative(Relation::kLeftOf, kPlate, Frame::kUser),
+                          Constraint::Relative(Relation::kBehind, {"011_banana"}, Frame::kUser),
+                          Constraint::Relative(Relation::kNear, kBowl, Frame::kRobot),
+                          Constraint::InRegion(Region::kFrontSide, Frame::kUser),
+                          Constraint::InRegion(Region::kLeftSide, Frame::kUser)));
   EXPECT_EQ(One("in the middle of the table from my side"),
-            InRegion(Region::kCenter, Frame::kRobot));
+            Constraint::InRegion(Region::kCenter, Frame::kRobot));
 }
 
 TEST(PhraseViewpoint, EachClauseMayHaveItsOwn) {
   EXPECT_THAT(
       Parse("left of the plate from my side and behind the bowl from your side").constraints,
-      ElementsAre(Relates(Relation::kLeftOf, kPlate, Frame::kUser),
-                  Relates(Relation::kBehind, kBowl, Frame::kRobot)));
+      ElementsAre(Constraint::Relative(Relation::kLeftOf, kPlate, Frame::kUser),
+                  Constraint::Relative(Relation::kBehind, kBowl, Frame::kRobot)));
   EXPECT_THROW(Parse("from my side, left of the plate, from your side"), PhraseError);
 }
 

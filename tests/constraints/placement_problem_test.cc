@@ -24,23 +24,9 @@ scene::Scene Kitchen() {
     "held": {"id": "cube", "class": "custom", "shape": {"box": [0.1, 0.1, 0.1]}}})");
 }
 
-ConstraintSet Request(const std::string& object, std::vector<Constraint> constraints) {
-  ConstraintSet set;
-  set.object = object;
-  set.constraints = std::move(constraints);
-  return set;
-}
-
-Constraint Make(Relation relation, const std::string& reference) {
-  Constraint c;
-  c.relation = relation;
-  c.reference = {reference};
-  return c;
-}
-
 TEST(PlacementProblem, TableRuleMeasuresTheDistanceToTheEdge) {
   const scene::Scene scene = Kitchen();
-  const PlacementProblem problem(scene, Request("cube", {}));
+  const PlacementProblem problem(scene, ConstraintSet::For("cube", {}));
   const Verification inside = problem.Verify({-0.35, -0.2, 0.0});
   EXPECT_NEAR(inside.table_margin, 0.05, 1e-6);
   EXPECT_TRUE(inside.on_table);
@@ -52,7 +38,7 @@ TEST(PlacementProblem, TableRuleMeasuresTheDistanceToTheEdge) {
 
 TEST(PlacementProblem, ClearanceIsTheLeastGapToAnyObstacle) {
   const scene::Scene scene = Kitchen();
-  const PlacementProblem problem(scene, Request("cube", {}));
+  const PlacementProblem problem(scene, ConstraintSet::For("cube", {}));
   // The cube's edge 0.005 m from the low block (y up to −0.05): too close.
   const Verification close = problem.Verify({0.3, 0.005, 0.0});
   EXPECT_EQ(close.nearest, "low");
@@ -66,7 +52,8 @@ TEST(PlacementProblem, ClearanceIsTheLeastGapToAnyObstacle) {
 
 TEST(PlacementProblem, OnTopSetsTheHeightAndExemptsTheSupport) {
   const scene::Scene scene = Kitchen();
-  const PlacementProblem problem(scene, Request("cube", {Make(Relation::kOnTopOf, "tall")}));
+  const PlacementProblem problem(
+      scene, ConstraintSet::For("cube", {Constraint::Relative(Relation::kOnTopOf, {"tall"})}));
   EXPECT_NEAR(problem.z(), 0.3, 1e-6);
   EXPECT_EQ(problem.support(), "tall");
   // On top of the tall box the cube overhangs the low block, far below it: no collision.
@@ -84,8 +71,9 @@ TEST(PlacementProblem, OnTopSetsTheHeightAndExemptsTheSupport) {
 
 TEST(PlacementProblem, ObjectsOnTheSupportRemainObstacles) {
   const scene::Scene scene = Kitchen();
-  const PlacementProblem problem(scene,
-                                 Request("017_orange", {Make(Relation::kOnTopOf, "029_plate")}));
+  const PlacementProblem problem(
+      scene,
+      ConstraintSet::For("017_orange", {Constraint::Relative(Relation::kOnTopOf, {"029_plate"})}));
   EXPECT_NEAR(problem.z(), 0.0267, 1e-4);
   const Verification on_apple = problem.Verify({0.05, 0.0, 0.0});
   EXPECT_TRUE(on_apple.constraints[0].holds);
@@ -97,8 +85,9 @@ TEST(PlacementProblem, ObjectsOnTheSupportRemainObstacles) {
 
 TEST(PlacementProblem, InsideUsesTheInnerBottom) {
   const scene::Scene scene = Kitchen();
-  const PlacementProblem problem(scene,
-                                 Request("017_orange", {Make(Relation::kInside, "024_bowl")}));
+  const PlacementProblem problem(
+      scene,
+      ConstraintSet::For("017_orange", {Constraint::Relative(Relation::kInside, {"024_bowl"})}));
   EXPECT_NEAR(problem.z(), scene.Find("024_bowl")->InnerBottom(), 1e-12);
   EXPECT_TRUE(problem.Verify({-0.25, 0.15, 0.0}).feasible);
 }
@@ -106,41 +95,49 @@ TEST(PlacementProblem, InsideUsesTheInnerBottom) {
 TEST(PlacementProblem, StaticallyInfeasibleRequestsSayWhy) {
   const scene::Scene scene = Kitchen();
   {
-    const PlacementProblem p(scene, Request("025_mug", {Make(Relation::kOnTopOf, "013_apple")}));
+    const PlacementProblem p(
+        scene,
+        ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kOnTopOf, {"013_apple"})}));
     ASSERT_TRUE(p.infeasibility());
     EXPECT_THAT(p.infeasibility()->reason, HasSubstr("013_apple is not a support"));
   }
   {
-    const PlacementProblem p(scene, Request("013_apple", {Make(Relation::kInside, "029_plate")}));
+    const PlacementProblem p(
+        scene,
+        ConstraintSet::For("013_apple", {Constraint::Relative(Relation::kInside, {"029_plate"})}));
     ASSERT_TRUE(p.infeasibility());
     EXPECT_THAT(p.infeasibility()->reason, HasSubstr("029_plate is not a container"));
   }
   {
     scene::Scene without_apple = scene;
     without_apple.objects.erase(without_apple.objects.begin() + 1);
-    const PlacementProblem p(without_apple,
-                             Request("029_plate", {Make(Relation::kInside, "024_bowl")}));
+    const PlacementProblem p(
+        without_apple,
+        ConstraintSet::For("029_plate", {Constraint::Relative(Relation::kInside, {"024_bowl"})}));
     ASSERT_TRUE(p.infeasibility());
     EXPECT_THAT(p.infeasibility()->reason,
                 HasSubstr("the bowl (024_bowl) is too small for 029_plate"));
   }
   {
-    const PlacementProblem p(scene, Request("cube", {Make(Relation::kOnTopOf, "tall"),
-                                                     Make(Relation::kInside, "024_bowl")}));
+    const PlacementProblem p(
+        scene, ConstraintSet::For("cube", {Constraint::Relative(Relation::kOnTopOf, {"tall"}),
+                                           Constraint::Relative(Relation::kInside, {"024_bowl"})}));
     ASSERT_TRUE(p.infeasibility());
     EXPECT_THAT(p.infeasibility()->reason, HasSubstr("cannot be both"));
     EXPECT_EQ(p.infeasibility()->constraints.size(), 2u);
   }
   {
-    const PlacementProblem p(scene, Request("029_plate", {Make(Relation::kNear, "024_bowl")}));
+    const PlacementProblem p(
+        scene,
+        ConstraintSet::For("029_plate", {Constraint::Relative(Relation::kNear, {"024_bowl"})}));
     ASSERT_TRUE(p.infeasibility());
     EXPECT_THAT(p.infeasibility()->reason, HasSubstr("013_apple rests on it"));
   }
   {
     // Left of the bowl means y above its centre, right of the tall box y below it.
-    Constraint left = Make(Relation::kLeftOf, "024_bowl");
-    Constraint right = Make(Relation::kRightOf, "tall");
-    const PlacementProblem p(scene, Request("cube", {left, right}));
+    Constraint left = Constraint::Relative(Relation::kLeftOf, {"024_bowl"});
+    Constraint right = Constraint::Relative(Relation::kRightOf, {"tall"});
+    const PlacementProblem p(scene, ConstraintSet::For("cube", {left, right}));
     ASSERT_TRUE(p.infeasibility());
     EXPECT_THAT(p.infeasibility()->reason, HasSubstr("exclude each other"));
   }
@@ -148,37 +145,41 @@ TEST(PlacementProblem, StaticallyInfeasibleRequestsSayWhy) {
 
 TEST(PlacementProblem, RequestsThatMakeNoSenseAreInputErrors) {
   const scene::Scene scene = Kitchen();
-  EXPECT_THROW(PlacementProblem(scene, Request("pineapple", {})), scene::InputError);
-  EXPECT_THROW(PlacementProblem(scene, Request("cube", {Make(Relation::kNear, "dishes")})),
-               scene::InputError);
-  EXPECT_THROW(PlacementProblem(scene, Request("024_bowl", {Make(Relation::kNear, "024_bowl")})),
+  EXPECT_THROW(PlacementProblem(scene, ConstraintSet::For("pineapple", {})), scene::InputError);
+  EXPECT_THROW(
+      PlacementProblem(
+          scene, ConstraintSet::For("cube", {Constraint::Relative(Relation::kNear, {"dishes"})})),
+      scene::InputError);
+  EXPECT_THROW(PlacementProblem(
+                   scene, ConstraintSet::For(
+                              "024_bowl", {Constraint::Relative(Relation::kNear, {"024_bowl"})})),
                scene::InputError);
 }
 
 TEST(PlacementProblem, TheHeldObjectAndCatalogClassesCanBePlaced) {
   const scene::Scene scene = Kitchen();
-  const PlacementProblem held(scene, Request("cube", {}));
+  const PlacementProblem held(scene, ConstraintSet::For("cube", {}));
   EXPECT_EQ(held.object().id, "cube");
   EXPECT_TRUE(held.object().is_custom());
-  const PlacementProblem fresh(scene, Request("025_mug", {}));
+  const PlacementProblem fresh(scene, ConstraintSet::For("025_mug", {}));
   EXPECT_EQ(fresh.object().class_id, "025_mug");
   EXPECT_EQ(fresh.obstacles().size(), scene.objects.size());
   // An object of the scene is not its own obstacle.
-  const PlacementProblem moved(scene, Request("024_bowl", {}));
+  const PlacementProblem moved(scene, ConstraintSet::For("024_bowl", {}));
   for (const Obstacle& obstacle : moved.obstacles()) EXPECT_NE(obstacle.id, "024_bowl");
 }
 
 TEST(PlacementProblem, YawIsFixedForDiscsAndWhenAsked) {
   const scene::Scene scene = Kitchen();
-  EXPECT_TRUE(PlacementProblem(scene, Request("029_plate", {})).yaw_fixed());
-  EXPECT_FALSE(PlacementProblem(scene, Request("011_banana", {})).yaw_fixed());
-  ConstraintSet fixed = Request("011_banana", {});
+  EXPECT_TRUE(PlacementProblem(scene, ConstraintSet::For("029_plate", {})).yaw_fixed());
+  EXPECT_FALSE(PlacementProblem(scene, ConstraintSet::For("011_banana", {})).yaw_fixed());
+  ConstraintSet fixed = ConstraintSet::For("011_banana", {});
   fixed.yaw = 0.7;
   const PlacementProblem problem(scene, fixed);
   EXPECT_TRUE(problem.yaw_fixed());
   EXPECT_DOUBLE_EQ(problem.preferred_yaw(), 0.7);
   // Boxes and ellipses repeat every half turn.
-  EXPECT_DOUBLE_EQ(PlacementProblem(scene, Request("011_banana", {})).yaw_period(),
+  EXPECT_DOUBLE_EQ(PlacementProblem(scene, ConstraintSet::For("011_banana", {})).yaw_period(),
                    3.14159265358979323846);
 }
 

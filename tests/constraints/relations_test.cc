@@ -28,23 +28,6 @@ scene::Scene BlockScene() {
     "held": {"id": "cube", "class": "custom", "shape": {"box": [0.1, 0.1, 0.1]}}})");
 }
 
-Constraint Make(Relation relation, std::vector<std::string> reference,
-                Frame frame = Frame::kRobot) {
-  Constraint c;
-  c.relation = relation;
-  c.reference = std::move(reference);
-  c.frame = frame;
-  return c;
-}
-
-Constraint InRegion(Region region, Frame frame = Frame::kRobot) {
-  Constraint c;
-  c.relation = Relation::kInRegion;
-  c.region = region;
-  c.frame = frame;
-  return c;
-}
-
 double Margin(const Constraint& c, double x, double y, double yaw = 0.0,
               const std::string& object = "cube") {
   const scene::Scene scene = BlockScene();
@@ -57,68 +40,77 @@ double Margin(const Constraint& c, double x, double y, double yaw = 0.0,
 
 TEST(Relations, DirectionalInTheRobotFrame) {
   // Cube centred 0.2 m to the left (+y): gap 0.05, on the axis.
-  EXPECT_NEAR(Margin(Make(Relation::kLeftOf, {"base"}), 0.0, 0.2), 0.05, 1e-6);
-  EXPECT_LT(Margin(Make(Relation::kLeftOf, {"base"}), 0.0, -0.2), 0.0);
-  EXPECT_NEAR(Margin(Make(Relation::kRightOf, {"base"}), 0.0, -0.2), 0.05, 1e-6);
-  EXPECT_NEAR(Margin(Make(Relation::kBehind, {"base"}), 0.2, 0.0), 0.05, 1e-6);
-  EXPECT_NEAR(Margin(Make(Relation::kInFrontOf, {"base"}), -0.2, 0.0), 0.05, 1e-6);
-  EXPECT_LT(Margin(Make(Relation::kInFrontOf, {"base"}), 0.2, 0.0), 0.0);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kLeftOf, {"base"}), 0.0, 0.2), 0.05, 1e-6);
+  EXPECT_LT(Margin(Constraint::Relative(Relation::kLeftOf, {"base"}), 0.0, -0.2), 0.0);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kRightOf, {"base"}), 0.0, -0.2), 0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kBehind, {"base"}), 0.2, 0.0), 0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kInFrontOf, {"base"}), -0.2, 0.0), 0.05, 1e-6);
+  EXPECT_LT(Margin(Constraint::Relative(Relation::kInFrontOf, {"base"}), 0.2, 0.0), 0.0);
   // Too far: gap 0.30 > 0.25.
-  EXPECT_NEAR(Margin(Make(Relation::kLeftOf, {"base"}), 0.0, 0.45), -0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kLeftOf, {"base"}), 0.0, 0.45), -0.05, 1e-6);
   // Overlapping by 0.05: not disjoint.
-  EXPECT_NEAR(Margin(Make(Relation::kLeftOf, {"base"}), 0.0, 0.1), -0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kLeftOf, {"base"}), 0.0, 0.1), -0.05, 1e-6);
   // 0.2 along x, 0.05 along y: behind, not left of (more than 45° off the +y axis).
-  EXPECT_GT(Margin(Make(Relation::kBehind, {"base"}), 0.2, 0.05), 0.0);
-  EXPECT_LT(Margin(Make(Relation::kLeftOf, {"base"}), 0.2, 0.05), 0.0);
+  EXPECT_GT(Margin(Constraint::Relative(Relation::kBehind, {"base"}), 0.2, 0.05), 0.0);
+  EXPECT_LT(Margin(Constraint::Relative(Relation::kLeftOf, {"base"}), 0.2, 0.05), 0.0);
   // Exactly on the 45° diagonal the angle margin is zero.
-  EXPECT_NEAR(Margin(Make(Relation::kLeftOf, {"base"}), 0.3, 0.3), 0.0, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kLeftOf, {"base"}), 0.3, 0.3), 0.0, 1e-6);
 }
 
 TEST(Relations, DirectionalInTheUserAndObjectFrames) {
   // The user faces the robot across the table: their left is −y.
-  EXPECT_NEAR(Margin(Make(Relation::kLeftOf, {"base"}, Frame::kUser), 0.0, -0.2), 0.05, 1e-6);
-  EXPECT_LT(Margin(Make(Relation::kLeftOf, {"base"}, Frame::kUser), 0.0, 0.2), 0.0);
-  EXPECT_NEAR(Margin(Make(Relation::kInFrontOf, {"base"}, Frame::kUser), 0.2, 0.0), 0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kLeftOf, {"base"}, Frame::kUser), 0.0, -0.2),
+              0.05, 1e-6);
+  EXPECT_LT(Margin(Constraint::Relative(Relation::kLeftOf, {"base"}, Frame::kUser), 0.0, 0.2), 0.0);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kInFrontOf, {"base"}, Frame::kUser), 0.2, 0.0),
+              0.05, 1e-6);
   // "turned" has yaw π/2: its own left (+y turned by π/2) is −x.
-  EXPECT_NEAR(Margin(Make(Relation::kLeftOf, {"turned"}, Frame::kObject), -0.8, -0.6), 0.05, 1e-6);
-  EXPECT_LT(Margin(Make(Relation::kLeftOf, {"turned"}, Frame::kObject), -0.6, -0.4), 0.0);
+  EXPECT_NEAR(
+      Margin(Constraint::Relative(Relation::kLeftOf, {"turned"}, Frame::kObject), -0.8, -0.6), 0.05,
+      1e-6);
+  EXPECT_LT(Margin(Constraint::Relative(Relation::kLeftOf, {"turned"}, Frame::kObject), -0.6, -0.4),
+            0.0);
 }
 
 TEST(Relations, NextToNearFarFrom) {
-  EXPECT_NEAR(Margin(Make(Relation::kNextTo, {"base"}), 0.2, 0.0), 0.05, 1e-6);
-  EXPECT_NEAR(Margin(Make(Relation::kNextTo, {"base"}), 0.3, 0.0), -0.05, 1e-6);
-  EXPECT_NEAR(Margin(Make(Relation::kNear, {"base"}), 0.0, -0.3), 0.05, 1e-6);
-  EXPECT_NEAR(Margin(Make(Relation::kNear, {"base"}), 0.0, -0.4), -0.05, 1e-6);
-  EXPECT_NEAR(Margin(Make(Relation::kFarFrom, {"base"}), -0.55, 0.0), 0.05, 1e-6);
-  EXPECT_NEAR(Margin(Make(Relation::kFarFrom, {"base"}), -0.45, 0.0), -0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kNextTo, {"base"}), 0.2, 0.0), 0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kNextTo, {"base"}), 0.3, 0.0), -0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kNear, {"base"}), 0.0, -0.3), 0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kNear, {"base"}), 0.0, -0.4), -0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kFarFrom, {"base"}), -0.55, 0.0), 0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kFarFrom, {"base"}), -0.45, 0.0), -0.05, 1e-6);
   // A group counts as the hull of its members: between base and base2 the cube is inside it.
-  EXPECT_LT(Margin(Make(Relation::kNear, {"base", "base2"}), 0.3, 0.0), 0.0);
-  EXPECT_NEAR(Margin(Make(Relation::kNear, {"base", "base2"}), 0.3, 0.3), 0.05, 1e-6);
+  EXPECT_LT(Margin(Constraint::Relative(Relation::kNear, {"base", "base2"}), 0.3, 0.0), 0.0);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kNear, {"base", "base2"}), 0.3, 0.3), 0.05,
+              1e-6);
 }
 
 TEST(Relations, OnTopOfAndInside) {
-  EXPECT_NEAR(Margin(Make(Relation::kOnTopOf, {"base"}), 0.05, 0.05), 0.05, 1e-6);
-  EXPECT_NEAR(Margin(Make(Relation::kOnTopOf, {"base"}), 0.15, 0.0), -0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kOnTopOf, {"base"}), 0.05, 0.05), 0.05, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::Relative(Relation::kOnTopOf, {"base"}), 0.15, 0.0), -0.05, 1e-6);
   // The bowl's opening is 0.15 m across, centred on the bowl.
-  EXPECT_NEAR(Margin(Make(Relation::kInside, {"024_bowl"}), 0.5, 0.5, 0.0, "013_apple"), 0.075,
-              0.002);
-  EXPECT_LT(Margin(Make(Relation::kInside, {"024_bowl"}), 0.6, 0.5, 0.0, "013_apple"), 0.0);
+  EXPECT_NEAR(
+      Margin(Constraint::Relative(Relation::kInside, {"024_bowl"}), 0.5, 0.5, 0.0, "013_apple"),
+      0.075, 0.002);
+  EXPECT_LT(
+      Margin(Constraint::Relative(Relation::kInside, {"024_bowl"}), 0.6, 0.5, 0.0, "013_apple"),
+      0.0);
 }
 
 TEST(Relations, BetweenAndRegions) {
-  const Constraint between = Make(Relation::kBetween, {"base", "base2"});
+  const Constraint between = Constraint::Relative(Relation::kBetween, {"base", "base2"});
   EXPECT_NEAR(Margin(between, 0.3, 0.0), 0.10, 1e-6);    // limited by the 0.10 m offset band
   EXPECT_NEAR(Margin(between, 0.3, 0.12), -0.02, 1e-6);  // 0.12 off the segment
   EXPECT_LT(Margin(between, 0.12, 0.3), 0.0);
   // Regions are thirds of the table: the centre is |x|, |y| ≤ 1/3 m on a 2 m table.
-  EXPECT_NEAR(Margin(InRegion(Region::kCenter), 0.2, 0.2), 1.0 / 3 - 0.2, 1e-6);
-  EXPECT_LT(Margin(InRegion(Region::kCenter), 0.5, 0.0), 0.0);
-  EXPECT_GT(Margin(InRegion(Region::kLeftSide), 0.0, 0.5), 0.0);
-  EXPECT_LT(Margin(InRegion(Region::kLeftSide, Frame::kUser), 0.0, 0.5), 0.0);
-  EXPECT_GT(Margin(InRegion(Region::kLeftSide, Frame::kUser), 0.0, -0.5), 0.0);
-  EXPECT_GT(Margin(InRegion(Region::kBackSide), 0.5, 0.0), 0.0);
-  EXPECT_GT(Margin(InRegion(Region::kFrontSide), -0.5, 0.0), 0.0);
-  EXPECT_GT(Margin(InRegion(Region::kAnywhere), 0.9, -0.9), 0.0);
+  EXPECT_NEAR(Margin(Constraint::InRegion(Region::kCenter), 0.2, 0.2), 1.0 / 3 - 0.2, 1e-6);
+  EXPECT_LT(Margin(Constraint::InRegion(Region::kCenter), 0.5, 0.0), 0.0);
+  EXPECT_GT(Margin(Constraint::InRegion(Region::kLeftSide), 0.0, 0.5), 0.0);
+  EXPECT_LT(Margin(Constraint::InRegion(Region::kLeftSide, Frame::kUser), 0.0, 0.5), 0.0);
+  EXPECT_GT(Margin(Constraint::InRegion(Region::kLeftSide, Frame::kUser), 0.0, -0.5), 0.0);
+  EXPECT_GT(Margin(Constraint::InRegion(Region::kBackSide), 0.5, 0.0), 0.0);
+  EXPECT_GT(Margin(Constraint::InRegion(Region::kFrontSide), -0.5, 0.0), 0.0);
+  EXPECT_GT(Margin(Constraint::InRegion(Region::kAnywhere), 0.9, -0.9), 0.0);
 }
 
 // Every relation, in one problem each, for the cost tests below.
@@ -130,18 +122,18 @@ std::vector<ConstraintSet> OneOfEach() {
     set.constraints = {std::move(c)};
     out.push_back(set);
   };
-  add(Make(Relation::kLeftOf, {"base"}));
-  add(Make(Relation::kRightOf, {"base"}, Frame::kUser));
-  add(Make(Relation::kInFrontOf, {"turned"}, Frame::kObject));
-  add(Make(Relation::kBehind, {"base", "base2"}));
-  add(Make(Relation::kNextTo, {"base"}));
-  add(Make(Relation::kNear, {"base2"}));
-  add(Make(Relation::kFarFrom, {"base"}));
-  add(Make(Relation::kOnTopOf, {"base"}));
-  add(Make(Relation::kInside, {"024_bowl"}), "013_apple");
-  add(Make(Relation::kBetween, {"base", "base2"}));
-  add(InRegion(Region::kCenter));
-  add(InRegion(Region::kRightSide, Frame::kUser));
+  add(Constraint::Relative(Relation::kLeftOf, {"base"}));
+  add(Constraint::Relative(Relation::kRightOf, {"base"}, Frame::kUser));
+  add(Constraint::Relative(Relation::kInFrontOf, {"turned"}, Frame::kObject));
+  add(Constraint::Relative(Relation::kBehind, {"base", "base2"}));
+  add(Constraint::Relative(Relation::kNextTo, {"base"}));
+  add(Constraint::Relative(Relation::kNear, {"base2"}));
+  add(Constraint::Relative(Relation::kFarFrom, {"base"}));
+  add(Constraint::Relative(Relation::kOnTopOf, {"base"}));
+  add(Constraint::Relative(Relation::kInside, {"024_bowl"}), "013_apple");
+  add(Constraint::Relative(Relation::kBetween, {"base", "base2"}));
+  add(Constraint::InRegion(Region::kCenter));
+  add(Constraint::InRegion(Region::kRightSide, Frame::kUser));
   return out;
 }
 
@@ -190,7 +182,7 @@ TEST(Relations, PenaltyVanishesExactlyForPosesThatHoldWithMargin) {
   const scene::Scene scene = BlockScene();
   ConstraintSet set;
   set.object = "cube";
-  set.constraints = {Make(Relation::kLeftOf, {"base"})};
+  set.constraints = {Constraint::Relative(Relation::kLeftOf, {"base"})};
   const PlacementProblem problem(scene, set);
   const Pose2 good{0.0, 0.22, 0.0};
   ASSERT_TRUE(problem.Verify(good).feasible);

@@ -33,29 +33,6 @@ scene::Scene Breakfast() {
     "held": null})");
 }
 
-Constraint Make(Relation relation, std::vector<std::string> reference,
-                Frame frame = Frame::kRobot) {
-  Constraint c;
-  c.relation = relation;
-  c.reference = std::move(reference);
-  c.frame = frame;
-  return c;
-}
-
-Constraint InRegion(Region region) {
-  Constraint c;
-  c.relation = Relation::kInRegion;
-  c.region = region;
-  return c;
-}
-
-ConstraintSet Request(const std::string& object, std::vector<Constraint> constraints) {
-  ConstraintSet set;
-  set.object = object;
-  set.constraints = std::move(constraints);
-  return set;
-}
-
 double GapTo(const scene::Scene& scene, const std::string& object, const PlacementResult& r,
              const std::string& reference) {
   const scene::Object placed =
@@ -69,27 +46,32 @@ TEST(PlacementSolver, EveryRelationHoldsWithoutCollision) {
   const scene::Scene scene = Breakfast();
   const PlacementSolver solver;
   const std::vector<ConstraintSet> requests = {
-      Request("025_mug", {Make(Relation::kLeftOf, {"029_plate"})}),
-      Request("025_mug", {Make(Relation::kRightOf, {"029_plate"})}),
-      Request("025_mug", {Make(Relation::kInFrontOf, {"029_plate"})}),
-      Request("025_mug", {Make(Relation::kBehind, {"029_plate"})}),
-      Request("025_mug", {Make(Relation::kLeftOf, {"029_plate"}, Frame::kUser)}),
-      Request("025_mug", {Make(Relation::kBehind, {"011_banana"}, Frame::kObject)}),
-      Request("017_orange", {Make(Relation::kNextTo, {"013_apple"})}),
-      Request("017_orange", {Make(Relation::kNear, {"013_apple", "011_banana"})}),
-      Request("017_orange", {Make(Relation::kFarFrom, {"024_bowl"})}),
-      Request("017_orange", {Make(Relation::kOnTopOf, {"029_plate"})}),
-      Request("017_orange", {Make(Relation::kInside, {"024_bowl"})}),
-      Request("017_orange", {Make(Relation::kOnTopOf, {"003_cracker_box"})}),
-      Request("025_mug", {Make(Relation::kBetween, {"029_plate", "011_banana"})}),
-      Request("025_mug", {InRegion(Region::kCenter)}),
-      Request("025_mug", {InRegion(Region::kLeftSide)}),
-      Request("025_mug", {InRegion(Region::kFrontSide)}),
-      Request("025_mug", {InRegion(Region::kAnywhere)}),
-      Request("013_apple",
-              {Make(Relation::kLeftOf, {"029_plate"}), Make(Relation::kNear, {"024_bowl"})}),
-      Request("011_banana", {Make(Relation::kBehind, {"029_plate"})}),
-      Request("025_mug", {}),
+      ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kLeftOf, {"029_plate"})}),
+      ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kRightOf, {"029_plate"})}),
+      ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kInFrontOf, {"029_plate"})}),
+      ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kBehind, {"029_plate"})}),
+      ConstraintSet::For("025_mug",
+                         {Constraint::Relative(Relation::kLeftOf, {"029_plate"}, Frame::kUser)}),
+      ConstraintSet::For("025_mug",
+                         {Constraint::Relative(Relation::kBehind, {"011_banana"}, Frame::kObject)}),
+      ConstraintSet::For("017_orange", {Constraint::Relative(Relation::kNextTo, {"013_apple"})}),
+      ConstraintSet::For("017_orange",
+                         {Constraint::Relative(Relation::kNear, {"013_apple", "011_banana"})}),
+      ConstraintSet::For("017_orange", {Constraint::Relative(Relation::kFarFrom, {"024_bowl"})}),
+      ConstraintSet::For("017_orange", {Constraint::Relative(Relation::kOnTopOf, {"029_plate"})}),
+      ConstraintSet::For("017_orange", {Constraint::Relative(Relation::kInside, {"024_bowl"})}),
+      ConstraintSet::For("017_orange",
+                         {Constraint::Relative(Relation::kOnTopOf, {"003_cracker_box"})}),
+      ConstraintSet::For("025_mug",
+                         {Constraint::Relative(Relation::kBetween, {"029_plate", "011_banana"})}),
+      ConstraintSet::For("025_mug", {Constraint::InRegion(Region::kCenter)}),
+      ConstraintSet::For("025_mug", {Constraint::InRegion(Region::kLeftSide)}),
+      ConstraintSet::For("025_mug", {Constraint::InRegion(Region::kFrontSide)}),
+      ConstraintSet::For("025_mug", {Constraint::InRegion(Region::kAnywhere)}),
+      ConstraintSet::For("013_apple", {Constraint::Relative(Relation::kLeftOf, {"029_plate"}),
+                                       Constraint::Relative(Relation::kNear, {"024_bowl"})}),
+      ConstraintSet::For("011_banana", {Constraint::Relative(Relation::kBehind, {"029_plate"})}),
+      ConstraintSet::For("025_mug", {}),
   };
   for (const ConstraintSet& set : requests) {
     SCOPED_TRACE(constraints::WriteConstraintSet(set));
@@ -108,7 +90,8 @@ TEST(PlacementSolver, DirectionalAnswersKeepAFewCentimetresOnTheAxis) {
   };
   for (const Case& c : {Case{Relation::kLeftOf, {0, 1}}, Case{Relation::kRightOf, {0, -1}},
                         Case{Relation::kInFrontOf, {-1, 0}}, Case{Relation::kBehind, {1, 0}}}) {
-    const ConstraintSet set = Request("025_mug", {Make(c.relation, {"029_plate"})});
+    const ConstraintSet set =
+        ConstraintSet::For("025_mug", {Constraint::Relative(c.relation, {"029_plate"})});
     const PlacementResult r = solver.Solve(scene, set);
     ASSERT_TRUE(r.placed()) << constraints::RelationName(c.relation) << ": " << r.message;
     const double gap = GapTo(scene, "025_mug", r, "029_plate");
@@ -124,15 +107,17 @@ TEST(PlacementSolver, DirectionalAnswersKeepAFewCentimetresOnTheAxis) {
 TEST(PlacementSolver, OnTopAndInsideGoNearTheMiddle) {
   const scene::Scene scene = Breakfast();
   const PlacementSolver solver;
-  const PlacementResult on =
-      solver.Solve(scene, Request("017_orange", {Make(Relation::kOnTopOf, {"029_plate"})}));
+  const PlacementResult on = solver.Solve(
+      scene,
+      ConstraintSet::For("017_orange", {Constraint::Relative(Relation::kOnTopOf, {"029_plate"})}));
   ASSERT_TRUE(on.placed());
   EXPECT_LT(
       (scene::Point2(on.pose.x, on.pose.y) - scene.Find("029_plate")->FootprintCentroid()).norm(),
       0.02);
   EXPECT_NEAR(on.position().z(), scene.Find("029_plate")->top(), 1e-9);
-  const PlacementResult in =
-      solver.Solve(scene, Request("017_orange", {Make(Relation::kInside, {"024_bowl"})}));
+  const PlacementResult in = solver.Solve(
+      scene,
+      ConstraintSet::For("017_orange", {Constraint::Relative(Relation::kInside, {"024_bowl"})}));
   ASSERT_TRUE(in.placed());
   EXPECT_LT(
       (scene::Point2(in.pose.x, in.pose.y) - scene.Find("024_bowl")->FootprintCentroid()).norm(),
@@ -145,8 +130,9 @@ TEST(PlacementSolver, ANeighbourIsGivenRoomWhenThereIsRoom) {
   const scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
     "objects": [{"id": "029_plate", "position": [0.0, -0.05, 0.0]},
                 {"id": "005_tomato_soup_can", "position": [-0.1, 0.16, 0.0]}], "held": null})");
-  const PlacementResult r =
-      PlacementSolver().Solve(scene, Request("025_mug", {Make(Relation::kLeftOf, {"029_plate"})}));
+  const PlacementResult r = PlacementSolver().Solve(
+      scene,
+      ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kLeftOf, {"029_plate"})}));
   ASSERT_TRUE(r.placed()) << r.message;
   EXPECT_GE(GapTo(scene, "025_mug", r, "005_tomato_soup_can"), 0.02);
 }
@@ -157,7 +143,8 @@ TEST(PlacementSolver, TurnsALongObjectToFitAndSaysWhyWhenItMayNot) {
   const scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
     "objects": [{"id": "block", "class": "custom", "shape": {"box": [0.5, 0.3, 0.05]}, "position": [0, 0, 0]}],
     "held": null})");
-  const ConstraintSet set = Request("011_banana", {Make(Relation::kLeftOf, {"block"})});
+  const ConstraintSet set =
+      ConstraintSet::For("011_banana", {Constraint::Relative(Relation::kLeftOf, {"block"})});
   const PlacementResult turned = PlacementSolver().Solve(scene, set);
   ExpectValidPlacement(scene, set, turned);
   EXPECT_NEAR(std::abs(std::cos(turned.pose.yaw)), 0.0, 0.35) << "yaw " << turned.pose.yaw;
@@ -173,21 +160,24 @@ TEST(PlacementSolver, InfeasibleRequestsNameTheConstraint) {
   const scene::Scene scene = Breakfast();
   const PlacementSolver solver;
   {
-    const PlacementResult r =
-        solver.Solve(scene, Request("025_mug", {Make(Relation::kOnTopOf, {"013_apple"})}));
+    const PlacementResult r = solver.Solve(
+        scene,
+        ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kOnTopOf, {"013_apple"})}));
     EXPECT_FALSE(r.placed());
     EXPECT_THAT(r.message, HasSubstr("013_apple is not a support"));
   }
   {
-    const PlacementResult r =
-        solver.Solve(scene, Request("029_plate", {Make(Relation::kInside, {"024_bowl"})}));
+    const PlacementResult r = solver.Solve(
+        scene,
+        ConstraintSet::For("029_plate", {Constraint::Relative(Relation::kInside, {"024_bowl"})}));
     EXPECT_FALSE(r.placed());
     EXPECT_THAT(r.message, HasSubstr("the bowl (024_bowl) is too small for 029_plate"));
   }
   {
-    const PlacementResult r =
-        solver.Solve(scene, Request("025_mug", {Make(Relation::kNear, {"003_cracker_box"}),
-                                                Make(Relation::kFarFrom, {"003_cracker_box"})}));
+    const PlacementResult r = solver.Solve(
+        scene, ConstraintSet::For("025_mug",
+                                  {Constraint::Relative(Relation::kNear, {"003_cracker_box"}),
+                                   Constraint::Relative(Relation::kFarFrom, {"003_cracker_box"})}));
     EXPECT_FALSE(r.placed());
     EXPECT_EQ(r.message,
               "025_mug cannot be both near 003_cracker_box and far from 003_cracker_box (each "
@@ -195,7 +185,8 @@ TEST(PlacementSolver, InfeasibleRequestsNameTheConstraint) {
     EXPECT_EQ(r.blocking, (std::vector<std::size_t>{0, 1}));
   }
   try {
-    (void)solver.Solve(scene, Request("025_mug", {Make(Relation::kNear, {"dishes"})}));
+    (void)solver.Solve(
+        scene, ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kNear, {"dishes"})}));
     ADD_FAILURE() << "an unknown reference must be an input error";
   } catch (const scene::InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("reference 'dishes' is not in the scene"));
@@ -211,7 +202,8 @@ TEST(PlacementSolver, AFullSupportHasNoFreeSpace) {
                 {"id": "c", "class": "013_apple", "position": [0.05, -0.05, 0.0267]},
                 {"id": "d", "class": "013_apple", "position": [-0.05, -0.05, 0.0267]}], "held": null})");
   const PlacementResult r = PlacementSolver().Solve(
-      scene, Request("017_orange", {Make(Relation::kOnTopOf, {"029_plate"})}));
+      scene,
+      ConstraintSet::For("017_orange", {Constraint::Relative(Relation::kOnTopOf, {"029_plate"})}));
   EXPECT_FALSE(r.placed());
   EXPECT_THAT(r.message, HasSubstr("no free space on top of 029_plate"));
   EXPECT_TRUE(r.stats.fallback);
@@ -219,8 +211,8 @@ TEST(PlacementSolver, AFullSupportHasNoFreeSpace) {
 
 TEST(PlacementSolver, SameInputSameOutputBitForBit) {
   const scene::Scene scene = Breakfast();
-  const ConstraintSet set =
-      Request("025_mug", {Make(Relation::kBetween, {"029_plate", "011_banana"})});
+  const ConstraintSet set = ConstraintSet::For(
+      "025_mug", {Constraint::Relative(Relation::kBetween, {"029_plate", "011_banana"})});
   const PlacementResult a = PlacementSolver().Solve(scene, set);
   const PlacementResult b = PlacementSolver().Solve(scene, set);
   const PlacementResult c =
@@ -239,9 +231,10 @@ TEST(PlacementSolver, MatchesOrBeatsTheGridObjective) {
   const scene::Scene scene = Breakfast();
   const PlacementSolver solver;
   for (const ConstraintSet& set :
-       {Request("025_mug", {Make(Relation::kLeftOf, {"029_plate"})}),
-        Request("017_orange", {Make(Relation::kNextTo, {"013_apple"})}),
-        Request("025_mug", {Make(Relation::kBetween, {"029_plate", "011_banana"})})}) {
+       {ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kLeftOf, {"029_plate"})}),
+        ConstraintSet::For("017_orange", {Constraint::Relative(Relation::kNextTo, {"013_apple"})}),
+        ConstraintSet::For(
+            "025_mug", {Constraint::Relative(Relation::kBetween, {"029_plate", "011_banana"})})}) {
     const constraints::PlacementProblem problem(scene, set);
     const PlacementResult ours = solver.Solve(problem);
     const PlacementResult grid = GridSearch(problem, {0.01, 8});
@@ -263,7 +256,8 @@ TEST(PlacementSolver, OptionsAreValidated) {
 
 TEST(PlacementSolver, AppliedPlacementIsAValidScene) {
   const scene::Scene scene = Breakfast();
-  const ConstraintSet set = Request("025_mug", {Make(Relation::kLeftOf, {"029_plate"})});
+  const ConstraintSet set =
+      ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kLeftOf, {"029_plate"})});
   const constraints::PlacementProblem problem(scene, set);
   const PlacementResult r = PlacementSolver().Solve(problem);
   const scene::Scene after = ApplyPlacement(scene, problem, r);
@@ -271,7 +265,8 @@ TEST(PlacementSolver, AppliedPlacementIsAValidScene) {
   EXPECT_NO_THROW(scene::ValidateScene(after));
   EXPECT_DOUBLE_EQ(after.Find("025_mug")->position.y(), r.pose.y);
   // Moving an object of the scene keeps the count.
-  const ConstraintSet move = Request("013_apple", {Make(Relation::kOnTopOf, {"029_plate"})});
+  const ConstraintSet move =
+      ConstraintSet::For("013_apple", {Constraint::Relative(Relation::kOnTopOf, {"029_plate"})});
   const constraints::PlacementProblem move_problem(scene, move);
   const scene::Scene moved =
       ApplyPlacement(scene, move_problem, PlacementSolver().Solve(move_problem));

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -77,6 +78,28 @@ int Guard(bool json, const std::function<int()>& command) {
   } catch (const std::exception& e) {
     return Fail(json, kBadInput, "error", e.what());
   }
+}
+
+scene::Scene ReadScene(const std::string& path, const ModelArgs& models) {
+  scene::SceneReadOptions options;
+  std::string dir = models.dir;
+  if (dir.empty()) {
+    if (const char* env = std::getenv("PLACEWISE_MODELS")) dir = env;
+  }
+  if (!dir.empty()) {
+    scene::ModelMeshes meshes;
+    meshes.dir = dir;
+    if (!models.set.empty()) {
+      meshes.set = models.set;
+    } else if (const char* env = std::getenv("PLACEWISE_MODEL_SET")) {
+      meshes.set = env;
+    }
+    if (meshes.set != "ycbv" && meshes.set != "ycb_ichores") {
+      throw scene::InputError("model-set", "unknown model set '" + meshes.set + "' (ycbv or ycb_ichores)");
+    }
+    options.meshes = meshes;
+  }
+  return scene::ReadSceneFile(path, options);
 }
 
 // The id to place: an object of the scene, the held object, a catalog class, or a name that
@@ -169,7 +192,7 @@ int RunPlace(const PlaceArgs& args) {
       return Fail(args.json, kUsage, "usage",
                   "give exactly one of --where TEXT or --constraints FILE");
     }
-    const scene::Scene scene = scene::ReadSceneFile(args.scene);
+    const scene::Scene scene = ReadScene(args.scene, args.models);
     const std::string object = ResolveObject(scene, args.object);
     constraints::ConstraintSet set;
     if (!args.where.empty()) {
@@ -236,7 +259,7 @@ int RunPlace(const PlaceArgs& args) {
 
 int RunRender(const RenderArgs& args) {
   return Guard(false, [&]() -> int {
-    const scene::Scene scene = scene::ReadSceneFile(args.scene);
+    const scene::Scene scene = ReadScene(args.scene, args.models);
     std::optional<render::Placement> placement;
     if (!args.result.empty()) {
       const nlohmann::json result =
@@ -286,7 +309,7 @@ int RunRender(const RenderArgs& args) {
 
 int RunSceneCheck(const SceneCheckArgs& args) {
   return Guard(args.json, [&]() -> int {
-    const scene::Scene scene = scene::ReadSceneFile(args.scene);
+    const scene::Scene scene = ReadScene(args.scene, args.models);
     ordered_json resting = ordered_json::array();
     std::vector<std::string> stacked;
     for (const scene::Object& object : scene.objects) {

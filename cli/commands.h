@@ -9,8 +9,16 @@ namespace placewise::cli {
 
 enum ExitCode { kDone = 0, kUsage = 1, kBadInput = 2, kInfeasible = 3, kModelServer = 4 };
 
+// Real model meshes for the catalog classes (BOP layout), instead of fitted primitives; empty
+// means $PLACEWISE_MODELS, or none.
+struct ModelArgs {
+  std::string dir;
+  std::string set;
+};
+
 struct PlaceArgs {
   std::string scene;
+  ModelArgs models;
   std::string object;
   std::string where;
   std::string constraints;
@@ -22,6 +30,7 @@ struct PlaceArgs {
 
 struct RenderArgs {
   std::string scene;
+  ModelArgs models;
   std::string result;
   std::string output;
   std::string title;
@@ -29,6 +38,7 @@ struct RenderArgs {
 
 struct SceneCheckArgs {
   std::string scene;
+  ModelArgs models;
   bool json = false;
 };
 

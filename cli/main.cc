@@ -16,6 +16,16 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", PLACEWISE_VERSION);
   app.require_subcommand(1);
 
+  // Every command that reads a scene can use the real model meshes.
+  auto add_models = [](CLI::App* command, ModelArgs* models) {
+    command->add_option("--models", models->dir,
+                        "Folder of BOP model meshes (obj_000001.ply, ...) to use instead of the fitted "
+                        "primitives (default: $PLACEWISE_MODELS)");
+    command->add_option("--model-set", models->set,
+                        "Which set's ids the folder uses: ycb_ichores (default) or ycbv "
+                        "($PLACEWISE_MODEL_SET)");
+  };
+
   PlaceArgs place;
   CLI::App* place_cmd = app.add_subcommand(
       "place",
@@ -35,6 +45,7 @@ int main(int argc, char** argv) {
   place_cmd->add_option("--out-scene", place.out_scene, "Write the scene with the object placed");
   place_cmd->add_option("--render", place.render, "Write a top-down PNG of the answer");
   place_cmd->add_flag("--json", place.json, "One JSON document on stdout");
+  add_models(place_cmd, &place.models);
 
   RenderArgs render;
   CLI::App* render_cmd =
@@ -44,6 +55,7 @@ int main(int argc, char** argv) {
                          "Output of `placewise place --json` to highlight");
   render_cmd->add_option("-o,--output", render.output, "PNG to write")->required();
   render_cmd->add_option("--title", render.title, "Title drawn at the top");
+  add_models(render_cmd, &render.models);
 
   CLI::App* scene_cmd = app.add_subcommand("scene", "Scene files");
   scene_cmd->require_subcommand(1);
@@ -51,6 +63,7 @@ int main(int argc, char** argv) {
   CLI::App* check_cmd = scene_cmd->add_subcommand("check", "Validate a scene file");
   check_cmd->add_option("scene", check.scene, "Scene file")->required();
   check_cmd->add_flag("--json", check.json, "One JSON document on stdout");
+  add_models(check_cmd, &check.models);
 
   try {
     app.parse(argc, argv);

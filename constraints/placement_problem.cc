@@ -136,7 +136,7 @@ PlacementProblem::PlacementProblem(const scene::Scene& scene, const ConstraintSe
   } else if (scene.held && scene.held->id == set.object) {
     object_ = *scene.held;
   } else if (scene::Catalog::Builtin().Find(set.object)) {
-    object_ = scene::MakeObject(set.object, set.object);
+    object_ = scene.NewObject(set.object, set.object);
   } else {
     std::vector<std::string> names = scene.ids();
     if (scene.held) names.push_back(scene.held->id);

@@ -463,7 +463,7 @@ std::optional<scene::Object> PlacedObject(const scene::Scene& scene, const Place
     object = *scene.held;
   } else {
     try {
-      object = scene::MakeObject(placement.object, placement.object);
+      object = scene.NewObject(placement.object, placement.object);
     } catch (const scene::InputError&) {
       return std::nullopt;
     }

@@ -1,6 +1,8 @@
 #include "scene/scene.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 
 #include "scene/error.h"
 #include "scene/names.h"
@@ -42,6 +44,35 @@ Polygon2 Object::Opening() const {
 double Object::InnerBottom() const {
   if (!container) return top();
   return top() - container->depth;
+}
+
+std::string ModelMeshes::PathFor(const CatalogEntry& entry) const {
+  const auto frame = entry.model_frames.find(set);
+  if (frame == entry.model_frames.end()) return "";
+  char name[32];
+  std::snprintf(name, sizeof name, "obj_%06d.ply", frame->second.bop_id);
+  return (std::filesystem::path(dir) / name).string();
+}
+
+Object MakeObject(std::string id, std::string_view class_id, const Catalog& catalog,
+                  const ModelMeshes* meshes) {
+  Object object = MakeObject(std::move(id), class_id, catalog);
+  if (!meshes) return object;
+  const std::string path = meshes->PathFor(*catalog.Find(object.class_id));
+  if (path.empty()) return object;
+  if (!std::filesystem::exists(path)) {
+    throw InputError("models", "no mesh for " + object.class_id + " in the " + meshes->set +
+                                   " models: '" + path + "' does not exist");
+  }
+  // BOP models are in millimetres.
+  object.shape = Shape::Mesh(path, 0.001);
+  object.model = ModelOf(object.shape);
+  object.shape.size = object.model->shape.size;
+  return object;
+}
+
+Object Scene::NewObject(std::string id, std::string_view class_id) const {
+  return MakeObject(std::move(id), class_id, Catalog::Builtin(), meshes ? &*meshes : nullptr);
 }
 
 Object MakeObject(std::string id, std::string_view class_id, const Catalog& catalog) {

@@ -65,8 +65,22 @@ struct Object {
   double InnerBottom() const;
 };
 
-// An object of a catalog class, or a custom shape; both at the origin until posed.
-// Throws InputError for an unknown class.
+// Where the real model meshes of the catalog classes are, when they are used instead of the
+// primitives fitted to the model boxes: BOP's layout, `dir/obj_000011.ply` (bop_id of the set,
+// millimetres).
+struct ModelMeshes {
+  std::string dir;
+  std::string set = "ycb_ichores";
+
+  // The mesh of a class, or "" when the set has no model for it.
+  std::string PathFor(const CatalogEntry& entry) const;
+};
+
+// An object of a catalog class, or a custom shape; both at the origin until posed. With
+// `meshes`, a class of that model set takes its shape from its mesh file. Throws InputError for
+// an unknown class or a configured mesh that is missing.
+Object MakeObject(std::string id, std::string_view class_id, const Catalog& catalog,
+                  const ModelMeshes* meshes);
 Object MakeObject(std::string id, std::string_view class_id,
                   const Catalog& catalog = Catalog::Builtin());
 Object MakeCustomObject(std::string id, const Shape& shape);
@@ -83,6 +97,12 @@ class Scene {
   Table table;
   std::vector<Object> objects;
   std::optional<Object> held;
+  // How this scene's catalog objects got their shapes (not part of the file); objects made for
+  // it later (a new object to place) use the same.
+  std::optional<ModelMeshes> meshes;
+
+  // An object of a catalog class for this scene (honours `meshes`).
+  Object NewObject(std::string id, std::string_view class_id) const;
 
   const Object* Find(std::string_view id) const;
   Object* Find(std::string_view id);

@@ -106,7 +106,7 @@ Object ParseObject(const json& value, const std::string& field, const SceneReadO
                 (hint.empty() ? "; give \"class\" (a catalog class or \"custom\" with a shape)"
                               : hint));
       }
-      object = MakeObject(id, class_id, *options.catalog);
+      object = MakeObject(id, class_id, *options.catalog, options.meshes ? &*options.meshes : nullptr);
     }
   } catch (const InputError& e) {
     if (e.field().starts_with(field)) throw;
@@ -222,6 +222,7 @@ Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
     throw InputError("version", "expected 1, got " + document.at("version").dump());
   }
   Scene scene;
+  scene.meshes = options.meshes;
   if (!document.contains("table"))
     throw InputError("table", "missing (expected {\"size\": [sx, sy]})");
   const json& table = document.at("table");

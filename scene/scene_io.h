@@ -18,6 +18,7 @@
 // fixed.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -33,6 +34,8 @@ struct SceneReadOptions {
   // Geometric checks (on the table, resting on something, no interpenetration). Off only for
   // code that repairs imperfect scenes itself (perception imports).
   bool check_geometry = true;
+  // Real model meshes for the catalog classes instead of their primitives.
+  std::optional<ModelMeshes> meshes;
 };
 
 Scene ParseScene(std::string_view json_text, const SceneReadOptions& options = {});

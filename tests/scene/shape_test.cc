@@ -13,6 +13,8 @@
 
 #include "scene/catalog.h"
 #include "scene/error.h"
+#include "scene/scene.h"
+#include "scene/scene_io.h"
 
 namespace placewise::scene {
 namespace {
@@ -419,6 +421,39 @@ end_header
   // OBJ counts from 1: index 0 names no vertex.
   const std::string zero = Write("zero_index.obj", "v 0 0 0\nv 0.1 0 0\nv 0 0.1 0.1\nf 0 1 2\n");
   EXPECT_THAT(LoadError(zero).what(), HasSubstr(zero));
+}
+
+// A folder of BOP models replaces the primitives of the classes its set has.
+TEST_F(MeshTest, ModelFolderGivesCatalogClassesTheirMeshes) {
+  // 013_apple is bop_id 11 of ycb_ichores; the test box stands in for its mesh.
+  Write("obj_000011.ply", kBoxPly);
+  ModelMeshes meshes;
+  meshes.dir = dir_.string();
+  const Object apple = MakeObject("013_apple", "013_apple", Catalog::Builtin(), &meshes);
+  EXPECT_EQ(apple.shape.kind, ShapeKind::kMesh);
+  ExpectFootprintExtent(*apple.model, 0.2, 0.1, kFloat);
+  EXPECT_NEAR(apple.height(), 0.06, kFloat);
+  EXPECT_TRUE(apple.HasCategory("fruit"));  // still the catalog's apple
+  // The apple is not in ycbv: with that set it keeps its primitive.
+  meshes.set = "ycbv";
+  EXPECT_EQ(MakeObject("013_apple", "013_apple", Catalog::Builtin(), &meshes).shape.kind,
+            ShapeKind::kEllipsoid);
+  // A class the set has, whose file is missing, is an error naming the path.
+  try {
+    (void)MakeObject("025_mug", "025_mug", Catalog::Builtin(), &meshes);
+    ADD_FAILURE() << "made a mug without its mesh";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "models");
+    EXPECT_THAT(e.what(), HasSubstr("obj_000014.ply"));
+  }
+  // Scenes read with a model folder keep it for the objects made for them later.
+  SceneReadOptions options;
+  options.meshes = ModelMeshes{dir_.string(), "ycb_ichores"};
+  const Scene scene = ParseScene(
+      R"({"version": 1, "table": {"size": [0.9, 0.6]}, "objects": [{"id": "013_apple", "position": [0, 0, 0]}]})",
+      options);
+  EXPECT_EQ(scene.Find("013_apple")->shape.kind, ShapeKind::kMesh);
+  EXPECT_EQ(scene.NewObject("apple_2", "013_apple").shape.kind, ShapeKind::kMesh);
 }
 
 TEST_F(MeshTest, DirectoryIsNotAMesh) {

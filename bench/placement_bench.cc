@@ -2,6 +2,8 @@
 // baseline exhaustive grid search (1 cm over (x, y), 8 yaws) on the same problems, with the same
 // objective and checks. Prints p50 / p95 for both, the speed-up, how often our answer's
 // objective is equal or lower than the grid's, and the share of answers verified independently.
+// "speed-up" is the grid's p50 over ours; "median x" the median of the per-request ratios (the
+// two run one after the other on each request, so drifts of the machine's speed cancel).
 //
 //   build/bench/placement_bench [--requests N] [--grid-requests M] [--sizes 5,20,100,500]
 #include <algorithm>
@@ -96,9 +98,9 @@ int main(int argc, char** argv) {
   std::printf(
       "placement latency: placewise vs exhaustive grid (1 cm x 8 yaws), same objective and "
       "checks\n");
-  std::printf("%7s %7s %9s %9s %9s %9s %9s %10s %9s %9s %9s %9s\n", "objects", "placed", "p50 ms",
-              "p95 ms", "grid p50", "grid p95", "speed-up", "<= grid", "verified", "refused",
-              "ref p50", "fallback");
+  std::printf("%7s %7s %9s %9s %9s %9s %9s %9s %10s %9s %9s %9s %9s\n", "objects", "placed",
+              "p50 ms", "p95 ms", "grid p50", "grid p95", "speed-up", "median x", "<= grid",
+              "verified", "refused", "ref p50", "fallback");
   for (int size : sizes) {
     placewise::testing::RandomScenes generator(1000u + static_cast<unsigned>(size));
     placewise::testing::RandomSceneOptions scenes;
@@ -111,6 +113,7 @@ int main(int argc, char** argv) {
     std::vector<double> ours_ms;     // placed answers
     std::vector<double> refused_ms;  // refusals after search
     std::vector<double> grid_ms;
+    std::vector<double> ratios;  // grid time / our time, per request both answered
     int fallbacks = 0;
     double seed_ms = 0.0;
     double global_ms = 0.0;
@@ -148,6 +151,7 @@ int main(int argc, char** argv) {
                 .count());
         if (grid.placed() && ours.placed()) {
           ++compared;
+          ratios.push_back(grid_ms.back() / ms);
           if (ours.verification.objective <= grid.verification.objective + 1e-12) {
             ++not_worse;
           } else if (show_worse) {
@@ -164,10 +168,11 @@ int main(int argc, char** argv) {
     }
     const double p50 = Percentile(ours_ms, 0.5);
     const double grid_p50 = Percentile(grid_ms, 0.5);
-    std::printf("%7d %7d %9.3f %9.3f %9.1f %9.1f %8.0fx %5d/%-4d %8.1f%% %9zu %9.2f %9d\n", size,
-                placed, p50, Percentile(ours_ms, 0.95), grid_p50, Percentile(grid_ms, 0.95),
-                grid_p50 / p50, not_worse, compared, placed ? 100.0 * verified / placed : 100.0,
-                refused_ms.size(), Percentile(refused_ms, 0.5), fallbacks);
+    std::printf("%7d %7d %9.3f %9.3f %9.1f %9.1f %8.0fx %8.0fx %5d/%-4d %8.1f%% %9zu %9.2f %9d\n",
+                size, placed, p50, Percentile(ours_ms, 0.95), grid_p50, Percentile(grid_ms, 0.95),
+                grid_p50 / p50, Percentile(ratios, 0.5), not_worse, compared,
+                placed ? 100.0 * verified / placed : 100.0, refused_ms.size(),
+                Percentile(refused_ms, 0.5), fallbacks);
     if (placed > 0) {
       std::printf(
           "        mean per placed answer: seeds and free space %.3f ms, NLopt %.3f ms, Ceres and "

@@ -492,14 +492,20 @@ double PlacementProblem::Violation(const Pose2& pose) const {
   return worst;
 }
 
-double PlacementProblem::CentroidLowerBound(const Point2& centroid) const {
+double PlacementProblem::CentroidLowerBound(const Point2& centroid, double radius) const {
   const double outer = object_.model->radius;
   const double inner = inradius_;
   // The distance from the interval [low, high] to `value`.
   auto outside = [](double value, double low, double high) {
     return value < low ? low - value : std::max(0.0, value - high);
   };
+  // Each term is weight × |f| with f 1-Lipschitz in the centroid, so over a disc of `radius`
+  // around it the term is at least weight × (|f| − radius).
   double bound = 0.0;
+  auto add = [&](double weight, double magnitude) {
+    const double least = weight * std::max(0.0, std::abs(magnitude) - radius);
+    bound += least * least;
+  };
   for (const CompiledConstraint& c : compiled_) {
     const double w = c.sqrt_weight;
     const Limits& l = c.limits;
@@ -510,37 +516,28 @@ double PlacementProblem::CentroidLowerBound(const Point2& centroid) const {
       case Relation::kBehind: {
         const double d = scene::PointSignedDistance(c.footprint, centroid);
         const Point2 offset = centroid - c.centroid;
-        const double across = offset.x() * c.axis.y() - offset.y() * c.axis.x();
-        const double gap = outside(l.gap, d - outer, d - inner);
-        bound += w * w * (gap * gap + across * across);
+        add(w, outside(l.gap, d - outer, d - inner));
+        add(w, offset.x() * c.axis.y() - offset.y() * c.axis.x());
         break;
       }
       case Relation::kNextTo:
-      case Relation::kNear: {
-        const double d = scene::PointSignedDistance(c.footprint, centroid);
-        const double gap = outside(l.gap, d - outer, d - inner);
-        bound += w * w * gap * gap;
+      case Relation::kNear:
+        add(w, outside(l.gap, scene::PointSignedDistance(c.footprint, centroid) - outer,
+                       scene::PointSignedDistance(c.footprint, centroid) - inner));
         break;
-      }
-      case Relation::kFarFrom: {
-        const double d = scene::PointSignedDistance(c.footprint, centroid);
-        const double shortfall = std::max(0.0, l.gap - (d - inner));
-        bound += w * w * shortfall * shortfall;
+      case Relation::kFarFrom:
+        add(w, std::max(0.0, l.gap - (scene::PointSignedDistance(c.footprint, centroid) - inner)));
         break;
-      }
       case Relation::kBetween: {
         const SegmentCoordinates<double> s = OnSegment(c, centroid);
-        const double along = s.along - 0.5 * s.length;
-        bound += w * w * (along * along + s.off * s.off);
+        add(w, s.along - 0.5 * s.length);
+        add(w, s.off);
         break;
       }
       case Relation::kOnTopOf:
       case Relation::kInside:
       case Relation::kInRegion:
-        if (c.has_target) {
-          const double pull = c.relation() == Relation::kInRegion ? 0.5 * w : w;
-          bound += pull * pull * (centroid - c.target).squaredNorm();
-        }
+        if (c.has_target) add(c.relation() == Relation::kInRegion ? 0.5 * w : w, (centroid - c.target).norm());
         break;
     }
   }
@@ -549,10 +546,9 @@ double PlacementProblem::CentroidLowerBound(const Point2& centroid) const {
   const double edge = std::min({half.x() - centroid.x(), centroid.x() + half.x(),
                                 half.y() - centroid.y(), centroid.y() + half.y()}) -
                       inner;
-  const double close = std::max(0.0, options_.weights.edge_range - edge);
-  const double home = options_.weights.home;
-  return bound + options_.weights.edge * options_.weights.edge * close * close +
-         home * home * (centroid - home_).squaredNorm();
+  add(options_.weights.edge, std::max(0.0, options_.weights.edge_range - edge));
+  add(options_.weights.home, (centroid - home_).norm());
+  return bound;
 }
 
 void PlacementProblem::ObstaclesAround(const Point2& centroid, std::vector<int>* out) const {

@@ -102,10 +102,11 @@ class PlacementProblem {
   // `near`, when given, must hold every obstacle within the object's radius + clearance of its
   // centroid (ObstaclesNear), so that a search can gather them once for several yaws.
   bool Holds(const Pose2& pose, const std::vector<int>* near = nullptr) const;
-  // A lower bound of Objective over every pose whose footprint centroid is `centroid`, whatever
-  // the yaw: the centroid-only terms exactly, the gap terms from the object's inner and outer
-  // radius. Lets a search visit positions best-first and stop early.
-  double CentroidLowerBound(const scene::Point2& centroid) const;
+  // A lower bound of Objective over every pose whose footprint centroid lies within `radius` of
+  // `centroid`, whatever the yaw: the centroid-only terms exactly (at radius 0), the gap terms
+  // from the object's inner and outer radius. Lets a search visit regions best-first and stop
+  // early.
+  double CentroidLowerBound(const scene::Point2& centroid, double radius = 0.0) const;
   // The objective's yaw term alone (exact), to add to CentroidLowerBound for a given yaw.
   double YawCost(double yaw) const;
   // False only when no yaw can hold with the footprint centroid at `centroid`: tested with the

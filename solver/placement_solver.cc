@@ -8,6 +8,7 @@
 #include <cmath>
 #include <nlopt.hpp>
 #include <numbers>
+#include <queue>
 
 #include "scene/names.h"
 
@@ -121,48 +122,74 @@ class Searcher {
     return yaws;
   }
 
-  // Free-space samples, best first: centroid cells of the feasible box visited in the order of
-  // the objective's lower bound, each at every search yaw, until no unvisited cell can beat the
-  // best feasible pose found (branch and bound at the grid's resolution) or the budget is spent.
+  // Free-space samples, best first: a branch and bound over a quadtree of centroid cells of the
+  // feasible box. A cell's key is a lower bound of the objective over it; the cell of least key
+  // is split until it is a leaf (free_space_step wide), and a leaf is checked at every search
+  // yaw. The search stops when no cell's key can beat the best feasible pose (so the answer is
+  // the best at the leaves' resolution), or when the budget of visits is spent.
   std::vector<Candidate> FreeSpace() {
     std::vector<Candidate> out;
     if (options_.free_space_visits <= 0) return out;
     const scene::Box2& box = problem_.centroid_box();
-    const Point2 extent = box.extent();
-    const double area = std::max(extent.x(), 1e-6) * std::max(extent.y(), 1e-6);
-    const double step =
-        std::max(options_.free_space_step, std::sqrt(area / options_.free_space_cells));
-    const int nx = std::max(1, static_cast<int>(std::ceil(extent.x() / step)));
-    const int ny = std::max(1, static_cast<int>(std::ceil(extent.y() / step)));
-    std::vector<std::pair<double, Point2>> cells;
-    cells.reserve(static_cast<std::size_t>(nx) * ny);
+    const Point2 extent = box.extent().cwiseMax(Point2::Constant(1e-6));
+    // Leaves no smaller than free_space_step, and no more of them than free_space_cells.
+    const double leaf = std::max(options_.free_space_step,
+                                 std::sqrt(extent.x() * extent.y() / options_.free_space_cells));
+    struct Cell {
+      double key;
+      int id;  // creation order: ties resolve the same way on every run
+      Point2 center;
+      double half;
+      bool operator<(const Cell& other) const {
+        return key > other.key || (key == other.key && id > other.id);
+      }
+    };
+    std::priority_queue<Cell> cells;
+    int created = 0;
+    auto push = [&](const Point2& center, double half) {
+      // Cells that miss the box entirely hold nothing.
+      if (center.x() < box.min.x() - half || center.x() > box.max.x() + half ||
+          center.y() < box.min.y() - half || center.y() > box.max.y() + half) {
+        return;
+      }
+      cells.push(
+          {problem_.CentroidLowerBound(center, half * std::sqrt(2.0)), created++, center, half});
+    };
+    // Roots: squares about eight leaves wide tiling the box.
+    const double root = 8.0 * leaf;
+    const int nx = std::max(1, static_cast<int>(std::ceil(extent.x() / root)));
+    const int ny = std::max(1, static_cast<int>(std::ceil(extent.y() / root)));
     for (int i = 0; i < nx; ++i) {
       for (int j = 0; j < ny; ++j) {
-        const Point2 c(box.min.x() + (i + 0.5) * extent.x() / nx,
-                       box.min.y() + (j + 0.5) * extent.y() / ny);
-        cells.emplace_back(problem_.CentroidLowerBound(c), c);
+        push(box.min + Point2((i + 0.5) * root, (j + 0.5) * root), 0.5 * root);
       }
     }
-    // Ties are broken by position: a total order, so the visits are the same on every run.
-    std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) {
-      return a.first < b.first ||
-             (a.first == b.first && (a.second.x() < b.second.x() || (a.second.x() == b.second.x() &&
-                                                                     a.second.y() < b.second.y())));
-    });
     const std::vector<double> yaws = SearchYaws(8);
     double best = std::numeric_limits<double>::infinity();
     int visits = 0;
     std::vector<int> near;
-    for (const auto& [bound, centroid] : cells) {
-      if (bound >= best || visits >= options_.free_space_visits) break;
+    while (!cells.empty() && visits < options_.free_space_visits) {
+      const Cell cell = cells.top();
+      cells.pop();
+      if (cell.key >= best) break;
+      const Point2& c = cell.center;
+      if (cell.half > 0.5 * leaf + 1e-12) {
+        const double h = 0.5 * cell.half;
+        for (const Point2& offset : {Point2(-h, -h), Point2(h, -h), Point2(-h, h), Point2(h, h)})
+          push(c + offset, h);
+        continue;
+      }
       ++visits;
+      if (c.x() < box.min.x() || c.x() > box.max.x() || c.y() < box.min.y() || c.y() > box.max.y())
+        continue;
+      const double bound = problem_.CentroidLowerBound(c);
       near.clear();
-      problem_.ObstaclesAround(centroid, &near);
-      if (!problem_.CentroidMayHold(centroid, &near)) continue;
+      problem_.ObstaclesAround(c, &near);
+      if (!problem_.CentroidMayHold(c, &near)) continue;
       for (double yaw : yaws) {
         if (bound + problem_.YawCost(yaw) >= best) continue;
         ++visits;
-        const Point2 origin = problem_.OriginFor(centroid, yaw);
+        const Point2 origin = problem_.OriginFor(c, yaw);
         const Pose2 pose{origin.x(), origin.y(), yaw};
         if (!problem_.Holds(pose, &near)) continue;
         best = std::min(best, problem_.Objective(pose));
@@ -490,9 +517,12 @@ void PlacementSolver::Diagnose(const PlacementProblem& problem, PlacementResult*
     }
     return;
   }
+  // With one constraint besides the support, the search that failed already was that
+  // constraint alone.
+  const std::size_t others = required.size() - (support >= 0 ? 1 : 0);
   for (std::size_t i : required) {
     if (static_cast<int>(i) == support) continue;
-    if (!feasible_with({i})) {
+    if (others == 1 || !feasible_with({i})) {
       result->message = NoSpaceReason(request.constraints[i], object,
                                       support >= 0 ? &request.constraints[support] : nullptr);
       result->blocking = {i};

@@ -62,9 +62,9 @@ class PlacementSolver {
     int free_space_visits = 1500;    // cells and poses the best-first free-space search may check
     double free_space_step = 0.015;  // its grid step (m), coarsened to at most free_space_cells
     int free_space_cells = 2500;
-    int global_evaluations = 40;  // NLopt DIRECT-L budget
+    int global_evaluations = 30;  // NLopt DIRECT-L budget
     int refine_candidates = 3;    // distinct candidates refined with Ceres
-    int ceres_iterations = 15;
+    int ceres_iterations = 12;
     int polish_iterations = 6;    // then with a narrow wall band, up to the walls
     double refine_radius = 0.12;  // how far Ceres may move a candidate (m)
     bool dense_fallback = true;

@@ -411,12 +411,6 @@ std::vector<int> PlacementProblem::ObstaclesNear(const Point2& center, double re
   return out;
 }
 
-std::vector<int> PlacementProblem::AllObstacles() const {
-  std::vector<int> out(obstacles_.size());
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<int>(i);
-  return out;
-}
-
 int PlacementProblem::ResidualCount(int active_obstacles) const {
   int count = 0;
   for (const CompiledConstraint& c : compiled_)

@@ -150,7 +150,6 @@ class PlacementProblem {
 
  private:
   void Compile();
-  std::vector<int> AllObstacles() const;
   double SumOfSquares(const Pose2& pose, bool with_required_violations) const;
   scene::Point2 pose_centroid(const Pose2& pose) const;
   void CollectNear(const scene::Point2& center, double reach, std::vector<int>* out) const;

@@ -461,6 +461,8 @@ PlacementResult PlacementSolver::Search(const PlacementProblem& problem) const {
     consider(c.pose);
     consider(searcher.Refine(c.pose));
   }
+  // The winner once more from where it stopped: the refinements' budgets are short.
+  if (best) consider(searcher.Refine(best_pose));
   result.stats.refine_ms = stopwatch.Lap();
   if (!best && options_.dense_fallback) {
     const std::vector<Candidate> dense =

@@ -80,6 +80,55 @@ TEST(PlacementSolver, EveryRelationHoldsWithoutCollision) {
   }
 }
 
+// Every relation again in the shipped scenes: a cluttered table (15 objects, things on things)
+// and a fruit table.
+TEST(PlacementSolver, EveryRelationHoldsInTheShippedScenes) {
+  const PlacementSolver solver;
+  struct Case {
+    const char* scene;
+    std::vector<ConstraintSet> requests;
+  };
+  const std::vector<Case> cases = {
+      {"cluttered.json",
+       {ConstraintSet::For("061_foam_brick",
+                           {Constraint::Relative(Relation::kLeftOf, {"009_gelatin_box"})}),
+        ConstraintSet::For("061_foam_brick",
+                           {Constraint::Relative(Relation::kBehind, {"014_lemon"}, Frame::kUser)}),
+        ConstraintSet::For("061_foam_brick",
+                           {Constraint::Relative(Relation::kNextTo, {"018_plum"})}),
+        ConstraintSet::For("061_foam_brick",
+                           {Constraint::Relative(Relation::kNear, {"014_lemon", "018_plum"})}),
+        ConstraintSet::For("061_foam_brick",
+                           {Constraint::Relative(Relation::kFarFrom, {"003_cracker_box"})}),
+        ConstraintSet::For("015_peach", {Constraint::Relative(Relation::kOnTopOf, {"029_plate"})}),
+        ConstraintSet::For("015_peach", {Constraint::Relative(Relation::kInside, {"025_mug"})}),
+        ConstraintSet::For("015_peach",
+                           {Constraint::Relative(Relation::kOnTopOf, {"002_master_chef_can"})}),
+        ConstraintSet::For("015_peach",
+                           {Constraint::Relative(Relation::kBetween, {"014_lemon", "018_plum"})}),
+        ConstraintSet::For("015_peach", {Constraint::InRegion(Region::kAnywhere)}),
+        ConstraintSet::For("014_lemon",
+                           {Constraint::Relative(Relation::kRightOf, {"011_banana"})})}},
+      {"fruits.json",
+       {ConstraintSet::For("011_banana", {Constraint::Relative(Relation::kInside, {"024_bowl"})}),
+        ConstraintSet::For("013_apple", {Constraint::Relative(Relation::kInside, {"024_bowl"})}),
+        ConstraintSet::For("017_orange",
+                           {Constraint::Relative(Relation::kInFrontOf, {"024_bowl"})}),
+        ConstraintSet::For("014_lemon", {Constraint::Relative(Relation::kOnTopOf, {"029_plate"})}),
+        ConstraintSet::For("025_mug",
+                           {Constraint::Relative(Relation::kBetween, {"029_plate", "024_bowl"})}),
+        ConstraintSet::For("025_mug", {Constraint::InRegion(Region::kRightSide, Frame::kUser)})}},
+  };
+  for (const Case& c : cases) {
+    const scene::Scene scene =
+        scene::ReadSceneFile(std::string(PLACEWISE_SOURCE_DIR "/scenes/") + c.scene);
+    for (const ConstraintSet& set : c.requests) {
+      SCOPED_TRACE(std::string(c.scene) + "\n" + constraints::WriteConstraintSet(set));
+      ExpectValidPlacement(scene, set, solver.Solve(scene, set));
+    }
+  }
+}
+
 TEST(PlacementSolver, DirectionalAnswersKeepAFewCentimetresOnTheAxis) {
   const scene::Scene scene = Breakfast();
   const PlacementSolver solver;

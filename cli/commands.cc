@@ -12,6 +12,7 @@
 #include "constraints/phrase.h"
 #include "constraints/placement_problem.h"
 #include "render/render.h"
+#include "scene/catalog.h"
 #include "scene/error.h"
 #include "scene/json_util.h"
 #include "scene/names.h"
@@ -95,7 +96,8 @@ scene::Scene ReadScene(const std::string& path, const ModelArgs& models) {
       meshes.set = env;
     }
     if (meshes.set != "ycbv" && meshes.set != "ycb_ichores") {
-      throw scene::InputError("model-set", "unknown model set '" + meshes.set + "' (ycbv or ycb_ichores)");
+      throw scene::InputError("model-set",
+                              "unknown model set '" + meshes.set + "' (ycbv or ycb_ichores)");
     }
     options.meshes = meshes;
   }
@@ -303,6 +305,48 @@ int RunRender(const RenderArgs& args) {
     options.title = args.title;
     render::WritePng(render::RenderScene(scene, placement, options), args.output);
     std::cout << "wrote " << args.output << "\n";
+    return kDone;
+  });
+}
+
+int RunCatalog(const CatalogArgs& args) {
+  return Guard(args.json, [&]() -> int {
+    const scene::Catalog& catalog = scene::Catalog::Builtin();
+    if (args.json) {
+      ordered_json out = ordered_json::array();
+      for (const scene::CatalogEntry& e : catalog.entries()) {
+        ordered_json c;
+        c["class"] = e.class_id;
+        c["name"] = e.name;
+        c["synonyms"] = e.synonyms;
+        c["categories"] = e.categories;
+        c["tags"] = e.tags;
+        c["color"] = e.color;
+        c["primitive"] = scene::ShapeKindName(e.shape.kind);
+        c["size"] = {e.shape.size.x(), e.shape.size.y(), e.shape.size.z()};
+        c["support"] = e.is_support();
+        c["container"] = e.container.has_value();
+        c["graspable"] = e.graspable;
+        ordered_json sets = ordered_json::array();
+        for (const auto& [set, frame] : e.model_frames) sets.push_back(set);
+        c["model_sets"] = sets;
+        out.push_back(c);
+      }
+      std::cout << out.dump(2) << "\n";
+      return kDone;
+    }
+    std::printf("%-22s %-18s %-22s %-7s %-9s %s\n", "class", "name", "categories", "colour",
+                "size (cm)", "flags");
+    for (const scene::CatalogEntry& e : catalog.entries()) {
+      const std::string categories = e.categories.empty() ? "-" : scene::JoinList(e.categories);
+      std::string flags = e.is_support() ? "support" : "";
+      if (e.container) flags += std::string(flags.empty() ? "" : ", ") + "container";
+      char size[32];
+      std::snprintf(size, sizeof size, "%.0fx%.0fx%.0f", 100 * e.shape.size.x(),
+                    100 * e.shape.size.y(), 100 * e.shape.size.z());
+      std::printf("%-22s %-18s %-22s %-7s %-9s %s\n", e.class_id.c_str(), e.name.c_str(),
+                  categories.c_str(), e.color.c_str(), size, flags.c_str());
+    }
     return kDone;
   });
 }

@@ -42,7 +42,12 @@ struct SceneCheckArgs {
   bool json = false;
 };
 
+struct CatalogArgs {
+  bool json = false;
+};
+
 int RunPlace(const PlaceArgs& args);
+int RunCatalog(const CatalogArgs& args);
 int RunRender(const RenderArgs& args);
 int RunSceneCheck(const SceneCheckArgs& args);
 

@@ -18,9 +18,10 @@ int main(int argc, char** argv) {
 
   // Every command that reads a scene can use the real model meshes.
   auto add_models = [](CLI::App* command, ModelArgs* models) {
-    command->add_option("--models", models->dir,
-                        "Folder of BOP model meshes (obj_000001.ply, ...) to use instead of the fitted "
-                        "primitives (default: $PLACEWISE_MODELS)");
+    command->add_option(
+        "--models", models->dir,
+        "Folder of BOP model meshes (obj_000001.ply, ...) to use instead of the fitted "
+        "primitives (default: $PLACEWISE_MODELS)");
     command->add_option("--model-set", models->set,
                         "Which set's ids the folder uses: ycb_ichores (default) or ycbv "
                         "($PLACEWISE_MODEL_SET)");
@@ -65,6 +66,11 @@ int main(int argc, char** argv) {
   check_cmd->add_flag("--json", check.json, "One JSON document on stdout");
   add_models(check_cmd, &check.models);
 
+  CatalogArgs catalog;
+  CLI::App* catalog_cmd = app.add_subcommand(
+      "catalog", "List the object classes: names, categories, colours, sizes, flags");
+  catalog_cmd->add_flag("--json", catalog.json, "One JSON document on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -74,6 +80,7 @@ int main(int argc, char** argv) {
   if (place_cmd->parsed()) return RunPlace(place);
   if (render_cmd->parsed()) return RunRender(render);
   if (check_cmd->parsed()) return RunSceneCheck(check);
+  if (catalog_cmd->parsed()) return RunCatalog(catalog);
   std::cerr << app.help();
   return kUsage;
 }

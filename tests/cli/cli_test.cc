@@ -225,4 +225,21 @@ TEST_F(Cli, SceneCheckReportsOkOrTheField) {
   EXPECT_THAT(dup.err, HasSubstr("duplicate id"));
 }
 
+TEST_F(Cli, CatalogListsEveryClassWithItsFlags) {
+  const RunResult run = Exec({"catalog", "--json"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json d = run.json();
+  EXPECT_EQ(d.size(), 29u);
+  bool saw_plate = false;
+  for (const nlohmann::json& c : d) {
+    if (c["class"] != "029_plate") continue;
+    saw_plate = true;
+    EXPECT_TRUE(c["support"].get<bool>());
+    EXPECT_FALSE(c["container"].get<bool>());
+    EXPECT_EQ(c["categories"], nlohmann::json::array({"dish"}));
+  }
+  EXPECT_TRUE(saw_plate);
+  EXPECT_THAT(Exec({"catalog"}).out, HasSubstr("010_potted_meat_can"));
+}
+
 }  // namespace

@@ -122,7 +122,8 @@ int main(int argc, char** argv) {
     int verified = 0;
     int compared = 0;
     int not_worse = 0;
-    int grid_only = 0;  // the grid placed what we refused
+    int grid_only = 0;          // the grid placed what we refused
+    double worst_excess = 0.0;  // largest relative excess of our objective over the grid's
     placewise::scene::Scene scene = generator.Scene(scenes);
     for (int i = 0; i < requests; ++i) {
       if (i % 20 == 0 && i > 0) scene = generator.Scene(scenes);
@@ -154,7 +155,11 @@ int main(int argc, char** argv) {
           ratios.push_back(grid_ms.back() / ms);
           if (ours.verification.objective <= grid.verification.objective + 1e-12) {
             ++not_worse;
-          } else if (show_worse) {
+          } else {
+            worst_excess = std::max(
+                worst_excess, ours.verification.objective / grid.verification.objective - 1.0);
+          }
+          if (ours.verification.objective > grid.verification.objective + 1e-12 && show_worse) {
             std::printf(
                 "worse: ours %.6g at (%.3f, %.3f, %.3f) [%s], grid %.6g at (%.3f, %.3f, %.3f)\n%s",
                 ours.verification.objective, ours.pose.x, ours.pose.y, ours.pose.yaw,
@@ -178,6 +183,10 @@ int main(int argc, char** argv) {
           "        mean per placed answer: seeds and free space %.3f ms, NLopt %.3f ms, Ceres and "
           "checks %.3f ms\n",
           seed_ms / placed, global_ms / placed, refine_ms / placed);
+    }
+    if (not_worse < compared) {
+      std::printf("        where the grid's objective is lower, ours is at most %.2f %% higher\n",
+                  100.0 * worst_excess);
     }
     if (grid_only > 0)
       std::printf("        the grid placed %d request(s) that placewise refused\n", grid_only);

@@ -1,4 +1,4 @@
-add_executable(placewise main.cc commands.cc commands.h)
+add_executable(placewise main.cc commands.cc commands.h common.cc common.h)
 target_link_libraries(placewise PRIVATE placewise::solver placewise::render CLI11::CLI11
                                         nlohmann_json::nlohmann_json)
 target_compile_options(placewise PRIVATE ${PLACEWISE_WARNINGS})

@@ -1,5 +1,7 @@
 #include "cli/commands.h"
 
+#include "cli/common.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,83 +27,11 @@ namespace {
 
 using nlohmann::ordered_json;
 
-// A number for JSON output; infinities (no obstacle at all) become null.
-ordered_json Number(double value) {
-  return std::isfinite(value) ? ordered_json(value) : ordered_json(nullptr);
-}
-
 ordered_json ReferenceJson(const constraints::Constraint& c) {
   if (c.relation == constraints::Relation::kInRegion) return constraints::RegionName(c.region);
   if (c.reference.size() == 1 && c.relation != constraints::Relation::kBetween)
     return c.reference.front();
   return c.reference;
-}
-
-std::string Fixed(double value, int digits = 3) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
-}
-
-// Prints an error on stderr and, for --json, as {"error": {...}} on stdout.
-int Fail(bool json, int exit_code, const std::string& code, const std::string& message,
-         const std::string& field = "", ordered_json details = nullptr) {
-  std::cerr << "placewise: " << message << "\n";
-  if (json) {
-    ordered_json error;
-    error["code"] = code;
-    error["message"] = message;
-    if (!field.empty()) error["field"] = field;
-    ordered_json out;
-    out["error"] = error;
-    if (!details.is_null()) {
-      for (auto& [key, value] : details.items()) out[key] = value;
-    }
-    std::cout << out.dump(2) << "\n";
-  }
-  return exit_code;
-}
-
-// Runs a command, turning bad input of every kind into exit code 2 with a message naming it.
-int Guard(bool json, const std::function<int()>& command) {
-  try {
-    return command();
-  } catch (const scene::ReferenceError& e) {
-    const bool ambiguous = e.kind() == scene::ReferenceError::Kind::kAmbiguous;
-    ordered_json details;
-    details["candidates"] = e.candidates();
-    return Fail(json, kBadInput, ambiguous ? "ambiguous_reference" : "unknown_reference",
-                e.message(), "", details);
-  } catch (const constraints::PhraseError& e) {
-    return Fail(json, kBadInput, "not_understood", e.message(), e.field());
-  } catch (const scene::InputError& e) {
-    return Fail(json, kBadInput, "bad_input", e.what(), e.field());
-  } catch (const std::exception& e) {
-    return Fail(json, kBadInput, "error", e.what());
-  }
-}
-
-scene::Scene ReadScene(const std::string& path, const ModelArgs& models) {
-  scene::SceneReadOptions options;
-  std::string dir = models.dir;
-  if (dir.empty()) {
-    if (const char* env = std::getenv("PLACEWISE_MODELS")) dir = env;
-  }
-  if (!dir.empty()) {
-    scene::ModelMeshes meshes;
-    meshes.dir = dir;
-    if (!models.set.empty()) {
-      meshes.set = models.set;
-    } else if (const char* env = std::getenv("PLACEWISE_MODEL_SET")) {
-      meshes.set = env;
-    }
-    if (meshes.set != "ycbv" && meshes.set != "ycb_ichores") {
-      throw scene::InputError("model-set",
-                              "unknown model set '" + meshes.set + "' (ycbv or ycb_ichores)");
-    }
-    options.meshes = meshes;
-  }
-  return scene::ReadSceneFile(path, options);
 }
 
 // The id to place: an object of the scene, the held object, a catalog class, or a name that

@@ -776,4 +776,35 @@ std::vector<Pose2> PlacementProblem::Anchors() const {
   return out;
 }
 
+std::vector<ConstraintCheck> CheckInScene(const scene::Scene& scene, const ConstraintSet& set) {
+  const scene::Object* object = scene.Find(set.object);
+  if (!object) {
+    throw scene::InputError("object", "'" + set.object + "' is not on the table");
+  }
+  ConstraintSet planar = set;
+  planar.yaw.reset();
+  const PlacementProblem problem(scene, planar);
+  std::vector<ConstraintCheck> checks =
+      problem.Verify({object->position.x(), object->position.y(), object->yaw}).constraints;
+  const scene::Resting resting = scene.RestingOn(*object);
+  for (ConstraintCheck& check : checks) {
+    const Relation relation = check.constraint.relation;
+    if (!SetsHeight(relation)) continue;
+    const scene::Resting::Kind wanted =
+        relation == Relation::kOnTopOf ? scene::Resting::Kind::kOnTop : scene::Resting::Kind::kInside;
+    if (resting.kind != wanted || resting.id != check.constraint.reference.front()) {
+      check.holds = false;
+      check.margin = std::min(check.margin, -std::abs(object->position.z() - problem.z()));
+    }
+  }
+  return checks;
+}
+
+bool HoldsInScene(const scene::Scene& scene, const ConstraintSet& set) {
+  for (const ConstraintCheck& check : CheckInScene(scene, set)) {
+    if (check.constraint.required && !check.holds) return false;
+  }
+  return true;
+}
+
 }  // namespace placewise::constraints

@@ -179,6 +179,13 @@ class PlacementProblem {
   std::vector<std::vector<int>> cells_;
 };
 
+// Whether the constraints hold for an object where it stands in the scene (goals over a final
+// scene): each relation's predicate at the object's pose, and for on_top_of / inside that the
+// object really rests on / in the reference. Throws scene::InputError when the object is not
+// in the scene or a reference is unknown.
+std::vector<ConstraintCheck> CheckInScene(const scene::Scene& scene, const ConstraintSet& set);
+bool HoldsInScene(const scene::Scene& scene, const ConstraintSet& set);
+
 template <typename T>
 void PlacementProblem::Residuals(const T& x, const T& y, const T& yaw,
                                  const std::vector<int>& active, T* out, double band) const {

@@ -1,0 +1,122 @@
+#include "agent/agent.h"
+
+#include <chrono>
+
+#include "agent/react_parser.h"
+#include "scene/names.h"
+
+namespace placewise::agent {
+namespace {
+
+std::string Replace(std::string text, const std::string& key, const std::string& value) {
+  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + value.size())) {
+    text.replace(at, key.size(), value);
+  }
+  return text;
+}
+
+bool IsRefusal(const std::string& answer) {
+  return scene::Lowercase(answer).find("not able to perform this action") != std::string::npos;
+}
+
+}  // namespace
+
+const char* PlanStatusName(PlanOutcome::Status status) {
+  switch (status) {
+    case PlanOutcome::Status::kDone: return "done";
+    case PlanOutcome::Status::kRefused: return "refused";
+    case PlanOutcome::Status::kStepLimit: return "step limit";
+    case PlanOutcome::Status::kModelFailed: return "model failed";
+  }
+  return "?";
+}
+
+ModelPolicy::ModelPolicy(LanguageModel& model, std::string prompt) : model_(model), prompt_(std::move(prompt)) {}
+
+std::string ModelPolicy::Render(const Episode& episode) const {
+  std::string scratchpad;
+  for (const Step& step : episode.steps) {
+    // What the model wrote (up to its own Observation), then what the tool said.
+    const ReActReply parsed = ParseReActReply(step.reply);
+    std::string written = " " + parsed.thought;
+    if (parsed.action) written += "\nAction: " + *parsed.action + "\nAction Input: " + parsed.action_input;
+    scratchpad += written + "\nObservation: " + step.observation + "\nThought:";
+  }
+  std::string prompt = Replace(prompt_, "{tools}", episode.tools.Describe());
+  prompt = Replace(prompt, "{tool_names}", scene::JoinList(episode.tools.names()));
+  prompt = Replace(prompt, "{input}", episode.command);
+  return Replace(prompt, "{agent_scratchpad}", scratchpad);
+}
+
+PolicyReply ModelPolicy::Next(const Episode& episode) {
+  ChatRequest request;
+  request.messages = {{"user", Render(episode)}};
+  request.stop = {"\nObservation"};
+  request.max_tokens = 400;
+  const ChatResult result = model_.Complete(request);
+  return {result.text, result.latency_ms, result.prompt_tokens, result.completion_tokens};
+}
+
+PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& policy, const AgentOptions& options) {
+  const ToolBox tools;
+  PlanOutcome outcome;
+  outcome.command = command;
+  bool finished = false;
+  for (int i = 0; i < options.max_steps && !finished; ++i) {
+    const Episode episode{command, outcome.steps, world, tools};
+    Step step;
+    PolicyReply reply;
+    try {
+      reply = policy.Next(episode);
+    } catch (const ModelError& e) {
+      outcome.status = PlanOutcome::Status::kModelFailed;
+      outcome.error = e.what();
+      outcome.final_answer = std::string(kRefusal) + " The model server failed: " + e.what();
+      finished = true;
+      break;
+    }
+    step.reply = reply.text;
+    step.model_ms = reply.latency_ms;
+    step.prompt_tokens = reply.prompt_tokens;
+    step.completion_tokens = reply.completion_tokens;
+    const ReActReply parsed = ParseReActReply(reply.text);
+    step.thought = parsed.thought;
+    if (parsed.is_action()) {
+      step.action = *parsed.action;
+      step.action_input = parsed.action_input;
+      const auto start = std::chrono::steady_clock::now();
+      try {
+        ToolResult result = tools.Run(world, step.action, step.action_input);
+        step.observation = std::move(result.observation);
+        step.ok = result.ok;
+        step.tool_calls = std::move(result.calls);
+      } catch (const ModelError& e) {
+        step.observation = std::string("The placing model failed: ") + e.what();
+        step.ok = false;
+        outcome.status = PlanOutcome::Status::kModelFailed;
+        outcome.error = e.what();
+        outcome.final_answer = std::string(kRefusal) + " The model server failed: " + e.what();
+        finished = true;
+      }
+      step.tool_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    } else if (parsed.is_final()) {
+      outcome.final_answer = *parsed.final_answer;
+      outcome.status = IsRefusal(outcome.final_answer) ? PlanOutcome::Status::kRefused : PlanOutcome::Status::kDone;
+      finished = true;
+    } else {
+      step.observation = parsed.format_error;
+      step.ok = false;
+    }
+    outcome.steps.push_back(step);
+    if (options.on_step) options.on_step(outcome.steps.back());
+  }
+  if (!finished) {
+    outcome.status = PlanOutcome::Status::kStepLimit;
+    outcome.final_answer = std::string(kRefusal) + " I reached the limit of " + std::to_string(options.max_steps) +
+                           " steps before finishing.";
+  }
+  outcome.scene = world.scene();
+  return outcome;
+}
+
+}  // namespace placewise::agent

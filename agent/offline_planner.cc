@@ -30,6 +30,9 @@
 namespace placewise::agent {
 namespace {
 
+// The intent index of a move that makes room (not one of the command's intents).
+constexpr std::size_t kDetour = static_cast<std::size_t>(-1);
+
 using Tokens = std::vector<std::string>;
 
 // ---- Tokens -------------------------------------------------------------------------------
@@ -247,6 +250,18 @@ class ObjectResolver {
                             StartsWith(t, begin, "one of");
     const scene::ReferenceMatch match = scene::ResolveReference(scene_, text, {});
     if (indefinite && match.ids.size() > 1) return {{match.ids.front()}, false};
+    // "the fruit" with several fruits on the table: which one? ("the fruits", "all the fruit"
+    // and "both" mean the group.)
+    const std::string& noun = t[end - 1];
+    const bool plural = noun.size() > 2 && noun.back() == 's';
+    const bool collective = Has(Tokens(t.begin() + static_cast<std::ptrdiff_t>(begin),
+                                       t.begin() + static_cast<std::ptrdiff_t>(end)),
+                                {"all", "every", "each", "both", "other", "others", "everything"});
+    if (match.ids.size() > 1 && !plural && !collective) {
+      throw scene::ReferenceError(scene::ReferenceError::Kind::kAmbiguous, text, match.ids,
+                                  "'" + text + "' names " + std::to_string(match.ids.size()) +
+                                      " objects: " + scene::JoinList(match.ids) + "; say which one");
+    }
     return {match.ids, match.group};
   }
 
@@ -255,10 +270,10 @@ class ObjectResolver {
   std::optional<ObjectRef> Similar(const Tokens& t, std::size_t begin, std::size_t end) const {
     std::size_t at = Find(t, "similar to", begin);
     std::size_t skip = 2;
-    if (at == std::string::npos || at >= end) {
+    if (at == std::string::npos || at + skip > end) {
       at = Find(t, "same", begin);
-      if (at == std::string::npos || at >= end) return std::nullopt;
       skip = 1;
+      if (at == std::string::npos || at + skip > end) return std::nullopt;
     }
     const Tokens tail(t.begin() + static_cast<std::ptrdiff_t>(at + skip), t.begin() + static_cast<std::ptrdiff_t>(end));
     std::string property = "colour";
@@ -810,6 +825,58 @@ TaskGoals OneSide(const scene::Scene& scene, const std::string& option) {
   return goals;
 }
 
+// Why `object` can never stand `where` in `scene` (not a support, a container too small), or "".
+std::string StaticProblem(const scene::Scene& scene, const std::string& object, const std::string& where) {
+  try {
+    const constraints::ConstraintSet set = constraints::ParsePlacementPhrase(where, scene, object);
+    const constraints::PlacementProblem problem(scene, set);
+    return problem.infeasibility() ? problem.infeasibility()->reason : "";
+  } catch (const scene::InputError& e) {
+    return e.message();
+  }
+}
+
+// An object whose removal lets the held object stand `where`: the nearest movable one to the
+// place that is not a reference and not put there by this command; with where it goes.
+std::optional<GoalItem> FindBlocker(const scene::Scene& scene, const std::string& where,
+                                    const std::vector<std::string>& keep,
+                                    const solver::PlacementSolver& solver) {
+  if (!scene.held) return std::nullopt;
+  constraints::ConstraintSet set;
+  try {
+    set = constraints::ParsePlacementPhrase(where, scene, scene.held->id);
+  } catch (const scene::InputError&) {
+    return std::nullopt;
+  }
+  std::vector<std::string> references;
+  for (const constraints::Constraint& c : set.constraints) {
+    references.insert(references.end(), c.reference.begin(), c.reference.end());
+  }
+  const scene::Object* anchor = references.empty() ? nullptr : scene.Find(references.front());
+  const scene::Point2 target = anchor ? anchor->FootprintCentroid() : scene::Point2::Zero();
+  std::vector<std::pair<double, const scene::Object*>> candidates;
+  for (const scene::Object& o : scene.objects) {
+    if (!o.graspable || std::find(references.begin(), references.end(), o.id) != references.end() ||
+        std::find(keep.begin(), keep.end(), o.id) != keep.end() || !scene.ObjectsOn(o.id).empty() ||
+        scene.RestingOn(o).kind != scene::Resting::Kind::kTable) {
+      continue;
+    }
+    candidates.emplace_back((o.FootprintCentroid() - target).norm(), &o);
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  constexpr std::size_t kTries = 4;
+  for (std::size_t i = 0; i < candidates.size() && i < kTries; ++i) {
+    scene::Scene without = scene;
+    const std::string id = candidates[i].second->id;
+    without.objects.erase(std::find_if(without.objects.begin(), without.objects.end(),
+                                       [&](const scene::Object& o) { return o.id == id; }));
+    if (!solver.Solve(without, set).placed()) continue;
+    return GoalItem{id, anchor ? "far from " + anchor->id : "anywhere"};
+  }
+  return std::nullopt;
+}
+
 std::string CapabilityList() {
   std::string tasks;
   for (const TaskSpec& t : Tasks()) tasks += (tasks.empty() ? "" : ", ") + t.example;
@@ -892,6 +959,10 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
     current_ = 0;
     done_.clear();
     attempts_ = 0;
+    failure_.clear();
+    detour_.clear();
+    placed_.clear();
+    room_tries_ = 0;
     pending_ = Pending{};
     pending_.what = Pending::What::kList;
     reply.text = Reply("I need to see which objects are on the table.", "get_object_list", "");
@@ -910,13 +981,44 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
                           std::string(kRefusal) + " " + understanding_.refusal + ".");
       return reply;
     }
-  } else if (pending_.what != Pending::What::kNone && !last.ok) {
-    reply.text = Finish("That did not work, and I cannot do the task without it.",
-                        std::string(kRefusal) + " " + last.observation +
-                            (done_.empty() ? "" : " Before that, I " + DoneList() + "."));
+  } else if (!failure_.empty()) {
+    // The object that could not be placed is down again: give up with the reason.
+    reply.text = Finish("I have put it down; I cannot do the task.", failure_);
     return reply;
+  } else if (pending_.what != Pending::What::kNone && !last.ok) {
+    const std::string answer = std::string(kRefusal) + " " + last.observation +
+                               (done_.empty() ? "" : " Before that, I " + DoneList() + ".");
+    if (scene.held && pending_.what == Pending::What::kPlace && pending_.intent != kDetour &&
+        room_tries_ < 2) {
+      // No room: if one object is in the way, put what I hold down, move that object away
+      // from the spot, and try again.
+      if (const auto blocker = FindBlocker(scene, pending_.where, placed_, solver_)) {
+        ++room_tries_;
+        detour_.push_back(*blocker);
+        const std::string held = scene.held->id;
+        pending_ = {Pending::What::kRelease, pending_.intent, held, ""};
+        reply.text = Reply("There is no room because " + blocker->object + " is in the way. I put " + held +
+                               " down and move " + blocker->object + " first.",
+                           "release_object", "");
+        return reply;
+      }
+    }
+    if (scene.held && pending_.what == Pending::What::kPlace) {
+      failure_ = answer;
+      pending_ = {Pending::What::kRelease, pending_.intent, scene.held->id, ""};
+      reply.text = Reply("That did not work. I put " + scene.held->id +
+                             " down rather than keep holding it.",
+                         "release_object", "");
+      return reply;
+    }
+    reply.text = Finish("That did not work, and I cannot do the task without it.", answer);
+    return reply;
+  } else if (pending_.what == Pending::What::kPlace && pending_.intent == kDetour) {
+    done_.push_back("moved " + pending_.object + " out of the way");
+    detour_.erase(detour_.begin());
   } else if (pending_.what == Pending::What::kPlace) {
     done_.push_back("placed " + pending_.object + " " + pending_.where);
+    placed_.push_back(pending_.object);
     if (understanding_.intents[pending_.intent].kind != Intent::Kind::kTask) ++current_;
     attempts_ = 0;
   } else if (pending_.what == Pending::What::kRelease) {
@@ -935,6 +1037,22 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
     }
   }
 
+  if (!detour_.empty()) {
+    const GoalItem& move = detour_.front();
+    if (scene.held && scene.held->id == move.object) {
+      pending_ = {Pending::What::kPlace, kDetour, move.object, move.where};
+      reply.text = Reply("I am holding " + move.object + "; I move it " + move.where + " to make room.",
+                         "place_object", move.where);
+    } else if (scene.held) {
+      pending_ = {Pending::What::kRelease, kDetour, scene.held->id, ""};
+      reply.text = Reply("My hand holds " + scene.held->id + "; I put it down first.", "release_object", "");
+    } else {
+      pending_ = {Pending::What::kPick, kDetour, move.object, move.where};
+      reply.text = Reply("To make room, I pick up " + move.object + ".", "pick_object", move.object);
+    }
+    return reply;
+  }
+
   while (current_ < understanding_.intents.size()) {
     const Intent& intent = understanding_.intents[current_];
     if (++attempts_ > 6) {
@@ -945,7 +1063,18 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
     std::string where = intent.where;
     std::string why;
     if (intent.kind == Intent::Kind::kTask) {
-      const TaskGoals goals = GoalsOf(intent, scene);
+      // The goals over the scene with the held object back where it was picked from, so the
+      // task still sees it; its own goal comes first.
+      scene::Scene view = scene;
+      if (view.held) {
+        view.objects.push_back(*view.held);
+        view.held.reset();
+      }
+      TaskGoals goals = GoalsOf(intent, view);
+      if (scene.held) {
+        std::stable_partition(goals.pending.begin(), goals.pending.end(),
+                              [&](const GoalItem& g) { return g.object == scene.held->id; });
+      }
       if (!goals.refusal.empty()) {
         reply.text = Finish("The task needs what the table does not have.", std::string(kRefusal) + " " + goals.refusal + ".");
         return reply;
@@ -992,6 +1121,16 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
       pending_ = {Pending::What::kRelease, current_, scene.held->id, ""};
       reply.text = Reply(why + "My hand holds " + scene.held->id + "; I put it down first.", "release_object", "");
       return reply;
+    }
+    if (!where.empty()) {
+      // Think before lifting: a request no pose can satisfy ("the plate in the mug") is
+      // refused with the reason, and nothing moves.
+      if (const std::string reason = StaticProblem(scene, object, where); !reason.empty()) {
+        reply.text = Finish("I cannot put " + object + " " + where + ".",
+                            std::string(kRefusal) + " " + reason + "." +
+                                (done_.empty() ? "" : " Before that, I " + DoneList() + "."));
+        return reply;
+      }
     }
     pending_ = {Pending::What::kPick, current_, object, where};
     reply.text = Reply(why + (intent.kind == Intent::Kind::kPick ? "I pick up " + object + "."

@@ -24,6 +24,7 @@
 
 #include "agent/agent.h"
 #include "constraints/constraint.h"
+#include "solver/placement_solver.h"
 #include "scene/scene.h"
 
 namespace placewise::agent {
@@ -95,6 +96,12 @@ class OfflinePolicy : public ReActPolicy {
   Pending pending_;
   std::vector<std::string> done_;  // what succeeded, for the final answer
   int attempts_ = 0;               // actions emitted for the current intent
+  std::string failure_;            // the refusal to give once the held object is down
+  // Moves that make room for a placement that failed for lack of space, done first.
+  std::vector<GoalItem> detour_;
+  std::vector<std::string> placed_;  // objects this command has put where they belong
+  int room_tries_ = 0;
+  solver::PlacementSolver solver_;
 };
 
 }  // namespace placewise::agent

@@ -23,10 +23,11 @@ std::string Replace(std::string text, const std::string& key, const std::string&
 // The outermost JSON object in a reply that may wrap it in prose or ``` fences.
 std::string JsonObjectIn(const std::string& text) {
   const std::size_t open = text.find('{');
+  if (open == std::string::npos) throw scene::InputError("", "the answer holds no JSON object");
   const std::size_t close = text.rfind('}');
-  if (open == std::string::npos || close == std::string::npos || close < open) {
-    throw scene::InputError("", "the answer holds no JSON object");
-  }
+  // An object that never closes (the reply hit max_tokens) goes to the parser as it is, so that
+  // the error, fed back for repair, says where the JSON stops rather than that there is none.
+  if (close == std::string::npos || close < open) return text.substr(open);
   return text.substr(open, close - open + 1);
 }
 
@@ -111,6 +112,7 @@ ReasonerResult ModelReasoner::Reason(const scene::Scene& scene, const std::strin
                             reply.prompt_tokens, reply.completion_tokens});
     try {
       result.constraints = ParseModelConstraints(reply.text, scene, object);
+      result.error.clear();  // a repaired answer: the first answer's error no longer applies
       return result;
     } catch (const scene::InputError& e) {
       result.error = std::string("the placing model's answer is invalid: ") + e.what();

@@ -87,8 +87,7 @@ ToolResult PlaceHeld(World& world, const constraints::ConstraintSet& set, const 
                      std::vector<ModelCall> calls) {
   scene::Scene& scene = world.scene();
   const std::string id = scene.held->id;
-  const constraints::PlacementProblem problem(scene, set);
-  const solver::PlacementResult result = world.solver().Solve(problem);
+  const solver::PlacementResult result = world.solver().Solve(scene, set);
   if (!result.placed()) return {"Cannot place " + id + ": " + result.message + ".", false, std::move(calls)};
   const ExecutionResult done = world.executor().Place(scene, result.position(), result.pose.yaw);
   if (!done.ok()) return {"Cannot place " + id + ": " + done.reason + ".", false, std::move(calls)};

@@ -141,7 +141,7 @@ int RunPlace(const PlaceArgs& args) {
     const solver::PlacementSolver solver;
     const auto start = std::chrono::steady_clock::now();
     const constraints::PlacementProblem problem(scene, set);
-    solver::PlacementResult result = solver.Solve(problem);
+    solver::PlacementResult result = solver.Solve(scene, set);
     result.solve_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 

@@ -46,7 +46,41 @@ struct CatalogArgs {
   bool json = false;
 };
 
+// Which models plan and place, and how to reach them.
+struct ModelChoice {
+  std::string llm;         // offline | openai:MODEL | ollama:MODEL; empty: $PLACEWISE_LLM or offline
+  std::string placer_llm;  // for the placing reasoner; empty: the same as llm
+  std::string llm_url;
+  double timeout_s = 120.0;
+  std::string record;          // record every exchange to this JSONL file
+  std::string replay;          // replay only from it
+  std::string record_missing;  // replay what is there, record the rest
+  std::string prompt_dir;
+};
+
+struct PlanArgs {
+  std::string scene;
+  ModelArgs models;
+  std::string command;
+  ModelChoice choice;
+  std::string out_scene;
+  std::string transcript;
+  std::string render;  // PREFIX: PREFIX_before.png and PREFIX_after.png
+  int max_steps = 15;
+  bool json = false;
+};
+
+struct SessionArgs {
+  std::string scene;
+  ModelArgs models;
+  ModelChoice choice;
+  std::string transcript;
+  int max_steps = 15;
+};
+
 int RunPlace(const PlaceArgs& args);
+int RunPlan(const PlanArgs& args);
+int RunSession(const SessionArgs& args);
 int RunCatalog(const CatalogArgs& args);
 int RunRender(const RenderArgs& args);
 int RunSceneCheck(const SceneCheckArgs& args);

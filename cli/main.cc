@@ -48,6 +48,53 @@ int main(int argc, char** argv) {
   place_cmd->add_flag("--json", place.json, "One JSON document on stdout");
   add_models(place_cmd, &place.models);
 
+  // Which models plan and place; shared by plan and session.
+  auto add_choice = [](CLI::App* command, ModelChoice* choice) {
+    command->add_option("--llm", choice->llm,
+                        "Planner: offline (default), openai:MODEL or ollama:MODEL "
+                        "(default: $PLACEWISE_LLM)");
+    command->add_option("--placer-llm", choice->placer_llm,
+                        "Placing reasoner: offline, openai:MODEL or ollama:MODEL (default: as --llm)");
+    command->add_option("--llm-url", choice->llm_url,
+                        "Model server base URL (default: $OPENAI_BASE_URL, OpenAI, or "
+                        "http://localhost:11434 for ollama)");
+    command->add_option("--llm-timeout", choice->timeout_s, "Seconds per model request (default 120)");
+    auto* record = command->add_option("--record", choice->record,
+                                       "Record every model exchange to this JSONL file");
+    auto* replay = command->add_option("--replay", choice->replay,
+                                       "Answer from a recording only; a missing exchange is an error");
+    auto* missing = command->add_option("--record-missing", choice->record_missing,
+                                        "Replay what is recorded, record the rest");
+    record->excludes(replay)->excludes(missing);
+    replay->excludes(missing);
+    command->add_option("--prompt-dir", choice->prompt_dir,
+                        "Folder with planner.txt, placer.txt, constraints.schema.json to use "
+                        "instead of the built-in prompts");
+  };
+
+  PlanArgs plan;
+  CLI::App* plan_cmd = app.add_subcommand(
+      "plan", "Carry out a command with the ReAct agent: \"make a bowl of fruits\"");
+  plan_cmd->add_option("--scene", plan.scene, "Scene file (JSON, version 1)")->required();
+  plan_cmd->add_option("command", plan.command, "What to do, in English")->required();
+  plan_cmd->add_flag("--json", plan.json, "One JSON document on stdout");
+  plan_cmd->add_option("--out-scene", plan.out_scene, "Write the final scene");
+  plan_cmd->add_option("--transcript", plan.transcript, "Append every step as JSON lines");
+  plan_cmd->add_option("--render", plan.render,
+                       "Write PREFIX_before.png and PREFIX_after.png (top-down)");
+  plan_cmd->add_option("--max-steps", plan.max_steps, "Step budget (default 15)");
+  add_choice(plan_cmd, &plan.choice);
+  add_models(plan_cmd, &plan.models);
+
+  SessionArgs session;
+  CLI::App* session_cmd = app.add_subcommand(
+      "session", "Interactive planning session: each command acts on the evolving scene");
+  session_cmd->add_option("--scene", session.scene, "Scene file (JSON, version 1)")->required();
+  session_cmd->add_option("--transcript", session.transcript, "Append every step as JSON lines");
+  session_cmd->add_option("--max-steps", session.max_steps, "Step budget per command (default 15)");
+  add_choice(session_cmd, &session.choice);
+  add_models(session_cmd, &session.models);
+
   RenderArgs render;
   CLI::App* render_cmd =
       app.add_subcommand("render", "Draw a scene top-down (PNG), optionally with a placement");
@@ -78,6 +125,8 @@ int main(int argc, char** argv) {
     return code == 0 ? kDone : kUsage;
   }
   if (place_cmd->parsed()) return RunPlace(place);
+  if (plan_cmd->parsed()) return RunPlan(plan);
+  if (session_cmd->parsed()) return RunSession(session);
   if (render_cmd->parsed()) return RunRender(render);
   if (check_cmd->parsed()) return RunSceneCheck(check);
   if (catalog_cmd->parsed()) return RunCatalog(catalog);

@@ -200,6 +200,7 @@ void PlacementProblem::Compile() {
         }
       }
       z_ = reference.InnerBottom();
+      if (options_.inside_layer) z_ = std::max(z_, *options_.inside_layer);
     }
   }
 
@@ -224,6 +225,14 @@ void PlacementProblem::Compile() {
     obstacle.centroid = scene::Centroid(obstacle.footprint);
     obstacle.radius = scene::RadiusAbout(obstacle.footprint, obstacle.centroid);
     obstacle.referenced = referenced[i];
+    obstacle.clearance = options_.clearance;
+    if (support_constraint_ >= 0 &&
+        set_.constraints[support_constraint_].relation == Relation::kInside) {
+      const scene::Resting resting = scene.RestingOn(other);
+      if (resting.kind == scene::Resting::Kind::kInside && resting.id == support_) {
+        obstacle.clearance = std::min(options_.clearance, options_.contents_clearance);
+      }
+    }
     max_obstacle_radius_ = std::max(max_obstacle_radius_, obstacle.radius);
     obstacles_.push_back(std::move(obstacle));
   }
@@ -481,7 +490,7 @@ double PlacementProblem::Violation(const Pose2& pose) const {
   const double reach = object_.model->radius + options_.clearance;
   for (int index : ObstaclesNear(moving.centroid, reach)) {
     const double gap = scene::SignedDistanceT(moving.footprint, obstacles_[index].footprint);
-    worst = std::max(worst, options_.clearance - gap);
+    worst = std::max(worst, obstacles_[index].clearance - gap);
   }
   return worst;
 }
@@ -615,7 +624,7 @@ bool PlacementProblem::CentroidMayHold(const Point2& centroid, const std::vector
   }
   for (int index : near ? *near : gathered) {
     if (scene::PointSignedDistance(obstacles_[index].footprint, centroid) <
-        inner + options_.clearance)
+        inner + obstacles_[index].clearance)
       return false;
   }
   return true;
@@ -642,7 +651,8 @@ bool PlacementProblem::Holds(const Pose2& pose, const std::vector<int>* near) co
     ObstaclesAround(moving.centroid, &gathered);
   }
   for (int index : near ? *near : gathered) {
-    if (scene::SignedDistanceT(moving.footprint, obstacles_[index].footprint) < options_.clearance)
+    if (scene::SignedDistanceT(moving.footprint, obstacles_[index].footprint) <
+        obstacles_[index].clearance)
       return false;
   }
   return true;
@@ -678,15 +688,17 @@ Verification PlacementProblem::Verify(const Pose2& pose) const {
     bounds.emplace_back(bound, static_cast<int>(i));
   }
   std::sort(bounds.begin(), bounds.end());
+  v.clear = true;
   for (const auto& [bound, index] : bounds) {
-    if (bound >= v.clearance) break;
+    // No obstacle further out can be nearer, or closer than the clearance it needs.
+    if (bound >= v.clearance && bound >= options_.clearance) break;
     const double gap = scene::SignedDistanceT(moving.footprint, obstacles_[index].footprint);
     if (gap < v.clearance) {
       v.clearance = gap;
       v.nearest = obstacles_[index].id;
     }
+    if (gap < obstacles_[index].clearance) v.clear = false;
   }
-  v.clear = v.clearance >= options_.clearance;
   v.support = support_;
   if (support_constraint_ >= 0) {
     v.supported = v.constraints[support_constraint_].holds;
@@ -774,6 +786,25 @@ std::vector<Pose2> PlacementProblem::Anchors() const {
   // every objective.
   for (double yaw : yaws) add(home_, yaw);
   return out;
+}
+
+std::vector<double> InsideLayers(const scene::Scene& scene, const std::string& container,
+                                 const std::string& object) {
+  std::vector<double> layers;
+  const scene::Object* box = scene.Find(container);
+  if (!box || !box->is_container()) return layers;
+  for (const scene::Object& content : scene.objects) {
+    if (content.id == object || content.id == container) continue;
+    const scene::Resting r = scene.RestingOn(content);
+    if (r.kind != scene::Resting::Kind::kInside || r.id != container) continue;
+    if (content.top() < box->top() - scene::kHeightTolerance) layers.push_back(content.top());
+  }
+  std::sort(layers.begin(), layers.end());
+  std::vector<double> unique;
+  for (double h : layers) {
+    if (unique.empty() || h > unique.back() + scene::kHeightTolerance) unique.push_back(h);
+  }
+  return unique;
 }
 
 std::vector<ConstraintCheck> CheckInScene(const scene::Scene& scene, const ConstraintSet& set) {

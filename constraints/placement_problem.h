@@ -68,7 +68,18 @@ struct PreferenceWeights {
 struct ProblemOptions {
   double clearance = 0.01;
   PreferenceWeights weights;
+  // For `inside`: the height of the layer to put the object on (the top of contents already in
+  // the container, see Scene::RestingOn) instead of the inner bottom. Unset: the bottom.
+  std::optional<double> inside_layer;
+  // The least gap between contents of one container (fruits in a bowl may touch); everything
+  // else keeps `clearance`.
+  double contents_clearance = 0.0;
 };
+
+// The heights of the layers above the bottom of `container` that an object can go on: the tops
+// of its contents (not `object` itself) below the rim, ascending, without repeats.
+std::vector<double> InsideLayers(const scene::Scene& scene, const std::string& container,
+                                 const std::string& object);
 
 // A request that no pose can satisfy, known before searching ("013_apple is not a support").
 struct StaticInfeasibility {
@@ -82,6 +93,7 @@ struct Obstacle {
   scene::Point2 centroid = scene::Point2::Zero();
   double radius = 0.0;
   bool referenced = false;  // a reference of some constraint: no "not wedged" preference
+  double clearance = 0.01;  // the least gap allowed to it
 };
 
 class PlacementProblem {
@@ -247,7 +259,7 @@ void PlacementProblem::Residuals(const T& x, const T& y, const T& yaw,
       out[k++] = T(0);
       continue;
     }
-    const T gap = scene::SignedDistanceT(moving.footprint, obstacle.footprint) - options_.clearance;
+    const T gap = scene::SignedDistanceT(moving.footprint, obstacle.footprint) - obstacle.clearance;
     out[k++] = w.violation * wall(gap);
     out[k++] = obstacle.referenced ? T(0) : T(w.wedge) * hinge(w.wedge_range - gap);
   }

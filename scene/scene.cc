@@ -135,10 +135,17 @@ Resting Scene::RestingOn(const Object& object) const {
   if (std::abs(z) <= kHeightTolerance) return {Resting::Kind::kTable, ""};
   const Point2 centroid = object.FootprintCentroid();
   for (const Object& other : objects) {
-    if (other.id == object.id) continue;
-    if (other.is_container() && std::abs(other.InnerBottom() - z) <= kHeightTolerance &&
-        PointSignedDistance(other.Opening(), centroid) <= 0.0) {
-      return {Resting::Kind::kInside, other.id};
+    if (other.id == object.id || !other.is_container()) continue;
+    if (PointSignedDistance(other.Opening(), centroid) > 0.0) continue;
+    if (std::abs(other.InnerBottom() - z) <= kHeightTolerance) return {Resting::Kind::kInside, other.id};
+    if (z >= other.top() - kHeightTolerance || z < other.InnerBottom()) continue;
+    // A higher layer: on the top of something already inside (which is strictly lower, so the
+    // recursion ends).
+    for (const Object& below : objects) {
+      if (below.id == object.id || below.id == other.id) continue;
+      if (std::abs(below.top() - z) > kHeightTolerance || below.position.z() >= z) continue;
+      const Resting r = RestingOn(below);
+      if (r.kind == Resting::Kind::kInside && r.id == other.id) return {Resting::Kind::kInside, other.id};
     }
   }
   for (const Object& other : objects) {
@@ -163,6 +170,14 @@ std::vector<std::string> Scene::ObjectsOn(std::string_view id) const {
         std::abs(z - base->InnerBottom()) > kHeightTolerance)
       continue;
     if (RestingOn(object).id == id) out.push_back(object.id);
+  }
+  const Resting base_rest = RestingOn(*base);
+  if (base_rest.kind == Resting::Kind::kInside) {
+    for (const Object& object : objects) {
+      if (object.id == id || object.position.z() < base->top() - kHeightTolerance) continue;
+      const Resting r = RestingOn(object);
+      if (r.kind == Resting::Kind::kInside && r.id == base_rest.id) out.push_back(object.id);
+    }
   }
   return out;
 }

@@ -108,8 +108,12 @@ class Scene {
   Object* Find(std::string_view id);
   std::vector<std::string> ids() const;
 
+  // What `object` rests on. Contents of a container pile in layers: an object inside a container
+  // rests on its inner bottom, or on the top of another of its contents (the next layer), as
+  // long as its bottom is below the rim and its centre above the opening.
   Resting RestingOn(const Object& object) const;
-  // Objects standing directly on top of, or inside, `id`.
+  // Objects standing directly on top of, or inside, `id`; when `id` is inside a container, also
+  // every content of the same container in a higher layer (a pile is unpacked from the top).
   std::vector<std::string> ObjectsOn(std::string_view id) const;
 };
 

@@ -403,6 +403,25 @@ PlacementResult PlacementSolver::Solve(const scene::Scene& scene,
   const auto start = std::chrono::steady_clock::now();
   const PlacementProblem problem(scene, request, options_.problem);
   PlacementResult result = Solve(problem);
+  // A container whose bottom is full: try each higher layer of its contents, lowest first.
+  const bool inside = !problem.support().empty() && !problem.infeasibility() &&
+                      std::any_of(request.constraints.begin(), request.constraints.end(),
+                                  [](const constraints::Constraint& c) {
+                                    return c.required && c.relation == constraints::Relation::kInside;
+                                  });
+  if (!result.placed() && inside) {
+    for (double layer : constraints::InsideLayers(scene, problem.support(), request.object)) {
+      constraints::ProblemOptions options = options_.problem;
+      options.inside_layer = layer;
+      const PlacementProblem upper(scene, request, options);
+      if (upper.infeasibility()) continue;
+      PlacementResult attempt = Solve(upper);
+      if (attempt.placed()) {
+        result = std::move(attempt);
+        break;
+      }
+    }
+  }
   result.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -59,7 +59,7 @@ class Cli : public ::testing::Test {
     return Path(name);
   }
 
-  RunResult Exec(const std::vector<std::string>& args) const {
+  RunResult Exec(const std::vector<std::string>& args, const std::string& stdin_path = "") const {
     std::string command = Quote(PLACEWISE_BINARY);
     for (const std::string& arg : args) {
       command += ' ';
@@ -68,6 +68,7 @@ class Cli : public ::testing::Test {
     const std::string err_path = Path("stderr.txt");
     command += " 2>";
     command += Quote(err_path);
+    command += " <" + Quote(stdin_path.empty() ? "/dev/null" : stdin_path);
     RunResult run;
     FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) return run;
@@ -240,6 +241,144 @@ TEST_F(Cli, CatalogListsEveryClassWithItsFlags) {
   }
   EXPECT_TRUE(saw_plate);
   EXPECT_THAT(Exec({"catalog"}).out, HasSubstr("010_potted_meat_can"));
+}
+
+// ---- plan and session ------------------------------------------------------------------------
+
+std::vector<nlohmann::json> JsonLines(const std::string& path) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+TEST_F(Cli, PlanAnswersWithTheContractFieldsAndWritesEverythingAsked) {
+  const RunResult run =
+      Exec({"plan", "--scene", Path("scene.json"), "Place the banana on the plate", "--json",
+            "--out-scene", Path("after.json"), "--transcript", Path("t.jsonl"), "--render",
+            Path("shot")});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json d = run.json();
+  for (const char* key : {"command", "final_answer", "refused", "steps", "scene"}) {
+    EXPECT_TRUE(d.contains(key)) << key;
+  }
+  EXPECT_EQ(d["refused"], false);
+  ASSERT_GE(d["steps"].size(), 3u);
+  for (const auto& step : d["steps"]) {
+    for (const char* key : {"thought", "action", "action_input", "observation"}) {
+      EXPECT_TRUE(step.contains(key)) << key;
+    }
+  }
+  EXPECT_EQ(d["scene"]["version"], 1);
+  // The written scene is the final one, and valid.
+  const placewise::scene::Scene after = placewise::scene::ReadSceneFile(Path("after.json"));
+  const auto* banana = after.Find("011_banana");
+  ASSERT_NE(banana, nullptr);
+  EXPECT_EQ(after.RestingOn(*banana).id, "029_plate");
+  // One start, a line per step, one end.
+  const std::vector<nlohmann::json> lines = JsonLines(Path("t.jsonl"));
+  ASSERT_EQ(lines.size(), d["steps"].size() + 2);
+  EXPECT_EQ(lines.front()["type"], "start");
+  EXPECT_EQ(lines.front()["planner"], "offline");
+  EXPECT_EQ(lines[1]["type"], "step");
+  EXPECT_EQ(lines[1]["action"], "get_object_list");
+  EXPECT_TRUE(lines[1].contains("model_ms"));
+  EXPECT_EQ(lines.back()["type"], "end");
+  EXPECT_EQ(lines.back()["status"], "done");
+  EXPECT_GT(fs::file_size(Path("shot_before.png")), 1000u);
+  EXPECT_GT(fs::file_size(Path("shot_after.png")), 1000u);
+}
+
+TEST_F(Cli, PlanPrintsThePlanBoxAsText) {
+  const RunResult run = Exec({"plan", "--scene", Path("scene.json"), "put the banana on the plate"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("Thought: "));
+  EXPECT_THAT(run.out, HasSubstr("Action: pick_object\nAction Input: 011_banana\n"));
+  EXPECT_THAT(run.out, HasSubstr("Observation: You have picked up 011_banana."));
+  EXPECT_THAT(run.out, HasSubstr("Final Answer: "));
+}
+
+TEST_F(Cli, PlanRefusalExitsThreeAndKeepsTheScene) {
+  const RunResult run = Exec({"plan", "--scene", Path("scene.json"), "--json",
+                              "Place the banana in the bowl", "--out-scene", Path("after.json")});
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  const nlohmann::json d = run.json();
+  EXPECT_EQ(d["refused"], true);
+  EXPECT_THAT(d["final_answer"].get<std::string>(), HasSubstr("I am not able to perform this action."));
+  EXPECT_THAT(d["final_answer"].get<std::string>(), HasSubstr("bowl"));
+  EXPECT_EQ(placewise::scene::ReadSceneFile(Path("after.json")).objects.size(), 4u);
+}
+
+TEST_F(Cli, PlanModelServerDownExitsFourWithTheStepsSoFar) {
+  // Port 9 (discard) on the loopback has no listener here: connection refused at once.
+  const RunResult run = Exec({"plan", "--scene", Path("scene.json"), "--json", "--llm",
+                              "openai:test-model", "--llm-url", "http://127.0.0.1:9/v1",
+                              "--transcript", Path("t.jsonl"), "put the banana on the plate"});
+  EXPECT_EQ(run.exit_code, 4) << run.err;
+  const nlohmann::json d = run.json();
+  EXPECT_EQ(d["refused"], true);
+  EXPECT_EQ(d["error"]["code"], "model_failed");
+  EXPECT_THAT(d["error"]["message"].get<std::string>(), HasSubstr("127.0.0.1:9"));
+  EXPECT_EQ(d["scene"]["objects"].size(), 4u);
+  const std::vector<nlohmann::json> lines = JsonLines(Path("t.jsonl"));
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back()["status"], "model failed");
+}
+
+TEST_F(Cli, PlanBadInputIsExitTwoNamingIt) {
+  RunResult run = Exec({"plan", "--scene", Path("missing.json"), "--json", "make a bowl of fruits"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("missing.json"));
+  run = Exec({"plan", "--scene", Path("scene.json"), "--llm", "gpt4", "put the banana on the plate"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("openai:MODEL"));
+  run = Exec({"plan", "--scene", Path("scene.json"), "--llm", "openai:x", "--replay",
+              Path("none.jsonl"), "put the banana on the plate"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("none.jsonl"));
+  run = Exec({"plan", "--scene", Path("scene.json"), "--prompt-dir", Path("nowhere"), "x"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("nowhere"));
+  run = Exec({"plan", "--scene", Path("scene.json"), "  "});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("empty"));
+}
+
+TEST_F(Cli, PromptDirOverridesAndIsChecked) {
+  fs::create_directories(Path("prompts"));
+  Write("prompts/planner.txt", "no placeholders here");
+  const RunResult run = Exec({"plan", "--scene", Path("scene.json"), "--prompt-dir",
+                              Path("prompts"), "put the banana on the plate"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("{tools}"));
+}
+
+TEST_F(Cli, SessionActsOnTheEvolvingSceneWithUndoAndSave) {
+  Write("input.txt",
+        "put the banana on the plate\n"
+        ":save " + Path("one.json") + "\n"
+        "give me apple_1\n"
+        ":undo\n"
+        ":save " + Path("two.json") + "\n"
+        ":render " + Path("s.png") + "\n"
+        ":scene\n"
+        ":bogus\n"
+        ":quit\n"
+        "put the banana in front of me\n");
+  const RunResult run = Exec({"session", "--scene", Path("scene.json")}, Path("input.txt"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const placewise::scene::Scene one = placewise::scene::ReadSceneFile(Path("one.json"));
+  EXPECT_EQ(one.RestingOn(*one.Find("011_banana")).id, "029_plate");
+  // After :undo the apple is back where it was, the banana still on the plate.
+  const placewise::scene::Scene two = placewise::scene::ReadSceneFile(Path("two.json"));
+  EXPECT_EQ(two.RestingOn(*two.Find("011_banana")).id, "029_plate");
+  EXPECT_NEAR(two.Find("apple_1")->position.x(), 0.3, 1e-9);
+  EXPECT_NEAR(two.Find("apple_1")->position.y(), 0.2, 1e-9);
+  EXPECT_TRUE(fs::exists(Path("s.png")));
+  EXPECT_THAT(run.out, HasSubstr("holding nothing"));
+  EXPECT_THAT(run.out, HasSubstr("unknown command ':bogus'"));
+  // Nothing after :quit runs.
+  EXPECT_THAT(run.out, ::testing::Not(HasSubstr("in front of me\nThought")));
 }
 
 }  // namespace

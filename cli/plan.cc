@@ -1,0 +1,406 @@
+// `placewise plan` and `placewise session`: the ReAct agent on a scene, offline or with a model.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <readline/history.h>
+#include <readline/readline.h>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "agent/agent.h"
+#include "agent/executor.h"
+#include "agent/language_model.h"
+#include "agent/offline_planner.h"
+#include "agent/placing_reasoner.h"
+#include "agent/prompts.h"
+#include "cli/commands.h"
+#include "cli/common.h"
+#include "render/render.h"
+#include "scene/error.h"
+#include "scene/names.h"
+#include "scene/scene_io.h"
+
+namespace placewise::cli {
+namespace {
+
+using nlohmann::ordered_json;
+
+// The planner and the placing reasoner a ModelChoice asks for, and the models behind them.
+struct Planner {
+  std::unique_ptr<agent::LanguageModel> planner_model;
+  std::unique_ptr<agent::LanguageModel> placer_model;  // null when the planner's is shared
+  std::unique_ptr<agent::ReActPolicy> policy;
+  std::unique_ptr<agent::PlacementReasoner> reasoner;
+  agent::ImmediateExecutor executor;
+  std::string planner_name;
+  std::string placer_name;
+
+  // A fresh policy for the next command (the offline policy keeps per-command state).
+  void Reset(const agent::Prompts& prompts) {
+    if (planner_model) {
+      policy = std::make_unique<agent::ModelPolicy>(*planner_model, prompts.planner);
+    } else {
+      policy = std::make_unique<agent::OfflinePolicy>();
+    }
+  }
+};
+
+std::string SpecOrDefault(const std::string& given) {
+  if (!given.empty()) return given;
+  if (const char* env = std::getenv("PLACEWISE_LLM"); env && *env) return env;
+  return "offline";
+}
+
+agent::ModelOptions OptionsOf(const ModelChoice& choice) {
+  agent::ModelOptions options;
+  options.base_url = choice.llm_url;
+  options.timeout_s = choice.timeout_s;
+  int modes = 0;
+  if (!choice.record.empty()) {
+    options.recording = agent::ModelOptions::Recording::kRecord;
+    options.recording_path = choice.record;
+    ++modes;
+  }
+  if (!choice.replay.empty()) {
+    options.recording = agent::ModelOptions::Recording::kReplay;
+    options.recording_path = choice.replay;
+    ++modes;
+  }
+  if (!choice.record_missing.empty()) {
+    options.recording = agent::ModelOptions::Recording::kRecordMissing;
+    options.recording_path = choice.record_missing;
+    ++modes;
+  }
+  if (modes > 1) {
+    throw scene::InputError("record", "--record, --replay and --record-missing exclude each other");
+  }
+  return options;
+}
+
+std::unique_ptr<agent::LanguageModel> MakeModel(const std::string& spec,
+                                                const agent::ModelOptions& options,
+                                                const char* flag) {
+  try {
+    return agent::MakeLanguageModel(spec, options);
+  } catch (const std::invalid_argument& e) {
+    throw scene::InputError(flag, e.what());
+  }
+}
+
+std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const agent::Prompts& prompts) {
+  auto planner = std::make_unique<Planner>();
+  const std::string spec = SpecOrDefault(choice.llm);
+  const std::string placer_spec = choice.placer_llm.empty() ? spec : choice.placer_llm;
+  agent::ModelOptions options = OptionsOf(choice);
+  if (spec == "offline" && placer_spec == "offline" &&
+      options.recording != agent::ModelOptions::Recording::kOff) {
+    std::cerr << "placewise: note: no model is used offline; nothing is recorded or replayed\n";
+  }
+  planner->planner_model = MakeModel(spec, options, "llm");
+  agent::LanguageModel* placer = nullptr;
+  if (placer_spec == spec) {
+    placer = planner->planner_model.get();
+  } else {
+    planner->placer_model = MakeModel(placer_spec, options, "placer-llm");
+    placer = planner->placer_model.get();
+  }
+  if (placer) {
+    planner->reasoner = std::make_unique<agent::ModelReasoner>(*placer, prompts.placer, prompts.schema);
+  } else {
+    planner->reasoner = std::make_unique<agent::PhraseReasoner>();
+  }
+  planner->planner_name = planner->planner_model ? planner->planner_model->name() : "offline";
+  planner->placer_name = planner->reasoner->name();
+  planner->Reset(prompts);
+  return planner;
+}
+
+ordered_json ModelCallsJson(const std::vector<agent::ModelCall>& calls) {
+  ordered_json out = ordered_json::array();
+  for (const agent::ModelCall& call : calls) {
+    out.push_back({{"purpose", call.purpose},
+                   {"reply", call.reply},
+                   {"latency_ms", call.latency_ms},
+                   {"prompt_tokens", call.prompt_tokens},
+                   {"completion_tokens", call.completion_tokens}});
+  }
+  return out;
+}
+
+ordered_json StepJson(const agent::Step& step, bool full) {
+  ordered_json out;
+  out["thought"] = step.thought;
+  out["action"] = step.action.empty() ? ordered_json(nullptr) : ordered_json(step.action);
+  out["action_input"] = step.action.empty() ? ordered_json(nullptr) : ordered_json(step.action_input);
+  out["observation"] = step.action.empty() && step.observation.empty()
+                           ? ordered_json(nullptr)
+                           : ordered_json(step.observation);
+  out["ok"] = step.ok;
+  out["model_ms"] = step.model_ms;
+  out["prompt_tokens"] = step.prompt_tokens;
+  out["completion_tokens"] = step.completion_tokens;
+  out["tool_ms"] = step.tool_ms;
+  if (full) {
+    out["reply"] = step.reply;
+    out["tool_calls"] = ModelCallsJson(step.tool_calls);
+  }
+  return out;
+}
+
+// Writes the transcript as JSON lines while the agent runs: a start line per command, a line per
+// step (flushed at once, so a killed run keeps every finished step), an end line.
+class Transcript {
+ public:
+  explicit Transcript(const std::string& path) {
+    if (path.empty()) return;
+    out_.open(path, std::ios::app);
+    if (!out_) throw scene::InputError("transcript", "cannot write '" + path + "'");
+  }
+
+  void Start(const std::string& command, const Planner& planner) {
+    Write({{"type", "start"},
+           {"command", command},
+           {"planner", planner.planner_name},
+           {"placer", planner.placer_name}});
+    step_ = 0;
+  }
+  void Step(const agent::Step& step) {
+    ordered_json line{{"type", "step"}, {"step", ++step_}};
+    line.update(StepJson(step, true));
+    Write(line);
+  }
+  void End(const agent::PlanOutcome& outcome) {
+    Write({{"type", "end"},
+           {"status", agent::PlanStatusName(outcome.status)},
+           {"refused", outcome.refused()},
+           {"final_answer", outcome.final_answer},
+           {"error", outcome.error.empty() ? ordered_json(nullptr) : ordered_json(outcome.error)}});
+  }
+
+ private:
+  void Write(const ordered_json& line) {
+    if (!out_.is_open()) return;
+    out_ << line.dump() << "\n";
+    out_.flush();
+  }
+
+  std::ofstream out_;
+  int step_ = 0;
+};
+
+// One step as the paper's plan box shows it.
+void PrintStep(std::ostream& out, const agent::Step& step) {
+  if (!step.thought.empty()) out << "Thought: " << step.thought << "\n";
+  if (!step.action.empty()) {
+    out << "Action: " << step.action << "\n";
+    out << "Action Input: " << step.action_input << "\n";
+  }
+  if (!step.observation.empty()) out << "Observation: " << step.observation << "\n";
+  if (step.model_ms > 0.0) {
+    out << "  (model " << Fixed(step.model_ms, 0) << " ms, " << step.prompt_tokens << " + "
+        << step.completion_tokens << " tokens)\n";
+  }
+  for (const agent::ModelCall& call : step.tool_calls) {
+    out << "  (" << call.purpose << ": model " << Fixed(call.latency_ms, 0) << " ms, "
+        << call.prompt_tokens << " + " << call.completion_tokens << " tokens)\n";
+  }
+  out.flush();
+}
+
+int ExitCodeOf(const agent::PlanOutcome& outcome) {
+  switch (outcome.status) {
+    case agent::PlanOutcome::Status::kDone: return kDone;
+    case agent::PlanOutcome::Status::kModelFailed: return kModelServer;
+    default: return kInfeasible;
+  }
+}
+
+void Render(const scene::Scene& scene, const std::string& title, const std::string& path) {
+  render::RenderOptions options;
+  options.title = title;
+  render::WritePng(render::RenderScene(scene, std::nullopt, options), path);
+}
+
+// Runs one command on `scene` (which becomes the final scene), printing steps live.
+agent::PlanOutcome RunCommand(const std::string& command, scene::Scene& scene, Planner& planner,
+                              const agent::Prompts& prompts, Transcript& transcript, int max_steps,
+                              std::ostream* live) {
+  planner.Reset(prompts);
+  agent::World world(scene, planner.executor, *planner.reasoner);
+  agent::AgentOptions options;
+  options.max_steps = max_steps;
+  options.on_step = [&](const agent::Step& step) {
+    transcript.Step(step);
+    if (live) PrintStep(*live, step);
+  };
+  transcript.Start(command, planner);
+  agent::PlanOutcome outcome = agent::RunAgent(command, world, *planner.policy, options);
+  transcript.End(outcome);
+  scene = outcome.scene;
+  return outcome;
+}
+
+void PrintScene(std::ostream& out, const scene::Scene& scene) {
+  for (const scene::Object& o : scene.objects) {
+    out << "  " << o.id << "  (" << Fixed(o.position.x()) << ", " << Fixed(o.position.y()) << ", "
+        << Fixed(o.position.z()) << ")  yaw " << Fixed(o.yaw, 2) << "\n";
+  }
+  out << (scene.held ? "  holding " + scene.held->id : std::string("  holding nothing")) << "\n";
+}
+
+}  // namespace
+
+int RunPlan(const PlanArgs& args) {
+  return Guard(args.json, [&]() -> int {
+    if (args.command.find_first_not_of(" \t\n") == std::string::npos) {
+      throw scene::InputError("command", "the command is empty; say what to do, e.g. \"make a bowl of fruits\"");
+    }
+    if (args.max_steps < 1) throw scene::InputError("max-steps", "must be at least 1");
+    scene::Scene scene = ReadScene(args.scene, args.models);
+    const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
+    std::unique_ptr<Planner> planner = MakePlanner(args.choice, prompts);
+    Transcript transcript(args.transcript);
+    if (!args.render.empty()) Render(scene, "before: " + args.command, args.render + "_before.png");
+
+    if (!args.json) std::cout << "> " << args.command << "\n";
+    const agent::PlanOutcome outcome = RunCommand(args.command, scene, *planner, prompts, transcript,
+                                                  args.max_steps, args.json ? nullptr : &std::cout);
+    if (!args.out_scene.empty()) scene::WriteSceneFile(outcome.scene, args.out_scene);
+    if (!args.render.empty()) Render(outcome.scene, "after: " + args.command, args.render + "_after.png");
+
+    if (args.json) {
+      ordered_json out;
+      out["command"] = outcome.command;
+      out["final_answer"] = outcome.final_answer;
+      out["refused"] = outcome.refused();
+      out["status"] = agent::PlanStatusName(outcome.status);
+      out["planner"] = planner->planner_name;
+      out["placer"] = planner->placer_name;
+      out["steps"] = ordered_json::array();
+      for (const agent::Step& step : outcome.steps) out["steps"].push_back(StepJson(step, false));
+      out["scene"] = ordered_json::parse(scene::WriteScene(outcome.scene));
+      if (!outcome.error.empty()) {
+        out["error"] = {{"code", "model_failed"}, {"message", outcome.error}};
+      }
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << "Final Answer: " << outcome.final_answer << "\n";
+      if (!args.render.empty()) {
+        std::cout << "Wrote " << args.render << "_before.png and " << args.render << "_after.png\n";
+      }
+    }
+    if (outcome.status == agent::PlanOutcome::Status::kModelFailed) {
+      std::cerr << "placewise: model server failed: " << outcome.error << "\n";
+    }
+    return ExitCodeOf(outcome);
+  });
+}
+
+namespace {
+
+constexpr const char* kSessionHelp =
+    "Say a command (\"put the banana on the plate\"), or\n"
+    "  :scene         list the objects and what is held\n"
+    "  :render FILE   draw the scene (PNG)\n"
+    "  :undo          go back to the scene before the last command\n"
+    "  :save FILE     write the scene (JSON, version 1)\n"
+    "  :help          this text\n"
+    "  :quit          leave (also Ctrl-D)\n";
+
+// A line of input: readline with history on a terminal, plain lines otherwise.
+std::optional<std::string> ReadLine(bool interactive) {
+  if (interactive) {
+    char* raw = readline("placewise> ");
+    if (!raw) return std::nullopt;
+    std::string line(raw);
+    std::free(raw);
+    if (line.find_first_not_of(" \t") != std::string::npos) add_history(line.c_str());
+    return line;
+  }
+  std::string line;
+  if (!std::getline(std::cin, line)) return std::nullopt;
+  return line;
+}
+
+std::string Trim(const std::string& text) {
+  const std::size_t begin = text.find_first_not_of(" \t\r\n");
+  if (begin == std::string::npos) return "";
+  return text.substr(begin, text.find_last_not_of(" \t\r\n") - begin + 1);
+}
+
+}  // namespace
+
+int RunSession(const SessionArgs& args) {
+  return Guard(false, [&]() -> int {
+    scene::Scene scene = ReadScene(args.scene, args.models);
+    const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
+    std::unique_ptr<Planner> planner = MakePlanner(args.choice, prompts);
+    Transcript transcript(args.transcript);
+    std::vector<scene::Scene> history;  // scenes before each command, for :undo
+    const bool interactive = isatty(STDIN_FILENO) != 0;
+    std::cout << "placewise session on " << args.scene << " (planner " << planner->planner_name
+              << ", placer " << planner->placer_name << "). :help lists the commands.\n";
+    while (const std::optional<std::string> raw = ReadLine(interactive)) {
+      const std::string line = Trim(*raw);
+      if (line.empty()) continue;
+      if (!interactive) std::cout << "placewise> " << line << "\n";
+      if (line[0] != ':') {
+        history.push_back(scene);
+        try {
+          const agent::PlanOutcome outcome = RunCommand(line, scene, *planner, prompts, transcript,
+                                                        args.max_steps, &std::cout);
+          std::cout << "Final Answer: " << outcome.final_answer << "\n";
+        } catch (const std::exception& e) {
+          // The scene and the transcript so far survive a failure of one command.
+          scene = history.back();
+          history.pop_back();
+          std::cout << "error: " << e.what() << "\n";
+        }
+        continue;
+      }
+      std::istringstream words(line.substr(1));
+      std::string verb, argument;
+      words >> verb;
+      std::getline(words >> std::ws, argument);
+      try {
+        if (verb == "quit" || verb == "q" || verb == "exit") break;
+        if (verb == "help" || verb == "h") {
+          std::cout << kSessionHelp;
+        } else if (verb == "scene") {
+          PrintScene(std::cout, scene);
+        } else if (verb == "undo") {
+          if (history.empty()) {
+            std::cout << "nothing to undo\n";
+          } else {
+            scene = history.back();
+            history.pop_back();
+            std::cout << "back to the scene before the last command\n";
+          }
+        } else if (verb == "render" || verb == "save") {
+          if (argument.empty()) throw scene::InputError(verb, ":" + verb + " needs a file name");
+          if (verb == "render") {
+            Render(scene, "", argument);
+          } else {
+            scene::WriteSceneFile(scene, argument);
+          }
+          std::cout << "wrote " << argument << "\n";
+        } else {
+          std::cout << "unknown command ':" << verb << "'; " << kSessionHelp;
+        }
+      } catch (const std::exception& e) {
+        std::cout << "error: " << e.what() << "\n";
+      }
+    }
+    return kDone;
+  });
+}
+
+}  // namespace placewise::cli

@@ -7,3 +7,9 @@ target_link_libraries(primitives_bench PRIVATE placewise::solver placewise_testi
                                                benchmark::benchmark)
 target_compile_options(primitives_bench PRIVATE ${PLACEWISE_WARNINGS})
 target_compile_definitions(primitives_bench PRIVATE PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(agent_bench agent_bench.cc)
+target_link_libraries(agent_bench PRIVATE placewise::agent)
+target_compile_options(agent_bench PRIVATE ${PLACEWISE_WARNINGS})
+target_compile_definitions(agent_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>")
+add_dependencies(agent_bench placewise)

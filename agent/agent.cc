@@ -9,7 +9,8 @@ namespace placewise::agent {
 namespace {
 
 std::string Replace(std::string text, const std::string& key, const std::string& value) {
-  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + value.size())) {
+  for (std::size_t at = text.find(key); at != std::string::npos;
+       at = text.find(key, at + value.size())) {
     text.replace(at, key.size(), value);
   }
   return text;
@@ -23,15 +24,20 @@ bool IsRefusal(const std::string& answer) {
 
 const char* PlanStatusName(PlanOutcome::Status status) {
   switch (status) {
-    case PlanOutcome::Status::kDone: return "done";
-    case PlanOutcome::Status::kRefused: return "refused";
-    case PlanOutcome::Status::kStepLimit: return "step limit";
-    case PlanOutcome::Status::kModelFailed: return "model failed";
+    case PlanOutcome::Status::kDone:
+      return "done";
+    case PlanOutcome::Status::kRefused:
+      return "refused";
+    case PlanOutcome::Status::kStepLimit:
+      return "step limit";
+    case PlanOutcome::Status::kModelFailed:
+      return "model failed";
   }
   return "?";
 }
 
-ModelPolicy::ModelPolicy(LanguageModel& model, std::string prompt) : model_(model), prompt_(std::move(prompt)) {}
+ModelPolicy::ModelPolicy(LanguageModel& model, std::string prompt)
+    : model_(model), prompt_(std::move(prompt)) {}
 
 std::string ModelPolicy::Render(const Episode& episode) const {
   std::string scratchpad;
@@ -39,7 +45,8 @@ std::string ModelPolicy::Render(const Episode& episode) const {
     // What the model wrote (up to its own Observation), then what the tool said.
     const ReActReply parsed = ParseReActReply(step.reply);
     std::string written = " " + parsed.thought;
-    if (parsed.action) written += "\nAction: " + *parsed.action + "\nAction Input: " + parsed.action_input;
+    if (parsed.action)
+      written += "\nAction: " + *parsed.action + "\nAction Input: " + parsed.action_input;
     scratchpad += written + "\nObservation: " + step.observation + "\nThought:";
   }
   std::string prompt = Replace(prompt_, "{tools}", episode.tools.Describe());
@@ -57,7 +64,8 @@ PolicyReply ModelPolicy::Next(const Episode& episode) {
   return {result.text, result.latency_ms, result.prompt_tokens, result.completion_tokens};
 }
 
-PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& policy, const AgentOptions& options) {
+PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& policy,
+                     const AgentOptions& options) {
   const ToolBox tools;
   PlanOutcome outcome;
   outcome.command = command;
@@ -98,10 +106,13 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
         outcome.final_answer = std::string(kRefusal) + " The model server failed: " + e.what();
         finished = true;
       }
-      step.tool_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      step.tool_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count();
     } else if (parsed.is_final()) {
       outcome.final_answer = *parsed.final_answer;
-      outcome.status = IsRefusal(outcome.final_answer) ? PlanOutcome::Status::kRefused : PlanOutcome::Status::kDone;
+      outcome.status = IsRefusal(outcome.final_answer) ? PlanOutcome::Status::kRefused
+                                                       : PlanOutcome::Status::kDone;
       finished = true;
     } else {
       step.observation = parsed.format_error;
@@ -112,8 +123,8 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
   }
   if (!finished) {
     outcome.status = PlanOutcome::Status::kStepLimit;
-    outcome.final_answer = std::string(kRefusal) + " I reached the limit of " + std::to_string(options.max_steps) +
-                           " steps before finishing.";
+    outcome.final_answer = std::string(kRefusal) + " I reached the limit of " +
+                           std::to_string(options.max_steps) + " steps before finishing.";
   }
   outcome.scene = world.scene();
   return outcome;

@@ -27,9 +27,9 @@ struct Step {
   std::string action;  // empty for the final step
   std::string action_input;
   std::string observation;
-  bool ok = true;           // the tool did what was asked
-  std::string reply;        // the policy's text, as written
-  double model_ms = 0.0;    // the policy's model time (0 offline)
+  bool ok = true;         // the tool did what was asked
+  std::string reply;      // the policy's text, as written
+  double model_ms = 0.0;  // the policy's model time (0 offline)
   int prompt_tokens = 0;
   int completion_tokens = 0;
   std::vector<ModelCall> tool_calls;  // model calls inside the tool (the placing reasoner)

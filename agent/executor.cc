@@ -7,8 +7,10 @@ namespace placewise::agent {
 ExecutionResult ImmediateExecutor::Pick(scene::Scene& scene, const std::string& id) {
   const auto it = std::find_if(scene.objects.begin(), scene.objects.end(),
                                [&](const scene::Object& o) { return o.id == id; });
-  if (it == scene.objects.end()) return {ExecutionResult::Status::kFailed, id + " is not on the table"};
-  if (scene.held) return {ExecutionResult::Status::kFailed, "the hand already holds " + scene.held->id};
+  if (it == scene.objects.end())
+    return {ExecutionResult::Status::kFailed, id + " is not on the table"};
+  if (scene.held)
+    return {ExecutionResult::Status::kFailed, "the hand already holds " + scene.held->id};
   scene.held = *it;
   scene.objects.erase(it);
   return {};

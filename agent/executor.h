@@ -28,7 +28,8 @@ class Executor {
   // Moves object `id` (on the table, nothing on it, checked by the caller) into the hand.
   virtual ExecutionResult Pick(scene::Scene& scene, const std::string& id) = 0;
   // Puts the held object down with its origin at `position` and the given yaw.
-  virtual ExecutionResult Place(scene::Scene& scene, const Eigen::Vector3d& position, double yaw) = 0;
+  virtual ExecutionResult Place(scene::Scene& scene, const Eigen::Vector3d& position,
+                                double yaw) = 0;
   virtual std::string name() const = 0;
 };
 

@@ -91,7 +91,8 @@ std::size_t OnHeader(char* data, std::size_t size, std::size_t count, void* user
   if (line.starts_with("HTTP/")) {
     transfer->headers.clear();
   } else if (const auto colon = line.find(':'); colon != std::string_view::npos) {
-    transfer->headers[Lower(Trim(line.substr(0, colon)))] = std::string(Trim(line.substr(colon + 1)));
+    transfer->headers[Lower(Trim(line.substr(0, colon)))] =
+        std::string(Trim(line.substr(colon + 1)));
   }
   return n;
 }
@@ -164,7 +165,8 @@ Attempt PerformOnce(const std::string& url, const std::vector<std::string>& head
 
   attempt.code = curl_easy_perform(h);
   if (attempt.code != CURLE_OK) {
-    attempt.curl_message = error_buffer[0] != '\0' ? error_buffer : curl_easy_strerror(attempt.code);
+    attempt.curl_message =
+        error_buffer[0] != '\0' ? error_buffer : curl_easy_strerror(attempt.code);
   }
   long status = 0;
   curl_easy_getinfo(h, CURLINFO_RESPONSE_CODE, &status);
@@ -211,14 +213,13 @@ ModelError TransportError(ModelError::Kind kind, const std::string& server, cons
                 FormatSeconds(options.timeout_s) + " s): " + attempt.curl_message;
       break;
     case ModelError::Kind::kBadResponse:
-      message = "model server " + server + " sent an incomplete response" +
-                (attempt.response.status != 0
-                     ? " (HTTP " + std::to_string(attempt.response.status) + ")"
-                     : std::string()) +
-                ": " +
-                (attempt.too_large ? "the body exceeds " + std::to_string(kMaxBodyBytes >> 20) +
-                                         " MiB"
-                                   : attempt.curl_message);
+      message =
+          "model server " + server + " sent an incomplete response" +
+          (attempt.response.status != 0 ? " (HTTP " + std::to_string(attempt.response.status) + ")"
+                                        : std::string()) +
+          ": " +
+          (attempt.too_large ? "the body exceeds " + std::to_string(kMaxBodyBytes >> 20) + " MiB"
+                             : attempt.curl_message);
       break;
     default:
       message = "cannot reach model server " + server + ": " + attempt.curl_message;
@@ -341,8 +342,7 @@ std::string RedactUrl(std::string_view url) {
 std::string Redact(std::string text, const std::vector<std::string>& secrets) {
   for (const std::string& secret : secrets) {
     if (secret.empty()) continue;
-    for (std::size_t p = text.find(secret); p != std::string::npos;
-         p = text.find(secret, p + 10)) {
+    for (std::size_t p = text.find(secret); p != std::string::npos; p = text.find(secret, p + 10)) {
       text.replace(p, secret.size(), "[redacted]");
     }
   }
@@ -386,11 +386,11 @@ std::optional<double> ParseRetryAfter(std::string_view value) {
 ModelError StatusError(const std::string& url, const HttpResponse& response,
                        const std::vector<std::string>& secrets) {
   const std::string server = RedactUrl(url);
-  return ModelError(ModelError::Kind::kHttp, server, response.status,
-                    Redact("model server " + server + " answered HTTP " +
-                               std::to_string(response.status) + ": " +
-                               ErrorMessageOf(response.body) + AttemptsSuffix(response.attempts),
-                           secrets));
+  return ModelError(
+      ModelError::Kind::kHttp, server, response.status,
+      Redact("model server " + server + " answered HTTP " + std::to_string(response.status) + ": " +
+                 ErrorMessageOf(response.body) + AttemptsSuffix(response.attempts),
+             secrets));
 }
 
 }  // namespace placewise::agent::internal

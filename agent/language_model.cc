@@ -54,8 +54,7 @@ ChatResult LanguageModel::Complete(const ChatRequest& request) {
   ChatResult result = DoComplete(request);
   if (result.latency_ms <= 0.0) {
     result.latency_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-            .count();
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
   return result;
 }

@@ -84,13 +84,13 @@ class LanguageModel {
 };
 
 struct ModelOptions {
-  std::string base_url;          // --llm-url; empty: $OPENAI_BASE_URL, or the backend's default
-  double timeout_s = 120.0;      // total per request; connecting is limited to 5 s
-  int max_retries = 2;           // on connection errors, timeouts, 408, 409, 429 and 5xx
+  std::string base_url;      // --llm-url; empty: $OPENAI_BASE_URL, or the backend's default
+  double timeout_s = 120.0;  // total per request; connecting is limited to 5 s
+  int max_retries = 2;       // on connection errors, timeouts, 408, 409, 429 and 5xx
   double max_retry_after_s = 120.0;
   // First backoff wait; it doubles per retry (capped at 8 s) and is jittered to 50-100 %.
   double retry_base_delay_s = 0.5;
-  int num_ctx = 8192;            // Ollama's context window
+  int num_ctx = 8192;  // Ollama's context window
   // Record / replay: every exchange to a JSONL file keyed by a hash of the canonical request.
   enum class Recording { kOff, kRecord, kReplay, kRecordMissing };
   Recording recording = Recording::kOff;
@@ -100,6 +100,7 @@ struct ModelOptions {
 // "offline" has no model (returns nullptr); "openai:MODEL" and "ollama:MODEL" make the backends,
 // wrapped in the recorder when options.recording is set. Throws std::invalid_argument naming
 // the spec when it is not one of these.
-std::unique_ptr<LanguageModel> MakeLanguageModel(const std::string& spec, const ModelOptions& options);
+std::unique_ptr<LanguageModel> MakeLanguageModel(const std::string& spec,
+                                                 const ModelOptions& options);
 
 }  // namespace placewise::agent

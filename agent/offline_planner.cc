@@ -46,11 +46,13 @@ Tokens Tokenize(const std::string& text) {
   };
   for (char c : text) {
     const unsigned char u = static_cast<unsigned char>(c);
-    if (std::isalnum(u) || c == '_' || c == '\'' || c == '-' || static_cast<unsigned char>(c) >= 0x80) {
+    if (std::isalnum(u) || c == '_' || c == '\'' || c == '-' ||
+        static_cast<unsigned char>(c) >= 0x80) {
       word.push_back(static_cast<char>(std::tolower(u)));
     } else {
       flush();
-      if (c == ',' || c == ';' || c == '.' || c == '!' || c == '?') out.emplace_back(1, c == '!' || c == '?' ? '.' : c);
+      if (c == ',' || c == ';' || c == '.' || c == '!' || c == '?')
+        out.emplace_back(1, c == '!' || c == '?' ? '.' : c);
     }
   }
   flush();
@@ -80,12 +82,15 @@ std::size_t Find(const Tokens& t, const std::string& phrase, std::size_t from = 
   const Tokens words = Tokenize(phrase);
   if (words.empty() || t.size() < words.size()) return std::string::npos;
   for (std::size_t i = from; i + words.size() <= t.size(); ++i) {
-    if (std::equal(words.begin(), words.end(), t.begin() + static_cast<std::ptrdiff_t>(i))) return i;
+    if (std::equal(words.begin(), words.end(), t.begin() + static_cast<std::ptrdiff_t>(i)))
+      return i;
   }
   return std::string::npos;
 }
 
-bool StartsWith(const Tokens& t, std::size_t at, const std::string& phrase) { return Find(t, phrase, at) == at; }
+bool StartsWith(const Tokens& t, std::size_t at, const std::string& phrase) {
+  return Find(t, phrase, at) == at;
+}
 
 // ---- Verbs and tasks ------------------------------------------------------------------------
 
@@ -99,25 +104,38 @@ struct VerbForm {
 // Longest forms first.
 const std::vector<VerbForm>& VerbForms() {
   static const std::vector<VerbForm> forms = {
-      {"pick up", Verb::kPick},    {"lift up", Verb::kPick},     {"let go of", Verb::kRelease},
+      {"pick up", Verb::kPick},     {"lift up", Verb::kPick},     {"let go of", Verb::kRelease},
       {"put down", Verb::kRelease}, {"set down", Verb::kRelease}, {"place down", Verb::kRelease},
-      {"pick", Verb::kPick},       {"grab", Verb::kPick},        {"grasp", Verb::kPick},
-      {"take", Verb::kPick},       {"lift", Verb::kPick},        {"get", Verb::kPick},
-      {"place", Verb::kMove},      {"put", Verb::kMove},         {"move", Verb::kMove},
-      {"set", Verb::kMove},        {"bring", Verb::kMove},       {"position", Verb::kMove},
-      {"transfer", Verb::kMove},   {"relocate", Verb::kMove},    {"stack", Verb::kMove},
-      {"lay", Verb::kMove},        {"slide", Verb::kMove},       {"shift", Verb::kMove},
-      {"drop", Verb::kMove},       {"give", Verb::kGive},        {"hand", Verb::kGive},
-      {"pass", Verb::kGive},       {"release", Verb::kRelease},
+      {"pick", Verb::kPick},        {"grab", Verb::kPick},        {"grasp", Verb::kPick},
+      {"take", Verb::kPick},        {"lift", Verb::kPick},        {"get", Verb::kPick},
+      {"place", Verb::kMove},       {"put", Verb::kMove},         {"move", Verb::kMove},
+      {"set", Verb::kMove},         {"bring", Verb::kMove},       {"position", Verb::kMove},
+      {"transfer", Verb::kMove},    {"relocate", Verb::kMove},    {"stack", Verb::kMove},
+      {"lay", Verb::kMove},         {"slide", Verb::kMove},       {"shift", Verb::kMove},
+      {"drop", Verb::kMove},        {"give", Verb::kGive},        {"hand", Verb::kGive},
+      {"pass", Verb::kGive},        {"release", Verb::kRelease},
   };
   return forms;
 }
 
 // Words before a command that say nothing: "please", "could you", "robot".
 const std::vector<const char*>& Politeness() {
-  static const std::vector<const char*> words = {
-      "please", "could you", "can you", "would you", "will you", "i want you to", "i'd like you to",
-      "i would like you to", "you should", "robot", "hey", "now", "kindly", "go ahead and", "just", "also"};
+  static const std::vector<const char*> words = {"please",
+                                                 "could you",
+                                                 "can you",
+                                                 "would you",
+                                                 "will you",
+                                                 "i want you to",
+                                                 "i'd like you to",
+                                                 "i would like you to",
+                                                 "you should",
+                                                 "robot",
+                                                 "hey",
+                                                 "now",
+                                                 "kindly",
+                                                 "go ahead and",
+                                                 "just",
+                                                 "also"};
   return words;
 }
 
@@ -160,25 +178,38 @@ const std::vector<TaskMatcher>& TaskMatchers() {
   static const std::vector<TaskMatcher> matchers = {
       {{"make a bowl of fruits", "make a bowl of fruits"},
        [](const Tokens& t) {
-         return (Find(t, "bowl of fruit") != std::string::npos || Find(t, "bowl of fruits") != std::string::npos ||
+         return (Find(t, "bowl of fruit") != std::string::npos ||
+                 Find(t, "bowl of fruits") != std::string::npos ||
                  Find(t, "fruit bowl") != std::string::npos) &&
                 !HasAny(t, {"clear"});
        }},
       {{"create a citrus display", "create a citrus display"},
-       [](const Tokens& t) { return HasAny(t, {"citrus"}) && HasAny(t, {"display", "show", "showcase", "arrange", "arrangement"}); }},
-      {{"prepare breakfast", "prepare breakfast"}, [](const Tokens& t) { return HasAny(t, {"breakfast"}); }},
+       [](const Tokens& t) {
+         return HasAny(t, {"citrus"}) &&
+                HasAny(t, {"display", "show", "showcase", "arrange", "arrangement"});
+       }},
+      {{"prepare breakfast", "prepare breakfast"},
+       [](const Tokens& t) { return HasAny(t, {"breakfast"}); }},
       {{"set the table", "set the table"},
        [](const Tokens& t) {
-         return Find(t, "set the table") != std::string::npos || Find(t, "lay the table") != std::string::npos ||
-                Find(t, "set up the table") != std::string::npos || Find(t, "table setting") != std::string::npos;
+         return Find(t, "set the table") != std::string::npos ||
+                Find(t, "lay the table") != std::string::npos ||
+                Find(t, "set up the table") != std::string::npos ||
+                Find(t, "table setting") != std::string::npos;
        }},
       {{"stack up the dishes", "stack up the dishes"},
        [](const Tokens& t) {
-         return HasAny(t, {"stack", "pile"}) && HasAny(t, {"dishes", "dish", "plates", "crockery", "tableware"});
+         return HasAny(t, {"stack", "pile"}) &&
+                HasAny(t, {"dishes", "dish", "plates", "crockery", "tableware"});
        }},
       {{"make a salty snack", "make a salty snack"},
-       [](const Tokens& t) { return HasAny(t, {"salty", "savoury", "savory"}) && HasAny(t, {"snack", "snacks"}); }},
-      {{"clear the table", "clear the table of fruits"}, [](const Tokens& t) { return HasAny(t, {"clear", "tidy"}); }},
+       [](const Tokens& t) {
+         return HasAny(t, {"salty", "savoury", "savory"}) && HasAny(t, {"snack", "snacks"});
+       }},
+      {{"clear the table", "clear the table of fruits"},
+       [](const Tokens& t) {
+         return HasAny(t, {"clear", "tidy"});
+       }},
       {{"put everything away to one side", "put everything away to one side"},
        [](const Tokens& t) {
          return HasAny(t, {"everything", "all"}) && HasAny(t, {"side", "aside", "away"}) &&
@@ -195,10 +226,12 @@ struct ObjectRef {
   bool group = false;
 };
 
-const std::set<std::string> kPronouns = {"it", "that", "this", "them", "those", "these", "one", "that one", "this one"};
+const std::set<std::string> kPronouns = {"it",    "that", "this",     "them",    "those",
+                                         "these", "one",  "that one", "this one"};
 
 // The objects of the scene for which the constraints hold where they stand.
-std::vector<std::string> Satisfying(const scene::Scene& scene, const std::vector<std::string>& candidates,
+std::vector<std::string> Satisfying(const scene::Scene& scene,
+                                    const std::vector<std::string>& candidates,
                                     const std::vector<constraints::Constraint>& relation) {
   std::vector<std::pair<double, std::string>> hits;
   for (const std::string& id : candidates) {
@@ -209,7 +242,8 @@ std::vector<std::string> Satisfying(const scene::Scene& scene, const std::vector
     }
     if (self) continue;
     try {
-      const auto checks = constraints::CheckInScene(scene, constraints::ConstraintSet::For(id, set));
+      const auto checks =
+          constraints::CheckInScene(scene, constraints::ConstraintSet::For(id, set));
       double margin = std::numeric_limits<double>::infinity();
       bool holds = true;
       for (const auto& check : checks) {
@@ -228,7 +262,8 @@ std::vector<std::string> Satisfying(const scene::Scene& scene, const std::vector
 
 class ObjectResolver {
  public:
-  ObjectResolver(const scene::Scene& scene, std::string last) : scene_(scene), last_(std::move(last)) {}
+  ObjectResolver(const scene::Scene& scene, std::string last)
+      : scene_(scene), last_(std::move(last)) {}
 
   // Resolves tokens [begin, end) to objects; throws scene::ReferenceError / scene::InputError.
   ObjectRef Resolve(const Tokens& t, std::size_t begin, std::size_t end) const {
@@ -246,8 +281,8 @@ class ObjectResolver {
     if (auto similar = Similar(t, begin, end)) return *similar;
     if (auto spatial = Spatial(t, begin, end)) return *spatial;
     // "a fruit", "any apple", "one of the fruits": one of them.
-    const bool indefinite = t[begin] == "a" || t[begin] == "an" || t[begin] == "any" || t[begin] == "some" ||
-                            StartsWith(t, begin, "one of");
+    const bool indefinite = t[begin] == "a" || t[begin] == "an" || t[begin] == "any" ||
+                            t[begin] == "some" || StartsWith(t, begin, "one of");
     const scene::ReferenceMatch match = scene::ResolveReference(scene_, text, {});
     if (indefinite && match.ids.size() > 1) return {{match.ids.front()}, false};
     // "the fruit" with several fruits on the table: which one? ("the fruits", "all the fruit"
@@ -260,7 +295,8 @@ class ObjectResolver {
     if (match.ids.size() > 1 && !plural && !collective) {
       throw scene::ReferenceError(scene::ReferenceError::Kind::kAmbiguous, text, match.ids,
                                   "'" + text + "' names " + std::to_string(match.ids.size()) +
-                                      " objects: " + scene::JoinList(match.ids) + "; say which one");
+                                      " objects: " + scene::JoinList(match.ids) +
+                                      "; say which one");
     }
     return {match.ids, match.group};
   }
@@ -275,7 +311,8 @@ class ObjectResolver {
       skip = 1;
       if (at == std::string::npos || at + skip > end) return std::nullopt;
     }
-    const Tokens tail(t.begin() + static_cast<std::ptrdiff_t>(at + skip), t.begin() + static_cast<std::ptrdiff_t>(end));
+    const Tokens tail(t.begin() + static_cast<std::ptrdiff_t>(at + skip),
+                      t.begin() + static_cast<std::ptrdiff_t>(end));
     std::string property = "colour";
     Tokens reference_words;
     for (std::size_t i = 0; i < tail.size(); ++i) {
@@ -314,7 +351,8 @@ class ObjectResolver {
       if (alike) hits.emplace_back((o.FootprintCentroid() - r.FootprintCentroid()).norm(), o.id);
     }
     if (hits.empty()) {
-      throw scene::ReferenceError(scene::ReferenceError::Kind::kUnknown, Join(t, begin, end), scene_.ids(),
+      throw scene::ReferenceError(scene::ReferenceError::Kind::kUnknown, Join(t, begin, end),
+                                  scene_.ids(),
                                   "no object is similar to " + r.id + " in " + property);
     }
     std::stable_sort(hits.begin(), hits.end());
@@ -327,7 +365,8 @@ class ObjectResolver {
       std::size_t relation_start = split;
       if (t[split] == "that" || t[split] == "which") {
         relation_start = split + 1;
-        if (relation_start < end && (t[relation_start] == "is" || t[relation_start] == "are")) ++relation_start;
+        if (relation_start < end && (t[relation_start] == "is" || t[relation_start] == "are"))
+          ++relation_start;
       }
       if (relation_start >= end) continue;
       const std::string relation_text = Join(t, relation_start, end);
@@ -344,9 +383,10 @@ class ObjectResolver {
       if (!spatial) continue;
       std::vector<std::string> heads;
       const std::string head = Join(t, begin, split);
-      const Tokens head_words(t.begin() + static_cast<std::ptrdiff_t>(begin), t.begin() + static_cast<std::ptrdiff_t>(split));
-      if (head_words.size() == 2 && (head_words[1] == "object" || head_words[1] == "thing" || head_words[1] == "one" ||
-                                     head_words[1] == "item")) {
+      const Tokens head_words(t.begin() + static_cast<std::ptrdiff_t>(begin),
+                              t.begin() + static_cast<std::ptrdiff_t>(split));
+      if (head_words.size() == 2 && (head_words[1] == "object" || head_words[1] == "thing" ||
+                                     head_words[1] == "one" || head_words[1] == "item")) {
         heads = scene_.ids();
       } else {
         try {
@@ -362,8 +402,8 @@ class ObjectResolver {
       }
       const std::vector<std::string> found = Satisfying(scene_, heads, relation.constraints);
       if (found.empty()) {
-        throw scene::ReferenceError(scene::ReferenceError::Kind::kUnknown, Join(t, begin, end), scene_.ids(),
-                                    "no object is " + relation_text);
+        throw scene::ReferenceError(scene::ReferenceError::Kind::kUnknown, Join(t, begin, end),
+                                    scene_.ids(), "no object is " + relation_text);
       }
       return ObjectRef{{found.front()}, false};
     }
@@ -380,7 +420,8 @@ bool StartsCommand(const Tokens& t, std::size_t at) {
   at = SkipPoliteness(t, at);
   if (at >= t.size()) return false;
   if (VerbAt(t, at).first != Verb::kNone) return true;
-  for (const char* word : {"make", "create", "prepare", "clear", "tidy", "set", "stack", "build", "arrange", "fill"}) {
+  for (const char* word :
+       {"make", "create", "prepare", "clear", "tidy", "set", "stack", "build", "arrange", "fill"}) {
     if (t[at] == word) return true;
   }
   return false;
@@ -397,20 +438,21 @@ std::vector<Tokens> Clauses(const Tokens& t) {
     before_previous = false;
   };
   for (std::size_t i = 0; i < t.size();) {
-    if (t[i] == ";" || t[i] == "." ) {
+    if (t[i] == ";" || t[i] == ".") {
       flush();
       ++i;
       continue;
     }
-    if (StartsWith(t, i, "but first") || StartsWith(t, i, "before that") || StartsWith(t, i, "but before that")) {
+    if (StartsWith(t, i, "but first") || StartsWith(t, i, "before that") ||
+        StartsWith(t, i, "but before that")) {
       flush();
       before_previous = true;
       i += StartsWith(t, i, "but before that") ? 3 : 2;
       continue;
     }
     bool cut = false;
-    for (const char* strong : {"and then", "after that", "and after that", "afterwards", "then", "next", "finally",
-                               "lastly", "after which"}) {
+    for (const char* strong : {"and then", "after that", "and after that", "afterwards", "then",
+                               "next", "finally", "lastly", "after which"}) {
       if (StartsWith(t, i, strong)) {
         const std::size_t length = Tokenize(strong).size();
         if (strong == std::string("next") && !StartsCommand(t, i + 1)) continue;
@@ -426,7 +468,8 @@ std::vector<Tokens> Clauses(const Tokens& t) {
       ++i;
       continue;
     }
-    if (current.empty() && (t[i] == "first" || t[i] == "firstly" || t[i] == "to" || t[i] == "start" || t[i] == "by")) {
+    if (current.empty() &&
+        (t[i] == "first" || t[i] == "firstly" || t[i] == "to" || t[i] == "start" || t[i] == "by")) {
       if (t[i] == "start" && i + 1 < t.size() && t[i + 1] == "by") ++i;
       ++i;
       continue;
@@ -530,7 +573,8 @@ ClauseResult ParseVerbClause(const Tokens& t, std::size_t at, Verb verb, const s
     try {
       ref = resolver.Resolve(t, at, split);
     } catch (const scene::ReferenceError& e) {
-      if (e.kind() == scene::ReferenceError::Kind::kAmbiguous && !reference_problem) reference_problem = e;
+      if (e.kind() == scene::ReferenceError::Kind::kAmbiguous && !reference_problem)
+        reference_problem = e;
       continue;
     } catch (const scene::InputError&) {
       continue;
@@ -604,7 +648,8 @@ ClauseResult ParseClause(const Tokens& words, const scene::Scene& scene, const s
         std::size_t from = Find(t, "from");
         if (from == std::string::npos) from = Find(t, "off");
         std::size_t start = 1;
-        if (start < t.size() && (t[start] == "away" || t[start] == "up" || t[start] == "off")) ++start;
+        if (start < t.size() && (t[start] == "away" || t[start] == "up" || t[start] == "off"))
+          ++start;
         if (from != std::string::npos && from > start) intent.option = Join(t, start, from);
       }
     }
@@ -622,7 +667,8 @@ ClauseResult ParseClause(const Tokens& words, const scene::Scene& scene, const s
 
 // ---- Tasks ----------------------------------------------------------------------------------
 
-std::vector<const scene::Object*> WithCategory(const scene::Scene& scene, const std::string& category) {
+std::vector<const scene::Object*> WithCategory(const scene::Scene& scene,
+                                               const std::string& category) {
   std::vector<const scene::Object*> out;
   for (const scene::Object& o : scene.objects) {
     if (o.HasCategory(category)) out.push_back(&o);
@@ -641,21 +687,25 @@ const scene::Object* FirstOfClass(const scene::Scene& scene, const std::string& 
 bool Satisfied(const scene::Scene& scene, const std::string& object, const std::string& where) {
   if (!scene.Find(object)) return false;
   try {
-    return constraints::HoldsInScene(scene, constraints::ParsePlacementPhrase(where, scene, object));
+    return constraints::HoldsInScene(scene,
+                                     constraints::ParsePlacementPhrase(where, scene, object));
   } catch (const scene::InputError&) {
     return false;
   }
 }
 
-void AddPending(TaskGoals& goals, const scene::Scene& scene, const std::string& object, const std::string& where) {
+void AddPending(TaskGoals& goals, const scene::Scene& scene, const std::string& object,
+                const std::string& where) {
   if (!Satisfied(scene, object, where)) goals.pending.push_back({object, where});
 }
 
 // Objects resting on others first, so that nothing is picked up from under another.
-std::vector<const scene::Object*> TopFirst(const scene::Scene& scene, std::vector<const scene::Object*> objects) {
-  std::stable_sort(objects.begin(), objects.end(), [&](const scene::Object* a, const scene::Object* b) {
-    return a->position.z() > b->position.z();
-  });
+std::vector<const scene::Object*> TopFirst(const scene::Scene& scene,
+                                           std::vector<const scene::Object*> objects) {
+  std::stable_sort(objects.begin(), objects.end(),
+                   [&](const scene::Object* a, const scene::Object* b) {
+                     return a->position.z() > b->position.z();
+                   });
   (void)scene;
   return objects;
 }
@@ -678,8 +728,10 @@ TaskGoals BowlOfFruits(const scene::Scene& scene) {
     return goals;
   }
   goals.summary = "made a bowl of fruits in " + bowl->id;
-  if (scene.held && scene.held->HasCategory("fruit")) goals.pending.push_back({scene.held->id, "inside " + bowl->id});
-  for (const scene::Object* f : TopFirst(scene, fruits)) AddPending(goals, scene, f->id, "inside " + bowl->id);
+  if (scene.held && scene.held->HasCategory("fruit"))
+    goals.pending.push_back({scene.held->id, "inside " + bowl->id});
+  for (const scene::Object* f : TopFirst(scene, fruits))
+    AddPending(goals, scene, f->id, "inside " + bowl->id);
   return goals;
 }
 
@@ -708,7 +760,8 @@ TaskGoals Breakfast(const scene::Scene& scene, bool food) {
   TaskGoals goals;
   const scene::Object* plate = FirstOfClass(scene, "029_plate");
   if (!plate) {
-    goals.refusal = std::string("there is no plate to ") + (food ? "prepare breakfast on" : "set the table with");
+    goals.refusal = std::string("there is no plate to ") +
+                    (food ? "prepare breakfast on" : "set the table with");
     return goals;
   }
   const std::string frame = food ? "" : " from my side";
@@ -739,14 +792,16 @@ TaskGoals StackDishes(const scene::Scene& scene) {
   TaskGoals goals;
   auto dishes = WithCategory(scene, "dish");
   if (dishes.size() < 2) {
-    goals.refusal = dishes.empty() ? "there are no dishes on the table" : "there is only one dish on the table";
+    goals.refusal =
+        dishes.empty() ? "there are no dishes on the table" : "there is only one dish on the table";
     return goals;
   }
   // The largest support is the base; plates before bowls on top of it.
-  std::stable_sort(dishes.begin(), dishes.end(), [](const scene::Object* a, const scene::Object* b) {
-    if (a->is_support() != b->is_support()) return a->is_support();
-    return scene::Area(a->model->footprint) > scene::Area(b->model->footprint);
-  });
+  std::stable_sort(dishes.begin(), dishes.end(),
+                   [](const scene::Object* a, const scene::Object* b) {
+                     if (a->is_support() != b->is_support()) return a->is_support();
+                     return scene::Area(a->model->footprint) > scene::Area(b->model->footprint);
+                   });
   if (!dishes.front()->is_support()) {
     goals.refusal = "none of the dishes has a flat top to stack on";
     return goals;
@@ -803,7 +858,8 @@ TaskGoals ClearTable(const scene::Scene& scene, const std::string& option) {
     // What rests on something being cleared travels with it.
     const scene::Resting r = scene.RestingOn(*o);
     const bool carried = r.kind != scene::Resting::Kind::kTable &&
-                         std::any_of(targets.begin(), targets.end(), [&](const scene::Object* t) { return t->id == r.id; });
+                         std::any_of(targets.begin(), targets.end(),
+                                     [&](const scene::Object* t) { return t->id == r.id; });
     if (!carried) AddPending(goals, scene, o->id, "on the left side of the table");
   }
   return goals;
@@ -813,7 +869,8 @@ TaskGoals OneSide(const scene::Scene& scene, const std::string& option) {
   TaskGoals goals;
   const bool right = option.find("right") != std::string::npos;
   const bool user = option.find("user") != std::string::npos;
-  const std::string where = std::string("on the ") + (right ? "right" : "left") + " side of the table" + (user ? " from my side" : "");
+  const std::string where = std::string("on the ") + (right ? "right" : "left") +
+                            " side of the table" + (user ? " from my side" : "");
   goals.summary = "put everything " + where.substr(3);
   std::vector<const scene::Object*> all;
   for (const scene::Object& o : scene.objects) all.push_back(&o);
@@ -826,7 +883,8 @@ TaskGoals OneSide(const scene::Scene& scene, const std::string& option) {
 }
 
 // Why `object` can never stand `where` in `scene` (not a support, a container too small), or "".
-std::string StaticProblem(const scene::Scene& scene, const std::string& object, const std::string& where) {
+std::string StaticProblem(const scene::Scene& scene, const std::string& object,
+                          const std::string& where) {
   try {
     const constraints::ConstraintSet set = constraints::ParsePlacementPhrase(where, scene, object);
     const constraints::PlacementProblem problem(scene, set);
@@ -880,7 +938,8 @@ std::optional<GoalItem> FindBlocker(const scene::Scene& scene, const std::string
 std::string CapabilityList() {
   std::string tasks;
   for (const TaskSpec& t : Tasks()) tasks += (tasks.empty() ? "" : ", ") + t.example;
-  return "I can pick up, place, move, give and release objects (e.g. \"place the banana on the plate\", "
+  return "I can pick up, place, move, give and release objects (e.g. \"place the banana on the "
+         "plate\", "
          "\"give me the apple\"), do several in order (\"first …, then …\"), and " +
          tasks + ".";
 }
@@ -935,7 +994,8 @@ TaskGoals GoalsOf(const Intent& task, const scene::Scene& scene) {
   return unknown;
 }
 
-std::string OfflinePolicy::Reply(const std::string& thought, const std::string& action, const std::string& input) {
+std::string OfflinePolicy::Reply(const std::string& thought, const std::string& action,
+                                 const std::string& input) {
   return thought + "\nAction: " + action + "\nAction Input: " + input;
 }
 
@@ -972,8 +1032,9 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
   // The outcome of what was asked last.
   if (pending_.what == Pending::What::kList) {
     if (understanding_.not_understood) {
-      reply.text = Finish("I do not understand the command.", std::string(kRefusal) + " I do not understand \"" +
-                                                                  episode.command + "\". " + CapabilityList());
+      reply.text = Finish("I do not understand the command.",
+                          std::string(kRefusal) + " I do not understand \"" + episode.command +
+                              "\". " + CapabilityList());
       return reply;
     }
     if (!understanding_.refusal.empty()) {
@@ -997,18 +1058,19 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
         detour_.push_back(*blocker);
         const std::string held = scene.held->id;
         pending_ = {Pending::What::kRelease, pending_.intent, held, ""};
-        reply.text = Reply("There is no room because " + blocker->object + " is in the way. I put " + held +
-                               " down and move " + blocker->object + " first.",
-                           "release_object", "");
+        reply.text =
+            Reply("There is no room because " + blocker->object + " is in the way. I put " + held +
+                      " down and move " + blocker->object + " first.",
+                  "release_object", "");
         return reply;
       }
     }
     if (scene.held && pending_.what == Pending::What::kPlace) {
       failure_ = answer;
       pending_ = {Pending::What::kRelease, pending_.intent, scene.held->id, ""};
-      reply.text = Reply("That did not work. I put " + scene.held->id +
-                             " down rather than keep holding it.",
-                         "release_object", "");
+      reply.text =
+          Reply("That did not work. I put " + scene.held->id + " down rather than keep holding it.",
+                "release_object", "");
       return reply;
     }
     reply.text = Finish("That did not work, and I cannot do the task without it.", answer);
@@ -1041,14 +1103,17 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
     const GoalItem& move = detour_.front();
     if (scene.held && scene.held->id == move.object) {
       pending_ = {Pending::What::kPlace, kDetour, move.object, move.where};
-      reply.text = Reply("I am holding " + move.object + "; I move it " + move.where + " to make room.",
-                         "place_object", move.where);
+      reply.text =
+          Reply("I am holding " + move.object + "; I move it " + move.where + " to make room.",
+                "place_object", move.where);
     } else if (scene.held) {
       pending_ = {Pending::What::kRelease, kDetour, scene.held->id, ""};
-      reply.text = Reply("My hand holds " + scene.held->id + "; I put it down first.", "release_object", "");
+      reply.text =
+          Reply("My hand holds " + scene.held->id + "; I put it down first.", "release_object", "");
     } else {
       pending_ = {Pending::What::kPick, kDetour, move.object, move.where};
-      reply.text = Reply("To make room, I pick up " + move.object + ".", "pick_object", move.object);
+      reply.text =
+          Reply("To make room, I pick up " + move.object + ".", "pick_object", move.object);
     }
     return reply;
   }
@@ -1056,7 +1121,8 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
   while (current_ < understanding_.intents.size()) {
     const Intent& intent = understanding_.intents[current_];
     if (++attempts_ > 6) {
-      reply.text = Finish("I keep failing at the same step.", std::string(kRefusal) + " I could not finish: " + last.observation);
+      reply.text = Finish("I keep failing at the same step.",
+                          std::string(kRefusal) + " I could not finish: " + last.observation);
       return reply;
     }
     std::string object = intent.object;
@@ -1076,12 +1142,15 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
                               [&](const GoalItem& g) { return g.object == scene.held->id; });
       }
       if (!goals.refusal.empty()) {
-        reply.text = Finish("The task needs what the table does not have.", std::string(kRefusal) + " " + goals.refusal + ".");
+        reply.text = Finish("The task needs what the table does not have.",
+                            std::string(kRefusal) + " " + goals.refusal + ".");
         return reply;
       }
       if (goals.pending.empty()) {
-        if (!goals.summary.empty() && done_.empty()) done_.push_back(goals.summary + " (it already was)");
-        else if (!goals.summary.empty()) done_.push_back(goals.summary);
+        if (!goals.summary.empty() && done_.empty())
+          done_.push_back(goals.summary + " (it already was)");
+        else if (!goals.summary.empty())
+          done_.push_back(goals.summary);
         ++current_;
         attempts_ = 0;
         continue;
@@ -1102,7 +1171,8 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
     }
     if (intent.kind == Intent::Kind::kPlaceHeld) {
       if (!scene.held) {
-        reply.text = Finish("I am not holding anything.", std::string(kRefusal) + " I am not holding anything to place.");
+        reply.text = Finish("I am not holding anything.",
+                            std::string(kRefusal) + " I am not holding anything to place.");
         return reply;
       }
       object = scene.held->id;
@@ -1114,12 +1184,14 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
         continue;
       }
       pending_ = {Pending::What::kPlace, current_, object, where};
-      reply.text = Reply(why + "I am holding " + object + "; I place it " + where + ".", "place_object", where);
+      reply.text = Reply(why + "I am holding " + object + "; I place it " + where + ".",
+                         "place_object", where);
       return reply;
     }
     if (scene.held) {
       pending_ = {Pending::What::kRelease, current_, scene.held->id, ""};
-      reply.text = Reply(why + "My hand holds " + scene.held->id + "; I put it down first.", "release_object", "");
+      reply.text = Reply(why + "My hand holds " + scene.held->id + "; I put it down first.",
+                         "release_object", "");
       return reply;
     }
     if (!where.empty()) {
@@ -1133,8 +1205,9 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
       }
     }
     pending_ = {Pending::What::kPick, current_, object, where};
-    reply.text = Reply(why + (intent.kind == Intent::Kind::kPick ? "I pick up " + object + "."
-                                                                 : "To put " + object + " " + where + ", I first pick it up."),
+    reply.text = Reply(why + (intent.kind == Intent::Kind::kPick
+                                  ? "I pick up " + object + "."
+                                  : "To put " + object + " " + where + ", I first pick it up."),
                        "pick_object", object);
     return reply;
   }

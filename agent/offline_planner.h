@@ -24,8 +24,8 @@
 
 #include "agent/agent.h"
 #include "constraints/constraint.h"
-#include "solver/placement_solver.h"
 #include "scene/scene.h"
+#include "solver/placement_solver.h"
 
 namespace placewise::agent {
 
@@ -44,8 +44,8 @@ struct TaskGoals {
 };
 
 struct TaskSpec {
-  std::string name;      // "make a bowl of fruits"
-  std::string example;   // how a person says it
+  std::string name;     // "make a bowl of fruits"
+  std::string example;  // how a person says it
 };
 
 // The task library.
@@ -86,7 +86,8 @@ class OfflinePolicy : public ReActPolicy {
     std::string where;
   };
 
-  std::string Reply(const std::string& thought, const std::string& action, const std::string& input);
+  std::string Reply(const std::string& thought, const std::string& action,
+                    const std::string& input);
   std::string Finish(const std::string& thought, const std::string& answer);
   std::string Summary() const;
   std::string DoneList() const;

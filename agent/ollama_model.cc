@@ -71,8 +71,8 @@ ChatResult OllamaModel::DoComplete(const ChatRequest& request) {
   body["options"] = std::move(model_options);
 
   internal::HttpClient client(internal::HttpOptionsFrom(options_));
-  const internal::HttpResponse response = client.PostJson(
-      endpoint_, {}, body.dump(-1, ' ', false, json::error_handler_t::replace));
+  const internal::HttpResponse response =
+      client.PostJson(endpoint_, {}, body.dump(-1, ' ', false, json::error_handler_t::replace));
   const std::string server = internal::RedactUrl(endpoint_);
 
   if (!response.ok()) {

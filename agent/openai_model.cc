@@ -64,12 +64,11 @@ ChatResult OpenAIModel::DoComplete(const ChatRequest& request) {
   if (!request.stop.empty()) body["stop"] = request.stop;
   body["max_tokens"] = request.max_tokens;
   if (!request.json_schema.empty()) {
-    body["response_format"] = {
-        {"type", "json_schema"},
-        {"json_schema",
-         {{"name", request.schema_name},
-          {"schema", json::parse(request.json_schema)},
-          {"strict", true}}}};
+    body["response_format"] = {{"type", "json_schema"},
+                               {"json_schema",
+                                {{"name", request.schema_name},
+                                 {"schema", json::parse(request.json_schema)},
+                                 {"strict", true}}}};
   }
 
   internal::HttpOptions http = internal::HttpOptionsFrom(options_);
@@ -87,25 +86,24 @@ ChatResult OpenAIModel::DoComplete(const ChatRequest& request) {
     const std::string message = internal::ErrorMessageOf(response.body);
     if (response.status == 404 && Contains(message, "model") &&
         (Contains(message, "not found") || Contains(message, "does not exist"))) {
-      throw ModelError(ModelError::Kind::kModelMissing, server, response.status,
-                       internal::Redact("model server " + server + " does not have the model '" +
-                                            model_ + "' (HTTP 404: " + message +
-                                            "); check the model name" +
-                                            (Contains(message, "pull")
-                                                 ? " or run `ollama pull " + model_ + "`"
-                                                 : std::string()),
-                                        http.secrets));
+      throw ModelError(
+          ModelError::Kind::kModelMissing, server, response.status,
+          internal::Redact("model server " + server + " does not have the model '" + model_ +
+                               "' (HTTP 404: " + message + "); check the model name" +
+                               (Contains(message, "pull") ? " or run `ollama pull " + model_ + "`"
+                                                          : std::string()),
+                           http.secrets));
     }
     throw internal::StatusError(endpoint_, response, http.secrets);
   }
 
   auto bad = [&](const std::string& why) {
-    return ModelError(ModelError::Kind::kBadResponse, server, response.status,
-                      internal::Redact("model server " + server + " sent HTTP " +
-                                           std::to_string(response.status) +
-                                           " that is not a chat completion (" + why + "): " +
-                                           internal::ErrorMessageOf(response.body),
-                                       http.secrets));
+    return ModelError(
+        ModelError::Kind::kBadResponse, server, response.status,
+        internal::Redact("model server " + server + " sent HTTP " +
+                             std::to_string(response.status) + " that is not a chat completion (" +
+                             why + "): " + internal::ErrorMessageOf(response.body),
+                         http.secrets));
   };
   const json doc = json::parse(response.body, nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded()) throw bad("not JSON");

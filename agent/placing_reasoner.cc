@@ -14,7 +14,8 @@ namespace {
 using nlohmann::json;
 
 std::string Replace(std::string text, const std::string& key, const std::string& value) {
-  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + value.size())) {
+  for (std::size_t at = text.find(key); at != std::string::npos;
+       at = text.find(key, at + value.size())) {
     text.replace(at, key.size(), value);
   }
   return text;
@@ -49,18 +50,21 @@ std::string DescribeSceneForModel(const scene::Scene& scene) {
   char line[512];
   for (const scene::Object& o : scene.objects) {
     const scene::Resting resting = scene.RestingOn(o);
-    const std::string on = resting.kind == scene::Resting::Kind::kOnTop    ? ", on " + resting.id
-                           : resting.kind == scene::Resting::Kind::kInside ? ", inside " + resting.id
-                                                                           : "";
+    const std::string on = resting.kind == scene::Resting::Kind::kOnTop ? ", on " + resting.id
+                           : resting.kind == scene::Resting::Kind::kInside
+                               ? ", inside " + resting.id
+                               : "";
     std::string flags;
     if (o.is_support()) flags += ", support";
     if (o.is_container()) flags += ", container";
     std::snprintf(line, sizeof line,
-                  "- %s: %s (class %s), categories [%s], colour %s, size %.2f x %.2f x %.2f m, at (%.2f, %.2f, %.2f)%s%s\n",
+                  "- %s: %s (class %s), categories [%s], colour %s, size %.2f x %.2f x %.2f m, at "
+                  "(%.2f, %.2f, %.2f)%s%s\n",
                   o.id.c_str(), o.name.c_str(), o.class_id.c_str(),
-                  scene::JoinList(o.categories).c_str(), o.color.empty() ? "unknown" : o.color.c_str(),
-                  o.shape.size.x(), o.shape.size.y(), o.shape.size.z(), o.position.x(), o.position.y(),
-                  o.position.z(), on.c_str(), flags.c_str());
+                  scene::JoinList(o.categories).c_str(),
+                  o.color.empty() ? "unknown" : o.color.c_str(), o.shape.size.x(), o.shape.size.y(),
+                  o.shape.size.z(), o.position.x(), o.position.y(), o.position.z(), on.c_str(),
+                  flags.c_str());
     out += line;
   }
   if (scene.objects.empty()) out += "- (the table is empty)\n";
@@ -87,7 +91,8 @@ constraints::ConstraintSet ParseModelConstraints(const std::string& text, const 
   }
   constraints::ConstraintSet set = constraints::ParseConstraintSet(document.dump(), &scene);
   if (set.object != object) {
-    throw scene::InputError("object", "the object to place is " + object + ", not '" + set.object + "'");
+    throw scene::InputError("object",
+                            "the object to place is " + object + ", not '" + set.object + "'");
   }
   return set;
 }
@@ -118,8 +123,9 @@ ReasonerResult ModelReasoner::Reason(const scene::Scene& scene, const std::strin
       result.error = std::string("the placing model's answer is invalid: ") + e.what();
       request.messages.push_back({"assistant", reply.text});
       request.messages.push_back(
-          {"user", std::string("That answer is not valid: ") + e.what() +
-                       ". Answer again with the corrected JSON only, using only ids of the scene."});
+          {"user",
+           std::string("That answer is not valid: ") + e.what() +
+               ". Answer again with the corrected JSON only, using only ids of the scene."});
     }
   }
   return result;

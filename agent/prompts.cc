@@ -42,7 +42,8 @@ Prompts LoadPrompts(const std::string& dir) {
   prompts.planner = Override(dir, "planner.txt", kPlannerPrompt);
   prompts.placer = Override(dir, "placer.txt", kPlacerPrompt);
   prompts.schema = Override(dir, "constraints.schema.json", kConstraintsSchema);
-  Require(prompts.planner, "planner.txt", {"{tools}", "{tool_names}", "{input}", "{agent_scratchpad}"});
+  Require(prompts.planner, "planner.txt",
+          {"{tools}", "{tool_names}", "{input}", "{agent_scratchpad}"});
   Require(prompts.placer, "placer.txt", {"{scene}", "{object}", "{where}"});
   (void)scene::ParseJsonDocument(prompts.schema, "constraints.schema.json");
   return prompts;

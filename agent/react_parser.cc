@@ -220,7 +220,7 @@ std::optional<LabelHit> MatchInlineLabel(std::string_view s, std::size_t from, s
   if (begin > from && IsWordChar(s[begin - 1])) return std::nullopt;
   std::optional<NameMatch> name = MatchName(s, p, e);
   if (!name || (name->label != Label::kAction && name->label != Label::kActionInput &&
-                 name->label != Label::kFinalAnswer)) {
+                name->label != Label::kFinalAnswer)) {
     return std::nullopt;
   }
   std::size_t value = MatchLabelTail(s, name->end, e, /*allow_bare=*/false);
@@ -310,8 +310,8 @@ std::string_view JoinedRange(std::string_view s, const std::vector<std::string_v
                              std::size_t first, std::size_t last) {
   if (first >= last) return {};
   std::size_t b = static_cast<std::size_t>(lines[first].data() - s.data());
-  std::size_t e = static_cast<std::size_t>(lines[last - 1].data() - s.data()) +
-                  lines[last - 1].size();
+  std::size_t e =
+      static_cast<std::size_t>(lines[last - 1].data() - s.data()) + lines[last - 1].size();
   return Trim(s.substr(b, e - b));
 }
 
@@ -382,8 +382,8 @@ class JsonLeaves {
     }
     if (c == '-' || IsDigit(c)) {
       std::size_t b = p_++;
-      while (p_ < s_.size() && (IsAlnum(s_[p_]) || s_[p_] == '.' || s_[p_] == '-' ||
-                                s_[p_] == '+')) {
+      while (p_ < s_.size() &&
+             (IsAlnum(s_[p_]) || s_[p_] == '.' || s_[p_] == '-' || s_[p_] == '+')) {
         ++p_;
       }
       numbers_.emplace_back(s_.substr(b, p_ - b));
@@ -489,11 +489,21 @@ class JsonLeaves {
       if (p_ >= s_.size()) return false;
       char esc = s_[p_++];
       switch (esc) {
-        case 'n': out->push_back('\n'); break;
-        case 't': out->push_back('\t'); break;
-        case 'r': out->push_back('\r'); break;
-        case 'b': out->push_back('\b'); break;
-        case 'f': out->push_back('\f'); break;
+        case 'n':
+          out->push_back('\n');
+          break;
+        case 't':
+          out->push_back('\t');
+          break;
+        case 'r':
+          out->push_back('\r');
+          break;
+        case 'b':
+          out->push_back('\b');
+          break;
+        case 'f':
+          out->push_back('\f');
+          break;
         case 'u': {
           std::uint32_t cp = 0;
           if (!Hex4(&cp)) return false;
@@ -506,7 +516,9 @@ class JsonLeaves {
           AppendUtf8(cp, out);
           break;
         }
-        default: out->push_back(esc); break;  // \" \' \\ \/
+        default:
+          out->push_back(esc);
+          break;  // \" \' \\ \/
       }
     }
     return false;
@@ -716,8 +728,7 @@ ReActReply ParseReActReply(std::string_view text) {
   return reply;
 }
 
-std::string UnknownToolObservation(std::string_view action,
-                                   const std::vector<std::string>& tools) {
+std::string UnknownToolObservation(std::string_view action, const std::vector<std::string>& tools) {
   std::string out = "`";
   out.append(action);
   out.append("` is not a valid tool, try one of [");

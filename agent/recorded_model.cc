@@ -126,9 +126,8 @@ RecordedModel::RecordedModel(std::unique_ptr<LanguageModel> inner, std::string m
                     << " is incomplete (a run stopped while writing it?); skipped\n";
           continue;
         }
-        throw std::runtime_error("recording '" + path_ + "' line " +
-                                 std::to_string(line_number) + ": not an exchange (" + e.what() +
-                                 "); fix or delete the line");
+        throw std::runtime_error("recording '" + path_ + "' line " + std::to_string(line_number) +
+                                 ": not an exchange (" + e.what() + "); fix or delete the line");
       }
     }
   }
@@ -180,13 +179,12 @@ ChatResult RecordedModel::DoComplete(const ChatRequest& request) {
     if (mode_ == Mode::kReplay) {
       std::size_t exchanges = 0;
       for (const auto& [recorded_key, results] : recorded_) exchanges += results.size();
-      throw ModelError(ModelError::Kind::kReplayMissing, path_, 0,
-                       name() + ": request " + key + " (" +
-                           std::to_string(request.messages.size()) +
-                           " messages) was never recorded in '" + path_ + "' (" +
-                           std::to_string(exchanges) +
-                           " exchanges there); record it with recording mode record-missing "
-                           "against a live server");
+      throw ModelError(
+          ModelError::Kind::kReplayMissing, path_, 0,
+          name() + ": request " + key + " (" + std::to_string(request.messages.size()) +
+              " messages) was never recorded in '" + path_ + "' (" + std::to_string(exchanges) +
+              " exchanges there); record it with recording mode record-missing "
+              "against a live server");
     }
   }
   ChatResult result = inner_->Complete(request);

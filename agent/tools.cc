@@ -29,8 +29,9 @@ std::string ResolveOne(const scene::Scene& scene, std::string_view input) {
   const scene::ReferenceMatch match = scene::ResolveReference(scene, text);
   if (match.ids.size() != 1) {
     throw scene::ReferenceError(scene::ReferenceError::Kind::kAmbiguous, text, match.ids,
-                                "'" + text + "' names " + std::to_string(match.ids.size()) + " objects: " +
-                                    scene::JoinList(match.ids) + "; name one by its id");
+                                "'" + text + "' names " + std::to_string(match.ids.size()) +
+                                    " objects: " + scene::JoinList(match.ids) +
+                                    "; name one by its id");
   }
   return match.ids.front();
 }
@@ -38,9 +39,12 @@ std::string ResolveOne(const scene::Scene& scene, std::string_view input) {
 std::string Where(const scene::Scene& scene, const scene::Object& object) {
   const scene::Resting r = scene.RestingOn(object);
   switch (r.kind) {
-    case scene::Resting::Kind::kOnTop: return "on top of " + r.id;
-    case scene::Resting::Kind::kInside: return "inside " + r.id;
-    default: return "on the table";
+    case scene::Resting::Kind::kOnTop:
+      return "on top of " + r.id;
+    case scene::Resting::Kind::kInside:
+      return "inside " + r.id;
+    default:
+      return "on the table";
   }
 }
 
@@ -48,34 +52,48 @@ ToolResult GetObjectList(World& world) {
   const scene::Scene& scene = world.scene();
   std::vector<std::string> names;
   for (const scene::Object& o : scene.objects) names.push_back(Named(o));
-  std::string text = scene.objects.empty() ? "The table is empty." : "Objects on the table: " + scene::JoinList(names) + ".";
+  std::string text = scene.objects.empty()
+                         ? "The table is empty."
+                         : "Objects on the table: " + scene::JoinList(names) + ".";
   text += scene.held ? " You are holding " + Named(*scene.held) + "." : " You are holding nothing.";
   return {text, true, {}};
 }
 
 ToolResult GetObjectPose(World& world, std::string_view input) {
   const scene::Scene& scene = world.scene();
-  if (input.empty()) return Fail("get_object_pose needs an object, e.g. " + (scene.objects.empty() ? std::string("011_banana") : scene.objects.front().id) + ".");
-  if (scene.held && (scene.held->id == input || scene::Lowercase(scene.held->name) == scene::Lowercase(input))) {
+  if (input.empty())
+    return Fail("get_object_pose needs an object, e.g. " +
+                (scene.objects.empty() ? std::string("011_banana") : scene.objects.front().id) +
+                ".");
+  if (scene.held &&
+      (scene.held->id == input || scene::Lowercase(scene.held->name) == scene::Lowercase(input))) {
     return {"You are holding " + Named(*scene.held) + ".", true, {}};
   }
   const scene::Object& o = *scene.Find(ResolveOne(scene, input));
   char yaw[32];
   std::snprintf(yaw, sizeof yaw, "%.2f", o.yaw);
-  return {Named(o) + " is at " + Position(o.position) + " m, yaw " + yaw + " rad, " + Where(scene, o) + ".", true, {}};
+  return {Named(o) + " is at " + Position(o.position) + " m, yaw " + yaw + " rad, " +
+              Where(scene, o) + ".",
+          true,
+          {}};
 }
 
 ToolResult PickObject(World& world, std::string_view input) {
   scene::Scene& scene = world.scene();
-  if (scene.held) return Fail("You are already holding " + scene.held->id + "; place or release it first.");
-  if (input.empty()) return Fail("pick_object needs an object, e.g. " + (scene.objects.empty() ? std::string("011_banana") : scene.objects.front().id) + ".");
+  if (scene.held)
+    return Fail("You are already holding " + scene.held->id + "; place or release it first.");
+  if (input.empty())
+    return Fail("pick_object needs an object, e.g. " +
+                (scene.objects.empty() ? std::string("011_banana") : scene.objects.front().id) +
+                ".");
   const std::string id = ResolveOne(scene, input);
   const scene::Object& object = *scene.Find(id);
   if (!object.graspable) return Fail(id + " cannot be grasped.");
   const std::vector<std::string> above = scene.ObjectsOn(id);
   if (!above.empty()) {
-    return Fail("Cannot pick up " + id + ": " + scene::JoinList(above) + (above.size() == 1 ? " is" : " are") +
-                " on it; move " + (above.size() == 1 ? "it" : "them") + " first.");
+    return Fail("Cannot pick up " + id + ": " + scene::JoinList(above) +
+                (above.size() == 1 ? " is" : " are") + " on it; move " +
+                (above.size() == 1 ? "it" : "them") + " first.");
   }
   const ExecutionResult done = world.executor().Pick(scene, id);
   if (!done.ok()) return Fail("Cannot pick up " + id + ": " + done.reason + ".");
@@ -88,43 +106,65 @@ ToolResult PlaceHeld(World& world, const constraints::ConstraintSet& set, const 
   scene::Scene& scene = world.scene();
   const std::string id = scene.held->id;
   const solver::PlacementResult result = world.solver().Solve(scene, set);
-  if (!result.placed()) return {"Cannot place " + id + ": " + result.message + ".", false, std::move(calls)};
+  if (!result.placed())
+    return {"Cannot place " + id + ": " + result.message + ".", false, std::move(calls)};
   const ExecutionResult done = world.executor().Place(scene, result.position(), result.pose.yaw);
   if (!done.ok()) return {"Cannot place " + id + ": " + done.reason + ".", false, std::move(calls)};
   std::vector<std::string> holds;
-  for (const constraints::ConstraintCheck& c : result.verification.constraints) holds.push_back(c.description);
+  for (const constraints::ConstraintCheck& c : result.verification.constraints)
+    holds.push_back(c.description);
   const std::string what = holds.empty() ? "" : " " + scene::JoinList(holds);
-  return {"You have " + verb + " " + id + what + " at " + Position(result.position()) + ".", true, std::move(calls)};
+  return {"You have " + verb + " " + id + what + " at " + Position(result.position()) + ".", true,
+          std::move(calls)};
 }
 
 ToolResult PlaceObject(World& world, std::string_view input) {
   scene::Scene& scene = world.scene();
   if (!scene.held) return Fail("You are not holding anything; pick up an object first.");
-  if (input.empty()) return Fail("place_object needs a location, e.g. \"to the left of the plate\".");
+  if (input.empty())
+    return Fail("place_object needs a location, e.g. \"to the left of the plate\".");
   ReasonerResult reasoned = world.reasoner().Reason(scene, scene.held->id, std::string(input));
-  if (!reasoned.constraints) return {"Cannot place " + scene.held->id + ": " + reasoned.error, false, std::move(reasoned.calls)};
+  if (!reasoned.constraints)
+    return {"Cannot place " + scene.held->id + ": " + reasoned.error, false,
+            std::move(reasoned.calls)};
   return PlaceHeld(world, *reasoned.constraints, "placed", std::move(reasoned.calls));
 }
 
 ToolResult ReleaseObject(World& world) {
   scene::Scene& scene = world.scene();
   if (!scene.held) return Fail("You are not holding anything.");
-  return PlaceHeld(world, constraints::ConstraintSet::For(scene.held->id, {constraints::Constraint::InRegion(constraints::Region::kAnywhere)}),
-                   "released", {});
+  return PlaceHeld(
+      world,
+      constraints::ConstraintSet::For(
+          scene.held->id, {constraints::Constraint::InRegion(constraints::Region::kAnywhere)}),
+      "released", {});
 }
 
 }  // namespace
 
 World::World(scene::Scene scene, Executor& executor, PlacementReasoner& reasoner,
              solver::PlacementSolver::Options solver_options)
-    : scene_(std::move(scene)), executor_(executor), reasoner_(reasoner), solver_(std::move(solver_options)) {}
+    : scene_(std::move(scene)),
+      executor_(executor),
+      reasoner_(reasoner),
+      solver_(std::move(solver_options)) {}
 
 ToolBox::ToolBox()
-    : specs_({{"get_object_list", "lists the objects on the table by id (and everyday name), and what you hold. Input: nothing."},
-              {"get_object_pose", "the position (x, y, z in metres; left is +y, nearer the robot is -x), yaw and support of one object. Input: an object id or name."},
-              {"pick_object", "picks up one object; your hand must be empty and nothing may stand on the object. Input: an object id or name."},
-              {"place_object", "places the object you hold where the input says, as a person would say it, e.g. \"to the left of 029_plate\", \"in the bowl\", \"between the apple and the orange\". Input: the location."},
-              {"release_object", "puts the object you hold down anywhere free on the table. Input: nothing."}}) {}
+    : specs_({{"get_object_list",
+               "lists the objects on the table by id (and everyday name), and what you hold. "
+               "Input: nothing."},
+              {"get_object_pose",
+               "the position (x, y, z in metres; left is +y, nearer the robot is -x), yaw and "
+               "support of one object. Input: an object id or name."},
+              {"pick_object",
+               "picks up one object; your hand must be empty and nothing may stand on the object. "
+               "Input: an object id or name."},
+              {"place_object",
+               "places the object you hold where the input says, as a person would say it, e.g. "
+               "\"to the left of 029_plate\", \"in the bowl\", \"between the apple and the "
+               "orange\". Input: the location."},
+              {"release_object",
+               "puts the object you hold down anywhere free on the table. Input: nothing."}}) {}
 
 std::vector<std::string> ToolBox::names() const {
   std::vector<std::string> out;

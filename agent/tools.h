@@ -41,7 +41,7 @@ class World {
 
 struct [[nodiscard]] ToolResult {
   std::string observation;
-  bool ok = true;               // false: the tool refused or failed (the observation says why)
+  bool ok = true;                // false: the tool refused or failed (the observation says why)
   std::vector<ModelCall> calls;  // model calls the tool made (the placing reasoner's)
 };
 

@@ -127,16 +127,16 @@ int main(int argc, char** argv) {
 
   // The same through the command line, as a user runs it (process start, PCL/OpenCV loading).
   std::vector<double> cli_ms;
-  const std::string scene_path =
-      (std::filesystem::temp_directory_path() / ("placewise_agent_bench_" + std::to_string(::getpid()) + ".json"))
-          .string();
+  const std::string scene_path = (std::filesystem::temp_directory_path() /
+                                  ("placewise_agent_bench_" + std::to_string(::getpid()) + ".json"))
+                                     .string();
   {
     std::FILE* f = std::fopen(scene_path.c_str(), "w");
     std::fputs(kScene, f);
     std::fclose(f);
   }
-  const std::string cli = std::string("'") + PLACEWISE_BINARY + "' plan --scene '" + scene_path + "' '" +
-                          kCommand + "' --json >/dev/null 2>&1";
+  const std::string cli = std::string("'") + PLACEWISE_BINARY + "' plan --scene '" + scene_path +
+                          "' '" + kCommand + "' --json >/dev/null 2>&1";
   for (int i = 0; i < std::max(3, runs / 4); ++i) {
     const auto start = Clock::now();
     const int rc = std::system(cli.c_str());
@@ -151,9 +151,9 @@ int main(int argc, char** argv) {
   // 2. Record the offline replies through the model policy, then replay them.
   std::vector<std::string> replies;
   for (const agent::Step& s : reference.outcome.steps) replies.push_back(s.reply);
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("placewise_agent_bench_" + std::to_string(::getpid()) + ".jsonl"))
-          .string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("placewise_agent_bench_" + std::to_string(::getpid()) + ".jsonl"))
+                               .string();
   std::filesystem::remove(path);
   const agent::Prompts prompts = agent::LoadPrompts("");
   const scene::Scene scene = scene::ParseScene(kScene);
@@ -200,8 +200,9 @@ int main(int argc, char** argv) {
               Percentile(per_step_ms, 0.5) <= 5.0 ? "yes" : "NO");
   std::printf("%-44s %8.3f ms %7.3f ms\n", "replayed model: time inside the model per step",
               Percentile(model_ms, 0.5), Percentile(model_ms, 0.95));
-  std::printf("\nsteps per episode: %zu offline, %zu replayed; fruits inside 024_bowl: %d/5; "
-              "replay identical to the offline run: %s\n",
-              reference.outcome.steps.size(), steps, fruits_inside, identical ? "yes" : "NO");
+  std::printf(
+      "\nsteps per episode: %zu offline, %zu replayed; fruits inside 024_bowl: %d/5; "
+      "replay identical to the offline run: %s\n",
+      reference.outcome.steps.size(), steps, fruits_inside, identical ? "yes" : "NO");
   return fruits_inside == 5 && identical ? 0 : 1;
 }

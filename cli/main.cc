@@ -53,16 +53,18 @@ int main(int argc, char** argv) {
     command->add_option("--llm", choice->llm,
                         "Planner: offline (default), openai:MODEL or ollama:MODEL "
                         "(default: $PLACEWISE_LLM)");
-    command->add_option("--placer-llm", choice->placer_llm,
-                        "Placing reasoner: offline, openai:MODEL or ollama:MODEL (default: as --llm)");
+    command->add_option(
+        "--placer-llm", choice->placer_llm,
+        "Placing reasoner: offline, openai:MODEL or ollama:MODEL (default: as --llm)");
     command->add_option("--llm-url", choice->llm_url,
                         "Model server base URL (default: $OPENAI_BASE_URL, OpenAI, or "
                         "http://localhost:11434 for ollama)");
-    command->add_option("--llm-timeout", choice->timeout_s, "Seconds per model request (default 120)");
+    command->add_option("--llm-timeout", choice->timeout_s,
+                        "Seconds per model request (default 120)");
     auto* record = command->add_option("--record", choice->record,
                                        "Record every model exchange to this JSONL file");
-    auto* replay = command->add_option("--replay", choice->replay,
-                                       "Answer from a recording only; a missing exchange is an error");
+    auto* replay = command->add_option(
+        "--replay", choice->replay, "Answer from a recording only; a missing exchange is an error");
     auto* missing = command->add_option("--record-missing", choice->record_missing,
                                         "Replay what is recorded, record the rest");
     record->excludes(replay)->excludes(missing);

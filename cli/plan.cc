@@ -1,4 +1,6 @@
 // `placewise plan` and `placewise session`: the ReAct agent on a scene, offline or with a model.
+#include <readline/history.h>
+#include <readline/readline.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -8,8 +10,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <readline/history.h>
-#include <readline/readline.h>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -113,7 +113,8 @@ std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const agent::Pro
     placer = planner->placer_model.get();
   }
   if (placer) {
-    planner->reasoner = std::make_unique<agent::ModelReasoner>(*placer, prompts.placer, prompts.schema);
+    planner->reasoner =
+        std::make_unique<agent::ModelReasoner>(*placer, prompts.placer, prompts.schema);
   } else {
     planner->reasoner = std::make_unique<agent::PhraseReasoner>();
   }
@@ -139,7 +140,8 @@ ordered_json StepJson(const agent::Step& step, bool full) {
   ordered_json out;
   out["thought"] = step.thought;
   out["action"] = step.action.empty() ? ordered_json(nullptr) : ordered_json(step.action);
-  out["action_input"] = step.action.empty() ? ordered_json(nullptr) : ordered_json(step.action_input);
+  out["action_input"] =
+      step.action.empty() ? ordered_json(nullptr) : ordered_json(step.action_input);
   out["observation"] = step.action.empty() && step.observation.empty()
                            ? ordered_json(nullptr)
                            : ordered_json(step.observation);
@@ -217,9 +219,12 @@ void PrintStep(std::ostream& out, const agent::Step& step) {
 
 int ExitCodeOf(const agent::PlanOutcome& outcome) {
   switch (outcome.status) {
-    case agent::PlanOutcome::Status::kDone: return kDone;
-    case agent::PlanOutcome::Status::kModelFailed: return kModelServer;
-    default: return kInfeasible;
+    case agent::PlanOutcome::Status::kDone:
+      return kDone;
+    case agent::PlanOutcome::Status::kModelFailed:
+      return kModelServer;
+    default:
+      return kInfeasible;
   }
 }
 
@@ -261,7 +266,8 @@ void PrintScene(std::ostream& out, const scene::Scene& scene) {
 int RunPlan(const PlanArgs& args) {
   return Guard(args.json, [&]() -> int {
     if (args.command.find_first_not_of(" \t\n") == std::string::npos) {
-      throw scene::InputError("command", "the command is empty; say what to do, e.g. \"make a bowl of fruits\"");
+      throw scene::InputError(
+          "command", "the command is empty; say what to do, e.g. \"make a bowl of fruits\"");
     }
     if (args.max_steps < 1) throw scene::InputError("max-steps", "must be at least 1");
     scene::Scene scene = ReadScene(args.scene, args.models);
@@ -271,10 +277,12 @@ int RunPlan(const PlanArgs& args) {
     if (!args.render.empty()) Render(scene, "before: " + args.command, args.render + "_before.png");
 
     if (!args.json) std::cout << "> " << args.command << "\n";
-    const agent::PlanOutcome outcome = RunCommand(args.command, scene, *planner, prompts, transcript,
-                                                  args.max_steps, args.json ? nullptr : &std::cout);
+    const agent::PlanOutcome outcome =
+        RunCommand(args.command, scene, *planner, prompts, transcript, args.max_steps,
+                   args.json ? nullptr : &std::cout);
     if (!args.out_scene.empty()) scene::WriteSceneFile(outcome.scene, args.out_scene);
-    if (!args.render.empty()) Render(outcome.scene, "after: " + args.command, args.render + "_after.png");
+    if (!args.render.empty())
+      Render(outcome.scene, "after: " + args.command, args.render + "_after.png");
 
     if (args.json) {
       ordered_json out;
@@ -355,8 +363,8 @@ int RunSession(const SessionArgs& args) {
       if (line[0] != ':') {
         history.push_back(scene);
         try {
-          const agent::PlanOutcome outcome = RunCommand(line, scene, *planner, prompts, transcript,
-                                                        args.max_steps, &std::cout);
+          const agent::PlanOutcome outcome =
+              RunCommand(line, scene, *planner, prompts, transcript, args.max_steps, &std::cout);
           std::cout << "Final Answer: " << outcome.final_answer << "\n";
         } catch (const std::exception& e) {
           // The scene and the transcript so far survive a failure of one command.

@@ -55,8 +55,7 @@ PlanRun Plan(const scene::Scene& scene, const std::string& command, int max_step
 
 // Whether `object` stands where `phrase` says in `scene`, by the predicates.
 bool Holds(const scene::Scene& scene, const std::string& object, const std::string& phrase) {
-  return constraints::HoldsInScene(scene,
-                                   constraints::ParsePlacementPhrase(phrase, scene, object));
+  return constraints::HoldsInScene(scene, constraints::ParsePlacementPhrase(phrase, scene, object));
 }
 
 // Every object but `moved` is where it was, within 1 mm.
@@ -136,13 +135,15 @@ INSTANTIATE_TEST_SUITE_P(
         // References by colour, category, synonym, similarity and description.
         MoveCase{"breakfast.json", "put the yellow object on the plate", "011_banana",
                  "on 029_plate"},
-        MoveCase{"breakfast.json", "place the crackers to the right of the bowl",
-                 "003_cracker_box", "right of 024_bowl"},
+        MoveCase{"breakfast.json", "place the crackers to the right of the bowl", "003_cracker_box",
+                 "right of 024_bowl"},
         MoveCase{"fruits.json", "place an object similar to the banana in colour on the plate",
                  "014_lemon", "on 029_plate"},
         MoveCase{"fruits.json", "put something the same colour as the lemon on the plate",
                  "011_banana", "on 029_plate"}),
-    [](const ::testing::TestParamInfo<MoveCase>& info) { return "Case" + std::to_string(info.index); });
+    [](const ::testing::TestParamInfo<MoveCase>& info) {
+      return "Case" + std::to_string(info.index);
+    });
 
 // "the object to the right of the banana": described by where it stands, judged by the predicates.
 TEST(OfflineReferences, SpatialDescriptionPicksTheObjectWhereItStands) {
@@ -163,7 +164,8 @@ TEST(OfflineReferences, SpatialDescriptionPicksTheObjectWhereItStands) {
 }
 
 TEST(OfflineReferences, CategoryPluralMovesEveryMember) {
-  const PlanRun run = Plan(Shipped("breakfast.json"), "put the dishes on the left side of the table");
+  const PlanRun run =
+      Plan(Shipped("breakfast.json"), "put the dishes on the left side of the table");
   ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
   for (const char* dish : {"029_plate", "024_bowl"}) {
     EXPECT_TRUE(Holds(run.outcome.scene, dish, "on the left side of the table")) << dish;
@@ -211,7 +213,8 @@ TEST(OfflineSequences, PickThenPutItDown) {
 }
 
 TEST(OfflineSequences, PickThenPlaceItWithAPronoun) {
-  const PlanRun run = Plan(Shipped("breakfast.json"), "take the banana, then place it on the plate");
+  const PlanRun run =
+      Plan(Shipped("breakfast.json"), "take the banana, then place it on the plate");
   ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
   EXPECT_TRUE(Holds(run.outcome.scene, "011_banana", "on 029_plate")) << Trace(run.outcome);
 }
@@ -257,8 +260,7 @@ INSTANTIATE_TEST_SUITE_P(
         SequenceCase{"Place the banana behind the plate and move the apple next to the bowl",
                      "011_banana", "behind 029_plate", "013_apple", "next to 024_bowl"},
         SequenceCase{"move the spam to the right of the plate. After that, give me the banana",
-                     "010_potted_meat_can", "right of 029_plate", "011_banana",
-                     "in front of me"}),
+                     "010_potted_meat_can", "right of 029_plate", "011_banana", "in front of me"}),
     [](const ::testing::TestParamInfo<SequenceCase>& info) {
       return "Case" + std::to_string(info.index);
     });
@@ -277,7 +279,7 @@ TEST(OfflineTasks, BowlOfFiveFruits) {
   ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
   for (const char* fruit : {"011_banana", "013_apple", "017_orange", "014_lemon", "018_plum"}) {
     EXPECT_TRUE(Holds(run.outcome.scene, fruit, "inside 024_bowl")) << fruit << "\n"
-                                                                     << Trace(run.outcome);
+                                                                    << Trace(run.outcome);
   }
   ExpectOnlyMoved(run, {"011_banana", "013_apple", "017_orange", "014_lemon", "018_plum"});
   // The result is a valid scene: nothing interpenetrates, everything rests on something.
@@ -388,21 +390,20 @@ TEST_P(OfflineRefusal, RefusesWithTheReasonAndMovesNothing) {
 
 INSTANTIATE_TEST_SUITE_P(
     Commands, OfflineRefusal,
-    ::testing::Values(
-        RefusalCase{"breakfast.json", "put the banana in the mug", "mug"},
-        RefusalCase{"breakfast.json", "create a citrus display", "no citrus"},
-        RefusalCase{"fruits.json", "make a salty snack", "nothing salty"},
-        RefusalCase{"breakfast.json", "put the plate in the bowl", "too small"},
-        RefusalCase{"breakfast.json", "put the banana on the apple", "not a support"},
-        RefusalCase{"breakfast.json", "sing me a song", "I do not understand"},
-        RefusalCase{"breakfast.json", "place the spatula on the plate", "spatula"}),
+    ::testing::Values(RefusalCase{"breakfast.json", "put the banana in the mug", "mug"},
+                      RefusalCase{"breakfast.json", "create a citrus display", "no citrus"},
+                      RefusalCase{"fruits.json", "make a salty snack", "nothing salty"},
+                      RefusalCase{"breakfast.json", "put the plate in the bowl", "too small"},
+                      RefusalCase{"breakfast.json", "put the banana on the apple", "not a support"},
+                      RefusalCase{"breakfast.json", "sing me a song", "I do not understand"},
+                      RefusalCase{"breakfast.json", "place the spatula on the plate", "spatula"}),
     [](const ::testing::TestParamInfo<RefusalCase>& info) {
       return "Case" + std::to_string(info.index);
     });
 
 TEST(OfflineRefusal, NoBowlForABowlOfFruits) {
-  const PlanRun run = Plan(Build({{"011_banana", 0.0, 0.0}, {"029_plate", 0.25, 0.0}}),
-                       "make a bowl of fruits");
+  const PlanRun run =
+      Plan(Build({{"011_banana", 0.0, 0.0}, {"029_plate", 0.25, 0.0}}), "make a bowl of fruits");
   EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kRefused);
   EXPECT_THAT(run.outcome.final_answer, HasSubstr("there is no bowl"));
 }

@@ -18,7 +18,8 @@ constexpr std::string_view kMissingInput =
 
 // Exactly one of: an action, a final answer, a format error.
 void ExpectOneOutcome(const ReActReply& r) {
-  int outcomes = (r.is_action() ? 1 : 0) + (r.is_final() ? 1 : 0) + (r.format_error.empty() ? 0 : 1);
+  int outcomes =
+      (r.is_action() ? 1 : 0) + (r.is_final() ? 1 : 0) + (r.format_error.empty() ? 0 : 1);
   EXPECT_EQ(outcomes, 1);
 }
 
@@ -129,8 +130,9 @@ TEST(ParseReActReply, CaseVariations) {
   r = ParseReActReply("THOUGHT: Pick it.\nACTION: pick_object\nACTION INPUT: 011_banana\n");
   ExpectAction(r, "pick_object", "011_banana");
 
-  r = ParseReActReply("Thoughts: Pick it.\nAction_Input: x\nAction 1: pick_object\n"
-                      "Action Input 1: 011_banana\n");
+  r = ParseReActReply(
+      "Thoughts: Pick it.\nAction_Input: x\nAction 1: pick_object\n"
+      "Action Input 1: 011_banana\n");
   ExpectAction(r, "pick_object", "011_banana");
   EXPECT_EQ(r.thought, "Pick it.");
 }
@@ -147,10 +149,10 @@ TEST(ParseReActReply, LowercaseLabelInsideAThoughtIsText) {
 TEST(ParseReActReply, QuotedInputs) {
   ExpectAction(ParseReActReply("Action: pick_object\nAction Input: \"011_banana\"\n"),
                "pick_object", "011_banana");
-  ExpectAction(ParseReActReply("Action: pick_object\nAction Input: '011_banana'\n"),
-               "pick_object", "011_banana");
-  ExpectAction(ParseReActReply("Action: pick_object\nAction Input: `011_banana`\n"),
-               "pick_object", "011_banana");
+  ExpectAction(ParseReActReply("Action: pick_object\nAction Input: '011_banana'\n"), "pick_object",
+               "011_banana");
+  ExpectAction(ParseReActReply("Action: pick_object\nAction Input: `011_banana`\n"), "pick_object",
+               "011_banana");
   ExpectAction(ParseReActReply("Action: place_object\nAction Input: \xE2\x80\x9Con the "
                                "plate\xE2\x80\x9D\n"),
                "place_object", "on the plate");
@@ -243,8 +245,7 @@ TEST(ParseReActReply, TrailingWhitespaceAndPeriods) {
 TEST(ParseReActReply, ToolCallFormInTheActionLine) {
   ExpectAction(ParseReActReply("Thought: Pick the banana.\nAction: pick_object(011_banana)\n"),
                "pick_object", "011_banana");
-  ExpectAction(ParseReActReply("Action: pick_object[011_banana]\n"), "pick_object",
-               "011_banana");
+  ExpectAction(ParseReActReply("Action: pick_object[011_banana]\n"), "pick_object", "011_banana");
   ExpectAction(ParseReActReply("Action: pick_object \"banana\"\n"), "pick_object", "banana");
   ExpectAction(ParseReActReply("Action: pick_object(\"011_banana\")\n"), "pick_object",
                "011_banana");
@@ -252,16 +253,14 @@ TEST(ParseReActReply, ToolCallFormInTheActionLine) {
                "011_banana");
   ExpectAction(ParseReActReply("Action: `place_object(to the left of the plate)`.\n"),
                "place_object", "to the left of the plate");
-  ExpectAction(ParseReActReply("Action: pick_object: 011_banana\n"), "pick_object",
-               "011_banana");
-  ExpectAction(ParseReActReply("Action: pick_object 011_banana\n"), "pick_object",
-               "011_banana");
+  ExpectAction(ParseReActReply("Action: pick_object: 011_banana\n"), "pick_object", "011_banana");
+  ExpectAction(ParseReActReply("Action: pick_object 011_banana\n"), "pick_object", "011_banana");
   ExpectAction(ParseReActReply("Action: get_object_list()\n"), "get_object_list", "");
   // An Action Input line wins over the call form; the tool name stays clean.
   ExpectAction(ParseReActReply("Action: pick_object(banana)\nAction Input: 011_banana\n"),
                "pick_object", "011_banana");
-  ExpectAction(ParseReActReply("Action: pick_object(011_banana)\nAction Input:\n"),
-               "pick_object", "011_banana");
+  ExpectAction(ParseReActReply("Action: pick_object(011_banana)\nAction Input:\n"), "pick_object",
+               "011_banana");
 }
 
 TEST(ParseReActReply, ProseInTheActionLineIsTheToolName) {
@@ -288,8 +287,8 @@ TEST(ParseReActReply, JsonInput) {
                                "}\n"
                                "```\n"),
                "pick_object", "011_banana");
-  ExpectAction(ParseReActReply("Action: pick_object {\"object\": \"011_banana\"}\n"),
-               "pick_object", "011_banana");
+  ExpectAction(ParseReActReply("Action: pick_object {\"object\": \"011_banana\"}\n"), "pick_object",
+               "011_banana");
   ExpectAction(
       ParseReActReply("Action: place_object\nAction Input: {\"where\": \"next to the \\\"big\\\" "
                       "mug \\u00e9\"}\n"),
@@ -415,8 +414,8 @@ TEST(ParseReActReply, NoInputToolsNeedNoActionInput) {
                "get_object_list", "");
   ExpectAction(ParseReActReply("Thought: I can put it anywhere.\nAction: release_object\n\n"),
                "release_object", "");
-  ExpectAction(ParseReActReply("Action: get_object_list\nAction Input: none\n"),
-               "get_object_list", "none");
+  ExpectAction(ParseReActReply("Action: get_object_list\nAction Input: none\n"), "get_object_list",
+               "none");
 }
 
 TEST(ParseReActReply, MultipleActionsTakeTheFirst) {
@@ -454,7 +453,8 @@ TEST(ParseReActReply, FinalAnswerOnly) {
       " There is no bowl in the scene.\n"
       "Final Answer: I am not able to perform this action. There is no bowl on the table.\n");
   ASSERT_TRUE(r.is_final());
-  EXPECT_EQ(*r.final_answer, "I am not able to perform this action. There is no bowl on the table.");
+  EXPECT_EQ(*r.final_answer,
+            "I am not able to perform this action. There is no bowl on the table.");
   EXPECT_EQ(r.thought, "There is no bowl in the scene.");
 }
 
@@ -489,8 +489,9 @@ TEST(ParseReActReply, CrLfAndWhitespace) {
   ExpectAction(r, "pick_object", "011_banana");
   EXPECT_EQ(r.thought, "I need the banana.");
 
-  r = ParseReActReply("\r\n\t  Thought:   spaced out  \r\r   Action:\tplace_object \t\r"
-                      "   Action Input:\t  on the plate  \t\r\n\r\n");
+  r = ParseReActReply(
+      "\r\n\t  Thought:   spaced out  \r\r   Action:\tplace_object \t\r"
+      "   Action Input:\t  on the plate  \t\r\n\r\n");
   ExpectAction(r, "place_object", "on the plate");
   EXPECT_EQ(r.thought, "spaced out");
 
@@ -511,8 +512,8 @@ TEST(ParseReActReply, FullWidthColonAndUnicode) {
 TEST(ParseReActReply, DegenerateInputs) {
   for (std::string_view text :
        {std::string_view(""), std::string_view("   \n\t \r\n "), std::string_view("Thought:"),
-        std::string_view("Observation:"), std::string_view("```"), std::string_view("Action Input:"),
-        std::string_view("### Thought\n\n")}) {
+        std::string_view("Observation:"), std::string_view("```"),
+        std::string_view("Action Input:"), std::string_view("### Thought\n\n")}) {
     ReActReply r = ParseReActReply(text);
     EXPECT_EQ(r.format_error, kMissingAction) << "text: " << text;
     EXPECT_EQ(r.thought, "") << "text: " << text;
@@ -558,11 +559,47 @@ TEST(ParseReActReply, FuzzRandomBytesNeverThrow) {
 
 TEST(ParseReActReply, FuzzLabelSoupNeverThrows) {
   // Random mixtures of the pieces real replies are made of reach far more branches than bytes.
-  const std::vector<std::string> pieces = {
-      "Thought:", "Action:", "Action Input:", "Observation:", "Final Answer:", "**", "*", "#",
-      "### ", "```", "```json", "\n", "\r\n", " ", "\t", "pick_object", "(", ")", "[", "]",
-      "{", "}", "\"", "'", "`", ":", "=", ",", ".", "011_banana", "on the plate", "\\u", "\\",
-      "\xEF\xBC\x9A", "\xE2\x80\x9C", "- ", "1. ", "None", "Action 2:", "action input:", "_"};
+  const std::vector<std::string> pieces = {"Thought:",
+                                           "Action:",
+                                           "Action Input:",
+                                           "Observation:",
+                                           "Final Answer:",
+                                           "**",
+                                           "*",
+                                           "#",
+                                           "### ",
+                                           "```",
+                                           "```json",
+                                           "\n",
+                                           "\r\n",
+                                           " ",
+                                           "\t",
+                                           "pick_object",
+                                           "(",
+                                           ")",
+                                           "[",
+                                           "]",
+                                           "{",
+                                           "}",
+                                           "\"",
+                                           "'",
+                                           "`",
+                                           ":",
+                                           "=",
+                                           ",",
+                                           ".",
+                                           "011_banana",
+                                           "on the plate",
+                                           "\\u",
+                                           "\\",
+                                           "\xEF\xBC\x9A",
+                                           "\xE2\x80\x9C",
+                                           "- ",
+                                           "1. ",
+                                           "None",
+                                           "Action 2:",
+                                           "action input:",
+                                           "_"};
   std::mt19937 rng(7);
   std::uniform_int_distribution<std::size_t> pick(0, pieces.size() - 1);
   std::uniform_int_distribution<int> length(0, 40);

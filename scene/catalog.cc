@@ -1,6 +1,7 @@
 #include "scene/catalog.h"
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "scene/error.h"
@@ -127,6 +128,25 @@ Catalog Catalog::Parse(std::string_view models_json, std::string_view annotation
             Vector2(c.value("center", json::array({0.0, 0.0})), field + ".container.center");
         container.depth = c.at("depth").get<double>();
         entry.container = container;
+      }
+      for (std::size_t g = 0; g < spec.value("grasps", json::array()).size(); ++g) {
+        const json& grasp = spec.at("grasps").at(g);
+        const std::string where = field + ".grasps[" + std::to_string(g) + "]";
+        GraspSpec out;
+        out.position = Vector3(grasp.at("position"), where + ".position");
+        out.approach = Vector3(grasp.at("approach"), where + ".approach");
+        out.closing = Vector3(grasp.at("closing"), where + ".closing");
+        out.width = grasp.at("width").get<double>();
+        if (out.approach.norm() < 1e-9 || out.closing.norm() < 1e-9) {
+          throw InputError(where, "approach and closing must be non-zero directions");
+        }
+        out.approach.normalize();
+        out.closing.normalize();
+        if (std::abs(out.approach.dot(out.closing)) > 1e-3) {
+          throw InputError(where, "approach and closing must be perpendicular");
+        }
+        if (!(out.width > 0.0)) throw InputError(where + ".width", "must be > 0");
+        entry.grasps.push_back(out);
       }
       const json& sets = models.at("sets");
       for (const auto& [set_name, set] : sets.items()) {

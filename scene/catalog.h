@@ -25,6 +25,16 @@ struct ContainerSpec {
   double depth = 0.0;                                 // inner depth, from the rim down
 };
 
+// A grasp annotated in the object frame (origin at the bottom centre of the box, z up): where
+// the tool centre point goes, the direction the gripper moves in along (the TCP's z axis), the
+// direction the fingers close along (the TCP's y axis), and the width they close on.
+struct GraspSpec {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d approach = -Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d closing = Eigen::Vector3d::UnitY();
+  double width = 0.0;
+};
+
 // A model box as one model set defines it (BOP frames differ between sets).
 struct ModelFrame {
   int bop_id = 0;
@@ -43,6 +53,7 @@ struct CatalogEntry {
   std::optional<double> support_inset;  // set when the top is flat enough to stand on
   std::optional<ContainerSpec> container;
   bool graspable = true;
+  std::vector<GraspSpec> grasps;  // annotated grasps, best first; empty: generated from the shape
   std::map<std::string, ModelFrame> model_frames;  // by model set name
 
   bool is_support() const { return support_inset.has_value(); }

@@ -459,9 +459,12 @@ PlacementResult PlacementSolver::Search(const PlacementProblem& problem) const {
   Pose2 best_pose;
   Verification closest;
   double closest_violation = std::numeric_limits<double>::infinity();
+  // With Options::accept: every feasible pose, offered to the caller best first at the end.
+  std::vector<std::pair<Pose2, Verification>> feasible;
   auto consider = [&](const Pose2& pose) {
     Verification v = problem.Verify(pose);
     if (v.feasible) {
+      if (options_.accept) feasible.emplace_back(pose, v);
       if (!best || v.objective < best->objective) {
         best = v;
         best_pose = pose;
@@ -483,6 +486,30 @@ PlacementResult PlacementSolver::Search(const PlacementProblem& problem) const {
   // The winner once more from where it stopped: the refinements' budgets are short.
   if (best) consider(searcher.Refine(best_pose));
   result.stats.refine_ms = stopwatch.Lap();
+  // The caller's choice among the feasible poses, best first.
+  auto choose = [&]() {
+    if (!options_.accept || !best) return;
+    std::stable_sort(feasible.begin(), feasible.end(), [](const auto& a, const auto& b) {
+      return a.second.objective < b.second.objective;
+    });
+    best.reset();
+    for (const auto& [pose, v] : feasible) {
+      if (options_.accept(Eigen::Vector3d(pose.x, pose.y, v.z), pose.yaw)) {
+        best = v;
+        best_pose = pose;
+        return;
+      }
+      ++result.rejected;
+    }
+    if (!feasible.empty() && !std::isfinite(closest_violation)) {
+      // Report the best rejected pose as the closest attempt.
+      closest = feasible.front().second;
+      result.pose = feasible.front().first;
+      closest_violation = 0.0;
+    }
+    feasible.clear();
+  };
+  choose();
   if (!best && options_.dense_fallback) {
     const std::vector<Candidate> dense =
         searcher.Distinct(searcher.Dense(), options_.fallback_refinements);
@@ -490,6 +517,7 @@ PlacementResult PlacementSolver::Search(const PlacementProblem& problem) const {
       consider(c.pose);
       if (c.score > 0.0) consider(searcher.Refine(c.pose));
     }
+    choose();
   }
   if (best) {
     result.status = PlacementStatus::kPlaced;
@@ -498,6 +526,10 @@ PlacementResult PlacementSolver::Search(const PlacementProblem& problem) const {
   } else {
     result.status = PlacementStatus::kInfeasible;
     result.verification = closest;
+    if (result.rejected > 0) {
+      result.message = "every feasible pose (" + std::to_string(result.rejected) +
+                       " tried) was turned down by the caller";
+    }
   }
   return result;
 }

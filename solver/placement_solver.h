@@ -15,6 +15,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,8 @@ struct [[nodiscard]] PlacementResult {
   constraints::Verification verification;
   double solve_ms = 0.0;
   SolveStats stats;
+  // Feasible poses Options::accept turned down (0 without accept).
+  int rejected = 0;
 
   bool placed() const { return status == PlacementStatus::kPlaced; }
   Eigen::Vector3d position() const { return {pose.x, pose.y, verification.z}; }
@@ -73,6 +76,11 @@ class PlacementSolver {
     int fallback_refinements = 12;
     bool diagnose = true;  // name the responsible constraints when infeasible
     constraints::ProblemOptions problem;
+    // When set, a feasible pose is only answered if the caller accepts it (the arm can reach
+    // it, it is not where a failed attempt went): feasible candidates are offered best first,
+    // and when every one is rejected the result is kInfeasible with `rejected` set.
+    // It gets the position (z included) and the yaw.
+    std::function<bool(const Eigen::Vector3d& position, double yaw)> accept;
 
     bool IsValid(std::string* error) const;
   };

@@ -283,6 +283,29 @@ TEST(CatalogParse, MinimalDocumentsParse) {
   EXPECT_EQ(thing->container->center, Eigen::Vector2d::Zero());
 }
 
+TEST(CatalogParse, AnnotatedGrasps) {
+  const std::string with_grasp =
+      R"({"name": "thing", "categories": [], "color": "red", "primitive": "box",
+          "grasps": [{"position": [0, 0, 0.2], "approach": [0, 0, -2], "closing": [0, 3, 0],
+                      "width": 0.05}]})";
+  const Catalog catalog = Catalog::Parse(kModels, Annotations(with_grasp));
+  const CatalogEntry* thing = catalog.Find("1_thing");
+  ASSERT_EQ(thing->grasps.size(), 1u);
+  EXPECT_EQ(thing->grasps[0].approach, Eigen::Vector3d(0, 0, -1));  // normalised
+  EXPECT_EQ(thing->grasps[0].closing, Eigen::Vector3d(0, 1, 0));
+  EXPECT_DOUBLE_EQ(thing->grasps[0].width, 0.05);
+
+  std::string skew = with_grasp;
+  skew.replace(skew.find("[0, 3, 0]"), 9, "[0, 3, 1]");
+  EXPECT_THAT(ParseError(kModels, Annotations(skew)).what(), HasSubstr("perpendicular"));
+  std::string narrow = with_grasp;
+  narrow.replace(narrow.find("0.05}"), 5, "0.0}");
+  const InputError e = ParseError(kModels, Annotations(narrow));
+  EXPECT_EQ(e.field(), "classes.1_thing.grasps[0].width");
+  // The built-in mug has its rim grasps annotated.
+  EXPECT_FALSE(Catalog::Builtin().Find("025_mug")->grasps.empty());
+}
+
 TEST(CatalogParse, MalformedJson) {
   EXPECT_THAT(ParseError("{\"sets\": ", Annotations(kGoodClass)).what(),
               HasSubstr("malformed JSON"));

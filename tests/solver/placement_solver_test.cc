@@ -174,6 +174,36 @@ TEST(PlacementSolver, OnTopAndInsideGoNearTheMiddle) {
   EXPECT_NEAR(in.position().z(), scene.Find("024_bowl")->InnerBottom(), 1e-9);
 }
 
+// The caller (the arm) may turn poses down: the solver then offers the next-best feasible one.
+TEST(PlacementSolver, AcceptChoosesTheNextBestFeasiblePose) {
+  const scene::Scene scene = Breakfast();
+  const ConstraintSet set =
+      ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kNextTo, {"029_plate"})});
+  const PlacementResult free = PlacementSolver().Solve(scene, set);
+  ASSERT_TRUE(free.placed());
+  // Only poses on the other side of the plate from the free answer are acceptable.
+  PlacementSolver::Options options;
+  int offered = 0;
+  const bool free_left = free.pose.y > 0.0;
+  options.accept = [&](const Eigen::Vector3d& position, double) {
+    ++offered;
+    return free_left ? position.y() < -0.05 : position.y() > 0.05;
+  };
+  const PlacementResult other = PlacementSolver(options).Solve(scene, set);
+  ASSERT_TRUE(other.placed()) << other.message;
+  EXPECT_EQ(other.pose.y > 0.0, !free_left);
+  EXPECT_GE(offered, 1);
+  EXPECT_EQ(other.rejected, offered - 1);
+  ExpectValidPlacement(scene, set, other);
+  EXPECT_LE(free.verification.objective, other.verification.objective);
+
+  options.accept = [](const Eigen::Vector3d&, double) { return false; };
+  const PlacementResult none = PlacementSolver(options).Solve(scene, set);
+  EXPECT_FALSE(none.placed());
+  EXPECT_GT(none.rejected, 0);
+  EXPECT_THAT(none.message, HasSubstr("turned down"));
+}
+
 TEST(PlacementSolver, ANeighbourIsGivenRoomWhenThereIsRoom) {
   // A can just left of the plate, off its axis: the mug goes left of the plate but not wedged.
   const scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},

@@ -30,6 +30,15 @@ class Executor {
   // Puts the held object down with its origin at `position` and the given yaw.
   virtual ExecutionResult Place(scene::Scene& scene, const Eigen::Vector3d& position,
                                 double yaw) = 0;
+  // Whether Place could work there (the arm reaches it); the solver offers poses best first
+  // until one passes. The immediate executor reaches everywhere.
+  virtual bool CanPlace(const scene::Scene& scene, const Eigen::Vector3d& position,
+                        double yaw) const {
+    (void)scene;
+    (void)position;
+    (void)yaw;
+    return true;
+  }
   virtual std::string name() const = 0;
 };
 

@@ -100,22 +100,56 @@ ToolResult PickObject(World& world, std::string_view input) {
   return {"You have picked up " + id + ".", true, {}};
 }
 
+// "left of 029_plate and near 013_apple"; "anywhere free" for no constraints.
+std::string Described(const constraints::ConstraintSet& set) {
+  std::vector<std::string> parts;
+  for (const constraints::Constraint& c : set.constraints) parts.push_back(constraints::Describe(c));
+  return parts.empty() ? "anywhere free" : scene::JoinList(parts);
+}
+
 // Solves and executes a placement of the held object.
 ToolResult PlaceHeld(World& world, const constraints::ConstraintSet& set, const std::string& verb,
                      std::vector<ModelCall> calls) {
   scene::Scene& scene = world.scene();
   const std::string id = scene.held->id;
-  const solver::PlacementResult result = world.solver().Solve(scene, set);
-  if (!result.placed())
-    return {"Cannot place " + id + ": " + result.message + ".", false, std::move(calls)};
-  const ExecutionResult done = world.executor().Place(scene, result.position(), result.pose.yaw);
-  if (!done.ok()) return {"Cannot place " + id + ": " + done.reason + ".", false, std::move(calls)};
-  std::vector<std::string> holds;
-  for (const constraints::ConstraintCheck& c : result.verification.constraints)
-    holds.push_back(c.description);
-  const std::string what = holds.empty() ? "" : " " + scene::JoinList(holds);
-  return {"You have " + verb + " " + id + what + " at " + Position(result.position()) + ".", true,
-          std::move(calls)};
+  // The solver offers its poses best first to the executor (can the arm reach it?); when a
+  // motion to the chosen pose still fails, the next-best pose away from it is tried.
+  constexpr int kAttempts = 3;
+  constexpr double kApart = 0.03;  // m: a retry goes at least this far from a failed pose
+  std::vector<Eigen::Vector3d> failed;
+  solver::PlacementSolver::Options options = world.solver().options();
+  Executor& executor = world.executor();
+  options.accept = [&](const Eigen::Vector3d& position, double yaw) {
+    for (const Eigen::Vector3d& f : failed) {
+      if ((f - position).head<2>().norm() < kApart) return false;
+    }
+    return executor.CanPlace(scene, position, yaw);
+  };
+  const solver::PlacementSolver solver(options);
+  std::string reason;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    const solver::PlacementResult result = solver.Solve(scene, set);
+    if (!result.placed()) {
+      if (!reason.empty()) break;  // no other pose: report why the last one failed
+      const std::string why =
+          result.rejected > 0 ? "no place " + Described(set) + " is within the arm's reach"
+                              : result.message;
+      return {"Cannot place " + id + ": " + why + ".", false, std::move(calls)};
+    }
+    const ExecutionResult done = executor.Place(scene, result.position(), result.pose.yaw);
+    if (!done.ok()) {
+      reason = done.reason;
+      failed.push_back(result.position());
+      continue;
+    }
+    std::vector<std::string> holds;
+    for (const constraints::ConstraintCheck& c : result.verification.constraints)
+      holds.push_back(c.description);
+    const std::string what = holds.empty() ? "" : " " + scene::JoinList(holds);
+    return {"You have " + verb + " " + id + what + " at " + Position(result.position()) + ".", true,
+            std::move(calls)};
+  }
+  return {"Cannot place " + id + ": " + reason + ".", false, std::move(calls)};
 }
 
 ToolResult PlaceObject(World& world, std::string_view input) {

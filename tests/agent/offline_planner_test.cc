@@ -515,5 +515,47 @@ TEST_F(ToolsTest, PoseReportsWhereAnObjectRests) {
   EXPECT_THAT(r.observation, HasSubstr("on top of 029_plate"));
 }
 
+// An executor with limits: it reaches only the robot's right half (y < 0) and its first place
+// motion fails, like a path the planner could not find.
+class PickyExecutor : public ImmediateExecutor {
+ public:
+  bool reach_nothing = false;
+  int places = 0;
+  std::vector<Eigen::Vector3d> tried;
+  ExecutionResult Place(scene::Scene& scene, const Eigen::Vector3d& position, double yaw) override {
+    tried.push_back(position);
+    if (places++ == 0) return {ExecutionResult::Status::kFailed, "no collision-free path"};
+    return ImmediateExecutor::Place(scene, position, yaw);
+  }
+  bool CanPlace(const scene::Scene&, const Eigen::Vector3d& position, double) const override {
+    return !reach_nothing && position.y() < 0.0;
+  }
+};
+
+TEST_F(ToolsTest, AFailedMotionMakesTheSolverOfferTheNextBestReachablePose) {
+  PickyExecutor picky;
+  World world(Shipped("breakfast.json"), picky, reasoner_);
+  ASSERT_TRUE(tools_.Run(world, "pick_object", "apple").ok);
+  const ToolResult r = tools_.Run(world, "place_object", "next to the plate");
+  ASSERT_TRUE(r.ok) << r.observation;
+  ASSERT_EQ(picky.tried.size(), 2u);
+  EXPECT_LT(picky.tried[0].y(), 0.0);
+  EXPECT_LT(picky.tried[1].y(), 0.0);
+  EXPECT_GE((picky.tried[1] - picky.tried[0]).head<2>().norm(), 0.03);
+  EXPECT_TRUE(Holds(world.scene(), "013_apple", "next to 029_plate"));
+}
+
+TEST_F(ToolsTest, NothingReachableSaysSo) {
+  PickyExecutor picky;
+  picky.reach_nothing = true;
+  World world(Shipped("breakfast.json"), picky, reasoner_);
+  ASSERT_TRUE(tools_.Run(world, "pick_object", "apple").ok);
+  const ToolResult r = tools_.Run(world, "place_object", "next to the plate");
+  EXPECT_FALSE(r.ok);
+  EXPECT_THAT(r.observation, HasSubstr("within the arm's reach"));
+  EXPECT_TRUE(picky.tried.empty());
+  EXPECT_TRUE(world.scene().held);
+}
+
 }  // namespace
 }  // namespace placewise::agent

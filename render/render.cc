@@ -533,6 +533,10 @@ void RenderOptions::Validate() const {
   CheckChannel(placed_rgb, "placed_rgb");
   CheckChannel(failed_rgb, "failed_rgb");
   CheckChannel(reference_rgb, "reference_rgb");
+  CheckChannel(tool_path_rgb, "tool_path_rgb");
+  for (const Eigen::Vector2d& p : tool_path) {
+    if (!p.allFinite()) throw scene::InputError("options.tool_path", "has a point that is not a number");
+  }
 }
 
 std::array<std::uint8_t, 3> Image::At(int x, int y) const {
@@ -616,6 +620,17 @@ Image RenderScene(const scene::Scene& scene, const std::optional<Placement>& pla
     }
   }
 
+  if (options.tool_path.size() >= 2) {
+    const cv::Scalar path_color = Bgr(options.tool_path_rgb);
+    for (std::size_t i = 1; i < options.tool_path.size(); ++i) {
+      cv::line(image, mapping.Fixed(options.tool_path[i - 1]), mapping.Fixed(options.tool_path[i]),
+               path_color, 2, cv::LINE_AA, kShift);
+    }
+    cv::circle(image, mapping.Fixed(options.tool_path.front()), 5 << kShift, path_color, 2,
+               cv::LINE_AA, kShift);
+    cv::circle(image, mapping.Fixed(options.tool_path.back()), 5 << kShift, path_color,
+               cv::FILLED, cv::LINE_AA, kShift);
+  }
   if (options.labels) DrawLabels(image, labels);
   DrawSurroundings(image, mapping);
   DrawTitle(image, options.title, options.margin_px);

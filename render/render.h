@@ -27,6 +27,10 @@ struct RenderOptions {
   bool labels = true;  // object ids next to their footprints
   bool grid = true;    // 10 cm grid lines on the table, through the table centre
   std::string title;   // drawn at the top when not empty
+  // A path of the tool centre point (table frame, x y), drawn over the objects: the arm's
+  // motions seen from above. Empty: none.
+  std::vector<Eigen::Vector2d> tool_path;
+  Eigen::Vector3i tool_path_rgb{120, 40, 200};
 
   // Colours (RGB). Objects take theirs from the catalog (Catalog::ColorRgb), grey when unknown.
   Eigen::Vector3i background_rgb{255, 255, 255};

@@ -120,6 +120,21 @@ TEST(RenderScene, GridLinesCanBeTurnedOff) {
   EXPECT_EQ(PixelAt(RenderScene(scene, std::nullopt, options), scene, on_grid_line), table);
 }
 
+TEST(RenderScene, ToolPathIsDrawnInItsColour) {
+  const scene::Scene scene = scene::ParseScene(kPlateAndBanana);
+  RenderOptions options;
+  options.labels = false;
+  const Image plain = RenderScene(scene, std::nullopt, options);
+  EXPECT_EQ(CountColorEverywhere(plain, ToRgb(options.tool_path_rgb)), 0);
+  options.tool_path = {{-0.4, 0.25}, {-0.3, 0.25}, {-0.3, 0.2}};
+  const Image drawn = RenderScene(scene, std::nullopt, options);
+  EXPECT_GT(CountColorEverywhere(drawn, ToRgb(options.tool_path_rgb)), 50);
+  EXPECT_EQ(PixelAt(drawn, scene, {-0.35, 0.25}, options), ToRgb(options.tool_path_rgb));
+  options.tool_path.push_back({std::nan(""), 0.0});
+  EXPECT_THROW((void)RenderScene(scene, std::nullopt, options), scene::InputError);
+}
+
+
 TEST(PixelOf, PlusYIsImageLeftAndPlusXIsImageUp) {
   const scene::Scene scene = scene::ParseScene(kPlateAndBanana);
   const Eigen::Vector2i centre = PixelOf(scene, {0.0, 0.0});

@@ -35,6 +35,7 @@ add_subdirectory(scene)
 add_subdirectory(constraints)
 add_subdirectory(solver)
 add_subdirectory(render)
+add_subdirectory(arm)
 add_subdirectory(agent)
 add_subdirectory(cli)
 

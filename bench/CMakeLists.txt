@@ -13,3 +13,7 @@ target_link_libraries(agent_bench PRIVATE placewise::agent)
 target_compile_options(agent_bench PRIVATE ${PLACEWISE_WARNINGS})
 target_compile_definitions(agent_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>")
 add_dependencies(agent_bench placewise)
+
+add_executable(arm_bench arm_bench.cc)
+target_link_libraries(arm_bench PRIVATE placewise::arm placewise::solver placewise_testing)
+target_compile_options(arm_bench PRIVATE ${PLACEWISE_WARNINGS})

@@ -1,6 +1,7 @@
 // Planning costs, side by side in one process:
 //  1. offline "make a bowl of fruits" with five fruits, wall time end to end (scene parse, the
-//     ReAct loop, every solve) — target ≤ 0.5 s;
+//     ReAct loop, every solve) — target ≤ 0.5 s — in process and as the CLI (without the arm,
+//     and with every motion planned for the arm, for comparison);
 //  2. the same episode through the model policy with a replayed model (ModelPolicy → recorder
 //     in replay mode → parser → tools): the planner's overhead per step, i.e. everything but the
 //     time spent inside the model call — target ≤ 5 ms.
@@ -33,11 +34,11 @@ constexpr const char* kScene = R"({"version": 1, "table": {"size": [0.9, 0.6]}, 
   {"id": "024_bowl", "position": [0.1, 0.0, 0.0]},
   {"id": "011_banana", "position": [-0.25, 0.2, 0.0]},
   {"id": "013_apple", "position": [0.0, -0.2, 0.0]},
-  {"id": "017_orange", "position": [0.3, -0.2, 0.0]},
-  {"id": "014_lemon", "position": [0.32, 0.2, 0.0]},
-  {"id": "018_plum", "position": [0.3, 0.0, 0.0]},
+  {"id": "017_orange", "position": [0.22, -0.2, 0.0]},
+  {"id": "014_lemon", "position": [0.18, 0.22, 0.0]},
+  {"id": "018_plum", "position": [0.02, 0.2, 0.0]},
   {"id": "029_plate", "position": [-0.28, -0.12, 0.0]},
-  {"id": "025_mug", "position": [-0.1, 0.2, 0.0]}]})";
+  {"id": "025_mug", "position": [0.32, -0.12, 0.0]}]})";
 constexpr const char* kCommand = "make a bowl of fruits";
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
@@ -135,15 +136,20 @@ int main(int argc, char** argv) {
     std::fputs(kScene, f);
     std::fclose(f);
   }
-  const std::string cli = std::string("'") + PLACEWISE_BINARY + "' plan --scene '" + scene_path +
-                          "' '" + kCommand + "' --json >/dev/null 2>&1";
-  for (int i = 0; i < std::max(3, runs / 4); ++i) {
-    const auto start = Clock::now();
-    const int rc = std::system(cli.c_str());
-    cli_ms.push_back(Ms(Clock::now() - start));
-    if (rc != 0) {
-      std::fprintf(stderr, "agent_bench: `%s` failed (%d)\n", cli.c_str(), rc);
-      return 1;
+  // The planner on its own (--arm none), and with every motion planned for the arm.
+  std::vector<double> arm_ms;
+  for (const std::string arm : {"none", "panda"}) {
+    const std::string cli = std::string("'") + PLACEWISE_BINARY + "' plan --arm " + arm +
+                            " --scene '" + scene_path + "' '" + kCommand +
+                            "' --json >/dev/null 2>&1";
+    for (int i = 0; i < std::max(3, runs / 4); ++i) {
+      const auto start = Clock::now();
+      const int rc = std::system(cli.c_str());
+      (arm == "none" ? cli_ms : arm_ms).push_back(Ms(Clock::now() - start));
+      if (rc != 0) {
+        std::fprintf(stderr, "agent_bench: `%s` failed (%d)\n", cli.c_str(), rc);
+        return 1;
+      }
     }
   }
   std::filesystem::remove(scene_path);
@@ -192,9 +198,11 @@ int main(int argc, char** argv) {
   std::printf("%-44s %8.1f ms %7.1f ms %7s %8s\n", "offline episode, wall end to end",
               Percentile(offline_ms, 0.5), Percentile(offline_ms, 0.95), "500 ms",
               Percentile(offline_ms, 0.5) <= 500.0 ? "yes" : "NO");
-  std::printf("%-44s %8.1f ms %7.1f ms %7s %8s\n", "offline `placewise plan --json`, process wall",
+  std::printf("%-44s %8.1f ms %7.1f ms %7s %8s\n", "`placewise plan --arm none`, process wall",
               Percentile(cli_ms, 0.5), Percentile(cli_ms, 0.95), "500 ms",
               Percentile(cli_ms, 0.5) <= 500.0 ? "yes" : "NO");
+  std::printf("%-44s %8.1f ms %7.1f ms\n", "`placewise plan` with the arm, process wall",
+              Percentile(arm_ms, 0.5), Percentile(arm_ms, 0.95));
   std::printf("%-44s %8.2f ms %7.2f ms %7s %8s\n", "replayed model: planner overhead per step",
               Percentile(per_step_ms, 0.5), Percentile(per_step_ms, 0.95), "5 ms",
               Percentile(per_step_ms, 0.5) <= 5.0 ? "yes" : "NO");

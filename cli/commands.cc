@@ -1,7 +1,5 @@
 #include "cli/commands.h"
 
-#include "cli/common.h"
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +8,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "arm/trajectory_io.h"
+#include "cli/common.h"
 #include "constraints/constraint.h"
 #include "constraints/phrase.h"
 #include "constraints/placement_problem.h"
@@ -233,6 +233,14 @@ int RunRender(const RenderArgs& args) {
     }
     render::RenderOptions options;
     options.title = args.title;
+    if (!args.trajectory.empty()) {
+      const arm::RobotModel robot = LoadRobot(args.robot, scene);
+      const std::vector<arm::Motion> motions = arm::ParseTrajectoryJson(
+          scene::ReadTextFile(args.trajectory, "trajectory"), robot, args.trajectory);
+      for (const Eigen::Vector3d& p : arm::ToolPath(robot, motions)) {
+        options.tool_path.push_back(p.head<2>());
+      }
+    }
     render::WritePng(render::RenderScene(scene, placement, options), args.output);
     std::cout << "wrote " << args.output << "\n";
     return kDone;

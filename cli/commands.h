@@ -34,6 +34,8 @@ struct RenderArgs {
   std::string result;
   std::string output;
   std::string title;
+  std::string trajectory;  // draw the tool-centre path of a `plan --trajectory` file
+  std::string robot;       // URDF the trajectory is for (default: the built-in Panda)
 };
 
 struct SceneCheckArgs {
@@ -48,7 +50,7 @@ struct CatalogArgs {
 
 // Which models plan and place, and how to reach them.
 struct ModelChoice {
-  std::string llm;         // offline | openai:MODEL | ollama:MODEL; empty: $PLACEWISE_LLM or offline
+  std::string llm;  // offline | openai:MODEL | ollama:MODEL; empty: $PLACEWISE_LLM or offline
   std::string placer_llm;  // for the placing reasoner; empty: the same as llm
   std::string llm_url;
   double timeout_s = 120.0;
@@ -58,11 +60,23 @@ struct ModelChoice {
   std::string prompt_dir;
 };
 
+// What carries out picks and places.
+struct ArmChoice {
+  std::string arm = "panda";  // panda: the built-in arm (or --robot); none: immediate moves
+  std::string robot;          // a URDF file instead of the built-in Panda
+  std::string planner = "rrtconnect";
+  double planning_time_s = 1.0;  // per motion
+  double grasp_slip = 0.0;       // fault injection: chance a lifted object slips out
+  unsigned seed = 1;             // of the motion planner and the fault injection
+  std::string trajectory;        // write every motion (joint names, times, positions)
+};
+
 struct PlanArgs {
   std::string scene;
   ModelArgs models;
   std::string command;
   ModelChoice choice;
+  ArmChoice arm;
   std::string out_scene;
   std::string transcript;
   std::string render;  // PREFIX: PREFIX_before.png and PREFIX_after.png
@@ -74,6 +88,7 @@ struct SessionArgs {
   std::string scene;
   ModelArgs models;
   ModelChoice choice;
+  ArmChoice arm;
   std::string transcript;
   int max_steps = 15;
 };

@@ -83,4 +83,11 @@ scene::Scene ReadScene(const std::string& path, const ModelArgs& models) {
   return scene::ReadSceneFile(path, options);
 }
 
+arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene) {
+  arm::RobotModel robot =
+      urdf.empty() ? arm::RobotModel::Panda() : arm::RobotModel::FromUrdfFile(urdf);
+  robot.set_base_pose(arm::RobotModel::DefaultBasePose(scene.table.size.x()));
+  return robot;
+}
+
 }  // namespace placewise::cli

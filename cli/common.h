@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "arm/robot_model.h"
 #include "cli/commands.h"
 #include "scene/scene.h"
 
@@ -24,5 +25,8 @@ int Guard(bool json, const std::function<int()>& command);
 
 // Reads a scene file, with real model meshes when asked (--models or $PLACEWISE_MODELS).
 scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
+
+// The built-in Panda, or the URDF at `urdf`, mounted on the robot's side of the scene's table.
+arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene);
 
 }  // namespace placewise::cli

@@ -74,6 +74,27 @@ int main(int argc, char** argv) {
                         "instead of the built-in prompts");
   };
 
+  // What carries out picks and places; shared by plan and session.
+  auto add_arm = [](CLI::App* command, ArmChoice* arm) {
+    command
+        ->add_option("--arm", arm->arm,
+                     "panda (default): plan every motion with OMPL and FCL; none: move "
+                     "objects without a robot")
+        ->check(CLI::IsMember({"panda", "none"}));
+    command->add_option("--robot", arm->robot, "URDF of another arm (with --arm panda)");
+    command->add_option("--planner", arm->planner, "rrtconnect (default), prmstar or bitstar")
+        ->check(CLI::IsMember({"rrtconnect", "prmstar", "bitstar"}));
+    command->add_option("--planning-time", arm->planning_time_s,
+                        "Seconds the motion planner may take per motion (default 1)");
+    command
+        ->add_option("--grasp-slip", arm->grasp_slip,
+                     "Fault injection: the chance that a lifted object slips out (0-1)")
+        ->check(CLI::Range(0.0, 1.0));
+    command->add_option("--seed", arm->seed, "Seed of the motion planner and the faults");
+    command->add_option("--trajectory", arm->trajectory,
+                        "Write every motion as JSON (joint names, times, positions)");
+  };
+
   PlanArgs plan;
   CLI::App* plan_cmd = app.add_subcommand(
       "plan", "Carry out a command with the ReAct agent: \"make a bowl of fruits\"");
@@ -86,6 +107,7 @@ int main(int argc, char** argv) {
                        "Write PREFIX_before.png and PREFIX_after.png (top-down)");
   plan_cmd->add_option("--max-steps", plan.max_steps, "Step budget (default 15)");
   add_choice(plan_cmd, &plan.choice);
+  add_arm(plan_cmd, &plan.arm);
   add_models(plan_cmd, &plan.models);
 
   SessionArgs session;
@@ -95,6 +117,7 @@ int main(int argc, char** argv) {
   session_cmd->add_option("--transcript", session.transcript, "Append every step as JSON lines");
   session_cmd->add_option("--max-steps", session.max_steps, "Step budget per command (default 15)");
   add_choice(session_cmd, &session.choice);
+  add_arm(session_cmd, &session.arm);
   add_models(session_cmd, &session.models);
 
   RenderArgs render;
@@ -105,6 +128,9 @@ int main(int argc, char** argv) {
                          "Output of `placewise place --json` to highlight");
   render_cmd->add_option("-o,--output", render.output, "PNG to write")->required();
   render_cmd->add_option("--title", render.title, "Title drawn at the top");
+  render_cmd->add_option("--trajectory", render.trajectory,
+                         "Draw the tool-centre path of a `plan --trajectory` file");
+  render_cmd->add_option("--robot", render.robot, "URDF the trajectory is for (default: Panda)");
   add_models(render_cmd, &render.models);
 
   CLI::App* scene_cmd = app.add_subcommand("scene", "Scene files");

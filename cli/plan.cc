@@ -16,11 +16,13 @@
 #include <vector>
 
 #include "agent/agent.h"
+#include "agent/arm_executor.h"
 #include "agent/executor.h"
 #include "agent/language_model.h"
 #include "agent/offline_planner.h"
 #include "agent/placing_reasoner.h"
 #include "agent/prompts.h"
+#include "arm/trajectory_io.h"
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "render/render.h"
@@ -39,7 +41,9 @@ struct Planner {
   std::unique_ptr<agent::LanguageModel> placer_model;  // null when the planner's is shared
   std::unique_ptr<agent::ReActPolicy> policy;
   std::unique_ptr<agent::PlacementReasoner> reasoner;
-  agent::ImmediateExecutor executor;
+  // The arm (default) or immediate moves; `executor` is the one in use.
+  std::unique_ptr<arm::MotionExecutor> motion;
+  std::unique_ptr<agent::Executor> executor;
   std::string planner_name;
   std::string placer_name;
 
@@ -95,8 +99,28 @@ std::unique_ptr<agent::LanguageModel> MakeModel(const std::string& spec,
   }
 }
 
-std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const agent::Prompts& prompts) {
+std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const ArmChoice& arm_choice,
+                                     const scene::Scene& scene, const agent::Prompts& prompts) {
   auto planner = std::make_unique<Planner>();
+  if (arm_choice.arm == "none") {
+    if (!arm_choice.robot.empty()) {
+      throw scene::InputError("robot", "--robot needs --arm panda (a robot to plan for)");
+    }
+    planner->executor = std::make_unique<agent::ImmediateExecutor>();
+  } else {
+    if (!(arm_choice.planning_time_s > 0.0)) {
+      throw scene::InputError("planning-time", "must be a positive number of seconds");
+    }
+    arm::ExecutorOptions options;
+    options.planner.planner = arm_choice.planner;
+    options.planner.time_limit_s = arm_choice.planning_time_s;
+    options.planner.seed = arm_choice.seed;
+    options.fault_seed = arm_choice.seed;
+    options.grasp_slip_probability = arm_choice.grasp_slip;
+    planner->motion =
+        std::make_unique<arm::MotionExecutor>(LoadRobot(arm_choice.robot, scene), options);
+    planner->executor = std::make_unique<agent::ArmExecutor>(*planner->motion);
+  }
   const std::string spec = SpecOrDefault(choice.llm);
   const std::string placer_spec = choice.placer_llm.empty() ? spec : choice.placer_llm;
   agent::ModelOptions options = OptionsOf(choice);
@@ -228,10 +252,28 @@ int ExitCodeOf(const agent::PlanOutcome& outcome) {
   }
 }
 
-void Render(const scene::Scene& scene, const std::string& title, const std::string& path) {
+void Render(const scene::Scene& scene, const std::string& title, const std::string& path,
+            std::vector<Eigen::Vector2d> tool_path = {}) {
   render::RenderOptions options;
   options.title = title;
+  options.tool_path = std::move(tool_path);
   render::WritePng(render::RenderScene(scene, std::nullopt, options), path);
+}
+
+std::vector<Eigen::Vector2d> ToolPath2(const arm::MotionExecutor& motion) {
+  std::vector<Eigen::Vector2d> out;
+  for (const Eigen::Vector3d& p : arm::ToolPath(motion.robot(), motion.trajectory())) {
+    out.push_back(p.head<2>());
+  }
+  return out;
+}
+
+void WriteTrajectory(const ArmChoice& choice, const arm::MotionExecutor* motion) {
+  if (choice.trajectory.empty()) return;
+  if (!motion) throw scene::InputError("trajectory", "--trajectory needs --arm panda");
+  std::ofstream out(choice.trajectory);
+  if (!out) throw scene::InputError("trajectory", "cannot write '" + choice.trajectory + "'");
+  out << arm::TrajectoryJson(motion->robot(), motion->trajectory()) << "\n";
 }
 
 // Runs one command on `scene` (which becomes the final scene), printing steps live.
@@ -239,7 +281,7 @@ agent::PlanOutcome RunCommand(const std::string& command, scene::Scene& scene, P
                               const agent::Prompts& prompts, Transcript& transcript, int max_steps,
                               std::ostream* live) {
   planner.Reset(prompts);
-  agent::World world(scene, planner.executor, *planner.reasoner);
+  agent::World world(scene, *planner.executor, *planner.reasoner);
   agent::AgentOptions options;
   options.max_steps = max_steps;
   options.on_step = [&](const agent::Step& step) {
@@ -272,7 +314,7 @@ int RunPlan(const PlanArgs& args) {
     if (args.max_steps < 1) throw scene::InputError("max-steps", "must be at least 1");
     scene::Scene scene = ReadScene(args.scene, args.models);
     const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
-    std::unique_ptr<Planner> planner = MakePlanner(args.choice, prompts);
+    std::unique_ptr<Planner> planner = MakePlanner(args.choice, args.arm, scene, prompts);
     Transcript transcript(args.transcript);
     if (!args.render.empty()) Render(scene, "before: " + args.command, args.render + "_before.png");
 
@@ -281,8 +323,11 @@ int RunPlan(const PlanArgs& args) {
         RunCommand(args.command, scene, *planner, prompts, transcript, args.max_steps,
                    args.json ? nullptr : &std::cout);
     if (!args.out_scene.empty()) scene::WriteSceneFile(outcome.scene, args.out_scene);
-    if (!args.render.empty())
-      Render(outcome.scene, "after: " + args.command, args.render + "_after.png");
+    if (!args.render.empty()) {
+      Render(outcome.scene, "after: " + args.command, args.render + "_after.png",
+             planner->motion ? ToolPath2(*planner->motion) : std::vector<Eigen::Vector2d>{});
+    }
+    WriteTrajectory(args.arm, planner->motion.get());
 
     if (args.json) {
       ordered_json out;
@@ -350,7 +395,7 @@ int RunSession(const SessionArgs& args) {
   return Guard(false, [&]() -> int {
     scene::Scene scene = ReadScene(args.scene, args.models);
     const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
-    std::unique_ptr<Planner> planner = MakePlanner(args.choice, prompts);
+    std::unique_ptr<Planner> planner = MakePlanner(args.choice, args.arm, scene, prompts);
     Transcript transcript(args.transcript);
     std::vector<scene::Scene> history;  // scenes before each command, for :undo
     const bool interactive = isatty(STDIN_FILENO) != 0;
@@ -407,6 +452,7 @@ int RunSession(const SessionArgs& args) {
         std::cout << "error: " << e.what() << "\n";
       }
     }
+    WriteTrajectory(args.arm, planner->motion.get());
     return kDone;
   });
 }

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libcgal-dev libpcl-dev libopencv-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcurl4-openssl-dev libcpp-httplib-dev libreadline-dev
+  liburdfdom-dev liborocos-kdl-dev libfcl-dev libompl-dev
 )
 
 missing=()

@@ -1,0 +1,538 @@
+#include "arm/executor.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+
+#include "arm/collision.h"
+#include "scene/polygon.h"
+
+namespace placewise::arm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kPi = 3.14159265358979323846;
+constexpr const char* kTable = "table";
+constexpr const char* kHeld = "held object";
+
+double Ms(Clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+Eigen::Isometry3d Translation(const Eigen::Vector3d& t) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = t;
+  return pose;
+}
+
+// The object's collision primitives in its frame (bottom centre, z up). Containers are hollow —
+// a floor and a ring of wall segments — so that what goes inside and the fingers that put it
+// there fit; everything else is its box, its cylinder, or its footprint extruded.
+std::vector<Primitive> ObjectShapes(const scene::Object& object) {
+  const double height = object.height();
+  const Eigen::Vector3d size = object.shape.size;
+  if (object.is_container()) {
+    const scene::ContainerSpec& c = *object.container;
+    const double floor = std::max(0.003, height - c.depth);
+    const double opening = std::min(c.opening.x(), c.opening.y());
+    const double outer = std::min(size.x(), size.y());
+    const double wall = std::max(0.004, 0.5 * (outer - opening));
+    const double ring = 0.5 * opening + 0.5 * wall;
+    const Eigen::Vector3d center(c.center.x(), c.center.y(), 0.0);
+    std::vector<Primitive> out;
+    out.push_back(Primitive::Cylinder(0.5 * outer, floor,
+                                      Translation(center + Eigen::Vector3d(0, 0, 0.5 * floor))));
+    constexpr int kSegments = 12;
+    const double length = 2.0 * kPi * ring / kSegments * 1.05;
+    for (int k = 0; k < kSegments; ++k) {
+      const double angle = 2.0 * kPi * k / kSegments;
+      Eigen::Isometry3d at =
+          Translation(center + Eigen::Vector3d(ring * std::cos(angle), ring * std::sin(angle),
+                                               floor + 0.5 * (height - floor)));
+      at.linear() = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      out.push_back(Primitive::Box({wall, length, height - floor}, at));
+    }
+    return out;
+  }
+  const Eigen::Isometry3d middle = Translation({0.0, 0.0, 0.5 * height});
+  switch (object.shape.kind) {
+    case scene::ShapeKind::kBox:
+      return {Primitive::Box({size.x(), size.y(), height}, middle)};
+    case scene::ShapeKind::kCylinder:
+      return {Primitive::Cylinder(0.5 * std::max(size.x(), size.y()), height, middle)};
+    default: {
+      std::vector<Eigen::Vector3d> points;
+      for (const scene::Point2& p : object.model->footprint) {
+        points.emplace_back(p.x(), p.y(), 0.0);
+        points.emplace_back(p.x(), p.y(), height);
+      }
+      return {Primitive::Convex(std::move(points))};
+    }
+  }
+}
+
+bool IsFinger(const LinkInfo& link) { return link.finger; }
+
+// How wide the fingers open around an object to grasp or release it: 5 mm more than it on each
+// side, within what the gripper can do.
+double ApproachOpening(const Grasp& grasp, double max_opening) {
+  return std::min(max_opening, grasp.width + 0.01);
+}
+
+}  // namespace
+
+// The collision world of one pick or place: the table and the scene's objects as static bodies,
+// the robot's links and the held object as moving ones.
+struct MotionExecutor::Plan {
+  const RobotModel& robot;
+  CollisionWorld world;
+  std::vector<std::string> link_names;
+  int held_index = -1;
+  std::optional<Grasp> grasp;  // of the held object, when one is attached
+  double opening = 0.0;
+
+  Plan(const RobotModel& r, const scene::Scene& scene, double table_thickness) : robot(r) {
+    world.AddStatic(kTable,
+                    {Primitive::Box({scene.table.size.x(), scene.table.size.y(), table_thickness},
+                                    Translation({0.0, 0.0, -0.5 * table_thickness}))},
+                    Eigen::Isometry3d::Identity());
+    for (const scene::Object& o : scene.objects)
+      world.AddStatic(o.id, ObjectShapes(o), ObjectPose(o));
+    for (const LinkInfo& link : robot.links()) {
+      world.AddMoving(link.name, link.collisions);
+      link_names.push_back(link.name);
+    }
+    held_index = world.AddMoving(kHeld, {});
+    for (const auto& [a, b] : robot.allowed_self_contacts())
+      world.Allow(link_names[a], link_names[b]);
+    // The base stands on the table (or at its edge).
+    for (const LinkInfo& link : robot.links()) {
+      if (link.parent_joint < 0) world.Allow(link.name, kTable);
+    }
+  }
+
+  void Attach(const scene::Object& object, const Grasp& g) {
+    world.SetMovingShapes(held_index, ObjectShapes(object));
+    grasp = g;
+    for (const LinkInfo& link : robot.links()) {
+      if (IsFinger(link) || link.name.find("hand") != std::string::npos)
+        world.Allow(link.name, kHeld);
+    }
+  }
+  void Detach() {
+    world.SetMovingShapes(held_index, {});
+    grasp.reset();
+  }
+  // Fingers may touch `id` (at a grasp or a release) until Forbid.
+  void AllowFingers(const std::string& id) {
+    for (const LinkInfo& link : robot.links()) {
+      if (IsFinger(link)) world.Allow(link.name, id);
+    }
+  }
+  void ForbidFingers(const std::string& id) {
+    for (const LinkInfo& link : robot.links()) {
+      if (IsFinger(link)) world.Disallow(link.name, id);
+    }
+  }
+
+  std::vector<Eigen::Isometry3d> Poses(const Eigen::VectorXd& q) const {
+    std::vector<Eigen::Isometry3d> poses = robot.LinkPoses(q, opening);
+    if (grasp) {
+      poses.push_back(robot.ToolPose(q) * grasp->tcp_in_object.inverse());
+    } else {
+      poses.push_back(Eigen::Isometry3d::Identity());
+    }
+    return poses;
+  }
+  bool Valid(const Eigen::VectorXd& q) const {
+    return robot.WithinLimits(q) && !world.InCollision(Poses(q));
+  }
+  std::string Blocker(const Eigen::VectorXd& q) const {
+    Contact c;
+    if (!world.InCollision(Poses(q), &c)) return "";
+    return c.a + " would touch " + c.b;
+  }
+  std::function<bool(const Eigen::VectorXd&)> Validity() const {
+    return [this](const Eigen::VectorXd& q) { return Valid(q); };
+  }
+};
+
+// Where the arm's reach is measured from: the second joint's axis, above the base (the Panda's
+// shoulder is 0.333 m up).
+Eigen::Vector3d MotionExecutor::Shoulder() const {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(robot_.dof());
+  const std::vector<Eigen::Isometry3d> links = robot_.LinkPoses(zero, 0.0);
+  return links.size() > 2 ? links[2].translation() : robot_.base_pose().translation();
+}
+
+// A joint-space move with OMPL against padded shapes; when the start or the goal itself lies
+// within the padding of something (a grasp close to a neighbour), against the exact shapes.
+JointPath MotionExecutor::Transit(Plan& plan, const Eigen::VectorXd& from,
+                                  const Eigen::VectorXd& to) const {
+  plan.world.set_padding(options_.transit_padding);
+  const bool padded_ends = plan.Valid(from) && plan.Valid(to);
+  JointPath path;
+  if (padded_ends) {
+    path =
+        PlanJointPath(from, to, robot_.lower(), robot_.upper(), plan.Validity(), options_.planner);
+  }
+  plan.world.set_padding(0.0);
+  if (!padded_ends) {
+    path =
+        PlanJointPath(from, to, robot_.lower(), robot_.upper(), plan.Validity(), options_.planner);
+  }
+  return path;
+}
+
+MotionExecutor::MotionExecutor(RobotModel robot, ExecutorOptions options)
+    : robot_(std::move(robot)),
+      options_(std::move(options)),
+      ik_(robot_, options_.ik),
+      q_(robot_.home()),
+      opening_(robot_.max_opening()),
+      faults_(options_.fault_seed) {}
+
+MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
+  const auto start = Clock::now();
+  MotionOutcome out;
+  const auto it = std::find_if(scene.objects.begin(), scene.objects.end(),
+                               [&](const scene::Object& o) { return o.id == id; });
+  if (it == scene.objects.end())
+    return {MotionOutcome::Status::kFailed, id + " is not on the table", 0.0};
+  if (scene.held)
+    return {MotionOutcome::Status::kFailed, "the hand already holds " + scene.held->id, 0.0};
+  const scene::Object object = *it;
+  std::vector<Grasp> grasps = GraspsFor(object, robot_.max_opening(), options_.grasps);
+  if (grasps.empty()) {
+    return {MotionOutcome::Status::kFailed,
+            object.graspable
+                ? id + " is too large for the gripper (it opens " +
+                      std::to_string(static_cast<int>(std::lround(robot_.max_opening() * 1000))) +
+                      " mm)"
+                : id + " cannot be grasped",
+            0.0};
+  }
+  OrderForReach(grasps, ObjectPose(object), Shoulder());
+  if (static_cast<int>(grasps.size()) > options_.max_grasps) grasps.resize(options_.max_grasps);
+  const std::string support = scene.RestingOn(object).kind == scene::Resting::Kind::kTable
+                                  ? std::string(kTable)
+                                  : scene.RestingOn(object).id;
+
+  Plan plan(robot_, scene, options_.table_thickness);
+  plan.opening = robot_.max_opening();
+  if (!plan.Valid(q_)) {
+    return {MotionOutcome::Status::kFailed,
+            "the arm's start configuration is in collision (" + plan.Blocker(q_) + ")", Ms(start)};
+  }
+  const Eigen::Isometry3d object_pose = ObjectPose(object);
+  bool reachable = false;
+  // How far the best attempt got, for the reason: 0 the grasp collides, 1 the approach or the
+  // lift does, 2 no path to the pre-grasp.
+  int depth = -1;
+  std::string reason;
+  auto failed = [&](int level, std::string why) {
+    if (level > depth) {
+      depth = level;
+      reason = std::move(why);
+    }
+  };
+  constexpr int kSolutionsPerGrasp = 2;
+  for (const Grasp& grasp : grasps) {
+    const Eigen::Isometry3d at = object_pose * grasp.tcp_in_object;
+    const Eigen::Isometry3d before = at * Translation({0.0, 0.0, -options_.approach_distance});
+    // Open just wider than the object: neighbours may stand a centimetre away.
+    plan.opening = ApproachOpening(grasp, robot_.max_opening());
+    const std::vector<Eigen::VectorXd> grips = ik_.Solve(at, q_);
+    if (!grips.empty()) reachable = true;
+    int tried = 0;
+    for (const Eigen::VectorXd& grip : grips) {
+      if (tried == kSolutionsPerGrasp) break;
+      plan.AllowFingers(id);
+      const bool free = plan.Valid(grip);
+      if (!free) failed(0, plan.Blocker(grip));
+      // The approach, found backwards from the grasp (so it ends exactly in the grasp
+      // configuration): straight out along the approach direction to the pre-grasp.
+      const auto out_line =
+          free ? CartesianLine(robot_, ik_, grip, before, plan.Validity()) : std::nullopt;
+      plan.ForbidFingers(id);
+      if (!free) continue;
+      ++tried;
+      if (!out_line) {
+        failed(1, "the straight approach to the grasp collides or leaves the arm's reach");
+        continue;
+      }
+      if (!plan.Valid(out_line->back())) {
+        failed(1, "at the pre-grasp " + plan.Blocker(out_line->back()));
+        continue;
+      }
+      const std::vector<Eigen::VectorXd> approach(out_line->rbegin(), out_line->rend());
+      // Lift with the object in the hand; it may brush its support as it leaves it.
+      Plan lifted(robot_, scene, options_.table_thickness);
+      lifted.world.RemoveStatic(id);
+      lifted.opening = grasp.width;
+      lifted.Attach(object, grasp);
+      lifted.world.Allow(kHeld, support);
+      const Eigen::Isometry3d above = Translation({0.0, 0.0, options_.lift_height}) * at;
+      const auto lift = CartesianLine(robot_, ik_, grip, above, lifted.Validity());
+      if (!lift) {
+        failed(1, "lifting " + id + " straight up collides or leaves the arm's reach");
+        continue;
+      }
+      const JointPath transit = Transit(plan, q_, approach.front());
+      if (!transit.solved) {
+        failed(2, transit.message);
+        continue;
+      }
+      // Done: record the motions and update the world.
+      const Eigen::VectorXd vmax = robot_.max_velocity();
+      const Eigen::VectorXd amax = robot_.max_acceleration();
+      motions_.push_back({"pick " + id + ": move to the pre-grasp",
+                          TimeParameterize(transit.waypoints, vmax, amax)});
+      motions_.push_back({"pick " + id + ": approach", TimeParameterize(approach, vmax, amax)});
+      motions_.push_back({"pick " + id + ": lift", TimeParameterize(*lift, vmax, amax)});
+      q_ = lift->back();
+      opening_ = grasp.width;
+      out.planning_ms = Ms(start);
+      if (options_.grasp_slip_probability > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(
+                                                       faults_) < options_.grasp_slip_probability) {
+        // The object slipped out while lifting: it falls back where it stood; the hand is empty.
+        opening_ = robot_.max_opening();
+        return {MotionOutcome::Status::kFailed,
+                "grasp of " + id + " failed: it slipped out of the gripper", out.planning_ms};
+      }
+      grasp_ = grasp;
+      scene.held = object;
+      scene.objects.erase(std::find_if(scene.objects.begin(), scene.objects.end(),
+                                       [&](const scene::Object& o) { return o.id == id; }));
+      return out;
+    }
+  }
+  out.planning_ms = Ms(start);
+  if (!reachable) {
+    out.status = MotionOutcome::Status::kUnreachable;
+    out.reason = id + " is out of reach";
+  } else if (depth == 2) {
+    out.status = MotionOutcome::Status::kNoPath;
+    out.reason = "no collision-free path to pick " + id + " (" + reason + ")";
+  } else if (depth == 1) {
+    out.status = MotionOutcome::Status::kNoPath;
+    out.reason = "no collision-free way to grasp " + id + " (" + reason + ")";
+  } else {
+    out.status = MotionOutcome::Status::kNoPath;
+    out.reason = "every grasp of " + id + " collides" + (reason.empty() ? "" : " (" + reason + ")");
+  }
+  return out;
+}
+
+namespace {
+
+// Yaws that give the same footprint as `yaw`: any turn for a disc, a half turn for a box.
+std::vector<double> EquivalentYaws(const scene::Object& object, double yaw) {
+  std::vector<double> out = {yaw};
+  if (object.model->rotation_invariant) {
+    for (int k = 1; k < 8; ++k) out.push_back(yaw + k * kPi / 4.0);
+  } else if (object.model->half_turn_symmetric) {
+    out.push_back(yaw + kPi);
+  }
+  return out;
+}
+
+// What the object will rest on at `position`: the table, a support or a container, and in a
+// container what is already inside (contents may touch).
+std::vector<std::string> RestingContacts(const scene::Scene& scene, const scene::Object& held,
+                                         const Eigen::Vector3d& position, double yaw) {
+  scene::Scene after = scene;
+  scene::Object placed = held;
+  placed.position = position;
+  placed.yaw = yaw;
+  after.objects.push_back(placed);
+  const scene::Resting r = after.RestingOn(after.objects.back());
+  std::vector<std::string> out;
+  if (r.kind == scene::Resting::Kind::kTable || r.kind == scene::Resting::Kind::kNothing) {
+    out.push_back(kTable);
+    return out;
+  }
+  out.push_back(r.id);
+  for (const scene::Object& o : scene.objects) {
+    if (o.id == r.id) continue;
+    const scene::Resting inner = scene.RestingOn(o);
+    if (inner.kind == scene::Resting::Kind::kInside && inner.id == r.id) out.push_back(o.id);
+    // A layer below: the object may rest on its top.
+    if (std::abs(o.top() - position.z()) <= scene::kHeightTolerance) out.push_back(o.id);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string MotionExecutor::Collision(const scene::Scene& scene, const Eigen::VectorXd& q) const {
+  Plan plan(robot_, scene, options_.table_thickness);
+  plan.opening = opening_;
+  if (scene.held && grasp_) plan.Attach(*scene.held, *grasp_);
+  if (!robot_.WithinLimits(q)) return "the configuration is outside the joint limits";
+  return plan.Blocker(q);
+}
+
+bool MotionExecutor::CanPick(const scene::Scene& scene, const std::string& id) const {
+  const scene::Object* object = scene.Find(id);
+  if (!object || scene.held) return false;
+  Plan plan(robot_, scene, options_.table_thickness);
+  const Eigen::Isometry3d object_pose = ObjectPose(*object);
+  const std::string support = scene.RestingOn(*object).kind == scene::Resting::Kind::kTable
+                                  ? std::string(kTable)
+                                  : scene.RestingOn(*object).id;
+  std::vector<Grasp> grasps = GraspsFor(*object, robot_.max_opening(), options_.grasps);
+  OrderForReach(grasps, object_pose, Shoulder());
+  if (static_cast<int>(grasps.size()) > options_.max_grasps) grasps.resize(options_.max_grasps);
+  for (const Grasp& grasp : grasps) {
+    const Eigen::Isometry3d at = object_pose * grasp.tcp_in_object;
+    const Eigen::Isometry3d before = at * Translation({0.0, 0.0, -options_.approach_distance});
+    const Eigen::Isometry3d above = Translation({0.0, 0.0, options_.lift_height}) * at;
+    plan.opening = ApproachOpening(grasp, robot_.max_opening());
+    for (const Eigen::VectorXd& q : ik_.Solve(at, q_)) {
+      plan.AllowFingers(id);
+      const bool free = plan.Valid(q);
+      const auto out_line =
+          free ? CartesianLine(robot_, ik_, q, before, plan.Validity()) : std::nullopt;
+      plan.ForbidFingers(id);
+      if (!out_line || !plan.Valid(out_line->back())) continue;
+      Plan lifted(robot_, scene, options_.table_thickness);
+      lifted.world.RemoveStatic(id);
+      lifted.opening = grasp.width;
+      lifted.Attach(*object, grasp);
+      lifted.world.Allow(kHeld, support);
+      if (CartesianLine(robot_, ik_, q, above, lifted.Validity())) return true;
+    }
+  }
+  return false;
+}
+
+// The motions that put the held object down at `position` turned by `turn`: straight down to
+// the release, the gripper opening, straight back along the approach. Found backwards from the
+// release configuration so each line ends exactly where the next begins. `failed` hears why an
+// attempt stopped (with how far it got).
+std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
+    const scene::Scene& scene, const Eigen::Vector3d& position, double turn,
+    const std::function<void(int, const std::string&)>& failed) const {
+  const scene::Object& held = *scene.held;
+  const std::string& id = held.id;
+  Plan plan(robot_, scene, options_.table_thickness);
+  plan.opening = opening_;
+  plan.Attach(held, *grasp_);
+  const std::vector<std::string> contacts = RestingContacts(scene, held, position, turn);
+  const Eigen::Isometry3d at = ObjectPose(position, turn) * grasp_->tcp_in_object;
+  const Eigen::Isometry3d above = Translation({0.0, 0.0, options_.lift_height}) * at;
+  const Eigen::Isometry3d back = at * Translation({0.0, 0.0, -options_.approach_distance});
+  // After the release: the object stands there, the fingers open around it.
+  Release out;
+  out.after = scene;
+  scene::Object placed = held;
+  placed.position = position;
+  placed.yaw = turn;
+  out.after.objects.push_back(placed);
+  out.after.held.reset();
+  Plan released(robot_, out.after, options_.table_thickness);
+  released.opening = ApproachOpening(*grasp_, robot_.max_opening());
+  released.AllowFingers(id);
+
+  const std::vector<Eigen::VectorXd> solutions = ik_.Solve(at, q_);
+  if (!solutions.empty()) out.reachable = true;
+  int tried = 0;
+  for (const Eigen::VectorXd& q : solutions) {
+    if (tried == 2) break;
+    for (const std::string& c : contacts) plan.world.Allow(kHeld, c);
+    const bool free = plan.Valid(q);
+    if (!free) failed(0, "at the release " + plan.Blocker(q));
+    const auto up = free ? CartesianLine(robot_, ik_, q, above, plan.Validity()) : std::nullopt;
+    for (const std::string& c : contacts) plan.world.Disallow(kHeld, c);
+    if (!free) continue;
+    ++tried;
+    if (!up) {
+      failed(1, "lowering " + id + " straight down collides or leaves the arm's reach");
+      continue;
+    }
+    if (!plan.Valid(up->back())) {
+      failed(1, "above the release " + plan.Blocker(up->back()));
+      continue;
+    }
+    if (!released.Valid(q)) {
+      failed(2, "opening the gripper there: " + released.Blocker(q));
+      continue;
+    }
+    const auto retreat = CartesianLine(robot_, ik_, q, back, released.Validity());
+    if (!retreat) {
+      failed(2, "the open gripper cannot back away from " + id);
+      continue;
+    }
+    out.lower.assign(up->rbegin(), up->rend());
+    out.retreat = *retreat;
+    return out;
+  }
+  return std::nullopt;
+}
+
+bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& position,
+                              double yaw) const {
+  if (!scene.held || !grasp_) return false;
+  const auto ignore = [](int, const std::string&) {};
+  for (double turn : EquivalentYaws(*scene.held, yaw)) {
+    if (PlanRelease(scene, position, turn, ignore)) return true;
+  }
+  return false;
+}
+
+MotionOutcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& position,
+                                    double yaw) {
+  const auto start = Clock::now();
+  if (!scene.held || !grasp_) return {MotionOutcome::Status::kFailed, "the hand is empty", 0.0};
+  const std::string id = scene.held->id;
+  Plan plan(robot_, scene, options_.table_thickness);
+  plan.opening = opening_;
+  plan.Attach(*scene.held, *grasp_);
+  // How far an attempt got: the deepest stage that failed, for the reason.
+  std::string reason;
+  int depth = -1;
+  const auto failed = [&](int level, const std::string& why) {
+    if (level > depth) {
+      depth = level;
+      reason = why;
+    }
+  };
+  bool reachable = false;
+  for (double turn : EquivalentYaws(*scene.held, yaw)) {
+    std::optional<Release> release = PlanRelease(scene, position, turn, failed);
+    if (!release) continue;
+    reachable = true;
+    const JointPath transit = Transit(plan, q_, release->lower.front());
+    if (!transit.solved) {
+      failed(3, transit.message);
+      continue;
+    }
+    const Eigen::VectorXd vmax = robot_.max_velocity();
+    const Eigen::VectorXd amax = robot_.max_acceleration();
+    motions_.push_back(
+        {"place " + id + ": transport", TimeParameterize(transit.waypoints, vmax, amax)});
+    motions_.push_back({"place " + id + ": lower", TimeParameterize(release->lower, vmax, amax)});
+    motions_.push_back(
+        {"place " + id + ": retreat", TimeParameterize(release->retreat, vmax, amax)});
+    q_ = release->retreat.back();
+    opening_ = ApproachOpening(*grasp_, robot_.max_opening());
+    grasp_.reset();
+    scene = std::move(release->after);
+    return {MotionOutcome::Status::kDone, "", Ms(start)};
+  }
+  MotionOutcome out;
+  out.planning_ms = Ms(start);
+  if (!reachable && depth < 0) {
+    out.status = MotionOutcome::Status::kUnreachable;
+    out.reason = "the place for " + id + " is out of reach";
+  } else {
+    out.status = MotionOutcome::Status::kNoPath;
+    out.reason =
+        "no collision-free path to place " + id + (reason.empty() ? "" : " (" + reason + ")");
+  }
+  return out;
+}
+
+}  // namespace placewise::arm

@@ -1,0 +1,252 @@
+// Grasps and the arm executor: picks and places planned with OMPL against the scene (FCL),
+// checked here with the executor's own collision query on every sample of every motion, and
+// through the agent's tools as Observations.
+#include "arm/executor.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "agent/arm_executor.h"
+#include "agent/placing_reasoner.h"
+#include "agent/tools.h"
+#include "arm/grasps.h"
+#include "arm/trajectory_io.h"
+#include "constraints/phrase.h"
+#include "constraints/placement_problem.h"
+#include "scene/scene_io.h"
+#include "solver/placement_solver.h"
+
+namespace placewise::arm {
+namespace {
+
+using ::testing::HasSubstr;
+
+scene::Scene Breakfast() {
+  return scene::ReadSceneFile(std::string(PLACEWISE_SOURCE_DIR) + "/scenes/breakfast.json");
+}
+
+RobotModel MountedPanda(const scene::Scene& scene) {
+  RobotModel robot = RobotModel::Panda();
+  robot.set_base_pose(RobotModel::DefaultBasePose(scene.table.size.x()));
+  return robot;
+}
+
+// Every sample of every motion within the joint limits and the velocity limits.
+void ExpectWithinLimits(const RobotModel& robot, const std::vector<Motion>& motions) {
+  for (const Motion& m : motions) {
+    ASSERT_FALSE(m.trajectory.positions.empty()) << m.label;
+    for (std::size_t i = 0; i < m.trajectory.positions.size(); ++i) {
+      EXPECT_TRUE(robot.WithinLimits(m.trajectory.positions[i], 1e-6)) << m.label << " #" << i;
+      if (i > 0) {
+        const double dt = m.trajectory.times[i] - m.trajectory.times[i - 1];
+        ASSERT_GT(dt, 0.0) << m.label;
+        const Eigen::VectorXd v =
+            (m.trajectory.positions[i] - m.trajectory.positions[i - 1]).cwiseAbs() / dt;
+        EXPECT_TRUE((v.array() <= robot.max_velocity().array() * 1.02 + 1e-6).all())
+            << m.label << " #" << i;
+      }
+    }
+  }
+}
+
+// ---- Grasps --------------------------------------------------------------------------------
+
+TEST(Grasps, SmallObjectsFromTheTopAcrossTheirNarrowSide) {
+  const scene::Scene scene = Breakfast();
+  const scene::Object& apple = *scene.Find("013_apple");
+  const std::vector<Grasp> grasps = GraspsFor(apple, 0.08);
+  ASSERT_FALSE(grasps.empty());
+  EXPECT_EQ(grasps.front().kind, "top");
+  // The first is straight down, closing across the apple.
+  const Eigen::Matrix3d r = grasps.front().tcp_in_object.linear();
+  EXPECT_NEAR(r.col(2).z(), -1.0, 1e-9);
+  EXPECT_NEAR(grasps.front().width, std::min(apple.shape.size.x(), apple.shape.size.y()), 1e-9);
+  for (const Grasp& g : grasps) {
+    EXPECT_LE(g.width + 0.004, 0.08 + 1e-12);
+    // Proper frames: orthonormal, right-handed.
+    EXPECT_TRUE((g.tcp_in_object.linear().transpose() * g.tcp_in_object.linear())
+                    .isApprox(Eigen::Matrix3d::Identity(), 1e-9));
+    EXPECT_NEAR(g.tcp_in_object.linear().determinant(), 1.0, 1e-9);
+  }
+  // Tilted variants lean the approach by the configured angle.
+  const bool tilted = std::any_of(grasps.begin(), grasps.end(), [](const Grasp& g) {
+    return std::abs(std::acos(-g.tcp_in_object.linear().col(2).z()) - 0.5) < 1e-9;
+  });
+  EXPECT_TRUE(tilted);
+  // The banana's box is wider than the gripper; its annotated grasp holds it across its body.
+  const std::vector<Grasp> banana = GraspsFor(*scene.Find("011_banana"), 0.08);
+  ASSERT_FALSE(banana.empty());
+  EXPECT_EQ(banana.front().kind, "annotated");
+}
+
+TEST(Grasps, TallFromTheSidePlatesByTheRimMugAnnotated) {
+  const scene::Scene scene = Breakfast();
+  const std::vector<Grasp> box = GraspsFor(*scene.Find("003_cracker_box"), 0.08);
+  ASSERT_FALSE(box.empty());
+  EXPECT_TRUE(std::any_of(box.begin(), box.end(), [](const Grasp& g) { return g.kind == "side"; }));
+  const std::vector<Grasp> plate = GraspsFor(*scene.Find("029_plate"), 0.08);
+  ASSERT_FALSE(plate.empty());
+  for (const Grasp& g : plate) EXPECT_EQ(g.kind, "rim");
+  const scene::Object mug = scene.NewObject("025_mug", "025_mug");
+  const std::vector<Grasp> mug_grasps = GraspsFor(mug, 0.08);
+  ASSERT_FALSE(mug_grasps.empty());
+  EXPECT_EQ(mug_grasps.front().kind, "annotated");
+  // Nothing fits a gripper that opens 2 cm (the banana's body is wider).
+  EXPECT_TRUE(GraspsFor(*scene.Find("011_banana"), 0.02).empty());
+}
+
+// ---- The executor ----------------------------------------------------------------------------
+
+TEST(MotionExecutor, PickAndPlaceMoveTheObjectAndEveryMotionIsChecked) {
+  scene::Scene scene = Breakfast();
+  const scene::Scene before = scene;
+  MotionExecutor arm(MountedPanda(scene), {});
+  const MotionExecutor fresh(MountedPanda(scene), {});
+  const MotionOutcome picked = arm.Pick(scene, "013_apple");
+  ASSERT_TRUE(picked.ok()) << picked.reason;
+  ASSERT_TRUE(scene.held);
+  EXPECT_EQ(scene.held->id, "013_apple");
+  EXPECT_EQ(scene.Find("013_apple"), nullptr);
+  ASSERT_EQ(arm.trajectory().size(), 3u);
+  ExpectWithinLimits(arm.robot(), arm.trajectory());
+  // The transit to the pre-grasp touches nothing, sample by sample.
+  for (const Eigen::VectorXd& q : arm.trajectory()[0].trajectory.positions) {
+    ASSERT_EQ(fresh.Collision(before, q), "");
+  }
+  // At the end of the approach the TCP is at the grasp.
+  ASSERT_TRUE(arm.held_grasp());
+  const Eigen::Isometry3d grasp =
+      ObjectPose(*before.Find("013_apple")) * arm.held_grasp()->tcp_in_object;
+  const Eigen::Isometry3d reached =
+      arm.robot().ToolPose(arm.trajectory()[1].trajectory.positions.back());
+  EXPECT_LT(PositionError(grasp, reached), 1e-3);
+  EXPECT_LT(AngleError(grasp, reached), 0.01);
+
+  // Place it to the left of the plate, where the solver says.
+  const constraints::ConstraintSet set =
+      constraints::ParsePlacementPhrase("to the left of the plate", scene, "013_apple");
+  const solver::PlacementResult where = solver::PlacementSolver().Solve(scene, set);
+  ASSERT_TRUE(where.placed());
+  const MotionOutcome placed = arm.Place(scene, where.position(), where.pose.yaw);
+  ASSERT_TRUE(placed.ok()) << placed.reason;
+  EXPECT_FALSE(scene.held);
+  const scene::Object* apple = scene.Find("013_apple");
+  ASSERT_NE(apple, nullptr);
+  EXPECT_LT((apple->position - where.position()).norm(), 1e-9);
+  EXPECT_TRUE(constraints::HoldsInScene(scene, set));
+  EXPECT_NO_THROW(scene::ParseScene(scene::WriteScene(scene)));
+  EXPECT_EQ(arm.trajectory().size(), 6u);
+  ExpectWithinLimits(arm.robot(), arm.trajectory());
+
+  // The trajectory round-trips through its JSON.
+  const std::vector<Motion> read =
+      ParseTrajectoryJson(TrajectoryJson(arm.robot(), arm.trajectory()), arm.robot());
+  ASSERT_EQ(read.size(), arm.trajectory().size());
+  EXPECT_EQ(read[2].label, arm.trajectory()[2].label);
+  EXPECT_TRUE(read[2].trajectory.positions.back().isApprox(
+      arm.trajectory()[2].trajectory.positions.back(), 1e-9));
+}
+
+TEST(MotionExecutor, OutOfReachIsSaid) {
+  // A 3 m table: the far end is well beyond a Panda at the near edge.
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [3.0, 0.8]},
+      "objects": [{"id": "013_apple", "position": [1.3, 0.2, 0.0]}]})");
+  MotionExecutor arm(MountedPanda(scene), {});
+  const MotionOutcome out = arm.Pick(scene, "013_apple");
+  EXPECT_EQ(out.status, MotionOutcome::Status::kUnreachable);
+  EXPECT_EQ(out.reason, "013_apple is out of reach");
+  EXPECT_FALSE(scene.held);
+  EXPECT_TRUE(arm.trajectory().empty());
+}
+
+TEST(MotionExecutor, ABoxedInObjectCannotBeGrasped) {
+  // A pen of four tall walls 4 mm around the apple: no finger gets in, from any side.
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "013_apple", "position": [0.0, 0.0, 0.0]},
+        {"id": "wall_front", "class": "custom", "shape": {"box": [0.02, 0.14, 0.2]}, "position": [0.052, 0.0, 0.0]},
+        {"id": "wall_back", "class": "custom", "shape": {"box": [0.02, 0.14, 0.2]}, "position": [-0.052, 0.0, 0.0]},
+        {"id": "wall_left", "class": "custom", "shape": {"box": [0.08, 0.02, 0.2]}, "position": [0.0, 0.052, 0.0]},
+        {"id": "wall_right", "class": "custom", "shape": {"box": [0.08, 0.02, 0.2]}, "position": [0.0, -0.052, 0.0]}]})");
+  MotionExecutor arm(MountedPanda(scene), {});
+  const MotionOutcome out = arm.Pick(scene, "013_apple");
+  EXPECT_EQ(out.status, MotionOutcome::Status::kNoPath) << out.reason;
+  EXPECT_THAT(out.reason, HasSubstr("every grasp of 013_apple collides"));
+  EXPECT_FALSE(scene.held);
+}
+
+TEST(MotionExecutor, PlansAroundAWall) {
+  // A wall 0.6 m high between the arm's start and the apple: the straight joint-space move is
+  // blocked, the planner goes around it.
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "013_apple", "position": [0.0, 0.23, 0.0]},
+        {"id": "wall", "class": "custom", "shape": {"box": [0.3, 0.02, 0.6]},
+         "position": [-0.2, 0.15, 0.0]}]})");
+  const scene::Scene before = scene;
+  MotionExecutor arm(MountedPanda(scene), {});
+  const MotionExecutor fresh(MountedPanda(scene), {});
+  const MotionOutcome out = arm.Pick(scene, "013_apple");
+  ASSERT_TRUE(out.ok()) << out.reason;
+  const std::vector<Eigen::VectorXd>& transit = arm.trajectory()[0].trajectory.positions;
+  const auto valid = [&](const Eigen::VectorXd& q) { return fresh.Collision(before, q).empty(); };
+  EXPECT_FALSE(PathValid({transit.front(), transit.back()}, valid, 0.01))
+      << "the straight move should be blocked, or this test proves nothing";
+  for (const Eigen::VectorXd& q : transit) ASSERT_EQ(fresh.Collision(before, q), "");
+}
+
+TEST(MotionExecutor, CanPlaceAnswersForTheHeldObject) {
+  scene::Scene scene = Breakfast();
+  MotionExecutor arm(MountedPanda(scene), {});
+  EXPECT_FALSE(arm.CanPlace(scene, {0.1, 0.2, 0.0}, 0.0));  // nothing held
+  ASSERT_TRUE(arm.Pick(scene, "013_apple").ok());
+  EXPECT_TRUE(arm.CanPlace(scene, {0.1, 0.2, 0.0}, 0.0));
+  scene::Scene far = scene;
+  far.table.size = {3.0, 0.8};
+  EXPECT_FALSE(arm.CanPlace(far, {1.3, 0.2, 0.0}, 0.0));
+}
+
+TEST(MotionExecutor, GraspSlipIsInjectedWithItsSeed) {
+  scene::Scene scene = Breakfast();
+  ExecutorOptions options;
+  options.grasp_slip_probability = 1.0;
+  MotionExecutor arm(MountedPanda(scene), options);
+  const MotionOutcome out = arm.Pick(scene, "013_apple");
+  EXPECT_EQ(out.status, MotionOutcome::Status::kFailed);
+  EXPECT_EQ(out.reason, "grasp of 013_apple failed: it slipped out of the gripper");
+  EXPECT_FALSE(scene.held);
+  EXPECT_NE(scene.Find("013_apple"), nullptr);
+}
+
+// ---- Through the agent's tools ---------------------------------------------------------------
+
+TEST(ArmTools, ObservationsNameTheReason) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [3.0, 0.8]},
+      "objects": [{"id": "013_apple", "position": [1.3, 0.2, 0.0]},
+                  {"id": "011_banana", "position": [-1.1, 0.0, 0.0]}]})");
+  MotionExecutor arm(MountedPanda(scene), {});
+  agent::ArmExecutor executor(arm);
+  agent::PhraseReasoner reasoner;
+  agent::World world(scene, executor, reasoner);
+  const agent::ToolBox tools;
+  agent::ToolResult r = tools.Run(world, "pick_object", "apple");
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.observation, "Cannot pick up 013_apple: 013_apple is out of reach.");
+  r = tools.Run(world, "pick_object", "banana");
+  ASSERT_TRUE(r.ok) << r.observation;
+  // Far from the apple: only the reachable part of the far region will do.
+  r = tools.Run(world, "place_object", "next to the apple");
+  EXPECT_FALSE(r.ok);
+  EXPECT_THAT(r.observation, HasSubstr("within the arm's reach"));
+  EXPECT_TRUE(world.scene().held);
+  r = tools.Run(world, "release_object", "");
+  EXPECT_TRUE(r.ok) << r.observation;
+  const scene::Object* banana = world.scene().Find("011_banana");
+  ASSERT_NE(banana, nullptr);
+  EXPECT_LT((banana->position.head<2>() - arm.robot().base_pose().translation().head<2>()).norm(),
+            1.0);
+}
+
+}  // namespace
+}  // namespace placewise::arm

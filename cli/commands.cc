@@ -234,7 +234,7 @@ int RunRender(const RenderArgs& args) {
     render::RenderOptions options;
     options.title = args.title;
     if (!args.trajectory.empty()) {
-      const arm::RobotModel robot = LoadRobot(args.robot, scene);
+      const arm::RobotModel robot = LoadRobot(args.robot, scene, args.base);
       const std::vector<arm::Motion> motions = arm::ParseTrajectoryJson(
           scene::ReadTextFile(args.trajectory, "trajectory"), robot, args.trajectory);
       for (const Eigen::Vector3d& p : arm::ToolPath(robot, motions)) {

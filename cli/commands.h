@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace placewise::cli {
 
@@ -34,8 +35,9 @@ struct RenderArgs {
   std::string result;
   std::string output;
   std::string title;
-  std::string trajectory;  // draw the tool-centre path of a `plan --trajectory` file
-  std::string robot;       // URDF the trajectory is for (default: the built-in Panda)
+  std::string trajectory;    // draw the tool-centre path of a `plan --trajectory` file
+  std::string robot;         // URDF the trajectory is for (default: the built-in Panda)
+  std::vector<double> base;  // where that robot stood (x, y, yaw); empty: the default
 };
 
 struct SceneCheckArgs {
@@ -64,6 +66,7 @@ struct ModelChoice {
 struct ArmChoice {
   std::string arm = "panda";  // panda: the built-in arm (or --robot); none: immediate moves
   std::string robot;          // a URDF file instead of the built-in Panda
+  std::vector<double> base;   // x, y, yaw of the base in the table frame; empty: the default
   std::string planner = "rrtconnect";
   double planning_time_s = 1.0;  // per motion
   double grasp_slip = 0.0;       // fault injection: chance a lifted object slips out

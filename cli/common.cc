@@ -83,10 +83,21 @@ scene::Scene ReadScene(const std::string& path, const ModelArgs& models) {
   return scene::ReadSceneFile(path, options);
 }
 
-arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene) {
+arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene,
+                          const std::vector<double>& base) {
   arm::RobotModel robot =
       urdf.empty() ? arm::RobotModel::Panda() : arm::RobotModel::FromUrdfFile(urdf);
-  robot.set_base_pose(arm::RobotModel::DefaultBasePose(scene.table.size.x()));
+  Eigen::Isometry3d pose = arm::RobotModel::DefaultBasePose(scene.table.size.x());
+  if (!base.empty()) {
+    if (base.size() != 3 || !std::isfinite(base[0]) || !std::isfinite(base[1]) ||
+        !std::isfinite(base[2])) {
+      throw scene::InputError("base", "needs three numbers: X,Y,YAW (metres, radians)");
+    }
+    pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(base[0], base[1], 0.0);
+    pose.linear() = Eigen::AngleAxisd(base[2], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  }
+  robot.set_base_pose(pose);
   return robot;
 }
 

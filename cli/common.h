@@ -4,6 +4,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "arm/robot_model.h"
 #include "cli/commands.h"
@@ -26,7 +27,9 @@ int Guard(bool json, const std::function<int()>& command);
 // Reads a scene file, with real model meshes when asked (--models or $PLACEWISE_MODELS).
 scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
 
-// The built-in Panda, or the URDF at `urdf`, mounted on the robot's side of the scene's table.
-arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene);
+// The built-in Panda, or the URDF at `urdf`, mounted at `base` (x, y, yaw) or by default on the
+// robot's side of the scene's table.
+arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene,
+                          const std::vector<double>& base = {});
 
 }  // namespace placewise::cli

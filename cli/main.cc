@@ -82,6 +82,12 @@ int main(int argc, char** argv) {
                      "objects without a robot")
         ->check(CLI::IsMember({"panda", "none"}));
     command->add_option("--robot", arm->robot, "URDF of another arm (with --arm panda)");
+    command
+        ->add_option("--base", arm->base,
+                     "Where the arm's base stands: X Y YAW in the table frame (default: the "
+                     "middle of the -x edge, just off the table, facing +x)")
+        ->expected(3)
+        ->delimiter(',');
     command->add_option("--planner", arm->planner, "rrtconnect (default), prmstar or bitstar")
         ->check(CLI::IsMember({"rrtconnect", "prmstar", "bitstar"}));
     command->add_option("--planning-time", arm->planning_time_s,
@@ -131,6 +137,9 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--trajectory", render.trajectory,
                          "Draw the tool-centre path of a `plan --trajectory` file");
   render_cmd->add_option("--robot", render.robot, "URDF the trajectory is for (default: Panda)");
+  render_cmd->add_option("--base", render.base, "Where that robot stood: X,Y,YAW (as for plan)")
+      ->expected(3)
+      ->delimiter(',');
   add_models(render_cmd, &render.models);
 
   CLI::App* scene_cmd = app.add_subcommand("scene", "Scene files");

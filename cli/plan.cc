@@ -117,8 +117,8 @@ std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const ArmChoice&
     options.planner.seed = arm_choice.seed;
     options.fault_seed = arm_choice.seed;
     options.grasp_slip_probability = arm_choice.grasp_slip;
-    planner->motion =
-        std::make_unique<arm::MotionExecutor>(LoadRobot(arm_choice.robot, scene), options);
+    planner->motion = std::make_unique<arm::MotionExecutor>(
+        LoadRobot(arm_choice.robot, scene, arm_choice.base), options);
     planner->executor = std::make_unique<agent::ArmExecutor>(*planner->motion);
   }
   const std::string spec = SpecOrDefault(choice.llm);

@@ -290,7 +290,8 @@ TEST_F(Cli, PlanAnswersWithTheContractFieldsAndWritesEverythingAsked) {
 }
 
 TEST_F(Cli, PlanPrintsThePlanBoxAsText) {
-  const RunResult run = Exec({"plan", "--scene", Path("scene.json"), "put the banana on the plate"});
+  const RunResult run =
+      Exec({"plan", "--scene", Path("scene.json"), "put the banana on the plate"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("Thought: "));
   EXPECT_THAT(run.out, HasSubstr("Action: pick_object\nAction Input: 011_banana\n"));
@@ -304,7 +305,8 @@ TEST_F(Cli, PlanRefusalExitsThreeAndKeepsTheScene) {
   EXPECT_EQ(run.exit_code, 3) << run.err;
   const nlohmann::json d = run.json();
   EXPECT_EQ(d["refused"], true);
-  EXPECT_THAT(d["final_answer"].get<std::string>(), HasSubstr("I am not able to perform this action."));
+  EXPECT_THAT(d["final_answer"].get<std::string>(),
+              HasSubstr("I am not able to perform this action."));
   EXPECT_THAT(d["final_answer"].get<std::string>(), HasSubstr("bowl"));
   EXPECT_EQ(placewise::scene::ReadSceneFile(Path("after.json")).objects.size(), 4u);
 }
@@ -326,10 +328,12 @@ TEST_F(Cli, PlanModelServerDownExitsFourWithTheStepsSoFar) {
 }
 
 TEST_F(Cli, PlanBadInputIsExitTwoNamingIt) {
-  RunResult run = Exec({"plan", "--scene", Path("missing.json"), "--json", "make a bowl of fruits"});
+  RunResult run =
+      Exec({"plan", "--scene", Path("missing.json"), "--json", "make a bowl of fruits"});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_THAT(run.err, HasSubstr("missing.json"));
-  run = Exec({"plan", "--scene", Path("scene.json"), "--llm", "gpt4", "put the banana on the plate"});
+  run =
+      Exec({"plan", "--scene", Path("scene.json"), "--llm", "gpt4", "put the banana on the plate"});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_THAT(run.err, HasSubstr("openai:MODEL"));
   run = Exec({"plan", "--scene", Path("scene.json"), "--llm", "openai:x", "--replay",
@@ -356,15 +360,21 @@ TEST_F(Cli, PromptDirOverridesAndIsChecked) {
 TEST_F(Cli, SessionActsOnTheEvolvingSceneWithUndoAndSave) {
   Write("input.txt",
         "put the banana on the plate\n"
-        ":save " + Path("one.json") + "\n"
-        "give me apple_1\n"
-        ":undo\n"
-        ":save " + Path("two.json") + "\n"
-        ":render " + Path("s.png") + "\n"
-        ":scene\n"
-        ":bogus\n"
-        ":quit\n"
-        "put the banana in front of me\n");
+        ":save " +
+            Path("one.json") +
+            "\n"
+            "give me apple_1\n"
+            ":undo\n"
+            ":save " +
+            Path("two.json") +
+            "\n"
+            ":render " +
+            Path("s.png") +
+            "\n"
+            ":scene\n"
+            ":bogus\n"
+            ":quit\n"
+            "put the banana in front of me\n");
   const RunResult run = Exec({"session", "--scene", Path("scene.json")}, Path("input.txt"));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const placewise::scene::Scene one = placewise::scene::ReadSceneFile(Path("one.json"));
@@ -379,6 +389,72 @@ TEST_F(Cli, SessionActsOnTheEvolvingSceneWithUndoAndSave) {
   EXPECT_THAT(run.out, HasSubstr("unknown command ':bogus'"));
   // Nothing after :quit runs.
   EXPECT_THAT(run.out, ::testing::Not(HasSubstr("in front of me\nThought")));
+}
+
+// ---- the arm ---------------------------------------------------------------------------------
+
+TEST_F(Cli, PlanWithTheArmWritesItsTrajectoryAndRenderDrawsIt) {
+  const RunResult run = Exec({"plan", "--scene", Path("scene.json"), "--json", "--trajectory",
+                              Path("t.json"), "put the banana on the plate"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::ifstream in(Path("t.json"));
+  const nlohmann::json t = nlohmann::json::parse(in);
+  EXPECT_EQ(t["joint_names"].size(), 7u);
+  ASSERT_EQ(t["motions"].size(),
+            6u);  // pick: transit, approach, lift; place: transport, lower, retreat
+  EXPECT_EQ(t["motions"][0]["positions"][0].size(), 7u);
+  EXPECT_GT(t["duration"].get<double>(), 0.5);
+  const RunResult drawn =
+      Exec({"render", Path("scene.json"), "--trajectory", Path("t.json"), "-o", Path("path.png")});
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.err;
+  EXPECT_GT(fs::file_size(Path("path.png")), 1000u);
+  // A trajectory for another robot is refused, naming the problem.
+  Write("bad.json", R"({"joint_names": ["a"], "motions": []})");
+  const RunResult bad =
+      Exec({"render", Path("scene.json"), "--trajectory", Path("bad.json"), "-o", Path("bad.png")});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("joint_names"));
+}
+
+TEST_F(Cli, ArmFlagsAreChecked) {
+  RunResult run = Exec({"plan", "--scene", Path("scene.json"), "--robot", Path("none.urdf"),
+                        "put the banana on the plate"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("none.urdf"));
+  Write("broken.urdf", "<robot name='x'><link name='a'/>");
+  run = Exec({"plan", "--scene", Path("scene.json"), "--robot", Path("broken.urdf"),
+              "put the banana on the plate"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("broken.urdf"));
+  run = Exec({"plan", "--scene", Path("scene.json"), "--arm", "none", "--trajectory",
+              Path("t.json"), "put the banana on the plate"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("--trajectory needs --arm panda"));
+  run = Exec({"plan", "--scene", Path("scene.json"), "--planner", "astar", "x"});
+  EXPECT_EQ(run.exit_code, 1);
+  run =
+      Exec({"plan", "--scene", Path("scene.json"), "--arm", "none", "put the banana on the plate"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+}
+
+TEST_F(Cli, AnObjectOutOfReachIsAnObservationAndARefusal) {
+  // The arm stands at the far end of a long table, facing the other way.
+  Write("long.json", R"({"version": 1, "table": {"size": [3.0, 0.8]},
+      "objects": [{"id": "013_apple", "position": [1.3, 0.2, 0.0]}]})");
+  const RunResult run = Exec({"plan", "--scene", Path("long.json"), "--json",
+                              "move the apple to the middle of the table"});
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  const nlohmann::json d = run.json();
+  bool said = false;
+  for (const auto& step : d["steps"]) {
+    said = said || (step["observation"].is_string() && step["observation"].get<std::string>().find(
+                                                           "out of reach") != std::string::npos);
+  }
+  EXPECT_TRUE(said) << run.out;
+  // Moved to its other end with --base, the arm reaches it.
+  const RunResult near = Exec(
+      {"plan", "--scene", Path("long.json"), "--json", "--base", "0.75,0,0", "pick up the apple"});
+  EXPECT_EQ(near.exit_code, 0) << near.out;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 // p50 ≤ 50 ms, success ≥ 99 %.
 //
 //   build/bench/arm_bench [--requests 100] [--planner rrtconnect]
+//   build/bench/arm_bench --reach          (a map of where an apple can be picked from)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -18,6 +19,7 @@
 #include "arm/executor.h"
 #include "arm/grasps.h"
 #include "constraints/constraint.h"
+#include "scene/scene_io.h"
 #include "solver/placement_solver.h"
 #include "tests/support/random_scenes.h"
 
@@ -39,6 +41,32 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::string(argv[i]) == "--requests") requests = std::max(1, std::atoi(argv[i + 1]));
     if (std::string(argv[i]) == "--planner") planner = argv[i + 1];
+  }
+  if (argc > 1 && std::string(argv[1]) == "--reach") {
+    // Where an apple can be picked from on an empty 0.9 x 0.6 m table, on a 5 cm grid.
+    scene::Scene empty = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+        "objects": []})");
+    arm::RobotModel robot = arm::RobotModel::Panda();
+    robot.set_base_pose(arm::RobotModel::DefaultBasePose(0.9));
+    const arm::MotionExecutor executor(robot, {});
+    int reachable = 0, cells = 0;
+    std::printf("apple graspable where it stands ('#'), robot at the bottom, +y to the left:\n");
+    for (double x = 0.4; x >= -0.4 - 1e-9; x -= 0.05) {
+      std::printf("x %+.2f  ", x);
+      for (double y = 0.25; y >= -0.25 - 1e-9; y -= 0.05) {
+        scene::Scene s = empty;
+        scene::Object apple = s.NewObject("013_apple", "013_apple");
+        apple.position = {x, y, 0.0};
+        s.objects.push_back(apple);
+        const bool ok = executor.CanPick(s, "013_apple");
+        reachable += ok;
+        ++cells;
+        std::printf("%c", ok ? '#' : '.');
+      }
+      std::printf("\n");
+    }
+    std::printf("%d of %d cells (%.0f %%)\n", reachable, cells, 100.0 * reachable / cells);
+    return 0;
   }
   testing::RandomScenes random(2026);
   testing::RandomSceneOptions scene_options;

@@ -302,6 +302,7 @@ MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
                 "grasp of " + id + " failed: it slipped out of the gripper", out.planning_ms};
       }
       grasp_ = grasp;
+      held_id_ = id;
       scene.held = object;
       scene.objects.erase(std::find_if(scene.objects.begin(), scene.objects.end(),
                                        [&](const scene::Object& o) { return o.id == id; }));
@@ -369,9 +370,21 @@ std::vector<std::string> RestingContacts(const scene::Scene& scene, const scene:
 std::string MotionExecutor::Collision(const scene::Scene& scene, const Eigen::VectorXd& q) const {
   Plan plan(robot_, scene, options_.table_thickness);
   plan.opening = opening_;
+  Adopt(scene);
   if (scene.held && grasp_) plan.Attach(*scene.held, *grasp_);
   if (!robot_.WithinLimits(q)) return "the configuration is outside the joint limits";
   return plan.Blocker(q);
+}
+
+void MotionExecutor::Adopt(const scene::Scene& scene) const {
+  if (!scene.held) return;
+  if (grasp_ && held_id_ == scene.held->id) return;
+  const std::vector<Grasp> grasps = GraspsFor(*scene.held, robot_.max_opening(), options_.grasps);
+  grasp_.reset();
+  held_id_ = scene.held->id;
+  if (grasps.empty()) return;
+  grasp_ = grasps.front();
+  opening_ = grasp_->width;
 }
 
 bool MotionExecutor::CanPick(const scene::Scene& scene, const std::string& id) const {
@@ -474,6 +487,7 @@ std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
 
 bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& position,
                               double yaw) const {
+  Adopt(scene);
   if (!scene.held || !grasp_) return false;
   const auto ignore = [](int, const std::string&) {};
   for (double turn : EquivalentYaws(*scene.held, yaw)) {
@@ -485,7 +499,12 @@ bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& 
 MotionOutcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& position,
                                     double yaw) {
   const auto start = Clock::now();
-  if (!scene.held || !grasp_) return {MotionOutcome::Status::kFailed, "the hand is empty", 0.0};
+  Adopt(scene);
+  if (!scene.held) return {MotionOutcome::Status::kFailed, "the hand is empty", 0.0};
+  if (!grasp_) {
+    return {MotionOutcome::Status::kFailed,
+            "the gripper cannot hold " + scene.held->id + " (no grasp fits it)", 0.0};
+  }
   const std::string id = scene.held->id;
   Plan plan(robot_, scene, options_.table_thickness);
   plan.opening = opening_;
@@ -519,6 +538,7 @@ MotionOutcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& 
     q_ = release->retreat.back();
     opening_ = ApproachOpening(*grasp_, robot_.max_opening());
     grasp_.reset();
+    held_id_.clear();
     scene = std::move(release->after);
     return {MotionOutcome::Status::kDone, "", Ms(start)};
   }

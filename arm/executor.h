@@ -109,9 +109,15 @@ class MotionExecutor {
   RobotModel robot_;
   ExecutorOptions options_;
   IkSolver ik_;
+  // Makes the grasp match what the scene says is held: an object held from the start (a scene
+  // file's "held", or after a session's :undo) is taken to be held by its first grasp.
+  void Adopt(const scene::Scene& scene) const;
+
   Eigen::VectorXd q_;
-  double opening_;
-  std::optional<Grasp> grasp_;
+  // How the hand holds the object: a cache of Adopt, hence mutable.
+  mutable double opening_;
+  mutable std::optional<Grasp> grasp_;
+  mutable std::string held_id_;
   std::vector<Motion> motions_;
   std::mt19937 faults_;
 };

@@ -219,6 +219,18 @@ TEST(MotionExecutor, GraspSlipIsInjectedWithItsSeed) {
   EXPECT_NE(scene.Find("013_apple"), nullptr);
 }
 
+TEST(MotionExecutor, AnObjectHeldFromTheStartIsPlaced) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "029_plate", "position": [0.05, 0.0, 0.0]}],
+      "held": {"id": "013_apple"}})");
+  MotionExecutor arm(MountedPanda(scene), {});
+  EXPECT_TRUE(arm.CanPlace(scene, {0.05, 0.0, scene.Find("029_plate")->top()}, 0.0));
+  const MotionOutcome out = arm.Place(scene, {0.05, 0.0, scene.Find("029_plate")->top()}, 0.0);
+  ASSERT_TRUE(out.ok()) << out.reason;
+  EXPECT_FALSE(scene.held);
+  EXPECT_EQ(scene.RestingOn(*scene.Find("013_apple")).id, "029_plate");
+}
+
 // ---- Through the agent's tools ---------------------------------------------------------------
 
 TEST(ArmTools, ObservationsNameTheReason) {

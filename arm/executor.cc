@@ -237,7 +237,7 @@ MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
       reason = std::move(why);
     }
   };
-  constexpr int kSolutionsPerGrasp = 2;
+  constexpr int kSolutionsPerGrasp = 4;  // every solution IkSolver gives (max_solutions)
   for (const Grasp& grasp : grasps) {
     const Eigen::Isometry3d at = object_pose * grasp.tcp_in_object;
     const Eigen::Isometry3d before = at * Translation({0.0, 0.0, -options_.approach_distance});
@@ -453,7 +453,7 @@ std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
   if (!solutions.empty()) out.reachable = true;
   int tried = 0;
   for (const Eigen::VectorXd& q : solutions) {
-    if (tried == 2) break;
+    if (tried == 4) break;
     for (const std::string& c : contacts) plan.world.Allow(kHeld, c);
     const bool free = plan.Valid(q);
     if (!free) failed(0, "at the release " + plan.Blocker(q));

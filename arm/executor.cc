@@ -74,6 +74,12 @@ std::vector<Primitive> ObjectShapes(const scene::Object& object) {
 
 bool IsFinger(const LinkInfo& link) { return link.finger; }
 
+// What `object` is lifted from: "table" or the support / container it rests on.
+std::string SupportOf(const scene::Scene& scene, const scene::Object& object) {
+  const scene::Resting r = scene.RestingOn(object);
+  return r.kind == scene::Resting::Kind::kTable ? std::string(kTable) : r.id;
+}
+
 // How wide the fingers open around an object to grasp or release it: 5 mm more than it on each
 // side, within what the gripper can do.
 double ApproachOpening(const Grasp& grasp, double max_opening) {
@@ -158,6 +164,31 @@ struct MotionExecutor::Plan {
   }
 };
 
+// The grasps a pick tries, in order: those for a far object that leave the wrist nearest the
+// shoulder first, at most max_grasps.
+void MotionExecutor::Limit(std::vector<Grasp>& grasps, const Eigen::Isometry3d& object_pose) const {
+  OrderForReach(grasps, object_pose, Shoulder());
+  if (static_cast<int>(grasps.size()) > options_.max_grasps) grasps.resize(options_.max_grasps);
+}
+
+// The world while `object` is lifted: it is in the hand (Attach a grasp before use), no longer
+// on the table, and may brush its support as it leaves it.
+MotionExecutor::Plan MotionExecutor::LiftWorld(const scene::Scene& scene,
+                                               const scene::Object& object) const {
+  Plan lifted(robot_, scene, options_.table_thickness);
+  lifted.world.RemoveStatic(object.id);
+  lifted.world.Allow(kHeld, SupportOf(scene, object));
+  return lifted;
+}
+
+// The world while the held object is carried: attached to the hand by its grasp.
+MotionExecutor::Plan MotionExecutor::CarryWorld(const scene::Scene& scene) const {
+  Plan plan(robot_, scene, options_.table_thickness);
+  plan.opening = opening_;
+  plan.Attach(*scene.held, *grasp_);
+  return plan;
+}
+
 // Where the arm's reach is measured from: the second joint's axis, above the base (the Panda's
 // shoulder is 0.333 m up).
 Eigen::Vector3d MotionExecutor::Shoulder() const {
@@ -213,12 +244,7 @@ MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
                 : id + " cannot be grasped",
             0.0};
   }
-  OrderForReach(grasps, ObjectPose(object), Shoulder());
-  if (static_cast<int>(grasps.size()) > options_.max_grasps) grasps.resize(options_.max_grasps);
-  const std::string support = scene.RestingOn(object).kind == scene::Resting::Kind::kTable
-                                  ? std::string(kTable)
-                                  : scene.RestingOn(object).id;
-
+  Limit(grasps, ObjectPose(object));
   Plan plan(robot_, scene, options_.table_thickness);
   plan.opening = robot_.max_opening();
   if (!plan.Valid(q_)) {
@@ -237,7 +263,8 @@ MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
       reason = std::move(why);
     }
   };
-  constexpr int kSolutionsPerGrasp = 4;  // every solution IkSolver gives (max_solutions)
+  // The world while lifting: the object in the hand, allowed to brush what it leaves.
+  Plan lifted = LiftWorld(scene, object);
   for (const Grasp& grasp : grasps) {
     const Eigen::Isometry3d at = object_pose * grasp.tcp_in_object;
     const Eigen::Isometry3d before = at * Translation({0.0, 0.0, -options_.approach_distance});
@@ -245,9 +272,7 @@ MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
     plan.opening = ApproachOpening(grasp, robot_.max_opening());
     const std::vector<Eigen::VectorXd> grips = ik_.Solve(at, q_);
     if (!grips.empty()) reachable = true;
-    int tried = 0;
     for (const Eigen::VectorXd& grip : grips) {
-      if (tried == kSolutionsPerGrasp) break;
       plan.AllowFingers(id);
       const bool free = plan.Valid(grip);
       if (!free) failed(0, plan.Blocker(grip));
@@ -257,7 +282,6 @@ MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
           free ? CartesianLine(robot_, ik_, grip, before, plan.Validity()) : std::nullopt;
       plan.ForbidFingers(id);
       if (!free) continue;
-      ++tried;
       if (!out_line) {
         failed(1, "the straight approach to the grasp collides or leaves the arm's reach");
         continue;
@@ -267,12 +291,8 @@ MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
         continue;
       }
       const std::vector<Eigen::VectorXd> approach(out_line->rbegin(), out_line->rend());
-      // Lift with the object in the hand; it may brush its support as it leaves it.
-      Plan lifted(robot_, scene, options_.table_thickness);
-      lifted.world.RemoveStatic(id);
       lifted.opening = grasp.width;
       lifted.Attach(object, grasp);
-      lifted.world.Allow(kHeld, support);
       const Eigen::Isometry3d above = Translation({0.0, 0.0, options_.lift_height}) * at;
       const auto lift = CartesianLine(robot_, ik_, grip, above, lifted.Validity());
       if (!lift) {
@@ -391,13 +411,10 @@ bool MotionExecutor::CanPick(const scene::Scene& scene, const std::string& id) c
   const scene::Object* object = scene.Find(id);
   if (!object || scene.held) return false;
   Plan plan(robot_, scene, options_.table_thickness);
+  Plan lifted = LiftWorld(scene, *object);
   const Eigen::Isometry3d object_pose = ObjectPose(*object);
-  const std::string support = scene.RestingOn(*object).kind == scene::Resting::Kind::kTable
-                                  ? std::string(kTable)
-                                  : scene.RestingOn(*object).id;
   std::vector<Grasp> grasps = GraspsFor(*object, robot_.max_opening(), options_.grasps);
-  OrderForReach(grasps, object_pose, Shoulder());
-  if (static_cast<int>(grasps.size()) > options_.max_grasps) grasps.resize(options_.max_grasps);
+  Limit(grasps, object_pose);
   for (const Grasp& grasp : grasps) {
     const Eigen::Isometry3d at = object_pose * grasp.tcp_in_object;
     const Eigen::Isometry3d before = at * Translation({0.0, 0.0, -options_.approach_distance});
@@ -410,11 +427,8 @@ bool MotionExecutor::CanPick(const scene::Scene& scene, const std::string& id) c
           free ? CartesianLine(robot_, ik_, q, before, plan.Validity()) : std::nullopt;
       plan.ForbidFingers(id);
       if (!out_line || !plan.Valid(out_line->back())) continue;
-      Plan lifted(robot_, scene, options_.table_thickness);
-      lifted.world.RemoveStatic(id);
       lifted.opening = grasp.width;
       lifted.Attach(*object, grasp);
-      lifted.world.Allow(kHeld, support);
       if (CartesianLine(robot_, ik_, q, above, lifted.Validity())) return true;
     }
   }
@@ -423,16 +437,14 @@ bool MotionExecutor::CanPick(const scene::Scene& scene, const std::string& id) c
 
 // The motions that put the held object down at `position` turned by `turn`: straight down to
 // the release, the gripper opening, straight back along the approach. Found backwards from the
-// release configuration so each line ends exactly where the next begins. `failed` hears why an
+// release configuration so each line ends exactly where the next begins, checked in `plan` (the
+// carry world; the allowances made here are taken back). `failed` hears why an
 // attempt stopped (with how far it got).
 std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
-    const scene::Scene& scene, const Eigen::Vector3d& position, double turn,
+    const scene::Scene& scene, Plan& plan, const Eigen::Vector3d& position, double turn,
     const std::function<void(int, const std::string&)>& failed) const {
   const scene::Object& held = *scene.held;
   const std::string& id = held.id;
-  Plan plan(robot_, scene, options_.table_thickness);
-  plan.opening = opening_;
-  plan.Attach(held, *grasp_);
   const std::vector<std::string> contacts = RestingContacts(scene, held, position, turn);
   const Eigen::Isometry3d at = ObjectPose(position, turn) * grasp_->tcp_in_object;
   const Eigen::Isometry3d above = Translation({0.0, 0.0, options_.lift_height}) * at;
@@ -451,16 +463,13 @@ std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
 
   const std::vector<Eigen::VectorXd> solutions = ik_.Solve(at, q_);
   if (!solutions.empty()) out.reachable = true;
-  int tried = 0;
   for (const Eigen::VectorXd& q : solutions) {
-    if (tried == 4) break;
     for (const std::string& c : contacts) plan.world.Allow(kHeld, c);
     const bool free = plan.Valid(q);
     if (!free) failed(0, "at the release " + plan.Blocker(q));
     const auto up = free ? CartesianLine(robot_, ik_, q, above, plan.Validity()) : std::nullopt;
     for (const std::string& c : contacts) plan.world.Disallow(kHeld, c);
     if (!free) continue;
-    ++tried;
     if (!up) {
       failed(1, "lowering " + id + " straight down collides or leaves the arm's reach");
       continue;
@@ -490,8 +499,9 @@ bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& 
   Adopt(scene);
   if (!scene.held || !grasp_) return false;
   const auto ignore = [](int, const std::string&) {};
+  Plan plan = CarryWorld(scene);
   for (double turn : EquivalentYaws(*scene.held, yaw)) {
-    if (PlanRelease(scene, position, turn, ignore)) return true;
+    if (PlanRelease(scene, plan, position, turn, ignore)) return true;
   }
   return false;
 }
@@ -506,9 +516,7 @@ MotionOutcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& 
             "the gripper cannot hold " + scene.held->id + " (no grasp fits it)", 0.0};
   }
   const std::string id = scene.held->id;
-  Plan plan(robot_, scene, options_.table_thickness);
-  plan.opening = opening_;
-  plan.Attach(*scene.held, *grasp_);
+  Plan plan = CarryWorld(scene);
   // How far an attempt got: the deepest stage that failed, for the reason.
   std::string reason;
   int depth = -1;
@@ -520,7 +528,7 @@ MotionOutcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& 
   };
   bool reachable = false;
   for (double turn : EquivalentYaws(*scene.held, yaw)) {
-    std::optional<Release> release = PlanRelease(scene, position, turn, failed);
+    std::optional<Release> release = PlanRelease(scene, plan, position, turn, failed);
     if (!release) continue;
     reachable = true;
     const JointPath transit = Transit(plan, q_, release->lower.front());

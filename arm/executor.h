@@ -101,10 +101,13 @@ class MotionExecutor {
 
  private:
   std::optional<Release> PlanRelease(
-      const scene::Scene& scene, const Eigen::Vector3d& position, double turn,
+      const scene::Scene& scene, Plan& carry, const Eigen::Vector3d& position, double turn,
       const std::function<void(int, const std::string&)>& failed) const;
   JointPath Transit(Plan& plan, const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
   Eigen::Vector3d Shoulder() const;
+  void Limit(std::vector<Grasp>& grasps, const Eigen::Isometry3d& object_pose) const;
+  Plan LiftWorld(const scene::Scene& scene, const scene::Object& object) const;
+  Plan CarryWorld(const scene::Scene& scene) const;
 
   RobotModel robot_;
   ExecutorOptions options_;

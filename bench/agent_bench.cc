@@ -24,8 +24,11 @@
 #include "agent/prompts.h"
 #include "agent/recorded_model.h"
 #include "scene/scene_io.h"
+#include "tests/support/stats.h"
 
 namespace {
+
+using placewise::testing::Percentile;
 
 using namespace placewise;
 using Clock = std::chrono::steady_clock;
@@ -42,11 +45,6 @@ constexpr const char* kScene = R"({"version": 1, "table": {"size": [0.9, 0.6]}, 
 constexpr const char* kCommand = "make a bowl of fruits";
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
-
-double Percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
-}
 
 // Answers with a fixed list of replies, in order: what the offline policy wrote.
 class ScriptedModel : public agent::LanguageModel {

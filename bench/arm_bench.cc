@@ -22,16 +22,13 @@
 #include "scene/scene_io.h"
 #include "solver/placement_solver.h"
 #include "tests/support/random_scenes.h"
+#include "tests/support/stats.h"
 
 namespace {
 
-using namespace placewise;
+using placewise::testing::Percentile;
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5)];
-}
+using namespace placewise;
 
 }  // namespace
 

@@ -18,23 +18,17 @@
 #include "scene/polygon.h"
 #include "solver/placement_solver.h"
 #include "tests/support/random_scenes.h"
+#include "tests/support/stats.h"
 
 namespace {
+
+using placewise::testing::Percentile;
 
 using placewise::constraints::ConstraintSet;
 using placewise::constraints::PlacementProblem;
 using placewise::solver::GridSearch;
 using placewise::solver::PlacementResult;
 using placewise::solver::PlacementSolver;
-
-double Percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double rank = p * (values.size() - 1);
-  const std::size_t low = static_cast<std::size_t>(rank);
-  const std::size_t high = std::min(low + 1, values.size() - 1);
-  return values[low] + (rank - low) * (values[high] - values[low]);
-}
 
 // The answer checked against the scene directly: every required constraint by a fresh problem,
 // the table, and 1 cm from every object in its height band.

@@ -237,9 +237,7 @@ int RunRender(const RenderArgs& args) {
       const arm::RobotModel robot = LoadRobot(args.robot, scene, args.base);
       const std::vector<arm::Motion> motions = arm::ParseTrajectoryJson(
           scene::ReadTextFile(args.trajectory, "trajectory"), robot, args.trajectory);
-      for (const Eigen::Vector3d& p : arm::ToolPath(robot, motions)) {
-        options.tool_path.push_back(p.head<2>());
-      }
+      options.tool_path = TopDownToolPath(robot, motions);
     }
     render::WritePng(render::RenderScene(scene, placement, options), args.output);
     std::cout << "wrote " << args.output << "\n";

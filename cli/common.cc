@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "arm/trajectory_io.h"
 #include "constraints/phrase.h"
 #include "scene/error.h"
 #include "scene/resolve.h"
@@ -81,6 +82,13 @@ scene::Scene ReadScene(const std::string& path, const ModelArgs& models) {
     options.meshes = meshes;
   }
   return scene::ReadSceneFile(path, options);
+}
+
+std::vector<Eigen::Vector2d> TopDownToolPath(const arm::RobotModel& robot,
+                                             const std::vector<arm::Motion>& motions) {
+  std::vector<Eigen::Vector2d> out;
+  for (const Eigen::Vector3d& p : arm::ToolPath(robot, motions)) out.push_back(p.head<2>());
+  return out;
 }
 
 arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "arm/executor.h"
 #include "arm/robot_model.h"
 #include "cli/commands.h"
 #include "scene/scene.h"
@@ -29,6 +30,10 @@ scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
 
 // The built-in Panda, or the URDF at `urdf`, mounted at `base` (x, y, yaw) or by default on the
 // robot's side of the scene's table.
+// The tool centre's path along `motions`, seen from above (table frame x, y), for render.
+std::vector<Eigen::Vector2d> TopDownToolPath(const arm::RobotModel& robot,
+                                             const std::vector<arm::Motion>& motions);
+
 arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene,
                           const std::vector<double>& base = {});
 

@@ -260,14 +260,6 @@ void Render(const scene::Scene& scene, const std::string& title, const std::stri
   render::WritePng(render::RenderScene(scene, std::nullopt, options), path);
 }
 
-std::vector<Eigen::Vector2d> ToolPath2(const arm::MotionExecutor& motion) {
-  std::vector<Eigen::Vector2d> out;
-  for (const Eigen::Vector3d& p : arm::ToolPath(motion.robot(), motion.trajectory())) {
-    out.push_back(p.head<2>());
-  }
-  return out;
-}
-
 void WriteTrajectory(const ArmChoice& choice, const arm::MotionExecutor* motion) {
   if (choice.trajectory.empty()) return;
   if (!motion) throw scene::InputError("trajectory", "--trajectory needs --arm panda");
@@ -325,7 +317,9 @@ int RunPlan(const PlanArgs& args) {
     if (!args.out_scene.empty()) scene::WriteSceneFile(outcome.scene, args.out_scene);
     if (!args.render.empty()) {
       Render(outcome.scene, "after: " + args.command, args.render + "_after.png",
-             planner->motion ? ToolPath2(*planner->motion) : std::vector<Eigen::Vector2d>{});
+             planner->motion
+                 ? TopDownToolPath(planner->motion->robot(), planner->motion->trajectory())
+                 : std::vector<Eigen::Vector2d>{});
     }
     WriteTrajectory(args.arm, planner->motion.get());
 

@@ -25,6 +25,7 @@
 #include <utility>
 
 #include "scene/error.h"
+#include "scene/shape.h"
 
 namespace placewise::arm {
 
@@ -730,8 +731,61 @@ void RobotModel::set_base_pose(const Eigen::Isometry3d& pose) { impl_->base_pose
 
 Eigen::Isometry3d RobotModel::DefaultBasePose(double table_length) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  pose.translation() = Eigen::Vector3d(-0.5 * table_length - 0.1, 0.0, 0.0);
+  pose.translation() = Eigen::Vector3d(-0.5 * table_length + 0.05, 0.0, 0.0);
   return pose;
+}
+
+scene::Polygon2 RobotModel::BaseFootprint() const {
+  // Points whose hull holds each primitive's shadow: box corners, the rims of a cylinder, rings
+  // of horizontal circles for spheres and capsule caps (their shadows are discs).
+  constexpr int kSegments = 24;
+  std::vector<scene::Point2> shadow;
+  const auto ring = [&](const Eigen::Vector3d& center, const Eigen::Vector3d& u,
+                        const Eigen::Vector3d& v, double radius) {
+    for (int k = 0; k < kSegments; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / kSegments;
+      const Eigen::Vector3d p = center + radius * (std::cos(a) * u + std::sin(a) * v);
+      shadow.push_back(p.head<2>());
+    }
+  };
+  // The polygon's edges must not cut into the circle they stand for.
+  const double circumscribe = 1.0 / std::cos(std::numbers::pi / kSegments);
+  const std::vector<Eigen::Isometry3d> poses = LinkPoses(home(), 0.0);
+  for (std::size_t i = 0; i < impl_->links.size(); ++i) {
+    if (impl_->links[i].parent_joint != -1) continue;
+    for (const Primitive& primitive : impl_->links[i].collisions) {
+      const Eigen::Isometry3d pose = poses[i] * primitive.origin;
+      const double half = 0.5 * primitive.size.y();
+      switch (primitive.kind) {
+        case Primitive::Kind::kBox:
+          for (int corner = 0; corner < 8; ++corner) {
+            const Eigen::Vector3d local(corner & 1 ? 0.5 : -0.5, corner & 2 ? 0.5 : -0.5,
+                                        corner & 4 ? 0.5 : -0.5);
+            shadow.push_back((pose * local.cwiseProduct(primitive.size)).head<2>());
+          }
+          break;
+        case Primitive::Kind::kCylinder:
+          for (const double end : {-half, half})
+            ring(pose * Eigen::Vector3d(0, 0, end), pose.linear().col(0), pose.linear().col(1),
+                 primitive.size.x() * circumscribe);
+          break;
+        case Primitive::Kind::kCapsule:
+          for (const double end : {-half, half})
+            ring(pose * Eigen::Vector3d(0, 0, end), Eigen::Vector3d::UnitX(),
+                 Eigen::Vector3d::UnitY(), primitive.size.x() * circumscribe);
+          break;
+        case Primitive::Kind::kSphere:
+          ring(pose.translation(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+               primitive.size.x() * circumscribe);
+          break;
+        case Primitive::Kind::kConvex:
+          for (const Eigen::Vector3d& p : primitive.points) shadow.push_back((pose * p).head<2>());
+          break;
+      }
+    }
+  }
+  if (shadow.size() < 3) return {};
+  return scene::ConvexHull2(shadow);
 }
 
 Eigen::Isometry3d RobotModel::ToolPose(const Eigen::VectorXd& q) const {

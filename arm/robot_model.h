@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "arm/shapes.h"
+#include "scene/polygon.h"
 
 namespace placewise::arm {
 
@@ -97,15 +98,20 @@ class RobotModel {
   // Length from the TCP back along its z axis to the fingers' base (how deep a grasp reaches).
   double finger_length() const;
 
-  // The base link's pose in the table frame. Default for the Panda: at the −x edge of a 0.9 m
-  // table, at (−0.55, 0, 0) facing +x — see DefaultBasePose.
+  // The base link's pose in the table frame. Default for the Panda: on the −x edge of a 0.9 m
+  // table, at (−0.40, 0, 0) facing +x — see DefaultBasePose.
   const Eigen::Isometry3d& base_pose() const;
   void set_base_pose(const Eigen::Isometry3d& pose);
-  // A base at the middle of the robot's side (−x edge) of a table of `table_length` (x extent)
-  // metres, standing just off the table (its 0.085 m base cylinder clear of the edge), facing +x.
-  // The Panda reaches objects up to about 0.8 m away: on a 0.9 m deep table, all but the far
-  // strip; mount it elsewhere with set_base_pose (CLI: --base).
+  // A base mounted on the table top at the middle of the robot's side (−x edge) of a table of
+  // `table_length` (x extent) metres, 5 cm in from the edge, facing +x. From there the Panda
+  // reaches the whole table top of a 0.9 x 0.6 m table (arm_bench --reach); its base takes the
+  // table's edge around it (BaseFootprint: a keepout for the placements). Mount it elsewhere
+  // with set_base_pose (CLI: --base).
   static Eigen::Isometry3d DefaultBasePose(double table_length);
+  // Where the links that no joint moves (the Panda's panda_link0) stand, seen from above: the
+  // convex hull of their collision primitives projected onto the table plane, table frame.
+  // Empty when the base has no collision geometry.
+  scene::Polygon2 BaseFootprint() const;
 
   // Forward kinematics, table frame. `q` has dof() entries (checked: std::invalid_argument).
   Eigen::Isometry3d ToolPose(const Eigen::VectorXd& q) const;

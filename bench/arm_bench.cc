@@ -8,7 +8,8 @@
 // p50 ≤ 50 ms, success ≥ 99 %.
 //
 //   build/bench/arm_bench [--requests 100] [--planner rrtconnect]
-//   build/bench/arm_bench --reach          (a map of where an apple can be picked from)
+//   build/bench/arm_bench --reach          (where an apple can be picked from: on-table mount
+//                                           beside a base standing off the table)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -40,29 +41,48 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--planner") planner = argv[i + 1];
   }
   if (argc > 1 && std::string(argv[1]) == "--reach") {
-    // Where an apple can be picked from on an empty 0.9 x 0.6 m table, on a 5 cm grid.
-    scene::Scene empty = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+    // Where an apple can be picked from on an empty 0.9 x 0.6 m table, on a 5 cm grid, from the
+    // default mount (on the table's -x edge) and, side by side, from a base standing just off
+    // the table (0.1 m beyond the edge).
+    const scene::Scene empty = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
         "objects": []})");
-    arm::RobotModel robot = arm::RobotModel::Panda();
-    robot.set_base_pose(arm::RobotModel::DefaultBasePose(0.9));
-    const arm::MotionExecutor executor(robot, {});
-    int reachable = 0, cells = 0;
-    std::printf("apple graspable where it stands ('#'), robot at the bottom, +y to the left:\n");
+    arm::RobotModel on_table = arm::RobotModel::Panda();
+    on_table.set_base_pose(arm::RobotModel::DefaultBasePose(0.9));
+    arm::RobotModel off_table = on_table;
+    Eigen::Isometry3d off = Eigen::Isometry3d::Identity();
+    off.translation() = Eigen::Vector3d(-0.45 - 0.1, 0.0, 0.0);
+    off_table.set_base_pose(off);
+    const arm::MotionExecutor mounted(on_table, {}), beside(off_table, {});
+    const scene::Polygon2 base = on_table.BaseFootprint();
+    int reachable[2] = {0, 0}, cells = 0, under_base = 0;
+    std::printf(
+        "apple graspable where it stands ('#'), robot at the bottom, +y to the left;\n"
+        "'o' where the mounted base stands\n\n");
+    std::printf("         %-13s %s\n", "on the table", "0.1 m off it");
     for (double x = 0.4; x >= -0.4 - 1e-9; x -= 0.05) {
-      std::printf("x %+.2f  ", x);
+      std::string rows[2];
       for (double y = 0.25; y >= -0.25 - 1e-9; y -= 0.05) {
         scene::Scene s = empty;
         scene::Object apple = s.NewObject("013_apple", "013_apple");
         apple.position = {x, y, 0.0};
         s.objects.push_back(apple);
-        const bool ok = executor.CanPick(s, "013_apple");
-        reachable += ok;
+        const bool blocked = scene::SignedDistance(apple.Footprint(), base) < 0.01;
+        under_base += blocked;
         ++cells;
-        std::printf("%c", ok ? '#' : '.');
+        const bool ok[2] = {!blocked && mounted.CanPick(s, "013_apple"),
+                            beside.CanPick(s, "013_apple")};
+        for (int m = 0; m < 2; ++m) {
+          reachable[m] += ok[m];
+          rows[m] += ok[m] ? '#' : (m == 0 && blocked ? 'o' : '.');
+        }
       }
-      std::printf("\n");
+      std::printf("x %+.2f  %-13s %s\n", x, rows[0].c_str(), rows[1].c_str());
     }
-    std::printf("%d of %d cells (%.0f %%)\n", reachable, cells, 100.0 * reachable / cells);
+    std::printf("\non the table: %d of %d cells (%.0f %%), %d of the %d cells free of the base\n",
+                reachable[0], cells, 100.0 * reachable[0] / cells, reachable[0],
+                cells - under_base);
+    std::printf("0.1 m off it: %d of %d cells (%.0f %%)\n", reachable[1], cells,
+                100.0 * reachable[1] / cells);
     return 0;
   }
   testing::RandomScenes random(2026);
@@ -75,6 +95,11 @@ int main(int argc, char** argv) {
   scene_options.custom_fraction = 0.1;
   scene_options.stack_fraction = 0.0;
   scene_options.min_gap = 0.02;
+  scene_options.robot_base = [](const scene::Table& table) {
+    arm::RobotModel robot = arm::RobotModel::Panda();
+    robot.set_base_pose(arm::RobotModel::DefaultBasePose(table.size.x()));
+    return robot.BaseFootprint();
+  };
 
   std::vector<double> pick_ms, place_ms;
   int attempted = 0, succeeded = 0, skipped = 0, unplaceable = 0;

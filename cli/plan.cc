@@ -99,8 +99,10 @@ std::unique_ptr<agent::LanguageModel> MakeModel(const std::string& spec,
   }
 }
 
+// With an arm, the scene gains the robot base as a keepout (an object standing there is bad
+// input, named).
 std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const ArmChoice& arm_choice,
-                                     const scene::Scene& scene, const agent::Prompts& prompts) {
+                                     scene::Scene& scene, const agent::Prompts& prompts) {
   auto planner = std::make_unique<Planner>();
   if (arm_choice.arm == "none") {
     if (!arm_choice.robot.empty()) {
@@ -119,6 +121,13 @@ std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const ArmChoice&
     options.grasp_slip_probability = arm_choice.grasp_slip;
     planner->motion = std::make_unique<arm::MotionExecutor>(
         LoadRobot(arm_choice.robot, scene, arm_choice.base), options);
+    try {
+      scene::AddKeepout(scene, {"robot base", planner->motion->robot().BaseFootprint()});
+    } catch (const scene::InputError& e) {
+      throw scene::InputError(e.field(), e.message() +
+                                             ", mount the arm elsewhere (--base X,Y,YAW)"
+                                             " or plan without it (--arm none)");
+    }
     planner->executor = std::make_unique<agent::ArmExecutor>(*planner->motion);
   }
   const std::string spec = SpecOrDefault(choice.llm);

@@ -236,6 +236,17 @@ void PlacementProblem::Compile() {
     max_obstacle_radius_ = std::max(max_obstacle_radius_, obstacle.radius);
     obstacles_.push_back(std::move(obstacle));
   }
+  // Keepouts (the robot's base) reach from the table up past anything on it.
+  for (const scene::Keepout& keepout : scene.keepouts) {
+    Obstacle obstacle;
+    obstacle.id = keepout.name;
+    obstacle.footprint = keepout.footprint;
+    obstacle.centroid = scene::Centroid(obstacle.footprint);
+    obstacle.radius = scene::RadiusAbout(obstacle.footprint, obstacle.centroid);
+    obstacle.clearance = options_.clearance;
+    max_obstacle_radius_ = std::max(max_obstacle_radius_, obstacle.radius);
+    obstacles_.push_back(std::move(obstacle));
+  }
 
   // Constraints as geometry.
   const double radius = object_.model->radius;
@@ -540,7 +551,8 @@ double PlacementProblem::CentroidLowerBound(const Point2& centroid, double radiu
       case Relation::kOnTopOf:
       case Relation::kInside:
       case Relation::kInRegion:
-        if (c.has_target) add(c.relation() == Relation::kInRegion ? 0.5 * w : w, (centroid - c.target).norm());
+        if (c.has_target)
+          add(c.relation() == Relation::kInRegion ? 0.5 * w : w, (centroid - c.target).norm());
         break;
     }
   }
@@ -821,8 +833,9 @@ std::vector<ConstraintCheck> CheckInScene(const scene::Scene& scene, const Const
   for (ConstraintCheck& check : checks) {
     const Relation relation = check.constraint.relation;
     if (!SetsHeight(relation)) continue;
-    const scene::Resting::Kind wanted =
-        relation == Relation::kOnTopOf ? scene::Resting::Kind::kOnTop : scene::Resting::Kind::kInside;
+    const scene::Resting::Kind wanted = relation == Relation::kOnTopOf
+                                            ? scene::Resting::Kind::kOnTop
+                                            : scene::Resting::Kind::kInside;
     if (resting.kind != wanted || resting.id != check.constraint.reference.front()) {
       check.holds = false;
       check.margin = std::min(check.margin, -std::abs(object->position.z() - problem.z()));

@@ -40,6 +40,8 @@ const cv::Scalar kLabelBackground(252, 252, 252);
 const cv::Scalar kLabelBorder(170, 170, 170);
 const cv::Scalar kRobot(85, 85, 85);
 const cv::Scalar kHalo(255, 255, 255);
+const cv::Scalar kKeepoutFill(150, 150, 150);
+const cv::Scalar kKeepoutEdge(80, 80, 80);
 
 cv::Scalar Bgr(const Eigen::Vector3i& rgb) { return cv::Scalar(rgb.z(), rgb.y(), rgb.x()); }
 
@@ -535,7 +537,8 @@ void RenderOptions::Validate() const {
   CheckChannel(reference_rgb, "reference_rgb");
   CheckChannel(tool_path_rgb, "tool_path_rgb");
   for (const Eigen::Vector2d& p : tool_path) {
-    if (!p.allFinite()) throw scene::InputError("options.tool_path", "has a point that is not a number");
+    if (!p.allFinite())
+      throw scene::InputError("options.tool_path", "has a point that is not a number");
   }
 }
 
@@ -570,6 +573,23 @@ Image RenderScene(const scene::Scene& scene, const std::optional<Placement>& pla
   cv::Mat image(base_height + caption_band, width, CV_8UC3, Bgr(options.background_rgb));
 
   DrawTable(image, scene.table, mapping, options);
+  // Keepouts (the robot's base on the table): hatched, so they do not read as objects.
+  for (const scene::Keepout& keepout : scene.keepouts) {
+    if (keepout.footprint.size() < 3) continue;
+    BlendPolygon(image, keepout.footprint, mapping, kKeepoutFill, 0.55);
+    const scene::Box2 box = scene::BoundingBox(keepout.footprint);
+    cv::Mat hatch(image.size(), CV_8UC1, cv::Scalar(0));
+    FillPolygon(hatch, keepout.footprint, mapping, cv::Scalar(255));
+    cv::Mat lines = image.clone();
+    const double step = 0.015;
+    for (double c = box.min.x() - (box.max.y() - box.min.y()); c < box.max.x(); c += step) {
+      cv::line(lines, mapping.Fixed(Point2(c, box.min.y())),
+               mapping.Fixed(Point2(c + (box.max.y() - box.min.y()), box.max.y())), kKeepoutEdge, 1,
+               cv::LINE_AA, kShift);
+    }
+    lines.copyTo(image, hatch);
+    OutlinePolygon(image, keepout.footprint, mapping, kKeepoutEdge, 1);
+  }
 
   const cv::Scalar highlight =
       Bgr(placement && !placement->placed ? options.failed_rgb : options.placed_rgb);
@@ -628,8 +648,8 @@ Image RenderScene(const scene::Scene& scene, const std::optional<Placement>& pla
     }
     cv::circle(image, mapping.Fixed(options.tool_path.front()), 5 << kShift, path_color, 2,
                cv::LINE_AA, kShift);
-    cv::circle(image, mapping.Fixed(options.tool_path.back()), 5 << kShift, path_color,
-               cv::FILLED, cv::LINE_AA, kShift);
+    cv::circle(image, mapping.Fixed(options.tool_path.back()), 5 << kShift, path_color, cv::FILLED,
+               cv::LINE_AA, kShift);
   }
   if (options.labels) DrawLabels(image, labels);
   DrawSurroundings(image, mapping);

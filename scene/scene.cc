@@ -137,7 +137,8 @@ Resting Scene::RestingOn(const Object& object) const {
   for (const Object& other : objects) {
     if (other.id == object.id || !other.is_container()) continue;
     if (PointSignedDistance(other.Opening(), centroid) > 0.0) continue;
-    if (std::abs(other.InnerBottom() - z) <= kHeightTolerance) return {Resting::Kind::kInside, other.id};
+    if (std::abs(other.InnerBottom() - z) <= kHeightTolerance)
+      return {Resting::Kind::kInside, other.id};
     if (z >= other.top() - kHeightTolerance || z < other.InnerBottom()) continue;
     // A higher layer: on the top of something already inside (which is strictly lower, so the
     // recursion ends).
@@ -145,7 +146,8 @@ Resting Scene::RestingOn(const Object& object) const {
       if (below.id == object.id || below.id == other.id) continue;
       if (std::abs(below.top() - z) > kHeightTolerance || below.position.z() >= z) continue;
       const Resting r = RestingOn(below);
-      if (r.kind == Resting::Kind::kInside && r.id == other.id) return {Resting::Kind::kInside, other.id};
+      if (r.kind == Resting::Kind::kInside && r.id == other.id)
+        return {Resting::Kind::kInside, other.id};
     }
   }
   for (const Object& other : objects) {
@@ -180,6 +182,21 @@ std::vector<std::string> Scene::ObjectsOn(std::string_view id) const {
     }
   }
   return out;
+}
+
+void AddKeepout(Scene& scene, Keepout keepout) {
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& object = scene.objects[i];
+    const double gap = SignedDistance(object.Footprint(), keepout.footprint);
+    if (gap < -kPenetrationTolerance) {
+      throw InputError("objects[" + std::to_string(i) + "].position",
+                       object.id + " stands where the " + keepout.name +
+                           " is: " + "their footprints overlap by " + FormatMetres(-gap) +
+                           "; move " + object.id + " away from it");
+    }
+  }
+  std::erase_if(scene.keepouts, [&](const Keepout& k) { return k.name == keepout.name; });
+  scene.keepouts.push_back(std::move(keepout));
 }
 
 }  // namespace placewise::scene

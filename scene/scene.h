@@ -85,6 +85,13 @@ Object MakeObject(std::string id, std::string_view class_id,
                   const Catalog& catalog = Catalog::Builtin());
 Object MakeCustomObject(std::string id, const Shape& shape);
 
+// A region of the table top where nothing may stand or be put: where the robot's base is
+// mounted on the table. Not part of the scene file: who mounts the robot adds it (cli, arm).
+struct Keepout {
+  std::string name;  // "robot base": how messages name it
+  Polygon2 footprint;
+};
+
 // What an object stands on.
 struct Resting {
   enum class Kind { kTable, kOnTop, kInside, kNothing };
@@ -100,6 +107,9 @@ class Scene {
   // How this scene's catalog objects got their shapes (not part of the file); objects made for
   // it later (a new object to place) use the same.
   std::optional<ModelMeshes> meshes;
+  // Regions no object may overlap (not part of the file); the placement rules keep the same
+  // clearance from them as from objects.
+  std::vector<Keepout> keepouts;
 
   // An object of a catalog class for this scene (honours `meshes`).
   Object NewObject(std::string id, std::string_view class_id) const;
@@ -116,6 +126,10 @@ class Scene {
   // every content of the same container in a higher layer (a pile is unpacked from the top).
   std::vector<std::string> ObjectsOn(std::string_view id) const;
 };
+
+// Adds `keepout` to the scene, replacing one of the same name. Throws InputError naming the
+// first object whose footprint overlaps it, and by how much.
+void AddKeepout(Scene& scene, Keepout keepout);
 
 // Tolerances shared by the scene checks and the placement rules.
 inline constexpr double kHeightTolerance = 0.002;       // z of "resting on"

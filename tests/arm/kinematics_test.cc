@@ -156,14 +156,15 @@ TEST(IkSolver, SolveLocalStaysNearTheSeed) {
   EXPECT_LT(PositionError(robot.ToolPose(*q), target), 1e-3);
 }
 
-TEST(IkSolver, TopDownGraspsReachTheNearTwoThirdsOfTheTable) {
-  // Default mounting, 0.9 x 0.6 table: the Panda reaches top-down grasps up to about
-  // x = +0.2 (0.75 m from its base); what the executor can count on is checked here.
+TEST(IkSolver, TopDownGraspsReachTheTableBeyondTheBase) {
+  // Default mounting on the -x edge of a 0.9 x 0.6 table (base at x = -0.40): top-down grasps
+  // from just beyond the base to the far third, low and high; the far edge is reached with
+  // tilted grasps (arm_bench --reach).
   const RobotModel robot = RobotModel::Panda();
   IkOptions options;
   options.max_solutions = 1;
   const IkSolver ik(robot, options);
-  for (double x = -0.35; x <= 0.15 + 1e-9; x += 0.1) {
+  for (double x = -0.25; x <= 0.25 + 1e-9; x += 0.1) {
     for (double y = -0.25; y <= 0.25 + 1e-9; y += 0.125) {
       for (const double z : {0.02, 0.15}) {
         EXPECT_FALSE(ik.Solve(TopDown({x, y, z}), robot.home()).empty())
@@ -171,7 +172,7 @@ TEST(IkSolver, TopDownGraspsReachTheNearTwoThirdsOfTheTable) {
       }
     }
   }
-  EXPECT_TRUE(ik.Solve(TopDown({0.4, 0.0, 0.05}), robot.home()).empty());
+  EXPECT_TRUE(ik.Solve(TopDown({0.6, 0.0, 0.05}), robot.home()).empty());  // 1 m away
 }
 
 TEST(IkSolver, ChecksItsInputs) {
@@ -232,9 +233,14 @@ TEST(CartesianLine, TurnsInSmallAngleSteps) {
   const auto path =
       CartesianLine(robot, ik, start.front(), to, [](const Eigen::VectorXd&) { return true; });
   ASSERT_TRUE(path.has_value());
-  EXPECT_EQ(path->size(), 7u);  // 0.3 rad in 0.05 rad steps
-  for (const Eigen::VectorXd& q : *path) {
-    EXPECT_LT(PositionError(robot.ToolPose(q), from), 1e-3);
+  // 0.3 rad in 0.05 rad steps: 6, or 7 when the IK start is a hair further from the target.
+  EXPECT_GE(path->size(), 7u);
+  EXPECT_LE(path->size(), 8u);
+  for (std::size_t i = 0; i < path->size(); ++i) {
+    EXPECT_LT(PositionError(robot.ToolPose((*path)[i]), from), 1e-3);
+    if (i > 0) {
+      EXPECT_LE(AngleError(robot.ToolPose((*path)[i]), robot.ToolPose((*path)[i - 1])), 0.051) << i;
+    }
   }
   EXPECT_LT(AngleError(robot.ToolPose(path->back()), to), 0.01);
 }

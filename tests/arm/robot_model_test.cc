@@ -127,14 +127,39 @@ TEST(RobotModel, PandaJointsLimitsAndGripper) {
   // The fingers are mounted 0.0584 below the flange, the TCP 0.1034 below it.
   EXPECT_NEAR(robot.finger_length(), 0.1034 - 0.0584, 1e-12);
 
-  ExpectNear(robot.base_pose().translation(), {-0.55, 0.0, 0.0}, 1e-12);
+  ExpectNear(robot.base_pose().translation(), {-0.40, 0.0, 0.0}, 1e-12);
   EXPECT_TRUE(robot.base_pose().linear().isIdentity());
 }
 
-TEST(RobotModel, DefaultBasePoseStandsOffTheMinusXEdgeFacingPlusX) {
+TEST(RobotModel, DefaultBasePoseStandsOnTheMinusXEdgeFacingPlusX) {
   const Eigen::Isometry3d pose = RobotModel::DefaultBasePose(1.2);
-  ExpectNear(pose.translation(), {-0.7, 0.0, 0.0}, 1e-12);
+  ExpectNear(pose.translation(), {-0.55, 0.0, 0.0}, 1e-12);
   EXPECT_TRUE(pose.linear().isIdentity());
+}
+
+TEST(RobotModel, BaseFootprintIsTheShadowOfTheBaseLink) {
+  RobotModel robot = RobotModel::Panda();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(-0.4, 0.1, 0.0);
+  pose.linear() = Eigen::AngleAxisd(0.5 * std::numbers::pi, Eigen::Vector3d::UnitZ()).matrix();
+  robot.set_base_pose(pose);
+  const scene::Polygon2 shadow = robot.BaseFootprint();
+  ASSERT_GE(shadow.size(), 3u);
+  // panda_link0: a cylinder of radius 0.085 about the base, and the connector box 0.11 x 0.12
+  // centred 0.1 behind it — turned by +90°, "behind" is -y.
+  const scene::Box2 box = scene::BoundingBox(shadow);
+  EXPECT_NEAR(box.min.x(), -0.4 - 0.085, 2e-3);
+  EXPECT_NEAR(box.max.x(), -0.4 + 0.085, 2e-3);
+  EXPECT_NEAR(box.max.y(), 0.1 + 0.085, 2e-3);
+  EXPECT_NEAR(box.min.y(), 0.1 - 0.1 - 0.055, 1e-9);
+  // Every point of the cylinder's rim is inside (the polygon circumscribes the circle).
+  for (int k = 0; k < 36; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 36;
+    const scene::Point2 rim(-0.4 + 0.085 * std::cos(a), 0.1 + 0.085 * std::sin(a));
+    EXPECT_LE(scene::PointSignedDistance(shadow, rim), 1e-9) << a;
+  }
+  // Nothing of the moving links: the arm's reach above the table is not part of it.
+  EXPECT_GT(scene::PointSignedDistance(shadow, {-0.4, 0.3}), 0.0);
 }
 
 TEST(RobotModel, ShippedFileEqualsTheBuiltInModel) {
@@ -373,8 +398,8 @@ TEST(RobotModel, CopiesAreIndependent) {
   Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
   moved.translation().x() = 2.0;
   b.set_base_pose(moved);
-  EXPECT_NEAR(a.base_pose().translation().x(), -0.55, 1e-12);
-  EXPECT_NEAR(b.ToolPose(b.home()).translation().x() - a.ToolPose(a.home()).translation().x(), 2.55,
+  EXPECT_NEAR(a.base_pose().translation().x(), -0.40, 1e-12);
+  EXPECT_NEAR(b.ToolPose(b.home()).translation().x() - a.ToolPose(a.home()).translation().x(), 2.40,
               1e-12);
   RobotModel c = std::move(b);
   EXPECT_NEAR(c.base_pose().translation().x(), 2.0, 1e-12);

@@ -457,4 +457,33 @@ TEST_F(Cli, AnObjectOutOfReachIsAnObservationAndARefusal) {
   EXPECT_EQ(near.exit_code, 0) << near.out;
 }
 
+TEST_F(Cli, TheArmsBaseStandsOnTheTableAndIsKeptClear) {
+  // An object where the mounted base stands (x = -0.40, y = 0) is bad input, named, with the ways
+  // out; without an arm there is no base.
+  Write("onbase.json", R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "013_apple", "position": [-0.38, 0.02, 0.0]},
+                  {"id": "029_plate", "position": [0.1, 0.0, 0.0]}]})");
+  RunResult run = Exec({"plan", "--scene", Path("onbase.json"), "put the apple on the plate"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("013_apple stands where the robot base is"));
+  EXPECT_THAT(run.err, HasSubstr("--arm none"));
+  run =
+      Exec({"plan", "--scene", Path("onbase.json"), "--arm", "none", "put the apple on the plate"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  // A placement right in front of the robot goes beside its base, not onto it.
+  Write("near.json", R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "029_plate", "position": [-0.1, 0.0, 0.0]},
+                  {"id": "013_apple", "position": [0.2, 0.2, 0.0]}]})");
+  run =
+      Exec({"plan", "--scene", Path("near.json"), "--json", "put the apple in front of the plate"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json d = run.json();
+  for (const auto& o : d["scene"]["objects"]) {
+    if (o["id"] != "013_apple") continue;
+    const double x = o["position"][0].get<double>(), y = o["position"][1].get<double>();
+    EXPECT_LT(x, -0.1);                                     // in front of the plate
+    EXPECT_GT(std::hypot(x + 0.40, y), 0.085 + 0.03) << o;  // clear of the base cylinder
+  }
+}
+
 }  // namespace

@@ -50,6 +50,25 @@ TEST(PlacementProblem, ClearanceIsTheLeastGapToAnyObstacle) {
   EXPECT_GE(apart.clearance, 0.01);
 }
 
+TEST(PlacementProblem, AKeepoutIsAnObstacleAtEveryHeight) {
+  scene::Scene scene = Kitchen();
+  scene::AddKeepout(scene, {"robot base", scene::RectanglePolygon({-0.45, -0.05}, {-0.35, 0.05})});
+  const PlacementProblem problem(scene, ConstraintSet::For("cube", {}));
+  const Verification on = problem.Verify({-0.36, -0.05, 0.0});
+  EXPECT_FALSE(on.clear);
+  EXPECT_EQ(on.nearest, "robot base");
+  EXPECT_FALSE(on.feasible);
+  const Verification beside = problem.Verify({-0.35 + 0.05 + 0.02, -0.05, 0.0});
+  EXPECT_NEAR(beside.clearance, 0.02, 1e-6);
+  EXPECT_TRUE(beside.feasible);
+  // On top of the tall box, 0.3 m up, the keepout still counts.
+  const PlacementProblem high(
+      scene, ConstraintSet::For("cube", {Constraint::Relative(Relation::kOnTopOf, {"tall"})}));
+  bool listed = false;
+  for (const Obstacle& obstacle : high.obstacles()) listed |= obstacle.id == "robot base";
+  EXPECT_TRUE(listed);
+}
+
 TEST(PlacementProblem, OnTopSetsTheHeightAndExemptsTheSupport) {
   const scene::Scene scene = Kitchen();
   const PlacementProblem problem(

@@ -635,5 +635,24 @@ TEST(ShippedScenes, EveryFileUnderScenesIsValid) {
   EXPECT_GE(checked, 3);
 }
 
+TEST(Keepout, AddingOneOverAnObjectNamesItAndAddingAgainReplaces) {
+  Scene scene = ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "013_apple", "position": [-0.3, 0.0, 0.0]}]})");
+  try {
+    AddKeepout(scene, {"robot base", RectanglePolygon({-0.45, -0.1}, {-0.3, 0.1})});
+    FAIL() << "an apple under the base was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "objects[0].position");
+    EXPECT_THAT(e.message(), ::testing::HasSubstr("013_apple stands where the robot base is"));
+  }
+  EXPECT_TRUE(scene.keepouts.empty());
+  AddKeepout(scene, {"robot base", RectanglePolygon({-0.45, -0.1}, {-0.36, 0.1})});
+  AddKeepout(scene, {"robot base", RectanglePolygon({-0.45, -0.1}, {-0.4, 0.1})});
+  ASSERT_EQ(scene.keepouts.size(), 1u);
+  EXPECT_NEAR(BoundingBox(scene.keepouts[0].footprint).max.x(), -0.4, 1e-12);
+  // Not part of the file.
+  EXPECT_EQ(WriteScene(scene).find("robot base"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace placewise::scene

@@ -26,6 +26,7 @@ scene::Scene RandomScenes::Scene(const RandomSceneOptions& options) {
     scene.table.size = {Uniform(options.min_table.x(), options.max_table.x()),
                         Uniform(options.min_table.y(), options.max_table.y())};
   }
+  if (options.robot_base) scene.keepouts.push_back({"robot base", options.robot_base(scene.table)});
   const auto& entries = scene::Catalog::Builtin().entries();
   std::vector<scene::Polygon2> footprints;  // of scene.objects, computed once
   for (int attempt = 0; attempt < 40 * wanted && static_cast<int>(scene.objects.size()) < wanted;
@@ -72,6 +73,9 @@ bool RandomScenes::Fits(const scene::Scene& scene, const std::vector<scene::Poly
   if (scene.table.InsideMargin(footprint) < 0.0) return false;
   if (object.position.z() > 0.0 && scene.RestingOn(object).kind == scene::Resting::Kind::kNothing)
     return false;
+  for (const scene::Keepout& keepout : scene.keepouts) {
+    if (scene::SignedDistance(footprint, keepout.footprint) < min_gap) return false;
+  }
   const scene::Box2 box = scene::BoundingBox(footprint).Expanded(min_gap);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const scene::Object& other = scene.objects[i];

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <random>
 #include <string>
 
@@ -23,6 +24,9 @@ struct RandomSceneOptions {
   double custom_fraction = 0.2;  // custom boxes instead of catalog objects
   double stack_fraction = 0.15;  // objects put on top of a support
   double min_gap = 0.005;        // between objects
+  // Where the robot's base stands on a table of the drawn size (a keepout the objects avoid),
+  // e.g. the mounted arm's BaseFootprint. Unset: no keepout.
+  std::function<scene::Polygon2(const scene::Table&)> robot_base;
 };
 
 class RandomScenes {

@@ -37,6 +37,7 @@ add_subdirectory(solver)
 add_subdirectory(render)
 add_subdirectory(arm)
 add_subdirectory(agent)
+add_subdirectory(eval)
 add_subdirectory(cli)
 
 if(PLACEWISE_BUILD_TESTS OR PLACEWISE_BUILD_BENCH)

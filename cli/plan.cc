@@ -22,6 +22,7 @@
 #include "agent/offline_planner.h"
 #include "agent/placing_reasoner.h"
 #include "agent/prompts.h"
+#include "agent/transcript.h"
 #include "arm/trajectory_io.h"
 #include "cli/commands.h"
 #include "cli/common.h"
@@ -157,78 +158,18 @@ std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const ArmChoice&
   return planner;
 }
 
-ordered_json ModelCallsJson(const std::vector<agent::ModelCall>& calls) {
-  ordered_json out = ordered_json::array();
-  for (const agent::ModelCall& call : calls) {
-    out.push_back({{"purpose", call.purpose},
-                   {"reply", call.reply},
-                   {"latency_ms", call.latency_ms},
-                   {"prompt_tokens", call.prompt_tokens},
-                   {"completion_tokens", call.completion_tokens}});
-  }
-  return out;
-}
-
-ordered_json StepJson(const agent::Step& step, bool full) {
-  ordered_json out;
-  out["thought"] = step.thought;
-  out["action"] = step.action.empty() ? ordered_json(nullptr) : ordered_json(step.action);
-  out["action_input"] =
-      step.action.empty() ? ordered_json(nullptr) : ordered_json(step.action_input);
-  out["observation"] = step.action.empty() && step.observation.empty()
-                           ? ordered_json(nullptr)
-                           : ordered_json(step.observation);
-  out["ok"] = step.ok;
-  out["model_ms"] = step.model_ms;
-  out["prompt_tokens"] = step.prompt_tokens;
-  out["completion_tokens"] = step.completion_tokens;
-  out["tool_ms"] = step.tool_ms;
-  if (full) {
-    out["reply"] = step.reply;
-    out["tool_calls"] = ModelCallsJson(step.tool_calls);
-  }
-  return out;
-}
-
-// Writes the transcript as JSON lines while the agent runs: a start line per command, a line per
-// step (flushed at once, so a killed run keeps every finished step), an end line.
+// The transcript of a planner: the agent's writer, told which models plan and place.
 class Transcript {
  public:
-  explicit Transcript(const std::string& path) {
-    if (path.empty()) return;
-    out_.open(path, std::ios::app);
-    if (!out_) throw scene::InputError("transcript", "cannot write '" + path + "'");
-  }
-
+  explicit Transcript(const std::string& path) : writer_(path) {}
   void Start(const std::string& command, const Planner& planner) {
-    Write({{"type", "start"},
-           {"command", command},
-           {"planner", planner.planner_name},
-           {"placer", planner.placer_name}});
-    step_ = 0;
+    writer_.Start(command, planner.planner_name, planner.placer_name);
   }
-  void Step(const agent::Step& step) {
-    ordered_json line{{"type", "step"}, {"step", ++step_}};
-    line.update(StepJson(step, true));
-    Write(line);
-  }
-  void End(const agent::PlanOutcome& outcome) {
-    Write({{"type", "end"},
-           {"status", agent::PlanStatusName(outcome.status)},
-           {"refused", outcome.refused()},
-           {"final_answer", outcome.final_answer},
-           {"error", outcome.error.empty() ? ordered_json(nullptr) : ordered_json(outcome.error)}});
-  }
+  void Step(const agent::Step& step) { writer_.Step(step); }
+  void End(const agent::PlanOutcome& outcome) { writer_.End(outcome); }
 
  private:
-  void Write(const ordered_json& line) {
-    if (!out_.is_open()) return;
-    out_ << line.dump() << "\n";
-    out_.flush();
-  }
-
-  std::ofstream out_;
-  int step_ = 0;
+  agent::TranscriptWriter writer_;
 };
 
 // One step as the paper's plan box shows it.
@@ -341,7 +282,7 @@ int RunPlan(const PlanArgs& args) {
       out["planner"] = planner->planner_name;
       out["placer"] = planner->placer_name;
       out["steps"] = ordered_json::array();
-      for (const agent::Step& step : outcome.steps) out["steps"].push_back(StepJson(step, false));
+      for (const agent::Step& step : outcome.steps) out["steps"].push_back(ordered_json::parse(agent::StepJson(step, false)));
       out["scene"] = ordered_json::parse(scene::WriteScene(outcome.scene));
       if (!outcome.error.empty()) {
         out["error"] = {{"code", "model_failed"}, {"message", outcome.error}};

@@ -112,6 +112,15 @@ Object MakeCustomObject(std::string id, const Shape& shape) {
   return object;
 }
 
+void SetLying(Object& object, const Eigen::Vector3d& size) {
+  const bool box = object.shape.kind == ShapeKind::kBox;
+  object.shape = Shape::Box(size.x(), size.y(), size.z());
+  object.model = ModelOf(object.shape);
+  object.lying = true;
+  object.container.reset();
+  if (!box) object.support_inset.reset();
+}
+
 const Object* Scene::Find(std::string_view id) const {
   for (const Object& object : objects) {
     if (object.id == id) return &object;

@@ -49,6 +49,9 @@ struct Object {
   std::optional<double> support_inset;
   std::optional<ContainerSpec> container;
   bool graspable = true;
+  // A catalog object that does not stand upright (a detector saw it on its side): `shape` is the
+  // box it presents lying so, not the catalog's primitive. See SetLying.
+  bool lying = false;
   std::shared_ptr<const ShapeModel> model;
 
   bool is_custom() const { return class_id == kCustomClass; }
@@ -85,6 +88,11 @@ Object MakeObject(std::string id, std::string_view class_id,
                   const Catalog& catalog = Catalog::Builtin());
 Object MakeCustomObject(std::string id, const Shape& shape);
 
+// Lays a catalog object on its side: it takes the box `size` (x, y along its resting frame, z up)
+// as its shape, keeps its class, is no longer a container (its opening faces sideways), and stays
+// a support only when its catalog shape is a box (a box on its side still has a flat top).
+void SetLying(Object& object, const Eigen::Vector3d& size);
+
 // What an object stands on.
 struct Resting {
   enum class Kind { kTable, kOnTop, kInside, kNothing };
@@ -100,6 +108,10 @@ class Scene {
   // How this scene's catalog objects got their shapes (not part of the file); objects made for
   // it later (a new object to place) use the same.
   std::optional<ModelMeshes> meshes;
+  // Set for a scene imported by perception (detections, a cloud, a simulated detector): what it
+  // came from, e.g. "detections D.json (2 frames)". Such scenes keep the small overlaps of real
+  // detections (scene::ValidateScene reports them as warnings); hand-written scenes stay strict.
+  std::optional<std::string> imported_from;
 
   // An object of a catalog class for this scene (honours `meshes`).
   Object NewObject(std::string id, std::string_view class_id) const;

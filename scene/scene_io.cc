@@ -18,7 +18,8 @@ namespace {
 using nlohmann::json;
 using nlohmann::ordered_json;
 
-const std::vector<std::string> kSceneKeys = {"version", "table", "objects", "held"};
+const std::vector<std::string> kSceneKeys = {"version", "table", "objects", "held", "source"};
+const std::vector<std::string> kSourceKeys = {"imported_from"};
 const std::vector<std::string> kTableKeys = {"size"};
 const std::vector<std::string> kObjectKeys = {"id", "class", "shape", "position", "yaw", "color"};
 const std::vector<std::string> kShapeKeys = {"box", "cylinder", "mesh", "scale"};
@@ -69,7 +70,7 @@ Shape ParseShape(const json& value, const std::string& field, const SceneReadOpt
 }
 
 Object ParseObject(const json& value, const std::string& field, const SceneReadOptions& options,
-                   bool needs_position) {
+                   bool needs_position, bool imported) {
   if (!value.is_object())
     throw InputError(field, "expected an object with \"id\" and \"position\"");
   CheckKeys(value, field, kObjectKeys);
@@ -93,10 +94,6 @@ Object ParseObject(const json& value, const std::string& field, const SceneReadO
       }
       object = MakeCustomObject(id, ParseShape(value.at("shape"), field + ".shape", options));
     } else {
-      if (value.contains("shape")) {
-        throw InputError(field + ".shape", "only objects of class \"custom\" take a shape; " +
-                                               class_id + " has its catalog shape");
-      }
       if (!options.catalog->Find(class_id)) {
         const auto classes = options.catalog->class_ids();
         const std::string hint = DidYouMean(class_id, classes);
@@ -107,6 +104,22 @@ Object ParseObject(const json& value, const std::string& field, const SceneReadO
                               : hint));
       }
       object = MakeObject(id, class_id, *options.catalog, options.meshes ? &*options.meshes : nullptr);
+      if (value.contains("shape")) {
+        // A catalog object lying on its side presents another box than its upright primitive;
+        // only imports record that (a detector saw it), hand-written files give a custom box.
+        if (!imported) {
+          throw InputError(field + ".shape", "only objects of class \"custom\" take a shape; " +
+                                                 class_id + " has its catalog shape");
+        }
+        const json& shape = value.at("shape");
+        if (!shape.is_object() || !shape.contains("box") || shape.size() != 1) {
+          throw InputError(field + ".shape",
+                           "a catalog object takes only {\"box\": [sx, sy, sz]}, the box it "
+                           "presents lying on its side; " +
+                               class_id + " otherwise has its catalog shape");
+        }
+        SetLying(object, ParseShape(shape, field + ".shape", options).size);
+      }
     }
   } catch (const InputError& e) {
     if (e.field().starts_with(field)) throw;
@@ -147,6 +160,9 @@ ordered_json ObjectJson(const Object& object, bool with_position) {
   ordered_json out;
   out["id"] = object.id;
   if (object.class_id != object.id) out["class"] = object.class_id;
+  if (object.lying && !object.is_custom()) {
+    out["shape"] = {{"box", {object.shape.size.x(), object.shape.size.y(), object.shape.size.z()}}};
+  }
   if (object.is_custom()) {
     ordered_json shape;
     switch (object.shape.kind) {
@@ -237,6 +253,16 @@ Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
                        "a table size must be positive, got " + FormatNumber(scene.table.size[i]));
     }
   }
+  if (document.contains("source")) {
+    const json& source = document.at("source");
+    if (!source.is_object()) throw InputError("source", "expected {\"imported_from\": \"...\"}");
+    CheckKeys(source, "source", kSourceKeys);
+    if (!source.contains("imported_from") || !source.at("imported_from").is_string()) {
+      throw InputError("source.imported_from",
+                       "expected a string naming what it was imported from");
+    }
+    scene.imported_from = source.at("imported_from").get<std::string>();
+  }
   if (!document.contains("objects"))
     throw InputError("objects", "missing (expected a list, possibly empty)");
   const json& objects = document.at("objects");
@@ -244,7 +270,7 @@ Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
   std::set<std::string> seen;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string field = "objects[" + std::to_string(i) + "]";
-    Object object = ParseObject(objects[i], field, options, true);
+    Object object = ParseObject(objects[i], field, options, true, scene.imported_from.has_value());
     if (!seen.insert(object.id).second) {
       throw InputError(field + ".id", "duplicate id '" + object.id +
                                           "' (ids must be unique; give \"class\" for a second " +
@@ -253,7 +279,8 @@ Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
     scene.objects.push_back(std::move(object));
   }
   if (document.contains("held") && !document.at("held").is_null()) {
-    Object held = ParseObject(document.at("held"), "held", options, false);
+    Object held =
+        ParseObject(document.at("held"), "held", options, false, scene.imported_from.has_value());
     if (seen.count(held.id)) {
       throw InputError("held.id", "'" + held.id + "' is both held and on the table");
     }
@@ -274,7 +301,11 @@ Scene ReadSceneFile(const std::string& path, SceneReadOptions options) {
   }
 }
 
-void ValidateScene(const Scene& scene) {
+std::vector<std::string> ValidateScene(const Scene& scene) {
+  // Imported scenes keep what real detections leave imperfect: small overlaps, a footprint a
+  // little past the edge. Those are warnings there and errors in hand-written scenes.
+  const bool imported = scene.imported_from.has_value();
+  std::vector<std::string> warnings;
   const std::size_t n = scene.objects.size();
   std::vector<Polygon2> footprints(n);
   std::vector<Resting> resting(n);
@@ -282,7 +313,11 @@ void ValidateScene(const Scene& scene) {
     const Object& object = scene.objects[i];
     footprints[i] = object.Footprint();
     const double margin = scene.table.InsideMargin(footprints[i]);
-    if (margin < -kTableEdgeTolerance) {
+    if (margin < -kTableEdgeTolerance && imported &&
+        scene.table.InsideMargin({object.FootprintCentroid()}) >= 0.0) {
+      warnings.push_back(object.id + " reaches " + FormatMetres(-margin) +
+                         " past the edge of the table");
+    } else if (margin < -kTableEdgeTolerance) {
       throw InputError("objects[" + std::to_string(i) + "].position",
                        object.id + " is off the table: its footprint reaches " +
                            FormatMetres(-margin) + " past the edge of the " +
@@ -322,7 +357,9 @@ void ValidateScene(const Scene& scene) {
       if (box_a.Intersection(BoundingBox(footprints[j])).Expanded(kPenetrationTolerance).empty())
         continue;
       const double gap = SignedDistance(footprints[i], footprints[j]);
-      if (gap < -kPenetrationTolerance) {
+      if (gap < -kPenetrationTolerance && imported) {
+        warnings.push_back(a.id + " and " + b.id + " overlap by " + FormatMetres(-gap));
+      } else if (gap < -kPenetrationTolerance) {
         throw InputError(Describe(scene, i).substr(0, Describe(scene, i).find(' ')),
                          a.id + " and " + b.id + " (" +
                              Describe(scene, j).substr(0, Describe(scene, j).find(' ')) +
@@ -330,6 +367,7 @@ void ValidateScene(const Scene& scene) {
       }
     }
   }
+  return warnings;
 }
 
 std::string WriteScene(const Scene& scene) {
@@ -343,6 +381,11 @@ std::string WriteScene(const Scene& scene) {
   out += scene.objects.empty() ? "]" : "\n  ]";
   out += ",\n  \"held\": " +
          (scene.held ? OneLine(ObjectJson(*scene.held, false)) : std::string("null"));
+  if (scene.imported_from) {
+    ordered_json source;
+    source["imported_from"] = *scene.imported_from;
+    out += ",\n  \"source\": " + OneLine(source);
+  }
   return out + "\n}\n";
 }
 

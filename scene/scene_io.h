@@ -16,11 +16,15 @@
 // misspelt field, an unknown class, NaN, a negative size, an object off the table or floating, a
 // duplicate id, interpenetrating objects — is an InputError naming the field; nothing is silently
 // fixed.
+// Imported scenes (perception) carry "source": {"imported_from": "detections D.json"}: their
+// small overlaps are warnings rather than errors (ValidateScene), and a catalog object lying on
+// its side there takes "shape": {"box": [sx, sy, sz]}, the box it presents.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "scene/catalog.h"
 #include "scene/scene.h"
@@ -41,8 +45,10 @@ struct SceneReadOptions {
 Scene ParseScene(std::string_view json_text, const SceneReadOptions& options = {});
 Scene ReadSceneFile(const std::string& path, SceneReadOptions options = {});
 
-// The geometric checks of ParseScene, for scenes built in code.
-void ValidateScene(const Scene& scene);
+// The geometric checks of ParseScene, for scenes built in code. A scene with `imported_from`
+// keeps overlapping footprints, and footprints a little past the table edge with their centre on
+// it: those come back as warnings naming the objects instead of errors.
+std::vector<std::string> ValidateScene(const Scene& scene);
 
 // Version-1 JSON, two-space indented; doubles printed so that they read back bit for bit.
 std::string WriteScene(const Scene& scene);

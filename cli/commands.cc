@@ -124,7 +124,7 @@ int RunPlace(const PlaceArgs& args) {
       return Fail(args.json, kUsage, "usage",
                   "give exactly one of --where TEXT or --constraints FILE");
     }
-    const scene::Scene scene = ReadScene(args.scene, args.models);
+    const scene::Scene scene = Perceive(ReadScene(args.scene, args.models), args.perception);
     const std::string object = ResolveObject(scene, args.object);
     constraints::ConstraintSet set;
     if (!args.where.empty()) {

@@ -17,8 +17,28 @@ struct ModelArgs {
   std::string set;
 };
 
+// --perception sim: the scene passes through the simulated detector (perception/) before the
+// command uses it; the scene file is the ground truth.
+struct PerceptionArgs {
+  std::string mode = "none";  // none | sim
+  double noise = 0.01;        // σ of x and y, metres
+  double yaw_noise = 0.0;     // σ, radians
+  double miss_rate = 0.0;
+  double false_positive_rate = 0.0;
+  unsigned seed = 1;
+};
+
+// `placewise scene import`: one source chosen by its flags (ImportSource in cli/perception.cc).
+struct SceneImportArgs {
+  std::vector<std::string> detections;  // one file per camera frame, merged
+  double min_confidence = 0.5;
+  std::string output;
+  bool json = false;
+};
+
 struct PlaceArgs {
   std::string scene;
+  PerceptionArgs perception;
   ModelArgs models;
   std::string object;
   std::string where;
@@ -76,6 +96,7 @@ struct ArmChoice {
 
 struct PlanArgs {
   std::string scene;
+  PerceptionArgs perception;
   ModelArgs models;
   std::string command;
   ModelChoice choice;
@@ -102,5 +123,6 @@ int RunSession(const SessionArgs& args);
 int RunCatalog(const CatalogArgs& args);
 int RunRender(const RenderArgs& args);
 int RunSceneCheck(const SceneCheckArgs& args);
+int RunSceneImport(const SceneImportArgs& args);
 
 }  // namespace placewise::cli

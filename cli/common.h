@@ -28,6 +28,10 @@ int Guard(bool json, const std::function<int()>& command);
 // Reads a scene file, with real model meshes when asked (--models or $PLACEWISE_MODELS).
 scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
 
+// The scene as the chosen perception sees it (--perception sim: through the simulated detector),
+// its warnings on stderr; `truth` itself with --perception none. In cli/perception.cc.
+scene::Scene Perceive(scene::Scene truth, const PerceptionArgs& perception);
+
 // The built-in Panda, or the URDF at `urdf`, mounted at `base` (x, y, yaw) or by default on the
 // robot's side of the scene's table.
 // The tool centre's path along `motions`, seen from above (table frame x, y), for render.

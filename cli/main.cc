@@ -27,6 +27,28 @@ int main(int argc, char** argv) {
                         "($PLACEWISE_MODEL_SET)");
   };
 
+  // --perception sim on the commands that act on a scene; plan's --seed (of the arm) seeds the
+  // detector too, place gets its own.
+  auto add_perception = [](CLI::App* command, PerceptionArgs* perception, bool with_seed) {
+    command
+        ->add_option("--perception", perception->mode,
+                     "none (default): the scene file as it is; sim: what a simulated noisy "
+                     "detector makes of it (the file is the ground truth)")
+        ->check(CLI::IsMember({"none", "sim"}));
+    command->add_option("--noise", perception->noise,
+                        "With --perception sim: position noise sigma, metres (default 0.01)");
+    command->add_option("--yaw-noise", perception->yaw_noise,
+                        "With --perception sim: yaw noise sigma, radians (default 0)");
+    command->add_option("--miss-rate", perception->miss_rate,
+                        "With --perception sim: chance an object is not detected (default 0)");
+    command->add_option("--false-positive-rate", perception->false_positive_rate,
+                        "With --perception sim: false detections per object (default 0)");
+    if (with_seed) {
+      command->add_option("--seed", perception->seed,
+                          "With --perception sim: seed of the detector's noise (default 1)");
+    }
+  };
+
   PlaceArgs place;
   CLI::App* place_cmd = app.add_subcommand(
       "place",
@@ -47,6 +69,7 @@ int main(int argc, char** argv) {
   place_cmd->add_option("--render", place.render, "Write a top-down PNG of the answer");
   place_cmd->add_flag("--json", place.json, "One JSON document on stdout");
   add_models(place_cmd, &place.models);
+  add_perception(place_cmd, &place.perception, true);
 
   // Which models plan and place; shared by plan and session.
   auto add_choice = [](CLI::App* command, ModelChoice* choice) {
@@ -115,6 +138,7 @@ int main(int argc, char** argv) {
   add_choice(plan_cmd, &plan.choice);
   add_arm(plan_cmd, &plan.arm);
   add_models(plan_cmd, &plan.models);
+  add_perception(plan_cmd, &plan.perception, false);
 
   SessionArgs session;
   CLI::App* session_cmd = app.add_subcommand(
@@ -150,6 +174,16 @@ int main(int argc, char** argv) {
   check_cmd->add_flag("--json", check.json, "One JSON document on stdout");
   add_models(check_cmd, &check.models);
 
+  SceneImportArgs import;
+  CLI::App* import_cmd = scene_cmd->add_subcommand(
+      "import", "Make a scene file from camera-frame detections (JSON, see DESIGN.md)");
+  import_cmd->add_option("--detections", import.detections,
+                         "Detections file; repeat for several frames of one table (merged)");
+  import_cmd->add_option("--min-confidence", import.min_confidence,
+                         "Drop detections below this confidence (default 0.5)");
+  import_cmd->add_option("-o,--output", import.output, "Scene file to write")->required();
+  import_cmd->add_flag("--json", import.json, "One JSON document on stdout");
+
   CatalogArgs catalog;
   CLI::App* catalog_cmd = app.add_subcommand(
       "catalog", "List the object classes: names, categories, colours, sizes, flags");
@@ -162,10 +196,14 @@ int main(int argc, char** argv) {
     return code == 0 ? kDone : kUsage;
   }
   if (place_cmd->parsed()) return RunPlace(place);
-  if (plan_cmd->parsed()) return RunPlan(plan);
+  if (plan_cmd->parsed()) {
+    plan.perception.seed = plan.arm.seed;
+    return RunPlan(plan);
+  }
   if (session_cmd->parsed()) return RunSession(session);
   if (render_cmd->parsed()) return RunRender(render);
   if (check_cmd->parsed()) return RunSceneCheck(check);
+  if (import_cmd->parsed()) return RunSceneImport(import);
   if (catalog_cmd->parsed()) return RunCatalog(catalog);
   std::cerr << app.help();
   return kUsage;

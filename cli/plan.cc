@@ -304,7 +304,7 @@ int RunPlan(const PlanArgs& args) {
           "command", "the command is empty; say what to do, e.g. \"make a bowl of fruits\"");
     }
     if (args.max_steps < 1) throw scene::InputError("max-steps", "must be at least 1");
-    scene::Scene scene = ReadScene(args.scene, args.models);
+    scene::Scene scene = Perceive(ReadScene(args.scene, args.models), args.perception);
     const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
     std::unique_ptr<Planner> planner = MakePlanner(args.choice, args.arm, scene, prompts);
     Transcript transcript(args.transcript);

@@ -1,0 +1,83 @@
+// `placewise scene import` and `--perception sim`: where scenes come from besides a hand-written
+// file (perception/).
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "cli/common.h"
+#include "perception/detections.h"
+#include "perception/simulated_detector.h"
+#include "scene/error.h"
+#include "scene/scene_io.h"
+
+namespace placewise::cli {
+namespace {
+
+void PrintWarnings(const std::vector<std::string>& warnings) {
+  for (const std::string& warning : warnings)
+    std::cerr << "placewise: warning: " << warning << "\n";
+}
+
+// The source the import flags name. Another kind of input (a point cloud) is one more branch.
+std::unique_ptr<perception::SceneSource> ImportSource(const SceneImportArgs& args) {
+  perception::DetectionOptions options;
+  options.min_confidence = args.min_confidence;
+  std::string error;
+  if (!options.IsValid(&error)) throw scene::InputError("min-confidence", error);
+  if (!args.detections.empty())
+    return std::make_unique<perception::DetectionSource>(args.detections, options);
+  throw scene::InputError("detections", "nothing to import: give --detections D.json");
+}
+
+}  // namespace
+
+scene::Scene Perceive(scene::Scene truth, const PerceptionArgs& perception) {
+  if (perception.mode == "none") return truth;
+  if (perception.mode != "sim") {
+    throw scene::InputError("perception",
+                            "unknown perception '" + perception.mode + "' (none or sim)");
+  }
+  perception::SimulatedDetectorOptions options;
+  options.position_noise = perception.noise;
+  options.yaw_noise = perception.yaw_noise;
+  options.miss_rate = perception.miss_rate;
+  options.false_positive_rate = perception.false_positive_rate;
+  options.seed = perception.seed;
+  const perception::SimulatedSource source(std::move(truth), options);
+  perception::ImportedScene imported = source.Load();
+  PrintWarnings(imported.warnings);
+  return std::move(imported.scene);
+}
+
+int RunSceneImport(const SceneImportArgs& args) {
+  return Guard(args.json, [&]() -> int {
+    if (args.detections.empty())
+      return Fail(args.json, kUsage, "usage", "give what to import: --detections D.json");
+    const std::unique_ptr<perception::SceneSource> source = ImportSource(args);
+    const perception::ImportedScene imported = source->Load();
+    PrintWarnings(imported.warnings);
+    scene::WriteSceneFile(imported.scene, args.output);
+    if (args.json) {
+      nlohmann::ordered_json out;
+      out["scene"] = args.output;
+      out["source"] = source->Describe();
+      out["objects"] = imported.scene.ids();
+      out["table"] = {imported.scene.table.size.x(), imported.scene.table.size.y()};
+      out["warnings"] = imported.warnings;
+      std::cout << out.dump(2) << "\n";
+    } else {
+      const std::size_t n = imported.scene.objects.size();
+      std::cout << "wrote " << args.output << ": " << n << " object" << (n == 1 ? "" : "s")
+                << " on a " << Fixed(imported.scene.table.size.x(), 2) << " x "
+                << Fixed(imported.scene.table.size.y(), 2) << " m table from "
+                << source->Describe();
+      if (!imported.warnings.empty())
+        std::cout << " (" << imported.warnings.size() << " warnings on stderr)";
+      std::cout << "\n";
+    }
+    return kDone;
+  });
+}
+
+}  // namespace placewise::cli

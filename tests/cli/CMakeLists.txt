@@ -3,3 +3,10 @@ placewise_test(cli_tests
   LIBS placewise::scene nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>")
 add_dependencies(cli_tests placewise)
+
+# scene import and --perception sim (perception/); "perception" in the name for ctest -R.
+placewise_test(cli_perception_tests
+  SOURCES perception_cli_test.cc
+  LIBS placewise::perception nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_perception_tests PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>")
+add_dependencies(cli_perception_tests placewise)

@@ -17,3 +17,8 @@ add_dependencies(agent_bench placewise)
 add_executable(arm_bench arm_bench.cc)
 target_link_libraries(arm_bench PRIVATE placewise::arm placewise::solver placewise_testing)
 target_compile_options(arm_bench PRIVATE ${PLACEWISE_WARNINGS})
+
+add_executable(detections_bench detections_bench.cc)
+target_link_libraries(detections_bench PRIVATE placewise::perception)
+target_include_directories(detections_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(detections_bench PRIVATE ${PLACEWISE_WARNINGS})

@@ -55,7 +55,9 @@ std::vector<Grasp> GraspsFor(const scene::Object& object, double max_opening,
   if (!object.graspable) return out;
   auto fits = [&](double width) { return width + options.clearance <= max_opening; };
   const scene::CatalogEntry* entry =
-      object.is_custom() ? nullptr : scene::Catalog::Builtin().Find(object.class_id);
+      // A catalog object lying on its side: its annotated grasps are for the upright pose.
+      object.is_custom() || object.lying ? nullptr
+                                         : scene::Catalog::Builtin().Find(object.class_id);
   if (entry) {
     for (const scene::GraspSpec& g : entry->grasps) {
       if (!fits(g.width)) continue;

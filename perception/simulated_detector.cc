@@ -1,6 +1,8 @@
 #include "perception/simulated_detector.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "scene/catalog.h"
@@ -204,6 +206,40 @@ ImportedScene SimulatedSource::DoLoad() const {
   ImportedScene imported = SceneFromDetections(detections.frames, detection_, Describe());
   imported.warnings.insert(imported.warnings.begin(), detections.warnings.begin(),
                            detections.warnings.end());
+  scene::Scene& seen = imported.scene;
+  // The simulation knows which true object each detection came from: the nearest one of its
+  // class, each taken once, lends its id, so that commands naming the truth's ids still work.
+  // False positives keep their class names, made unique.
+  std::vector<bool> taken(truth_.objects.size(), false);
+  std::vector<std::string> ids(seen.objects.size());
+  for (std::size_t i = 0; i < seen.objects.size(); ++i) {
+    const scene::Object& o = seen.objects[i];
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t match = truth_.objects.size();
+    for (std::size_t t = 0; t < truth_.objects.size(); ++t) {
+      const scene::Object& want = truth_.objects[t];
+      const double d = (want.FootprintCentroid() - o.FootprintCentroid()).norm();
+      if (!taken[t] && want.class_id == o.class_id && d < best) best = d, match = t;
+    }
+    // Farther than this from every true object of its class, a detection is a false positive.
+    const double reach = 5.0 * options_.position_noise + detection_.merge_distance;
+    if (match < truth_.objects.size() && best <= reach) {
+      taken[match] = true;
+      ids[i] = truth_.objects[match].id;
+    }
+  }
+  for (std::size_t i = 0; i < seen.objects.size(); ++i) {
+    if (!ids[i].empty()) continue;
+    const std::string& base = seen.objects[i].class_id;
+    std::string id = base;
+    for (int n = 2; std::find(ids.begin(), ids.end(), id) != ids.end(); ++n)
+      id = base + "_" + std::to_string(n);
+    ids[i] = id;
+  }
+  for (std::size_t i = 0; i < seen.objects.size(); ++i) seen.objects[i].id = ids[i];
+  // What the hand holds is known, not seen.
+  seen.held = truth_.held;
+  seen.meshes = truth_.meshes;
   return imported;
 }
 

@@ -68,7 +68,9 @@ SimulatedDetections SimulateDetections(const scene::Scene& truth,
 Detection DetectionOf(const scene::Object& object, const std::string& model_set,
                       const Eigen::Isometry3d& table_from_camera);
 
-// truth → SimulateDetections → SceneFromDetections.
+// truth → SimulateDetections → SceneFromDetections. An object seen keeps the id of the true
+// object it came from (the nearest of its class within 5 σ + the merge distance); false
+// positives are named by class. The held object is carried over (a hand knows what it holds).
 class SimulatedSource : public SceneSource {
  public:
   SimulatedSource(scene::Scene truth, SimulatedDetectorOptions options,

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <set>
 
 #include "scene/error.h"
 #include "scene/scene_io.h"
@@ -212,6 +213,27 @@ TEST(SimulatedDetector, ObjectsNoDetectorKnowsAreNamed) {
   ASSERT_EQ(detections.warnings.size(), 1u);
   EXPECT_THAT(detections.warnings[0], HasSubstr("box_a"));
   EXPECT_EQ(detections.frames[0].detections.size(), truth.objects.size() - 1);
+}
+
+TEST(SimulatedDetector, SeenObjectsKeepTheTruthsIdsFalseOnesTheirClass) {
+  scene::Scene truth = Truth();
+  truth.held = scene::MakeObject("017_orange", "017_orange");
+  SimulatedDetectorOptions options;
+  options.position_noise = 0.005;
+  options.false_positive_rate = 1.0;  // one false detection per object
+  options.seed = 3;
+  const ImportedScene seen = SimulatedSource(truth, options).Load();
+  for (const scene::Object& want : truth.objects) {
+    const scene::Object* got = seen.scene.Find(want.id);
+    ASSERT_NE(got, nullptr) << want.id;
+    EXPECT_EQ(got->class_id, want.class_id);
+    EXPECT_LT((got->FootprintCentroid() - want.FootprintCentroid()).norm(), 0.03) << want.id;
+  }
+  const std::vector<std::string> ids = seen.scene.ids();
+  EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), ids.size());
+  EXPECT_GT(ids.size(), truth.objects.size());
+  ASSERT_TRUE(seen.scene.held.has_value());
+  EXPECT_EQ(seen.scene.held->id, "017_orange");
 }
 
 TEST(SimulatedDetector, InvalidOptionsAreNamed) {

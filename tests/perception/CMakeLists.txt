@@ -1,5 +1,6 @@
 placewise_test(perception_tests
-  SOURCES detections_test.cc scene_file_source_test.cc settle_test.cc simulated_detector_test.cc
+  SOURCES detections_test.cc imported_scene_test.cc scene_file_source_test.cc settle_test.cc
+          simulated_detector_test.cc
           source_contract.h
   LIBS placewise::perception placewise::solver nlohmann_json::nlohmann_json)
 

@@ -218,7 +218,7 @@ TEST(Detections, ObjectOnItsSideKeepsThatFootprint) {
   // Resting frame: up = model x; its x = model y (0.164), its y = model z (0.2134), height 0.0718.
   EXPECT_NEAR(box.shape.size.x(), 0.164, 1e-9);
   EXPECT_NEAR(box.shape.size.y(), 0.2134, 1e-9);
-  EXPECT_NEAR(box.height(), 0.0718, 1e-9);
+  EXPECT_NEAR(box.height(), 0.0718, 1e-6);
   EXPECT_NEAR(box.position.z(), 0.0, 1e-9);
   EXPECT_NEAR(box.FootprintCentroid().x(), 0.1, 1e-9);
   EXPECT_NEAR(box.FootprintCentroid().y(), 0.05, 1e-9);

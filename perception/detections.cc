@@ -155,7 +155,7 @@ Detection ParseDetection(const json& value, const std::string& field, const std:
   return d;
 }
 
-// Signed area of the triangle (a, b, c) in the plane with normal n.
+// Twice the signed area of the triangle (a, b, c), seen along the normal n: negative clockwise.
 double Turn(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
             const Eigen::Vector3d& n) {
   return (b - a).cross(c - b).dot(n);

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
 
@@ -312,6 +314,63 @@ TEST(Detections, TheSourceRecoversItsScene) {
   const DetectionSource source({TopFrame(detections)}, "two fruits");
   EXPECT_EQ(source.Describe(), "two fruits");
   testing::ExpectSourceRecovers(source, truth, 0.001);
+}
+
+TEST(Detections, UpsideDownAndTiltedAreNamed) {
+  const double ha = HalfHeight("024_bowl");
+  const Eigen::Matrix3d flipped =
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d tilted =
+      Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const DetectionFrame frame =
+      TopFrame({At("024_bowl", {0.2, 0.1, ha}, flipped),
+                At("013_apple", {-0.2, 0.1, HalfHeight("013_apple")}, tilted)});
+  const ImportedScene imported = SceneFromDetections({&frame, 1});
+  ASSERT_EQ(imported.scene.objects.size(), 2u);
+  std::string all;
+  for (const std::string& w : imported.warnings) all += w + "\n";
+  EXPECT_THAT(all, HasSubstr("024_bowl lies upside down"));
+  EXPECT_THAT(all, HasSubstr("013_apple is tilted by 0.5 rad"));
+}
+
+TEST(Detections, FramesFromTwoCamerasMerge) {
+  // The same apple seen by the top camera and, through the corners, by the tilted one of the
+  // hand-computed case (whose table is 0.8 x 0.6): one apple, the mean table size.
+  const double ha = HalfHeight("013_apple");
+  DetectionFrame top = TopFrame({At("013_apple", {0.1, -0.05, ha})});
+  top.camera_pose->size = Eigen::Vector2d(0.8, 0.6);
+  DetectionFrame tilted;
+  tilted.model_set = "ycb_ichores";
+  tilted.corners = HandCorners();
+  const Eigen::Isometry3d camera_from_table =
+      TableFrameFromCorners(HandCorners()).table_from_camera.inverse();
+  const scene::ModelFrame& model =
+      scene::Catalog::Builtin().Find("013_apple")->model_frames.at("ycb_ichores");
+  Detection d;
+  d.name = "013_apple";
+  d.position =
+      camera_from_table * (Eigen::Vector3d(0.11, -0.05, ha) - (model.bbox_min + 0.5 * model.size));
+  d.orientation = Eigen::Quaterniond(camera_from_table.linear());
+  d.confidence = 0.8;
+  tilted.detections.push_back(d);
+  const std::vector<DetectionFrame> frames = {top, tilted};
+  const ImportedScene merged = SceneFromDetections(frames);
+  ASSERT_EQ(merged.scene.objects.size(), 1u);
+  EXPECT_NEAR(merged.scene.objects[0].FootprintCentroid().x(), 0.105, 1e-3);
+  EXPECT_NEAR(merged.scene.table.size.x(), 0.8, 1e-9);
+}
+
+TEST(Detections, TheSourceReadsFiles) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("placewise_detections_" + std::to_string(::getpid()) + ".json"))
+                               .string();
+  std::ofstream(path) << HandDocument().dump();
+  const DetectionSource source({path, path});
+  EXPECT_THAT(source.Describe(), HasSubstr("(2 frames)"));
+  const ImportedScene imported = source.Load();
+  ASSERT_EQ(imported.scene.objects.size(), 1u);  // the same mug twice is one mug
+  EXPECT_EQ(imported.scene.imported_from, source.Describe());
+  std::filesystem::remove(path);
 }
 
 TEST(Detections, WriteParsesBack) {

@@ -4,7 +4,8 @@
 // and says what it did; the solver then treats the objects as the obstacles they are. Only
 // hand-written scene files stay strict (scene::ValidateScene).
 //
-//   std::vector<std::string> warnings = Settle(scene);   // "013_apple overlaps 017_orange by 2.1 cm"
+//   std::vector<std::string> warnings = Settle(scene);   // "013_apple overlaps 017_orange by 2.1
+//   cm"
 #pragma once
 
 #include <string>

@@ -1,0 +1,687 @@
+// The PCL translation unit of perception/: cloud files, the voxel grid, the table plane and the
+// clusters. Hulls come from scene::ConvexHull2 (CGAL), so no CGAL here.
+#include "perception/cloud.h"
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/PointIndices.h>
+#include <pcl/common/io.h>
+#include <pcl/console/print.h>
+#include <pcl/conversions.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <numbers>
+
+#include "scene/error.h"
+#include "scene/json_util.h"
+#include "scene/names.h"
+#include "scene/polygon.h"
+#include "scene/shape.h"
+
+namespace placewise::perception {
+namespace {
+
+using scene::InputError;
+using Point = pcl::PointXYZRGB;
+using Cloud = pcl::PointCloud<Point>;
+
+// PCL prints its own errors for unreadable files; ours name the file instead.
+class QuietPcl {
+ public:
+  QuietPcl() : level_(pcl::console::getVerbosityLevel()) {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+  }
+  ~QuietPcl() { pcl::console::setVerbosityLevel(level_); }
+  QuietPcl(const QuietPcl&) = delete;
+  QuietPcl& operator=(const QuietPcl&) = delete;
+
+ private:
+  pcl::console::VERBOSITY_LEVEL level_;
+};
+
+std::string Extension(const std::string& path) {
+  return scene::Lowercase(std::filesystem::path(path).extension().string());
+}
+
+// The smallest-area rectangle around a convex polygon: one of its sides lies on a hull edge.
+struct Rectangle {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  Eigen::Vector2d axis = Eigen::Vector2d::UnitX();   // along the longer side
+  Eigen::Vector2d extent = Eigen::Vector2d::Zero();  // longer side first
+};
+
+Rectangle MinAreaRectangle(const scene::Polygon2& hull) {
+  Rectangle best;
+  double best_area = std::numeric_limits<double>::infinity();
+  const std::size_t n = hull.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d edge = hull[(i + 1) % n] - hull[i];
+    if (edge.norm() < 1e-12) continue;
+    const Eigen::Vector2d u = edge.normalized();
+    const Eigen::Vector2d v(-u.y(), u.x());
+    double u0 = std::numeric_limits<double>::infinity(), u1 = -u0, v0 = u0, v1 = -u0;
+    for (const Eigen::Vector2d& p : hull) {
+      u0 = std::min(u0, p.dot(u)), u1 = std::max(u1, p.dot(u));
+      v0 = std::min(v0, p.dot(v)), v1 = std::max(v1, p.dot(v));
+    }
+    const double area = (u1 - u0) * (v1 - v0);
+    if (area >= best_area) continue;
+    best_area = area;
+    best.center = 0.5 * (u0 + u1) * u + 0.5 * (v0 + v1) * v;
+    if (u1 - u0 >= v1 - v0) {
+      best.axis = u, best.extent = {u1 - u0, v1 - v0};
+    } else {
+      best.axis = v, best.extent = {v1 - v0, u1 - u0};
+    }
+  }
+  if (n == 1) best.center = hull.front();
+  return best;
+}
+
+double WrapHalfTurn(double angle) {
+  while (angle > 0.5 * std::numbers::pi) angle -= std::numbers::pi;
+  while (angle <= -0.5 * std::numbers::pi) angle += std::numbers::pi;
+  return angle;
+}
+
+// Signed distance (approximate off the surface for elliptic shapes) from a point in the object
+// frame to the primitive's surface.
+double SurfaceDistance(scene::ShapeKind kind, const Eigen::Vector3d& size,
+                       const Eigen::Vector3d& p) {
+  const double h = 0.5 * size.z();
+  switch (kind) {
+    case scene::ShapeKind::kBox: {
+      const Eigen::Vector3d q = (p - Eigen::Vector3d(0, 0, h)).cwiseAbs() - 0.5 * size;
+      return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+    }
+    case scene::ShapeKind::kCylinder: {
+      const double rx = 0.5 * size.x(), ry = 0.5 * size.y();
+      const double k0 = std::hypot(p.x() / rx, p.y() / ry);
+      const double k1 = std::hypot(p.x() / (rx * rx), p.y() / (ry * ry));
+      const double radial = k1 > 1e-12 ? k0 * (k0 - 1.0) / k1 : -std::min(rx, ry);
+      const Eigen::Vector2d q(radial, std::abs(p.z() - h) - h);
+      return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+    }
+    case scene::ShapeKind::kEllipsoid: {
+      const Eigen::Vector3d r = 0.5 * size;
+      const Eigen::Vector3d c = p - Eigen::Vector3d(0, 0, r.z());
+      const double k0 = c.cwiseQuotient(r).norm();
+      const double k1 = c.cwiseQuotient(r.cwiseProduct(r)).norm();
+      return k1 > 1e-12 ? k0 * (k0 - 1.0) / k1 : -r.minCoeff();
+    }
+    case scene::ShapeKind::kMesh:
+      break;
+  }
+  return 0.0;
+}
+
+// Fits the pose (x, y, yaw) of a primitive standing on the table to surface points (table frame)
+// by Gauss–Newton with Huber weights; `fit_yaw` false keeps yaw (a round footprint).
+Eigen::Vector3d FitPose(const scene::Shape& shape, const std::vector<Eigen::Vector3d>& points,
+                        Eigen::Vector3d pose, bool fit_yaw) {
+  constexpr double kHuber = 0.004;
+  const int n = static_cast<int>(points.size());
+  auto residuals = [&](const Eigen::Vector3d& x, Eigen::VectorXd& r) {
+    const double c = std::cos(x.z()), s = std::sin(x.z());
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d d = points[i] - Eigen::Vector3d(x.x(), x.y(), 0.0);
+      const Eigen::Vector3d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z());
+      r[i] = SurfaceDistance(shape.kind, shape.size, local);
+    }
+  };
+  auto cost = [&](const Eigen::VectorXd& r) {
+    double total = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double a = std::abs(r[i]);
+      total += a < kHuber ? 0.5 * a * a : kHuber * (a - 0.5 * kHuber);
+    }
+    return total;
+  };
+  const int dims = fit_yaw ? 3 : 2;
+  Eigen::VectorXd r(n), r_step(n);
+  Eigen::MatrixXd jacobian(n, dims);
+  residuals(pose, r);
+  double current = cost(r);
+  double lambda = 1e-3;
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    for (int k = 0; k < dims; ++k) {
+      const double step = k < 2 ? 1e-5 : 1e-4;
+      Eigen::Vector3d plus = pose, minus = pose;
+      plus[k] += step, minus[k] -= step;
+      Eigen::VectorXd rp(n), rm(n);
+      residuals(plus, rp);
+      residuals(minus, rm);
+      jacobian.col(k) = (rp - rm) / (2.0 * step);
+    }
+    Eigen::VectorXd w(n);
+    for (int i = 0; i < n; ++i) {
+      const double a = std::abs(r[i]);
+      w[i] = a < kHuber ? 1.0 : kHuber / a;
+    }
+    const Eigen::MatrixXd jtw = jacobian.transpose() * w.asDiagonal();
+    Eigen::MatrixXd normal = jtw * jacobian;
+    const Eigen::VectorXd gradient = jtw * r;
+    bool improved = false;
+    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+      Eigen::MatrixXd damped = normal;
+      damped.diagonal() += lambda * (normal.diagonal().array() + 1e-9).matrix();
+      const Eigen::VectorXd delta = damped.ldlt().solve(-gradient);
+      Eigen::Vector3d candidate = pose;
+      candidate.head(dims) += delta;
+      residuals(candidate, r_step);
+      const double next = cost(r_step);
+      if (next < current) {
+        improved = true;
+        const double gain = current - next;
+        pose = candidate, r = r_step, current = next;
+        lambda = std::max(lambda * 0.3, 1e-9);
+        if (gain < 1e-12 * (1.0 + current) || delta.norm() < 1e-7) return pose;
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!improved) break;
+  }
+  return pose;
+}
+
+// The catalog colour `rgb` comes closest to, under a brightness change (shading, exposure).
+double ColorDistance(const Eigen::Vector3d& measured, const Eigen::Vector3d& reference) {
+  const double denom = reference.squaredNorm();
+  const double s = std::clamp(denom > 0.0 ? measured.dot(reference) / denom : 1.0, 0.75, 1.05);
+  return (measured - s * reference).norm();
+}
+
+struct Measured {
+  Eigen::Vector2d extent;  // long, short
+  double height = 0.0;
+  double fill = 1.0;  // hull area / rectangle area: 1 for boxes, π/4 for round footprints
+  std::optional<Eigen::Vector3d> rgb;
+};
+
+// How well a class explains a cluster, in (0, 1]: a Gaussian of the root-mean-square of the
+// normalised errors in size, height, roundness and colour. A camera sees only part of an object
+// (its near side, or over a neighbour), so smaller than the model is more likely than larger.
+double ClassScore(const Measured& m, const scene::CatalogEntry& entry,
+                  const scene::Catalog& catalog) {
+  const Eigen::Vector3d& size = entry.shape.size;
+  const double long_side = std::max(size.x(), size.y());
+  const double short_side = std::min(size.x(), size.y());
+  auto z = [](double measured, double model, double sigma_small, double sigma_large) {
+    const double e = measured - model;
+    return e / (e < 0.0 ? sigma_small : sigma_large);
+  };
+  double sum = 0.0;
+  int terms = 0;
+  auto add = [&](double value, double weight) {
+    sum += weight * value * value;
+    terms += static_cast<int>(weight);
+  };
+  add(z(m.extent.x(), long_side, 0.006 + 0.15 * long_side, 0.006 + 0.05 * long_side), 1);
+  add(z(m.extent.y(), short_side, 0.006 + 0.15 * short_side, 0.006 + 0.05 * short_side), 1);
+  add(z(m.height, size.z(), 0.005 + 0.1 * size.z(), 0.005 + 0.04 * size.z()), 1);
+  const double fill = entry.shape.kind == scene::ShapeKind::kBox ? 1.0 : std::numbers::pi / 4.0;
+  add((m.fill - fill) / 0.08, 1);
+  if (m.rgb) {
+    const Eigen::Vector3d reference = catalog.ColorRgb(entry.color).cast<double>();
+    add(ColorDistance(*m.rgb, reference) / 30.0, 2);
+  }
+  return std::exp(-0.5 * sum / terms);
+}
+
+std::string NearestColorName(const Eigen::Vector3d& rgb, const scene::Catalog& catalog) {
+  std::string best;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (const std::string& name : catalog.color_names()) {
+    const double d = ColorDistance(rgb, catalog.ColorRgb(name).cast<double>());
+    if (d < best_distance) best_distance = d, best = name;
+  }
+  return best;
+}
+
+std::string UniqueId(const std::string& base, std::map<std::string, int>& used) {
+  const int n = ++used[base];
+  return n == 1 ? base : base + "_" + std::to_string(n);
+}
+
+Cloud FiniteCloud(const PointCloud& in, int& dropped) {
+  Cloud out;
+  out.reserve(in.size());
+  const bool colors = in.has_colors();
+  for (Eigen::Index i = 0; i < in.points.cols(); ++i) {
+    const Eigen::Vector3f p = in.points.col(i);
+    if (!p.allFinite()) continue;
+    Point q;
+    q.x = p.x(), q.y = p.y(), q.z = p.z();
+    if (colors) {
+      q.r = in.colors(0, i), q.g = in.colors(1, i), q.b = in.colors(2, i);
+    } else {
+      q.r = q.g = q.b = 0;
+    }
+    out.push_back(q);
+  }
+  dropped = static_cast<int>(in.size() - out.size());
+  return out;
+}
+
+// Points of one cluster in the table frame.
+struct Fragment {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<scene::Point2> flat;
+  Eigen::Vector3d color_sum = Eigen::Vector3d::Zero();
+  scene::Polygon2 hull;
+
+  void Add(const Point& p) {
+    points.emplace_back(p.x, p.y, p.z);
+    flat.emplace_back(p.x, p.y);
+    color_sum += Eigen::Vector3d(p.r, p.g, p.b);
+  }
+  // Least distance from `others` to this footprint (≤ 0 inside).
+  double Distance(const std::vector<scene::Point2>& others) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const scene::Point2& p : others)
+      best = std::min(best, scene::PointSignedDistance(hull, p));
+    return best;
+  }
+  void Absorb(Fragment& other) {
+    points.insert(points.end(), other.points.begin(), other.points.end());
+    flat.insert(flat.end(), other.flat.begin(), other.flat.end());
+    color_sum += other.color_sum;
+    hull = scene::ConvexHull2(flat);
+    other = Fragment();
+  }
+};
+
+}  // namespace
+
+void CloudOptions::Validate() const {
+  auto positive = [](double value, const char* field) {
+    if (!std::isfinite(value) || value <= 0.0) {
+      throw InputError(field, "must be finite and > 0, got " + scene::FormatNumber(value));
+    }
+  };
+  if (!std::isfinite(voxel_leaf) || voxel_leaf < 0.0) {
+    throw InputError("voxel_leaf",
+                     "must be finite and ≥ 0, got " + scene::FormatNumber(voxel_leaf));
+  }
+  positive(plane_distance, "plane_distance");
+  positive(cluster_tolerance, "cluster_tolerance");
+  positive(max_height, "max_height");
+  if (!std::isfinite(min_height) || min_height < 0.0 || min_height >= max_height) {
+    throw InputError("min_height",
+                     "must be in [0, max_height), got " + scene::FormatNumber(min_height));
+  }
+  if (plane_iterations < 1) throw InputError("plane_iterations", "must be ≥ 1");
+  if (min_plane_points < 3) throw InputError("min_plane_points", "must be ≥ 3");
+  if (min_cluster_points < 1 || max_cluster_points < min_cluster_points) {
+    throw InputError("min_cluster_points", "need 1 ≤ min_cluster_points ≤ max_cluster_points");
+  }
+  if (!std::isfinite(min_score) || min_score < 0.0 || min_score > 1.0) {
+    throw InputError("min_score", "must be in [0, 1], got " + scene::FormatNumber(min_score));
+  }
+  if (cloud_to_table && !cloud_to_table->matrix().allFinite()) {
+    throw InputError("cloud_to_table", "must be finite");
+  }
+  if (!catalog) throw InputError("catalog", "must not be null");
+}
+
+CloudScene AnalyseCloud(const PointCloud& input, const CloudOptions& options,
+                        const std::string& source) {
+  options.Validate();
+  const scene::Catalog& catalog = *options.catalog;
+  if (input.size() == 0) throw InputError(source, "the cloud has no points");
+  if (input.colors.cols() != 0 && !input.has_colors()) {
+    throw InputError(source, "has " + std::to_string(input.colors.cols()) + " colours for " +
+                                 std::to_string(input.size()) + " points");
+  }
+  CloudScene result;
+  Cloud finite = FiniteCloud(input, result.dropped_points);
+  if (finite.empty()) {
+    throw InputError(
+        source, "every one of its " + std::to_string(input.size()) + " points is NaN or infinite");
+  }
+  if (result.dropped_points > 0) {
+    result.imported.warnings.push_back(
+        source + ": dropped " + std::to_string(result.dropped_points) + " of " +
+        std::to_string(input.size()) + " points that are NaN or infinite");
+  }
+  Cloud::Ptr cloud(new Cloud);
+  if (options.voxel_leaf > 0.0) {
+    pcl::VoxelGrid<Point> grid;
+    grid.setInputCloud(finite.makeShared());
+    const float leaf = static_cast<float>(options.voxel_leaf);
+    grid.setLeafSize(leaf, leaf, leaf);
+    grid.filter(*cloud);
+  } else {
+    *cloud = std::move(finite);
+  }
+
+  pcl::SACSegmentation<Point> segmentation;
+  segmentation.setOptimizeCoefficients(true);
+  segmentation.setModelType(pcl::SACMODEL_PLANE);
+  segmentation.setMethodType(pcl::SAC_RANSAC);
+  segmentation.setDistanceThreshold(options.plane_distance);
+  segmentation.setMaxIterations(options.plane_iterations);
+  segmentation.setInputCloud(cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  if (cloud->size() >= 3) {
+    QuietPcl quiet;
+    segmentation.segment(inliers, coefficients);
+  }
+  result.plane_points = static_cast<int>(inliers.indices.size());
+  if (result.plane_points < options.min_plane_points || coefficients.values.size() != 4) {
+    throw InputError(source, "no table plane found: the largest plane has " +
+                                 std::to_string(result.plane_points) + " of " +
+                                 std::to_string(cloud->size()) +
+                                 " points after the voxel filter, min_plane_points is " +
+                                 std::to_string(options.min_plane_points) + " (plane_distance " +
+                                 scene::FormatMetres(options.plane_distance) + ")");
+  }
+
+  // The table frame.
+  Eigen::Isometry3d to_table = Eigen::Isometry3d::Identity();
+  Eigen::Vector2d table_size;
+  if (options.cloud_to_table) {
+    to_table = *options.cloud_to_table;
+    Eigen::Vector2d reach = Eigen::Vector2d::Zero();
+    for (const int i : inliers.indices) {
+      const Eigen::Vector3d p = to_table * (*cloud)[i].getVector3fMap().cast<double>();
+      reach = reach.cwiseMax(p.head<2>().cwiseAbs());
+    }
+    table_size = 2.0 * reach;
+  } else {
+    Eigen::Vector3d normal(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+    double offset = coefficients.values[3];
+    const double length = normal.norm();
+    normal /= length, offset /= length;
+    if (normal.dot(input.sensor_origin) + offset < 0.0) normal = -normal, offset = -offset;
+    const Eigen::Vector3d e1 = normal.unitOrthogonal();
+    const Eigen::Vector3d e2 = normal.cross(e1);
+    std::vector<scene::Point2> projected;
+    projected.reserve(inliers.indices.size());
+    for (const int i : inliers.indices) {
+      const Eigen::Vector3d p = (*cloud)[i].getVector3fMap().cast<double>();
+      projected.emplace_back(p.dot(e1), p.dot(e2));
+    }
+    const Rectangle table = MinAreaRectangle(scene::ConvexHull2(projected));
+    const Eigen::Vector3d origin = -offset * normal + table.center.x() * e1 + table.center.y() * e2;
+    Eigen::Vector3d x_axis = table.axis.x() * e1 + table.axis.y() * e2;
+    if ((input.sensor_origin - origin).dot(x_axis) > 0.0) x_axis = -x_axis;
+    Eigen::Matrix3d table_to_cloud;
+    table_to_cloud.col(0) = x_axis;
+    table_to_cloud.col(1) = normal.cross(x_axis);
+    table_to_cloud.col(2) = normal;
+    to_table.linear() = table_to_cloud.transpose();
+    to_table.translation() = -(table_to_cloud.transpose() * origin);
+    table_size = table.extent;
+  }
+  result.cloud_to_table = to_table;
+  scene::Scene& scene = result.imported.scene;
+  scene.table.size = table_size;
+
+  // Points above the table, over it.
+  Cloud::Ptr above(new Cloud);
+  const Eigen::Affine3f to_table_f = to_table.cast<float>();
+  const Eigen::Vector2d half = 0.5 * table_size + Eigen::Vector2d::Constant(0.02);
+  for (const Point& p : *cloud) {
+    Point q = p;
+    q.getVector3fMap() = to_table_f * p.getVector3fMap();
+    if (q.z > options.min_height && q.z < options.max_height && std::abs(q.x) <= half.x() &&
+        std::abs(q.y) <= half.y()) {
+      above->push_back(q);
+    }
+  }
+  std::vector<pcl::PointIndices> clusters;
+  if (!above->empty()) {
+    pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
+    tree->setInputCloud(above);
+    pcl::EuclideanClusterExtraction<Point> extraction;
+    extraction.setClusterTolerance(options.cluster_tolerance);
+    extraction.setMinClusterSize(1);
+    extraction.setMaxClusterSize(options.max_cluster_points);
+    extraction.setSearchMethod(tree);
+    extraction.setInputCloud(above);
+    extraction.extract(clusters);
+  }
+
+  // Surfaces seen at a grazing angle come out as sparse strips that Euclidean clustering splits
+  // off their object: a cluster whose points lie within the tolerance of a larger cluster's
+  // footprint joins it. Fragments are kept until then, and only whole clusters must be large.
+  std::vector<Fragment> fragments;
+  for (const pcl::PointIndices& indices : clusters) {
+    Fragment fragment;
+    for (const int i : indices.indices) fragment.Add((*above)[i]);
+    fragment.hull = scene::ConvexHull2(fragment.flat);
+    fragments.push_back(std::move(fragment));
+  }
+  std::sort(fragments.begin(), fragments.end(),
+            [](const Fragment& a, const Fragment& b) { return a.points.size() > b.points.size(); });
+  for (std::size_t j = 1; j < fragments.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      if (fragments[i].points.empty() || fragments[i].hull.size() < 3) continue;
+      if (fragments[i].Distance(fragments[j].flat) > options.cluster_tolerance) continue;
+      fragments[i].Absorb(fragments[j]);
+      break;
+    }
+  }
+
+  std::map<std::string, int> used_ids;
+  int unknown = 0;
+  for (const Fragment& fragment : fragments) {
+    if (static_cast<int>(fragment.points.size()) < options.min_cluster_points) continue;
+    const std::vector<Eigen::Vector3d>& points = fragment.points;
+    const scene::Polygon2& hull = fragment.hull;
+    const Eigen::Vector3d& color_sum = fragment.color_sum;
+    if (hull.size() < 3) continue;
+    const Rectangle rectangle = MinAreaRectangle(hull);
+    Measured measured;
+    measured.extent = rectangle.extent;
+    for (const Eigen::Vector3d& p : points) measured.height = std::max(measured.height, p.z());
+    measured.fill = scene::Area(hull) / std::max(1e-12, rectangle.extent.prod());
+    if (input.has_colors()) measured.rgb = color_sum / static_cast<double>(points.size());
+
+    const scene::CatalogEntry* best = nullptr;
+    double best_score = -1.0;
+    for (const scene::CatalogEntry& entry : catalog.entries()) {
+      const double score = ClassScore(measured, entry, catalog);
+      if (score > best_score) best_score = score, best = &entry;
+    }
+    ClusterReport report;
+    report.points = static_cast<int>(points.size());
+    report.extent = measured.extent;
+    report.height = measured.height;
+    if (measured.rgb) report.rgb = measured.rgb->array().round().cast<int>().matrix();
+    report.best_class = best ? best->class_id : "";
+    report.score = best_score;
+    const double axis_angle = std::atan2(rectangle.axis.y(), rectangle.axis.x());
+
+    scene::Object object;
+    if (best && best_score >= options.min_score) {
+      object = scene::MakeObject(UniqueId(best->class_id, used_ids), best->class_id, catalog);
+      const Eigen::Vector3d& size = object.shape.size;
+      const double yaw =
+          WrapHalfTurn(size.x() >= size.y() ? axis_angle : axis_angle - 0.5 * std::numbers::pi);
+      Eigen::Vector3d pose(rectangle.center.x(), rectangle.center.y(), yaw);
+      if (options.refine_pose && object.shape.kind != scene::ShapeKind::kMesh) {
+        // A subsample keeps the fit fast on large objects; every point still shapes the hull.
+        std::vector<Eigen::Vector3d> sample;
+        const std::size_t stride = std::max<std::size_t>(1, points.size() / 800);
+        for (std::size_t i = 0; i < points.size(); i += stride) sample.push_back(points[i]);
+        const bool round = std::abs(size.x() - size.y()) < 0.005;
+        const Eigen::Vector3d fitted = FitPose(object.shape, sample, pose, !round);
+        // A fit that wanders off the cluster found a wrong minimum: keep the rectangle's pose.
+        if ((fitted.head<2>() - pose.head<2>()).norm() < 0.05) pose = fitted;
+      }
+      object.position = Eigen::Vector3d(pose.x(), pose.y(), 0.0);
+      object.yaw = WrapHalfTurn(pose.z());
+    } else {
+      const std::string id = "unknown_" + std::to_string(++unknown);
+      const bool round = measured.fill < 0.5 * (1.0 + std::numbers::pi / 4.0);
+      const scene::Shape shape =
+          round ? scene::Shape::Cylinder(0.25 * (measured.extent.x() + measured.extent.y()),
+                                         measured.height)
+                : scene::Shape::Box(measured.extent.x(), measured.extent.y(), measured.height);
+      object = scene::MakeCustomObject(id, shape);
+      object.position = Eigen::Vector3d(rectangle.center.x(), rectangle.center.y(), 0.0);
+      object.yaw = axis_angle;
+      if (measured.rgb) object.color = NearestColorName(*measured.rgb, catalog);
+      result.imported.warnings.push_back(
+          id + ": no catalog class fits the cluster of " + std::to_string(report.points) +
+          " points (" + scene::FormatMetres(measured.extent.x()) + " × " +
+          scene::FormatMetres(measured.extent.y()) + ", " + scene::FormatMetres(measured.height) +
+          " high; best " + report.best_class + ", score " + scene::FormatNumber(best_score) +
+          "): kept as a custom " + (round ? "cylinder" : "box"));
+    }
+    report.id = object.id;
+    report.class_id = object.class_id;
+    result.clusters.push_back(report);
+    scene.objects.push_back(std::move(object));
+  }
+  return result;
+}
+
+PointCloud ReadPointCloud(const std::string& path) {
+  if (!std::filesystem::exists(path)) {
+    throw InputError("cloud", "cloud file '" + path + "' does not exist");
+  }
+  const std::string extension = Extension(path);
+  pcl::PCLPointCloud2 blob;
+  Eigen::Vector4f origin = Eigen::Vector4f::Zero();
+  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
+  int status = -1;
+  int version = 0;
+  {
+    QuietPcl quiet;
+    try {
+      if (extension == ".pcd") {
+        pcl::PCDReader reader;
+        // PCL's reader crashes on a file whose header has no fields: check the header first.
+        int data_type = 0;
+        unsigned int data_index = 0;
+        status = reader.readHeader(path, blob, origin, orientation, version, data_type, data_index);
+        if (status >= 0 && blob.fields.empty()) status = -1;
+        if (status >= 0 && blob.width * blob.height > 0) {
+          status = reader.read(path, blob, origin, orientation, version);
+        }
+      } else if (extension == ".ply") {
+        pcl::PLYReader reader;
+        status = reader.read(path, blob, origin, orientation, version);
+      } else {
+        throw InputError("cloud", "cloud file '" + path + "' is neither .pcd nor .ply");
+      }
+    } catch (const pcl::PCLException&) {
+      status = -1;
+    }
+  }
+  if (status < 0) throw InputError("cloud", "cannot read a point cloud from '" + path + "'");
+  bool has_xyz[3] = {false, false, false};
+  bool has_rgb = false;
+  for (const pcl::PCLPointField& field : blob.fields) {
+    if (field.name == "x") has_xyz[0] = true;
+    if (field.name == "y") has_xyz[1] = true;
+    if (field.name == "z") has_xyz[2] = true;
+    if (field.name == "rgb" || field.name == "rgba") has_rgb = true;
+  }
+  if (!has_xyz[0] || !has_xyz[1] || !has_xyz[2]) {
+    throw InputError("cloud", "'" + path + "' has no x, y, z fields");
+  }
+  PointCloud out;
+  out.sensor_origin = origin.head<3>().cast<double>();
+  if (has_rgb) {
+    Cloud cloud;
+    pcl::fromPCLPointCloud2(blob, cloud);
+    out.points.resize(3, static_cast<Eigen::Index>(cloud.size()));
+    out.colors.resize(3, static_cast<Eigen::Index>(cloud.size()));
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const Eigen::Index c = static_cast<Eigen::Index>(i);
+      out.points.col(c) = cloud[i].getVector3fMap();
+      out.colors.col(c) << cloud[i].r, cloud[i].g, cloud[i].b;
+    }
+  } else {
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    pcl::fromPCLPointCloud2(blob, cloud);
+    out.points.resize(3, static_cast<Eigen::Index>(cloud.size()));
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      out.points.col(static_cast<Eigen::Index>(i)) = cloud[i].getVector3fMap();
+    }
+  }
+  return out;
+}
+
+void WritePointCloud(const PointCloud& in, const std::string& path) {
+  const std::string extension = Extension(path);
+  if (extension != ".pcd" && extension != ".ply") {
+    throw InputError("output", "cloud file '" + path + "' is neither .pcd nor .ply");
+  }
+  if (in.colors.cols() != 0 && !in.has_colors()) {
+    throw InputError("cloud", "has " + std::to_string(in.colors.cols()) + " colours for " +
+                                  std::to_string(in.size()) + " points");
+  }
+  int status = -1;
+  QuietPcl quiet;
+  auto save = [&](const auto& cloud) {
+    if (extension == ".pcd") {
+      status = cloud.empty() ? pcl::io::savePCDFileASCII(path, cloud)
+                             : pcl::io::savePCDFileBinary(path, cloud);
+    } else {
+      status = pcl::io::savePLYFileBinary(path, cloud);
+    }
+  };
+  const Eigen::Vector4f origin(static_cast<float>(in.sensor_origin.x()),
+                               static_cast<float>(in.sensor_origin.y()),
+                               static_cast<float>(in.sensor_origin.z()), 0.0f);
+  try {
+    if (in.has_colors()) {
+      Cloud cloud;
+      cloud.resize(in.size());
+      for (std::size_t i = 0; i < in.size(); ++i) {
+        const Eigen::Index c = static_cast<Eigen::Index>(i);
+        cloud[i].getVector3fMap() = in.points.col(c);
+        cloud[i].r = in.colors(0, c), cloud[i].g = in.colors(1, c), cloud[i].b = in.colors(2, c);
+      }
+      cloud.sensor_origin_ = origin;
+      save(cloud);
+    } else {
+      pcl::PointCloud<pcl::PointXYZ> cloud;
+      cloud.resize(in.size());
+      for (std::size_t i = 0; i < in.size(); ++i) {
+        cloud[i].getVector3fMap() = in.points.col(static_cast<Eigen::Index>(i));
+      }
+      cloud.sensor_origin_ = origin;
+      save(cloud);
+    }
+  } catch (const pcl::PCLException&) {
+    status = -1;
+  }
+  if (status < 0) throw InputError("output", "cannot write '" + path + "'");
+}
+
+CloudSource::CloudSource(std::string path, CloudOptions options)
+    : path_(std::move(path)), options_(std::move(options)) {}
+
+CloudSource::CloudSource(PointCloud cloud, CloudOptions options)
+    : cloud_(std::move(cloud)), options_(std::move(options)) {}
+
+std::string CloudSource::Describe() const {
+  if (cloud_) return "cloud in memory (" + std::to_string(cloud_->size()) + " points)";
+  return "cloud " + path_;
+}
+
+ImportedScene CloudSource::DoLoad() const {
+  if (cloud_) return AnalyseCloud(*cloud_, options_, "cloud").imported;
+  return AnalyseCloud(ReadPointCloud(path_), options_, path_).imported;
+}
+
+}  // namespace placewise::perception

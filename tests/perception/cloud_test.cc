@@ -1,0 +1,275 @@
+#include "perception/cloud.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+
+#include "perception/rgbd.h"
+#include "scene/error.h"
+#include "scene/scene_io.h"
+#include "tests/perception/source_contract.h"
+#include "tests/support/random_scenes.h"
+
+namespace placewise::perception {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+scene::Scene Breakfast() {
+  return scene::ReadSceneFile(PLACEWISE_SOURCE_DIR "/scenes/breakfast.json");
+}
+
+// What the default camera sees of the scene, in the camera's frame (as a sensor reports it).
+PointCloud CameraCloud(const scene::Scene& scene, int width = 640, int height = 480) {
+  const Camera camera = DefaultCamera(scene.table, width, height);
+  return CloudOf(RenderRgbd(scene, camera), camera, CloudFrame::kCamera);
+}
+
+// A camera on the other side of the table (+x), looking back at the robot's side.
+Camera OppositeCamera(const scene::Table& table) {
+  Camera camera = DefaultCamera(table);
+  const Eigen::Isometry3d half_turn(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
+  camera.camera_to_table = half_turn * camera.camera_to_table;
+  return camera;
+}
+
+PointCloud Merged(const PointCloud& a, const PointCloud& b) {
+  PointCloud out;
+  out.points.resize(3, a.points.cols() + b.points.cols());
+  out.points << a.points, b.points;
+  out.colors.resize(3, a.colors.cols() + b.colors.cols());
+  out.colors << a.colors, b.colors;
+  return out;
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const scene::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+class TempDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("placewise_cloud_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+
+  fs::path dir_;
+};
+
+TEST(CloudSource, RecoversBreakfastFromOneRenderedView) {
+  const scene::Scene truth = Breakfast();
+  const CloudSource source(CameraCloud(truth));
+  testing::ExpectSourceRecovers(source, truth, 0.01);
+}
+
+TEST(CloudSource, RecoversBreakfastWithoutColoursBySizeAlone) {
+  scene::Scene truth = Breakfast();
+  // Without colour an apple is an orange: the catalog's boxes differ by 3 mm.
+  std::erase_if(truth.objects, [](const scene::Object& o) { return o.id == "013_apple"; });
+  PointCloud cloud = CameraCloud(truth);
+  cloud.colors.resize(3, 0);
+  testing::ExpectSourceRecovers(CloudSource(cloud), truth, 0.01);
+}
+
+TEST(CloudSource, ReportsClassScoresAndMeasurements) {
+  const scene::Scene truth = Breakfast();
+  const CloudScene analysed = AnalyseCloud(CameraCloud(truth));
+  ASSERT_EQ(analysed.clusters.size(), truth.objects.size());
+  EXPECT_TRUE(analysed.imported.warnings.empty()) << analysed.imported.warnings.front();
+  for (const ClusterReport& cluster : analysed.clusters) {
+    SCOPED_TRACE(cluster.id);
+    EXPECT_EQ(cluster.class_id, cluster.best_class);
+    EXPECT_GE(cluster.score, CloudOptions().min_score);
+    EXPECT_LE(cluster.score, 1.0);
+    ASSERT_TRUE(cluster.rgb.has_value());
+    const scene::Object* object = truth.Find(cluster.class_id);
+    ASSERT_NE(object, nullptr);
+    EXPECT_NEAR(cluster.height, object->height(), 0.006);
+    EXPECT_GT(cluster.points, 15);
+  }
+  // The camera is on the robot's side: the table frame's x points away from it.
+  const Eigen::Vector3d camera_in_table = analysed.cloud_to_table * Eigen::Vector3d::Zero();
+  EXPECT_LT(camera_in_table.x(), 0.0);
+  EXPECT_GT(camera_in_table.z(), 0.0);
+}
+
+TEST(CloudSource, UsesAKnownCameraPose) {
+  const scene::Scene truth = Breakfast();
+  const Camera camera = DefaultCamera(truth.table);
+  CloudOptions options;
+  options.cloud_to_table = camera.camera_to_table;
+  const CloudSource source(CloudOf(RenderRgbd(truth, camera), camera, CloudFrame::kCamera),
+                           options);
+  testing::ExpectSourceRecovers(source, truth, 0.01);
+}
+
+TEST(CloudSource, RecoversRandomScenesFromTwoViews) {
+  for (const unsigned seed : {3u, 11u, 29u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    placewise::testing::RandomScenes random(seed);
+    placewise::testing::RandomSceneOptions scene_options;
+    scene_options.min_objects = 4;
+    scene_options.max_objects = 7;
+    scene_options.stack_fraction = 0.0;  // a stacked object joins its support's cluster
+    scene_options.min_gap = 0.04;        // farther apart than the clustering tolerance
+    scene_options.min_table = {0.8, 0.5};
+    const scene::Scene truth = random.Scene(scene_options);
+    const Camera front = DefaultCamera(truth.table);
+    const Camera back = OppositeCamera(truth.table);
+    const PointCloud cloud = Merged(CloudOf(RenderRgbd(truth, front), front, CloudFrame::kTable),
+                                    CloudOf(RenderRgbd(truth, back), back, CloudFrame::kTable));
+    CloudOptions options;
+    options.cloud_to_table = Eigen::Isometry3d::Identity();
+    testing::ExpectSourceRecovers(CloudSource(cloud, options), truth, 0.01);
+  }
+}
+
+TEST(CloudSource, AnObjectOutsideTheCatalogIsUnknown) {
+  scene::Scene truth = Breakfast();
+  scene::Object odd = scene::MakeCustomObject("odd", scene::Shape::Box(0.3, 0.03, 0.02));
+  odd.position = {0.05, 0.23, 0.0};
+  odd.color = "green";
+  truth.objects.push_back(odd);
+  const CloudScene analysed = AnalyseCloud(CameraCloud(truth));
+  const scene::Object* unknown = analysed.imported.scene.Find("unknown_1");
+  ASSERT_NE(unknown, nullptr);
+  EXPECT_TRUE(unknown->is_custom());
+  EXPECT_EQ(unknown->color, "green");
+  EXPECT_NEAR(unknown->shape.size.x(), 0.3, 0.01);
+  EXPECT_NEAR(unknown->shape.size.z(), 0.02, 0.003);
+  EXPECT_NEAR(unknown->position.x(), 0.05, 0.01);
+  EXPECT_NEAR(unknown->position.y(), 0.23, 0.01);
+  ASSERT_FALSE(analysed.imported.warnings.empty());
+  EXPECT_THAT(analysed.imported.warnings.front(), HasSubstr("unknown_1: no catalog class fits"));
+  // Custom objects match custom objects in the shared test.
+  testing::ExpectSourceRecovers(CloudSource(CameraCloud(truth)), truth, 0.01);
+}
+
+TEST_F(TempDir, PcdAndPlyFilesRoundTrip) {
+  const scene::Scene truth = Breakfast();
+  PointCloud cloud = CameraCloud(truth);
+  cloud.sensor_origin = {0.1, -0.2, 0.3};
+  for (const char* name : {"cloud.pcd", "cloud.ply"}) {
+    SCOPED_TRACE(name);
+    WritePointCloud(cloud, Path(name));
+    const PointCloud back = ReadPointCloud(Path(name));
+    ASSERT_EQ(back.size(), cloud.size());
+    ASSERT_TRUE(back.has_colors());
+    EXPECT_EQ((back.points - cloud.points).cwiseAbs().maxCoeff(), 0.0f);
+    EXPECT_TRUE(back.colors == cloud.colors);
+    if (std::string(name) == "cloud.pcd") {
+      EXPECT_LT((back.sensor_origin - cloud.sensor_origin).norm(), 1e-6);
+    }
+  }
+  cloud.sensor_origin.setZero();
+  WritePointCloud(cloud, Path("camera.pcd"));
+  testing::ExpectSourceRecovers(CloudSource(Path("camera.pcd")), truth, 0.01);
+  PointCloud plain = cloud;
+  plain.colors.resize(3, 0);
+  WritePointCloud(plain, Path("plain.ply"));
+  const PointCloud back = ReadPointCloud(Path("plain.ply"));
+  EXPECT_FALSE(back.has_colors());
+  EXPECT_EQ(back.size(), plain.size());
+}
+
+TEST(CloudSource, NanPointsAreDroppedAndCounted) {
+  const scene::Scene truth = Breakfast();
+  PointCloud cloud = CameraCloud(truth);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (Eigen::Index i = 0; i < cloud.points.cols(); i += 100) cloud.points(i % 3, i) = nan;
+  cloud.points(0, 1) = std::numeric_limits<float>::infinity();
+  const Eigen::Index bad = (cloud.points.cols() + 99) / 100 + 1;
+  const CloudSource source(cloud);
+  const ImportedScene imported = source.Load();
+  ASSERT_FALSE(imported.warnings.empty());
+  EXPECT_THAT(imported.warnings.front(),
+              HasSubstr("dropped " + std::to_string(bad) + " of " + std::to_string(cloud.size()) +
+                        " points that are NaN or infinite"));
+  testing::ExpectSourceRecovers(source, truth, 0.01);
+}
+
+TEST(CloudSource, BadCloudsAreClearErrors) {
+  PointCloud empty;
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(empty).Load(); }),
+              HasSubstr("cloud: the cloud has no points"));
+
+  PointCloud nans;
+  nans.points = Eigen::Matrix3Xf::Constant(3, 50, std::numeric_limits<float>::quiet_NaN());
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(nans).Load(); }),
+              HasSubstr("every one of its 50 points is NaN or infinite"));
+
+  // Points spread through a 1 m cube: no plane holds 500 of them.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> uniform(-0.5f, 0.5f);
+  PointCloud cube;
+  cube.points.resize(3, 3000);
+  for (Eigen::Index i = 0; i < cube.points.cols(); ++i) {
+    cube.points.col(i) << uniform(rng), uniform(rng), uniform(rng);
+  }
+  const std::string message = ErrorOf([&] { (void)CloudSource(cube).Load(); });
+  EXPECT_THAT(message, HasSubstr("no table plane found: the largest plane has "));
+  EXPECT_THAT(message, HasSubstr("min_plane_points is 500"));
+
+  PointCloud mismatched = cube;
+  mismatched.colors.resize(3, 10);
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(mismatched).Load(); }),
+              HasSubstr("has 10 colours for 3000 points"));
+}
+
+TEST_F(TempDir, BadFilesAreClearErrors) {
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("missing.pcd")).Load(); }),
+              HasSubstr("cloud file '" + Path("missing.pcd") + "' does not exist"));
+  std::ofstream(Path("garbled.pcd")) << "this is not a point cloud\n\x01\x02\x03";
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("garbled.pcd")).Load(); }),
+              HasSubstr("cannot read a point cloud from '" + Path("garbled.pcd") + "'"));
+  std::ofstream(Path("garbled.ply")) << "ply\nformat nonsense\nend_header\n";
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("garbled.ply")).Load(); }),
+              HasSubstr("cannot read a point cloud from '" + Path("garbled.ply") + "'"));
+  std::ofstream(Path("cloud.xyz")) << "0 0 0\n";
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("cloud.xyz")).Load(); }),
+              HasSubstr("is neither .pcd nor .ply"));
+  // A header that promises more points than the file holds.
+  std::ofstream(Path("short.pcd")) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                      "COUNT 1 1 1\nWIDTH 100\nHEIGHT 1\nPOINTS 100\n"
+                                      "DATA binary\nab";
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("short.pcd")).Load(); }),
+              HasSubstr("cannot read a point cloud"));
+}
+
+TEST(CloudOptions, ValidateNamesTheField) {
+  CloudOptions options;
+  options.voxel_leaf = -1.0;
+  EXPECT_THAT(ErrorOf([&] { options.Validate(); }), HasSubstr("voxel_leaf"));
+  options = CloudOptions();
+  options.min_height = 1.0;
+  EXPECT_THAT(ErrorOf([&] { options.Validate(); }), HasSubstr("min_height"));
+  options = CloudOptions();
+  options.min_score = 2.0;
+  EXPECT_THAT(ErrorOf([&] { options.Validate(); }), HasSubstr("min_score"));
+  options = CloudOptions();
+  options.max_cluster_points = 3;
+  EXPECT_THAT(ErrorOf([&] { options.Validate(); }), HasSubstr("min_cluster_points"));
+  // And the source validates before it reads anything.
+  options = CloudOptions();
+  options.plane_distance = 0.0;
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(PointCloud(), options).Load(); }),
+              HasSubstr("plane_distance"));
+}
+
+}  // namespace
+}  // namespace placewise::perception

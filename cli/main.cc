@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/perception_commands.h"
 
 #ifndef PLACEWISE_VERSION
 #define PLACEWISE_VERSION "0.0.0"
@@ -149,6 +150,14 @@ int main(int argc, char** argv) {
   check_cmd->add_option("scene", check.scene, "Scene file")->required();
   check_cmd->add_flag("--json", check.json, "One JSON document on stdout");
   add_models(check_cmd, &check.models);
+  RenderRgbdArgs render_rgbd;
+  CLI::App* render_rgbd_cmd = AddRenderRgbdCommand(*scene_cmd, render_rgbd);
+  ImportCloudArgs import_cloud;
+  CLI::App* import_cmd =
+      scene_cmd->add_subcommand("import", "Make a scene file from a point cloud (--cloud)");
+  import_cmd->add_option("-o,--output", import_cloud.output, "Scene file to write")->required();
+  import_cmd->add_flag("--json", import_cloud.json, "One JSON document on stdout");
+  AddImportCloudOptions(*import_cmd, import_cloud)->required();
 
   CatalogArgs catalog;
   CLI::App* catalog_cmd = app.add_subcommand(
@@ -166,6 +175,8 @@ int main(int argc, char** argv) {
   if (session_cmd->parsed()) return RunSession(session);
   if (render_cmd->parsed()) return RunRender(render);
   if (check_cmd->parsed()) return RunSceneCheck(check);
+  if (render_rgbd_cmd->parsed()) return RunRenderRgbd(render_rgbd);
+  if (import_cmd->parsed()) return RunSceneImportCloud(import_cloud);
   if (catalog_cmd->parsed()) return RunCatalog(catalog);
   std::cerr << app.help();
   return kUsage;

@@ -1,0 +1,148 @@
+// `placewise scene render-rgbd` and `placewise scene import --cloud`, end to end through the
+// binary: render a scene, import the cloud it wrote, compare with the scene.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "scene/scene_io.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string Quote(const std::string& arg) {
+  std::string out = "'";
+  for (char c : arg) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+class PerceptionCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("placewise_perception_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+
+  RunResult Exec(const std::vector<std::string>& args) const {
+    std::string command = Quote(PLACEWISE_BINARY);
+    for (const std::string& arg : args) {
+      command += ' ';
+      command += Quote(arg);
+    }
+    command += " 2>";
+    command += Quote(Path("stderr.txt"));
+    command += " </dev/null";
+    RunResult run;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (!pipe) return run;
+    char buffer[4096];
+    while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) run.out.append(buffer, n);
+    const int status = ::pclose(pipe);
+    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream err(Path("stderr.txt"));
+    std::stringstream text;
+    text << err.rdbuf();
+    run.err = text.str();
+    return run;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(PerceptionCli, RenderRgbdThenImportCloudRecoversTheScene) {
+  const std::string scene_path = PLACEWISE_SOURCE_DIR "/scenes/breakfast.json";
+  const RunResult render = Exec({"scene", "render-rgbd", scene_path, "-o", Path("view"), "--json"});
+  ASSERT_EQ(render.exit_code, 0) << render.err;
+  const nlohmann::json rendered = nlohmann::json::parse(render.out);
+  EXPECT_EQ(rendered["width"], 640);
+  EXPECT_GT(rendered["points"].get<int>(), 50000);
+  for (const char* file : {"rgb.png", "depth.png", "scene_camera.json", "cloud.pcd"}) {
+    EXPECT_TRUE(fs::exists(Path(std::string("view/") + file))) << file;
+  }
+
+  const RunResult import = Exec({"scene", "import", "--cloud", Path("view/cloud.pcd"), "-o",
+                                 Path("imported.json"), "--json"});
+  ASSERT_EQ(import.exit_code, 0) << import.err;
+  const nlohmann::json imported = nlohmann::json::parse(import.out);
+  EXPECT_TRUE(imported["warnings"].empty()) << imported["warnings"].dump();
+  // The file is a strict scene file: it reads back with every geometric check.
+  const placewise::scene::Scene truth = placewise::scene::ReadSceneFile(scene_path);
+  const placewise::scene::Scene got = placewise::scene::ReadSceneFile(Path("imported.json"));
+  EXPECT_NEAR(got.table.size.x(), truth.table.size.x(), 0.01);
+  EXPECT_NEAR(got.table.size.y(), truth.table.size.y(), 0.01);
+  ASSERT_EQ(got.objects.size(), truth.objects.size());
+  for (const placewise::scene::Object& want : truth.objects) {
+    const placewise::scene::Object* match = got.Find(want.id);
+    ASSERT_NE(match, nullptr) << want.id;
+    EXPECT_LT((match->position - want.position).norm(), 0.01) << want.id;
+  }
+
+  // With the camera's pose known the same objects come back.
+  const RunResult posed = Exec({"scene", "import", "--cloud", Path("view/cloud.pcd"), "--camera",
+                                Path("view/scene_camera.json"), "-o", Path("posed.json")});
+  ASSERT_EQ(posed.exit_code, 0) << posed.err;
+  EXPECT_THAT(posed.out, HasSubstr("Imported 6 objects"));
+  EXPECT_EQ(placewise::scene::ReadSceneFile(Path("posed.json")).objects.size(), 6u);
+}
+
+TEST_F(PerceptionCli, RenderRgbdTakesTheImageSize) {
+  const RunResult run = Exec({"scene", "render-rgbd", PLACEWISE_SOURCE_DIR "/scenes/fruits.json",
+                              "-o", Path("small"), "--width", "160", "--height", "120"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("160 x 120"));
+  std::ifstream camera(Path("small/scene_camera.json"));
+  const nlohmann::json bop = nlohmann::json::parse(camera);
+  EXPECT_EQ(bop["0"]["width"], 160);
+  EXPECT_EQ(bop["0"]["cam_K"].size(), 9u);
+}
+
+TEST_F(PerceptionCli, BadCloudsAreBadInput) {
+  const RunResult missing =
+      Exec({"scene", "import", "--cloud", Path("missing.pcd"), "-o", Path("s.json"), "--json"});
+  EXPECT_EQ(missing.exit_code, 2);
+  const nlohmann::json error = nlohmann::json::parse(missing.out);
+  EXPECT_EQ(error["error"]["code"], "bad_input");
+  EXPECT_THAT(error["error"]["message"].get<std::string>(), HasSubstr("does not exist"));
+
+  std::ofstream(Path("garbled.pcd")) << "garbage";
+  const RunResult garbled =
+      Exec({"scene", "import", "--cloud", Path("garbled.pcd"), "-o", Path("s.json")});
+  EXPECT_EQ(garbled.exit_code, 2);
+  EXPECT_THAT(garbled.err, HasSubstr("cannot read a point cloud"));
+  EXPECT_FALSE(fs::exists(Path("s.json")));
+
+  const RunResult no_cloud = Exec({"scene", "import", "-o", Path("s.json")});
+  EXPECT_EQ(no_cloud.exit_code, 1);
+  const RunResult bad_voxel = Exec(
+      {"scene", "import", "--cloud", Path("garbled.pcd"), "--voxel", "-1", "-o", Path("s.json")});
+  EXPECT_EQ(bad_voxel.exit_code, 2);
+  EXPECT_THAT(bad_voxel.err, HasSubstr("voxel_leaf"));
+}
+
+}  // namespace

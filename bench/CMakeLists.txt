@@ -17,3 +17,8 @@ add_dependencies(agent_bench placewise)
 add_executable(arm_bench arm_bench.cc)
 target_link_libraries(arm_bench PRIVATE placewise::arm placewise::solver placewise_testing)
 target_compile_options(arm_bench PRIVATE ${PLACEWISE_WARNINGS})
+
+add_executable(cloud_bench cloud_bench.cc)
+target_link_libraries(cloud_bench PRIVATE placewise::perception placewise_testing)
+target_compile_options(cloud_bench PRIVATE ${PLACEWISE_WARNINGS})
+target_compile_definitions(cloud_bench PRIVATE PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

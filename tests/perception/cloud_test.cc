@@ -139,6 +139,34 @@ TEST(CloudSource, RecoversRandomScenesFromTwoViews) {
   }
 }
 
+TEST(CloudSource, RecoversRandomScenesFromOneView) {
+  // One camera sees most objects whole; a tall object can hide one behind it (of seeds 1-40,
+  // seed 35 loses a meat can behind a coffee can), which is what the two-view test avoids.
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    placewise::testing::RandomScenes random(seed);
+    placewise::testing::RandomSceneOptions scene_options;
+    scene_options.min_objects = 4;
+    scene_options.max_objects = 7;
+    scene_options.stack_fraction = 0.0;
+    scene_options.min_gap = 0.04;
+    scene_options.min_table = {0.8, 0.5};
+    const scene::Scene truth = random.Scene(scene_options);
+    testing::ExpectSourceRecovers(CloudSource(CameraCloud(truth)), truth, 0.01);
+  }
+}
+
+TEST(CloudSource, RecoversBreakfastFromMillimetreDepth) {
+  // As a BOP depth.png holds it: 16-bit millimetres, here with depth_scale 0.5 (0.5 mm steps).
+  const scene::Scene truth = Breakfast();
+  Camera camera = DefaultCamera(truth.table);
+  camera.depth_scale = 0.5;
+  const RgbdImage image = RenderRgbd(truth, camera);
+  const PointCloud cloud =
+      DepthToCloud(camera, image.DepthRaw(camera.depth_scale), CloudFrame::kCamera, image.rgb);
+  testing::ExpectSourceRecovers(CloudSource(cloud), truth, 0.01);
+}
+
 TEST(CloudSource, AnObjectOutsideTheCatalogIsUnknown) {
   scene::Scene truth = Breakfast();
   scene::Object odd = scene::MakeCustomObject("odd", scene::Shape::Box(0.3, 0.03, 0.02));

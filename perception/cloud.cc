@@ -20,8 +20,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <numbers>
+#include <optional>
 
 #include "scene/error.h"
 #include "scene/json_util.h"
@@ -199,7 +201,7 @@ Eigen::Vector3d FitPose(const scene::Shape& shape, const std::vector<Eigen::Vect
 // The catalog colour `rgb` comes closest to, under a brightness change (shading, exposure).
 double ColorDistance(const Eigen::Vector3d& measured, const Eigen::Vector3d& reference) {
   const double denom = reference.squaredNorm();
-  const double s = std::clamp(denom > 0.0 ? measured.dot(reference) / denom : 1.0, 0.75, 1.05);
+  const double s = std::clamp(denom > 0.0 ? measured.dot(reference) / denom : 1.0, 0.8, 1.05);
   return (measured - s * reference).norm();
 }
 
@@ -235,7 +237,7 @@ double ClassScore(const Measured& m, const scene::CatalogEntry& entry,
   add((m.fill - fill) / 0.08, 1);
   if (m.rgb) {
     const Eigen::Vector3d reference = catalog.ColorRgb(entry.color).cast<double>();
-    add(ColorDistance(*m.rgb, reference) / 30.0, 2);
+    add(ColorDistance(*m.rgb, reference) / 20.0, 2);
   }
   return std::exp(-0.5 * sum / terms);
 }
@@ -279,13 +281,16 @@ Cloud FiniteCloud(const PointCloud& in, int& dropped) {
 struct Fragment {
   std::vector<Eigen::Vector3d> points;
   std::vector<scene::Point2> flat;
+  std::vector<Eigen::Vector3d> colors;
   Eigen::Vector3d color_sum = Eigen::Vector3d::Zero();
   scene::Polygon2 hull;
 
-  void Add(const Point& p) {
-    points.emplace_back(p.x, p.y, p.z);
-    flat.emplace_back(p.x, p.y);
-    color_sum += Eigen::Vector3d(p.r, p.g, p.b);
+  void Add(const Point& p) { Add(Eigen::Vector3d(p.x, p.y, p.z), Eigen::Vector3d(p.r, p.g, p.b)); }
+  void Add(const Eigen::Vector3d& p, const Eigen::Vector3d& rgb) {
+    points.push_back(p);
+    flat.emplace_back(p.x(), p.y());
+    colors.push_back(rgb);
+    color_sum += rgb;
   }
   // Least distance from `others` to this footprint (≤ 0 inside).
   double Distance(const std::vector<scene::Point2>& others) const {
@@ -297,11 +302,123 @@ struct Fragment {
   void Absorb(Fragment& other) {
     points.insert(points.end(), other.points.begin(), other.points.end());
     flat.insert(flat.end(), other.flat.begin(), other.flat.end());
+    colors.insert(colors.end(), other.colors.begin(), other.colors.end());
     color_sum += other.color_sum;
     hull = scene::ConvexHull2(flat);
     other = Fragment();
   }
 };
+
+// A support with objects standing on its flat top.
+struct Stack {
+  Fragment support;
+  double top = 0.0;
+  std::vector<Fragment> above;
+};
+
+// Splits a fragment standing at `base` at the lowest flat horizontal layer — many points within
+// plane_distance of one height — that has points more than min_height above it, all over the
+// layer's footprint. Those points, clustered, are the objects on the support.
+std::optional<Stack> SplitAtFlatTop(const Fragment& fragment, double base,
+                                    const CloudOptions& options) {
+  constexpr double kBin = 0.002;
+  double high = base;
+  for (const Eigen::Vector3d& p : fragment.points) high = std::max(high, p.z());
+  const int bins = static_cast<int>((high - base) / kBin) + 1;
+  if (bins < 4) return std::nullopt;
+  std::vector<int> histogram(static_cast<std::size_t>(bins), 0);
+  for (const Eigen::Vector3d& p : fragment.points) {
+    ++histogram[static_cast<std::size_t>(
+        std::clamp(static_cast<int>((p.z() - base) / kBin), 0, bins - 1))];
+  }
+  const int half_band = std::max(1, static_cast<int>(0.5 * options.plane_distance / kBin));
+  auto count = [&](int from, int to) {
+    int sum = 0;
+    for (int b = std::max(0, from); b <= std::min(bins - 1, to); ++b) {
+      sum += histogram[static_cast<std::size_t>(b)];
+    }
+    return sum;
+  };
+  const int band = 2 * half_band + 1;
+  for (int bin = 0; bin < bins; ++bin) {
+    const double height = base + (bin + 0.5) * kBin;
+    if (height < base + 0.01) continue;
+    // A flat top is a spike in the heights: many points in one band, three times as many as in
+    // the band beneath. Curved tops (fruit) rise smoothly.
+    const int layer = count(bin - half_band, bin + half_band);
+    if (layer < 30 || layer < 3 * count(bin - half_band - band, bin - half_band - 1)) continue;
+    // The layer's peak, not its shoulder.
+    if (bin + 1 < bins &&
+        histogram[static_cast<std::size_t>(bin + 1)] > histogram[static_cast<std::size_t>(bin)]) {
+      continue;
+    }
+    const double cut = height + options.min_height;
+    std::vector<scene::Point2> layer_points;
+    Stack stack;
+    stack.top = height;
+    Cloud::Ptr upper(new Cloud);
+    for (std::size_t i = 0; i < fragment.points.size(); ++i) {
+      const Eigen::Vector3d& p = fragment.points[i];
+      if (std::abs(p.z() - height) <= half_band * kBin) layer_points.emplace_back(p.x(), p.y());
+      if (p.z() <= cut) {
+        stack.support.Add(p, fragment.colors[i]);
+        continue;
+      }
+      Point q;
+      q.getVector3fMap() = p.cast<float>();
+      q.r = static_cast<std::uint8_t>(fragment.colors[i].x());
+      q.g = static_cast<std::uint8_t>(fragment.colors[i].y());
+      q.b = static_cast<std::uint8_t>(fragment.colors[i].z());
+      upper->push_back(q);
+    }
+    if (static_cast<int>(upper->size()) < options.min_cluster_points) return std::nullopt;
+    const scene::Polygon2 layer_hull = scene::ConvexHull2(layer_points);
+    if (layer_hull.size() < 3) continue;
+    // And a surface, filled with points: not the outline a band across side faces leaves, nor
+    // the ring a band across a rounded top leaves.
+    const double spacing = options.voxel_leaf > 0.0 ? options.voxel_leaf : 0.005;
+    if (static_cast<double>(layer_points.size()) * spacing * spacing <
+        0.3 * scene::Area(layer_hull)) {
+      continue;
+    }
+    // What is above must stand over the support — its centre inside what the camera saw of it
+    // (the support's far side may hide behind what stands on it) — else it is a taller
+    // neighbour's. And be smaller than it: a band across an object's straight sides has the same
+    // footprint above as below.
+    stack.support.hull = scene::ConvexHull2(stack.support.flat);
+    if (stack.support.hull.size() < 3) continue;
+    std::vector<scene::Point2> upper_flat;
+    for (const Point& q : *upper) upper_flat.emplace_back(q.x, q.y);
+    const scene::Polygon2 upper_hull = scene::ConvexHull2(upper_flat);
+    if (upper_hull.size() < 3 ||
+        scene::PointSignedDistance(stack.support.hull, scene::Centroid(upper_hull)) > 0.0) {
+      continue;
+    }
+    if (scene::Area(upper_hull) > 0.8 * scene::Area(stack.support.hull)) continue;
+    // The support reaches at least under what stands on it: its footprint for the classes.
+    std::vector<scene::Point2> under = stack.support.flat;
+    under.insert(under.end(), upper_flat.begin(), upper_flat.end());
+    stack.support.hull = scene::ConvexHull2(under);
+    pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
+    tree->setInputCloud(upper);
+    pcl::EuclideanClusterExtraction<Point> extraction;
+    extraction.setClusterTolerance(options.cluster_tolerance);
+    extraction.setMinClusterSize(options.min_cluster_points);
+    extraction.setMaxClusterSize(options.max_cluster_points);
+    extraction.setSearchMethod(tree);
+    extraction.setInputCloud(upper);
+    std::vector<pcl::PointIndices> clusters;
+    extraction.extract(clusters);
+    for (const pcl::PointIndices& indices : clusters) {
+      Fragment& part = stack.above.emplace_back();
+      for (const int i : indices.indices) part.Add((*upper)[i]);
+      part.hull = scene::ConvexHull2(part.flat);
+    }
+    if (stack.above.empty()) return std::nullopt;
+    return stack;
+  }
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -479,19 +596,18 @@ CloudScene AnalyseCloud(const PointCloud& input, const CloudOptions& options,
 
   std::map<std::string, int> used_ids;
   int unknown = 0;
-  for (const Fragment& fragment : fragments) {
-    if (static_cast<int>(fragment.points.size()) < options.min_cluster_points) continue;
+  // One object from a fragment standing at height `base` (the table, or a support's top).
+  auto make_object = [&](const Fragment& fragment, double base) {
     const std::vector<Eigen::Vector3d>& points = fragment.points;
-    const scene::Polygon2& hull = fragment.hull;
-    const Eigen::Vector3d& color_sum = fragment.color_sum;
-    if (hull.size() < 3) continue;
-    const Rectangle rectangle = MinAreaRectangle(hull);
+    const Rectangle rectangle = MinAreaRectangle(fragment.hull);
     Measured measured;
     measured.extent = rectangle.extent;
     for (const Eigen::Vector3d& p : points) measured.height = std::max(measured.height, p.z());
-    measured.fill = scene::Area(hull) / std::max(1e-12, rectangle.extent.prod());
-    if (input.has_colors()) measured.rgb = color_sum / static_cast<double>(points.size());
-
+    measured.height -= base;
+    measured.fill = scene::Area(fragment.hull) / std::max(1e-12, rectangle.extent.prod());
+    if (input.has_colors()) {
+      measured.rgb = fragment.color_sum / static_cast<double>(points.size());
+    }
     const scene::CatalogEntry* best = nullptr;
     double best_score = -1.0;
     for (const scene::CatalogEntry& entry : catalog.entries()) {
@@ -518,13 +634,15 @@ CloudScene AnalyseCloud(const PointCloud& input, const CloudOptions& options,
         // A subsample keeps the fit fast on large objects; every point still shapes the hull.
         std::vector<Eigen::Vector3d> sample;
         const std::size_t stride = std::max<std::size_t>(1, points.size() / 800);
-        for (std::size_t i = 0; i < points.size(); i += stride) sample.push_back(points[i]);
+        for (std::size_t i = 0; i < points.size(); i += stride) {
+          sample.push_back(points[i] - Eigen::Vector3d(0, 0, base));
+        }
         const bool round = std::abs(size.x() - size.y()) < 0.005;
         const Eigen::Vector3d fitted = FitPose(object.shape, sample, pose, !round);
         // A fit that wanders off the cluster found a wrong minimum: keep the rectangle's pose.
         if ((fitted.head<2>() - pose.head<2>()).norm() < 0.05) pose = fitted;
       }
-      object.position = Eigen::Vector3d(pose.x(), pose.y(), 0.0);
+      object.position = Eigen::Vector3d(pose.x(), pose.y(), base);
       object.yaw = WrapHalfTurn(pose.z());
     } else {
       const std::string id = "unknown_" + std::to_string(++unknown);
@@ -534,7 +652,7 @@ CloudScene AnalyseCloud(const PointCloud& input, const CloudOptions& options,
                                          measured.height)
                 : scene::Shape::Box(measured.extent.x(), measured.extent.y(), measured.height);
       object = scene::MakeCustomObject(id, shape);
-      object.position = Eigen::Vector3d(rectangle.center.x(), rectangle.center.y(), 0.0);
+      object.position = Eigen::Vector3d(rectangle.center.x(), rectangle.center.y(), base);
       object.yaw = axis_angle;
       if (measured.rgb) object.color = NearestColorName(*measured.rgb, catalog);
       result.imported.warnings.push_back(
@@ -548,7 +666,27 @@ CloudScene AnalyseCloud(const PointCloud& input, const CloudOptions& options,
     report.class_id = object.class_id;
     result.clusters.push_back(report);
     scene.objects.push_back(std::move(object));
-  }
+    return scene.objects.back().top();
+  };
+  // A cluster may be a support with objects on its flat top: split it there, the support first,
+  // then what stands on it at the support's top height (the scene's rule for resting objects).
+  std::function<void(const Fragment&, double, int)> add = [&](const Fragment& fragment, double base,
+                                                              int depth) {
+    if (static_cast<int>(fragment.points.size()) < options.min_cluster_points) return;
+    if (fragment.hull.size() < 3) return;
+    std::optional<Stack> stack;
+    if (depth < 3) stack = SplitAtFlatTop(fragment, base, options);
+    if (!stack) {
+      make_object(fragment, base);
+      return;
+    }
+    const double top = make_object(stack->support, base);
+    // The support's model top, when it agrees with the measured one, so that the objects on it
+    // rest on it exactly.
+    const double rest = std::abs(top - stack->top) < 0.01 ? top : stack->top;
+    for (const Fragment& upper : stack->above) add(upper, rest, depth + 1);
+  };
+  for (const Fragment& fragment : fragments) add(fragment, 0.0, 0);
   return result;
 }
 

@@ -167,6 +167,34 @@ TEST(CloudSource, RecoversBreakfastFromMillimetreDepth) {
   testing::ExpectSourceRecovers(CloudSource(cloud), truth, 0.01);
 }
 
+TEST(CloudSource, SplitsObjectsStandingOnASupport) {
+  // An apple on the plate and a gelatin box on a pudding box: one cluster each, split at the
+  // support's flat top; what stands on it rests at the support's model top.
+  scene::Scene truth = Breakfast();
+  scene::Object apple = truth.NewObject("013_apple", "013_apple");
+  std::erase_if(truth.objects, [](const scene::Object& o) { return o.id == "013_apple"; });
+  const scene::Object& plate = *truth.Find("029_plate");
+  apple.position = {plate.position.x() + 0.03, plate.position.y() - 0.02, plate.top()};
+  truth.objects.push_back(apple);
+  scene::Object pudding = truth.NewObject("008_pudding_box", "008_pudding_box");
+  pudding.position = {0.3, 0.15, 0.0};
+  pudding.yaw = 0.3;
+  scene::Object gelatin = truth.NewObject("009_gelatin_box", "009_gelatin_box");
+  gelatin.position = {0.305, 0.15, pudding.top()};
+  gelatin.yaw = 0.5;
+  truth.objects.push_back(pudding);
+  truth.objects.push_back(gelatin);
+  scene::ValidateScene(truth);
+  const CloudSource source(CameraCloud(truth));
+  testing::ExpectSourceRecovers(source, truth, 0.01);
+  const scene::Scene got = source.Load().scene;
+  ASSERT_NE(got.Find("013_apple"), nullptr);
+  EXPECT_NEAR(got.Find("013_apple")->position.z(), plate.top(), 1e-9);
+  ASSERT_NE(got.Find("009_gelatin_box"), nullptr);
+  EXPECT_NEAR(got.Find("009_gelatin_box")->position.z(), pudding.top(), 1e-9);
+  EXPECT_EQ(got.RestingOn(*got.Find("009_gelatin_box")).id, "008_pudding_box");
+}
+
 TEST(CloudSource, AnObjectOutsideTheCatalogIsUnknown) {
   scene::Scene truth = Breakfast();
   scene::Object odd = scene::MakeCustomObject("odd", scene::Shape::Box(0.3, 0.03, 0.02));

@@ -309,6 +309,22 @@ struct Fragment {
   }
 };
 
+std::vector<pcl::PointIndices> EuclideanClusters(const Cloud::Ptr& cloud,
+                                                 const CloudOptions& options, int min_points) {
+  std::vector<pcl::PointIndices> clusters;
+  if (cloud->empty()) return clusters;
+  pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
+  tree->setInputCloud(cloud);
+  pcl::EuclideanClusterExtraction<Point> extraction;
+  extraction.setClusterTolerance(options.cluster_tolerance);
+  extraction.setMinClusterSize(min_points);
+  extraction.setMaxClusterSize(options.max_cluster_points);
+  extraction.setSearchMethod(tree);
+  extraction.setInputCloud(cloud);
+  extraction.extract(clusters);
+  return clusters;
+}
+
 // A support with objects standing on its flat top.
 struct Stack {
   Fragment support;
@@ -316,9 +332,9 @@ struct Stack {
   std::vector<Fragment> above;
 };
 
-// Splits a fragment standing at `base` at the lowest flat horizontal layer — many points within
-// plane_distance of one height — that has points more than min_height above it, all over the
-// layer's footprint. Those points, clustered, are the objects on the support.
+// Splits a fragment standing at `base` at the lowest flat top — a horizontal layer of points
+// within plane_distance of one height — with points more than min_height above it that stand
+// over it and are smaller than it. Those points, clustered, are the objects on the support.
 std::optional<Stack> SplitAtFlatTop(const Fragment& fragment, double base,
                                     const CloudOptions& options) {
   constexpr double kBin = 0.002;
@@ -399,17 +415,8 @@ std::optional<Stack> SplitAtFlatTop(const Fragment& fragment, double base,
     std::vector<scene::Point2> under = stack.support.flat;
     under.insert(under.end(), upper_flat.begin(), upper_flat.end());
     stack.support.hull = scene::ConvexHull2(under);
-    pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
-    tree->setInputCloud(upper);
-    pcl::EuclideanClusterExtraction<Point> extraction;
-    extraction.setClusterTolerance(options.cluster_tolerance);
-    extraction.setMinClusterSize(options.min_cluster_points);
-    extraction.setMaxClusterSize(options.max_cluster_points);
-    extraction.setSearchMethod(tree);
-    extraction.setInputCloud(upper);
-    std::vector<pcl::PointIndices> clusters;
-    extraction.extract(clusters);
-    for (const pcl::PointIndices& indices : clusters) {
+    for (const pcl::PointIndices& indices :
+         EuclideanClusters(upper, options, options.min_cluster_points)) {
       Fragment& part = stack.above.emplace_back();
       for (const int i : indices.indices) part.Add((*upper)[i]);
       part.hull = scene::ConvexHull2(part.flat);
@@ -560,18 +567,7 @@ CloudScene AnalyseCloud(const PointCloud& input, const CloudOptions& options,
       above->push_back(q);
     }
   }
-  std::vector<pcl::PointIndices> clusters;
-  if (!above->empty()) {
-    pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
-    tree->setInputCloud(above);
-    pcl::EuclideanClusterExtraction<Point> extraction;
-    extraction.setClusterTolerance(options.cluster_tolerance);
-    extraction.setMinClusterSize(1);
-    extraction.setMaxClusterSize(options.max_cluster_points);
-    extraction.setSearchMethod(tree);
-    extraction.setInputCloud(above);
-    extraction.extract(clusters);
-  }
+  const std::vector<pcl::PointIndices> clusters = EuclideanClusters(above, options, 1);
 
   // Surfaces seen at a grazing angle come out as sparse strips that Euclidean clustering splits
   // off their object: a cluster whose points lie within the tolerance of a larger cluster's

@@ -8,12 +8,15 @@
 //   for (const ClusterReport& c : analysed.clusters) std::cout << c.id << " " << c.score << "\n";
 //
 // The pipeline (PCL): drop NaN / infinite points → voxel grid → the table plane by RANSAC → the
-// table frame → points above the plane → Euclidean clusters → per cluster the footprint (CGAL
-// hull of the points projected on the plane), height and mean colour → the catalog class whose
-// box and colour fit best, with a score; below `min_score` a custom object `unknown_N` (a box of
-// the footprint's smallest bounding rectangle, or a cylinder when the footprint is round). A
-// catalog object's pose is then refined by fitting its primitive's surface to the cluster's
-// points (x, y, yaw; Gauss–Newton), since a camera sees only the near side of round objects.
+// table frame → points above the plane → Euclidean clusters (a sparse strip, a face seen at a
+// grazing angle, joins the cluster whose footprint it touches) → a cluster with a flat top and
+// something smaller standing on it is split there → per cluster the footprint (CGAL hull of the
+// points projected on the plane), height and mean colour → the catalog class whose box and
+// colour fit best, with a score; below `min_score` a custom object `unknown_N` (a box of the
+// footprint's smallest bounding rectangle, or a cylinder when the footprint is round). A catalog
+// object's pose is then refined by fitting its primitive's surface to the cluster's points (x, y,
+// yaw; Gauss–Newton), since a camera sees only the near side of round objects. Objects on a
+// support rest at its model top.
 //
 // Table frame from the plane (DESIGN.md's frame as a camera on the robot's side sees it): z = the
 // plane's normal, towards the sensor; x = along the longer side of the smallest rectangle around
@@ -22,7 +25,9 @@
 // `cloud_to_table` pose that frame is used as given and the table's size is twice the plane
 // points' largest |x| and |y|.
 //
-// Objects stacked on others join their support's cluster: one object per cluster.
+// Limits: objects closer than `cluster_tolerance` are one cluster; an object as large as its
+// support, or wider, is not split off it; contents of a container are not told from it; without
+// colours, classes of one size and shape (apple, orange) cannot be told apart.
 #pragma once
 
 #include <Eigen/Core>

@@ -530,7 +530,17 @@ CloudScene AnalyseCloud(const PointCloud& input, const CloudOptions& options,
     double offset = coefficients.values[3];
     const double length = normal.norm();
     normal /= length, offset /= length;
-    if (normal.dot(input.sensor_origin) + offset < 0.0) normal = -normal, offset = -offset;
+    // Towards the sensor; a sensor origin on the plane (a file without one, a cloud already in a
+    // table frame) says nothing, and then the side with more points off the plane is up.
+    double side = normal.dot(input.sensor_origin) + offset;
+    if (std::abs(side) < options.min_height) {
+      side = 0.0;
+      for (const Point& p : *cloud) {
+        const double d = normal.dot(p.getVector3fMap().cast<double>()) + offset;
+        if (std::abs(d) > options.min_height) side += d > 0.0 ? 1.0 : -1.0;
+      }
+    }
+    if (side < 0.0) normal = -normal, offset = -offset;
     const Eigen::Vector3d e1 = normal.unitOrthogonal();
     const Eigen::Vector3d e2 = normal.cross(e1);
     std::vector<scene::Point2> projected;

@@ -195,6 +195,25 @@ TEST(CloudSource, SplitsObjectsStandingOnASupport) {
   EXPECT_EQ(got.RestingOn(*got.Find("009_gelatin_box")).id, "008_pudding_box");
 }
 
+TEST(CloudSource, RecoversBreakfastThroughADistortedLens) {
+  const scene::Scene truth = Breakfast();
+  Camera camera = DefaultCamera(truth.table);
+  camera.distortion = {-0.12, 0.03, 0.0005, -0.0008, 0.0};
+  testing::ExpectSourceRecovers(
+      CloudSource(CloudOf(RenderRgbd(truth, camera), camera, CloudFrame::kCamera)), truth, 0.01);
+}
+
+TEST(CloudSource, UpIsWhereTheObjectsAreWhenTheSensorIsOnThePlane) {
+  // A cloud already in the table frame, without a sensor origin (as a PLY file has none).
+  const scene::Scene truth = Breakfast();
+  const Camera camera = DefaultCamera(truth.table);
+  PointCloud cloud = CloudOf(RenderRgbd(truth, camera), camera, CloudFrame::kTable);
+  cloud.sensor_origin.setZero();
+  const CloudScene analysed = AnalyseCloud(cloud);
+  EXPECT_EQ(analysed.imported.scene.objects.size(), truth.objects.size());
+  EXPECT_GT((analysed.cloud_to_table.linear() * Eigen::Vector3d::UnitZ()).z(), 0.99);
+}
+
 TEST(CloudSource, AnObjectOutsideTheCatalogIsUnknown) {
   scene::Scene truth = Breakfast();
   scene::Object odd = scene::MakeCustomObject("odd", scene::Shape::Box(0.3, 0.03, 0.02));

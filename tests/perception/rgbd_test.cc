@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -126,6 +127,26 @@ TEST(RenderRgbd, RoundShapesHaveTheirSilhouettes) {
   }
   EXPECT_NEAR(apple_top, apple.height(), 0.002);
   EXPECT_NEAR(can_top, can.height(), 0.002);
+}
+
+TEST(RenderRgbd, MeshesAreThePrismsOfTheirFootprints) {
+  // A square pyramid 0.1 m wide and 0.08 m high: its footprint's prism is a box.
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "placewise_rgbd_pyramid.ply").string();
+  std::ofstream(path) << "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\n"
+                         "property float y\nproperty float z\nelement face 4\n"
+                         "property list uchar int vertex_indices\nend_header\n"
+                         "-0.05 -0.05 0\n0.05 -0.05 0\n0.05 0.05 0\n-0.05 0.05 0\n0 0 0.08\n"
+                         "3 0 1 4\n3 1 2 4\n3 2 3 4\n3 3 0 4\n";
+  scene::Scene scene;
+  scene::Object pyramid = scene::MakeCustomObject("pyramid", scene::Shape::Mesh(path));
+  std::filesystem::remove(path);
+  pyramid.position = {0.1, 0.0, 0.0};
+  scene.objects.push_back(pyramid);
+  const Camera camera = DefaultCamera(scene.table);
+  const RgbdImage image = RenderRgbd(scene, camera);
+  const Seen corner = PixelOf(camera, {0.1 - 0.045, 0.045, 0.08});
+  EXPECT_NEAR(image.depth_m[corner.index], corner.depth, 0.003);
 }
 
 TEST(RenderRgbd, WritesBopFiles) {

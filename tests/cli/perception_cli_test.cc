@@ -120,6 +120,17 @@ TEST_F(PerceptionCli, RenderRgbdTakesTheImageSize) {
   const nlohmann::json bop = nlohmann::json::parse(camera);
   EXPECT_EQ(bop["0"]["width"], 160);
   EXPECT_EQ(bop["0"]["cam_K"].size(), 9u);
+
+  // The camera file renders the same view again, whatever --width says.
+  const RunResult again =
+      Exec({"scene", "render-rgbd", PLACEWISE_SOURCE_DIR "/scenes/fruits.json", "-o", Path("again"),
+            "--camera", Path("small/scene_camera.json"), "--json"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["width"], 160);
+  std::ifstream first(Path("small/depth.png"), std::ios::binary);
+  std::ifstream second(Path("again/depth.png"), std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(first), {}),
+            std::string(std::istreambuf_iterator<char>(second), {}));
 }
 
 TEST_F(PerceptionCli, BadCloudsAreBadInput) {

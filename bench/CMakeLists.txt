@@ -22,3 +22,8 @@ add_executable(detections_bench detections_bench.cc)
 target_link_libraries(detections_bench PRIVATE placewise::perception)
 target_include_directories(detections_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(detections_bench PRIVATE ${PLACEWISE_WARNINGS})
+
+add_executable(cloud_bench cloud_bench.cc)
+target_link_libraries(cloud_bench PRIVATE placewise::perception placewise_testing)
+target_compile_options(cloud_bench PRIVATE ${PLACEWISE_WARNINGS})
+target_compile_definitions(cloud_bench PRIVATE PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/perception_commands.h"
 
 #ifndef PLACEWISE_VERSION
 #define PLACEWISE_VERSION "0.0.0"
@@ -173,16 +174,21 @@ int main(int argc, char** argv) {
   check_cmd->add_option("scene", check.scene, "Scene file")->required();
   check_cmd->add_flag("--json", check.json, "One JSON document on stdout");
   add_models(check_cmd, &check.models);
+  RenderRgbdArgs render_rgbd;
+  CLI::App* render_rgbd_cmd = AddRenderRgbdCommand(*scene_cmd, render_rgbd);
 
   SceneImportArgs import;
+  ImportCloudArgs import_cloud;
   CLI::App* import_cmd = scene_cmd->add_subcommand(
-      "import", "Make a scene file from camera-frame detections (JSON, see DESIGN.md)");
+      "import",
+      "Make a scene file from camera-frame detections (JSON, see DESIGN.md) or a point cloud");
   import_cmd->add_option("--detections", import.detections,
                          "Detections file; repeat for several frames of one table (merged)");
   import_cmd->add_option("--min-confidence", import.min_confidence,
                          "Drop detections below this confidence (default 0.5)");
   import_cmd->add_option("-o,--output", import.output, "Scene file to write")->required();
   import_cmd->add_flag("--json", import.json, "One JSON document on stdout");
+  AddImportCloudOptions(*import_cmd, import_cloud);
 
   CatalogArgs catalog;
   CLI::App* catalog_cmd = app.add_subcommand(
@@ -203,7 +209,17 @@ int main(int argc, char** argv) {
   if (session_cmd->parsed()) return RunSession(session);
   if (render_cmd->parsed()) return RunRender(render);
   if (check_cmd->parsed()) return RunSceneCheck(check);
-  if (import_cmd->parsed()) return RunSceneImport(import);
+  if (render_rgbd_cmd->parsed()) return RunRenderRgbd(render_rgbd);
+  if (import_cmd->parsed()) {
+    if (!import_cloud.cloud.empty() && !import.detections.empty()) {
+      std::cerr << "placewise: scene import: give --detections or --cloud, not both\n";
+      return kUsage;
+    }
+    if (import_cloud.cloud.empty()) return RunSceneImport(import);
+    import_cloud.output = import.output;
+    import_cloud.json = import.json;
+    return RunSceneImportCloud(import_cloud);
+  }
   if (catalog_cmd->parsed()) return RunCatalog(catalog);
   std::cerr << app.help();
   return kUsage;

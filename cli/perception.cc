@@ -19,7 +19,7 @@ void PrintWarnings(const std::vector<std::string>& warnings) {
     std::cerr << "placewise: warning: " << warning << "\n";
 }
 
-// The source the import flags name. Another kind of input (a point cloud) is one more branch.
+// The source the detection flags name (--cloud goes through RunSceneImportCloud).
 std::unique_ptr<perception::SceneSource> ImportSource(const SceneImportArgs& args) {
   perception::DetectionOptions options;
   options.min_confidence = args.min_confidence;
@@ -27,7 +27,8 @@ std::unique_ptr<perception::SceneSource> ImportSource(const SceneImportArgs& arg
   if (!options.IsValid(&error)) throw scene::InputError("min-confidence", error);
   if (!args.detections.empty())
     return std::make_unique<perception::DetectionSource>(args.detections, options);
-  throw scene::InputError("detections", "nothing to import: give --detections D.json");
+  throw scene::InputError("detections",
+                          "nothing to import: give --detections D.json or --cloud C.pcd");
 }
 
 }  // namespace
@@ -53,7 +54,8 @@ scene::Scene Perceive(scene::Scene truth, const PerceptionArgs& perception) {
 int RunSceneImport(const SceneImportArgs& args) {
   return Guard(args.json, [&]() -> int {
     if (args.detections.empty())
-      return Fail(args.json, kUsage, "usage", "give what to import: --detections D.json");
+      return Fail(args.json, kUsage, "usage",
+                  "give what to import: --detections D.json or --cloud C.pcd");
     const std::unique_ptr<perception::SceneSource> source = ImportSource(args);
     const perception::ImportedScene imported = source->Load();
     PrintWarnings(imported.warnings);

@@ -4,9 +4,16 @@ placewise_test(cli_tests
 target_compile_definitions(cli_tests PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>")
 add_dependencies(cli_tests placewise)
 
-# scene import and --perception sim (perception/); "perception" in the name for ctest -R.
+# scene import and --perception sim (perception/); "perception" in the names for ctest -R.
 placewise_test(cli_perception_tests
   SOURCES perception_cli_test.cc
   LIBS placewise::perception nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_perception_tests PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>")
 add_dependencies(cli_perception_tests placewise)
+
+# scene render-rgbd → scene import --cloud.
+placewise_test(cli_perception_cloud_tests
+  SOURCES cloud_cli_test.cc
+  LIBS placewise::scene nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_perception_cloud_tests PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>")
+add_dependencies(cli_perception_cloud_tests placewise)

@@ -12,3 +12,8 @@ find_package(Threads REQUIRED)
 placewise_test(perception_service_tests
   SOURCES detector_service_test.cc
   LIBS placewise::perception nlohmann_json::nlohmann_json PkgConfig::CPP_HTTPLIB Threads::Threads)
+
+# The camera model, the synthetic RGB-D renderer and point clouds → scenes.
+placewise_test(perception_cloud_tests
+  SOURCES camera_test.cc rgbd_test.cc cloud_test.cc
+  LIBS placewise::perception placewise_testing opencv_core opencv_imgcodecs)

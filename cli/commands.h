@@ -2,6 +2,7 @@
 // 0 done, 1 usage, 2 bad input, 3 infeasible or refused, 4 model-server failure.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -117,6 +118,38 @@ struct SessionArgs {
   int max_steps = 15;
 };
 
+// `placewise eval run`: a suite through the planner, each run judged by its goal.
+struct EvalRunArgs {
+  std::string suite;
+  ModelChoice choice;
+  ArmChoice arm;
+  PerceptionArgs perception;
+  int repeat = 1;
+  int jobs = 0;  // 0: one per core
+  std::string shard;  // "i/n"
+  std::uint64_t seed = 1;
+  std::string out;
+  bool no_renders = false;
+  bool json = false;
+};
+struct EvalMergeArgs {
+  std::vector<std::string> dirs;
+  std::string out;
+  bool json = false;
+};
+// `placewise eval spatial`: placement accuracy per spatial term over repeats under pose noise.
+struct EvalSpatialArgs {
+  std::string suite;
+  ModelChoice choice;
+  ArmChoice arm;  // default none: where things go, not how the arm gets there
+  int repeat = 10;
+  double noise = 0.0;
+  double yaw_noise = 0.0;
+  std::uint64_t seed = 1;
+  std::string out;
+  bool json = false;
+};
+
 int RunPlace(const PlaceArgs& args);
 int RunPlan(const PlanArgs& args);
 int RunSession(const SessionArgs& args);
@@ -124,5 +157,8 @@ int RunCatalog(const CatalogArgs& args);
 int RunRender(const RenderArgs& args);
 int RunSceneCheck(const SceneCheckArgs& args);
 int RunSceneImport(const SceneImportArgs& args);
+int RunEvalRun(const EvalRunArgs& args);
+int RunEvalMerge(const EvalMergeArgs& args);
+int RunEvalSpatial(const EvalSpatialArgs& args);
 
 }  // namespace placewise::cli

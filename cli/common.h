@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "agent/agent.h"
+#include "agent/prompts.h"
 #include "arm/executor.h"
 #include "arm/robot_model.h"
 #include "cli/commands.h"
@@ -32,13 +34,21 @@ scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
 // its warnings on stderr; `truth` itself with --perception none. In cli/perception.cc.
 scene::Scene Perceive(scene::Scene truth, const PerceptionArgs& perception);
 
-// The built-in Panda, or the URDF at `urdf`, mounted at `base` (x, y, yaw) or by default on the
-// robot's side of the scene's table.
 // The tool centre's path along `motions`, seen from above (table frame x, y), for render.
 std::vector<Eigen::Vector2d> TopDownToolPath(const arm::RobotModel& robot,
                                              const std::vector<arm::Motion>& motions);
 
+// The built-in Panda, or the URDF at `urdf`, mounted at `base` (x, y, yaw) or by default on the
+// robot's side of the scene's table.
 arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene,
                           const std::vector<double>& base = {});
+
+// One command on `scene` with a fresh planner of the command line's choices (what `plan` runs,
+// for the evaluation; callable from several threads). In cli/plan.cc.
+agent::PlanOutcome PlanOnce(const ModelChoice& choice, const ArmChoice& arm,
+                            const agent::Prompts& prompts, const std::string& command,
+                            scene::Scene scene, const agent::AgentOptions& options);
+// "offline", or the model spec `--llm` (or $PLACEWISE_LLM) names.
+std::string PlannerName(const ModelChoice& choice);
 
 }  // namespace placewise::cli

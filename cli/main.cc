@@ -190,6 +190,51 @@ int main(int argc, char** argv) {
   import_cmd->add_flag("--json", import.json, "One JSON document on stdout");
   AddImportCloudOptions(*import_cmd, import_cloud);
 
+  CLI::App* eval_cmd = app.add_subcommand(
+      "eval", "Scenario suites judged by the constraint predicates; accuracy per spatial term");
+  eval_cmd->require_subcommand(1);
+  EvalRunArgs eval_run;
+  CLI::App* eval_run_cmd = eval_cmd->add_subcommand(
+      "run", "Run a suite: per run a record and a transcript; a summary like the paper's Table I");
+  eval_run_cmd->add_option("--suite", eval_run.suite, "Suite file (eval/suites/*.json)")
+      ->required();
+  eval_run_cmd->add_option("--repeat", eval_run.repeat, "Runs per scenario (default 1)");
+  eval_run_cmd->add_option("--jobs", eval_run.jobs, "Runs at once (default: one per core)");
+  eval_run_cmd->add_option("--shard", eval_run.shard,
+                           "i/n: only every n-th scenario from the i-th (1-based), for a job "
+                           "array; combine the outputs with `eval merge`");
+  eval_run_cmd->add_option("-o,--output", eval_run.out,
+                           "Folder for records/, transcripts/, renders/ and summary.*");
+  eval_run_cmd->add_flag("--no-renders", eval_run.no_renders, "Skip the before/after pictures");
+  eval_run_cmd->add_flag("--json", eval_run.json, "One JSON document on stdout");
+  add_choice(eval_run_cmd, &eval_run.choice);
+  add_arm(eval_run_cmd, &eval_run.arm);
+  add_perception(eval_run_cmd, &eval_run.perception, false);
+
+  EvalMergeArgs eval_merge;
+  CLI::App* eval_merge_cmd =
+      eval_cmd->add_subcommand("merge", "Combine the outputs of `eval run --shard` into one summary");
+  eval_merge_cmd->add_option("dirs", eval_merge.dirs, "Output folders of eval run")->required();
+  eval_merge_cmd->add_option("-o,--output", eval_merge.out, "Folder for the merged summary.*");
+  eval_merge_cmd->add_flag("--json", eval_merge.json, "One JSON document on stdout");
+
+  EvalSpatialArgs eval_spatial;
+  eval_spatial.arm.arm = "none";
+  CLI::App* eval_spatial_cmd = eval_cmd->add_subcommand(
+      "spatial", "Placement accuracy per spatial term (the paper's Table III) beside a naive placer");
+  eval_spatial_cmd->add_option("--suite", eval_spatial.suite, "Suite file (its simple scenarios)")
+      ->required();
+  eval_spatial_cmd->add_option("--repeat", eval_spatial.repeat, "Runs per scenario (default 10)");
+  eval_spatial_cmd->add_option("--noise", eval_spatial.noise,
+                               "Position noise sigma of the simulated detector, metres (default 0)");
+  eval_spatial_cmd->add_option("--yaw-noise", eval_spatial.yaw_noise,
+                               "Yaw noise sigma, radians (default 0)");
+  eval_spatial_cmd->add_option("-o,--output", eval_spatial.out,
+                               "Folder for spatial.{md,csv,json} and one scatter PNG per term");
+  eval_spatial_cmd->add_flag("--json", eval_spatial.json, "One JSON document on stdout");
+  add_choice(eval_spatial_cmd, &eval_spatial.choice);
+  add_arm(eval_spatial_cmd, &eval_spatial.arm);
+
   CatalogArgs catalog;
   CLI::App* catalog_cmd = app.add_subcommand(
       "catalog", "List the object classes: names, categories, colours, sizes, flags");
@@ -221,6 +266,15 @@ int main(int argc, char** argv) {
     return RunSceneImportCloud(import_cloud);
   }
   if (catalog_cmd->parsed()) return RunCatalog(catalog);
+  if (eval_run_cmd->parsed()) {
+    eval_run.seed = eval_run.arm.seed;  // --seed: of the runs (detector noise) and the arm
+    return RunEvalRun(eval_run);
+  }
+  if (eval_merge_cmd->parsed()) return RunEvalMerge(eval_merge);
+  if (eval_spatial_cmd->parsed()) {
+    eval_spatial.seed = eval_spatial.arm.seed;
+    return RunEvalSpatial(eval_spatial);
+  }
   std::cerr << app.help();
   return kUsage;
 }

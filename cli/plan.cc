@@ -247,6 +247,16 @@ void PrintScene(std::ostream& out, const scene::Scene& scene) {
 
 }  // namespace
 
+agent::PlanOutcome PlanOnce(const ModelChoice& choice, const ArmChoice& arm,
+                            const agent::Prompts& prompts, const std::string& command,
+                            scene::Scene scene, const agent::AgentOptions& options) {
+  std::unique_ptr<Planner> planner = MakePlanner(choice, arm, scene, prompts);
+  agent::World world(scene, *planner->executor, *planner->reasoner);
+  return agent::RunAgent(command, world, *planner->policy, options);
+}
+
+std::string PlannerName(const ModelChoice& choice) { return SpecOrDefault(choice.llm); }
+
 int RunPlan(const PlanArgs& args) {
   return Guard(args.json, [&]() -> int {
     if (args.command.find_first_not_of(" \t\n") == std::string::npos) {

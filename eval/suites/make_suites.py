@@ -234,13 +234,12 @@ def paper():
                 [g("024_bowl", "on_top_of", "029_plate")]))
     s.append(sc("high_level_salty_snack", "high_level", "Make a salty snack",
                 scene(DEFAULT, o("029_plate", 0.05, 0.0), o("010_potted_meat_can", -0.15, 0.20, 0.3),
-                      o("007_tuna_fish_can", 0.30, -0.18), o("009_gelatin_box", 0.28, 0.18)),
-                [g(["010_potted_meat_can", "007_tuna_fish_can"], "on_top_of", "029_plate")]))
+                      o("005_tomato_soup_can", 0.30, -0.18), o("009_gelatin_box", 0.28, 0.18)),
+                [g(["010_potted_meat_can", "005_tomato_soup_can"], "on_top_of", "029_plate")]))
 
     # infeasible
     s.append(sc("infeasible_missing_object", "infeasible", "Place the pineapple in the bowl",
-                scene(DEFAULT, o("024_bowl", 0.15, 0.0), o("013_apple", -0.15, 0.20),
-                      o("011_banana", 0.20, -0.18, 0.6)), refuse=True))
+                scene(DEFAULT, o("024_bowl", 0.15, 0.0)), refuse=True))
     s.append(sc("infeasible_plate_in_mug", "infeasible", "Place the plate inside the mug",
                 scene(DEFAULT, o("029_plate", 0.05, -0.05), o("025_mug", 0.25, 0.18),
                       o("013_apple", -0.18, 0.20)), refuse=True))
@@ -280,6 +279,13 @@ def clutter12_large():
             o("014_lemon", 0.10, 0.05, z=PLATE_TOP), o("003_cracker_box", 0.40, -0.22),
             o("005_tomato_soup_can", 0.18, -0.22), o("010_potted_meat_can", -0.10, 0.12, 0.4),
             o("004_sugar_box", 0.15, 0.27, 1.5708), o("018_plum", -0.25, -0.05)]
+
+
+def clutter9_small():
+    """9 objects on the 0.8 x 0.5 m table, an apple on the plate."""
+    return [o("029_plate", 0.15, 0.08), o("013_apple", 0.15, 0.08, z=PLATE_TOP), o("024_bowl", -0.12, 0.15),
+            o("025_mug", 0.33, -0.18), o("011_banana", -0.10, -0.16, 1.4), o("005_tomato_soup_can", 0.10, -0.15),
+            o("004_sugar_box", 0.21, -0.10, 1.5708), o("014_lemon", -0.05, 0.02), o("017_orange", 0.33, 0.17)]
 
 
 def extended():
@@ -323,10 +329,10 @@ def extended():
                 scene(DEFAULT, o("013_apple", 0.20, 0.15), o("017_orange", -0.15, -0.20),
                       o("029_plate", 0.15, -0.12)),
                 [g("017_orange", "near", "013_apple")], term="near"))
-    s.append(sc("phrasing_near_2", T, "Can you move the tuna can so that it is near the coffee can?",
-                scene(SMALL, o("002_master_chef_can", 0.20, -0.10), o("007_tuna_fish_can", -0.10, 0.17),
-                      o("009_gelatin_box", 0.20, 0.15)),
-                [g("007_tuna_fish_can", "near", "002_master_chef_can")], term="near"))
+    s.append(sc("phrasing_near_2", T, "Can you move the spam so that it is near the coffee can?",
+                scene(SMALL, o("002_master_chef_can", 0.20, -0.10), o("010_potted_meat_can", -0.10, 0.17, 0.4),
+                      o("007_tuna_fish_can", 0.20, 0.15)),
+                [g("010_potted_meat_can", "near", "002_master_chef_can")], term="near"))
     s.append(sc("phrasing_inside_1", T, "Drop the plum into the bowl",
                 scene(DEFAULT, o("024_bowl", 0.20, -0.10), o("018_plum", -0.15, 0.20),
                       o("013_apple", 0.20, -0.10, z=BOWL_FLOOR), o("025_mug", 0.25, 0.20)),
@@ -441,9 +447,9 @@ def extended():
                       o("013_apple", -0.15, 0.25), o("014_lemon", 0.35, 0.25)),
                 [g("016_pear", "on_top_of", "029_plate")], term="colour"))
     s.append(sc("colour_blue_can", C, "Put the blue can behind the plate",
-                scene(DEFAULT, o("029_plate", -0.05, 0.0), o("007_tuna_fish_can", -0.15, -0.20),
+                scene(DEFAULT, o("029_plate", -0.05, 0.0), o("010_potted_meat_can", -0.15, -0.20, 0.3),
                       o("005_tomato_soup_can", 0.30, -0.15), o("013_apple", 0.30, 0.20)),
-                [g("007_tuna_fish_can", "behind", "029_plate")], term="colour"))
+                [g("010_potted_meat_can", "behind", "029_plate")], term="colour"))
     s.append(sc("colour_white_red_box", C, "Put the white box next to the red box",
                 scene(DEFAULT, o("003_cracker_box", 0.25, 0.15, 1.5708), o("004_sugar_box", -0.15, -0.20),
                       o("024_bowl", 0.20, -0.15)),
@@ -469,7 +475,7 @@ def extended():
                       o("017_orange", 0.25, -0.18), o("013_apple", -0.15, 0.20), o("011_banana", 0.0, 0.22, 1.5)),
                 [g(cat("citrus"), "inside", "024_bowl")], term="category"))
     s.append(sc("category_canned_right", K, "Move the canned food to the right side of the table",
-                scene(LARGE, o("005_tomato_soup_can", 0.10, 0.25), o("007_tuna_fish_can", -0.15, 0.22),
+                scene(LARGE, o("005_tomato_soup_can", 0.10, 0.25), o("010_potted_meat_can", -0.15, 0.22, 0.5),
                       o("029_plate", 0.10, 0.0), o("013_apple", -0.20, -0.25)),
                 [g(cat("canned food"), "in_region", region="right_side")], term="category"))
     s.append(sc("category_a_fruit_on_plate", K, "Put a fruit on the plate",
@@ -477,14 +483,14 @@ def extended():
                       o("025_mug", 0.30, 0.20)),
                 # only one fruit on the table
                 [g("013_apple", "on_top_of", "029_plate")], term="category"))
-    s.append(sc("category_snacks_near_bowl", K, "Put the snacks next to the bowl",
-                scene(LARGE, o("024_bowl", 0.05, 0.0), o("009_gelatin_box", -0.20, 0.25),
-                      o("008_pudding_box", 0.35, -0.20), o("013_apple", 0.30, 0.20)),
-                [g(cat("snack box"), "next_to", "024_bowl")], term="category"))
-    s.append(sc("category_tools_back", K, "Put the tools at the back of the table",
-                scene(DEFAULT, o("037_scissors", -0.15, 0.18, 0.3), o("040_large_marker", -0.10, -0.20, 1.0),
-                      o("029_plate", 0.20, 0.0)),
-                [g(cat("tool"), "in_region", region="back_side")], term="category"))
+    s.append(sc("category_condiments_next_to", K, "Put the condiments next to the plate",
+                scene(LARGE, o("029_plate", 0.05, 0.0), o("004_sugar_box", -0.20, 0.25, 1.5708),
+                      o("006_mustard_bottle", 0.35, -0.20), o("013_apple", 0.30, 0.20)),
+                [g(cat("condiment"), "next_to", "029_plate")], term="category"))
+    s.append(sc("category_dishes_back", K, "Move the dishes to the back of the table",
+                scene(DEFAULT, o("029_plate", -0.10, -0.12), o("024_bowl", -0.15, 0.18),
+                      o("013_apple", 0.30, 0.0)),
+                [g(cat("dish"), "in_region", region="back_side")], term="category"))
 
     # ---- spatial references -------------------------------------------------------------------
     P = "simple"
@@ -504,7 +510,7 @@ def extended():
                 scene(LARGE, o("029_plate", 0.15, 0.0), o("mug_1", -0.10, 0.0, cls="025_mug"),
                       o("mug_2", 0.38, 0.0, cls="025_mug"), o("024_bowl", 0.10, 0.25)),
                 [g("mug_1", "next_to", "024_bowl")], term="spatial"))
-    s.append(sc("spatial_nearest_plate", P, "Put the lemon next to the apple on the right",
+    s.append(sc("spatial_apple_on_right", P, "Put the lemon next to the apple on the right",
                 scene(DEFAULT, o("apple_1", 0.10, 0.20, cls="013_apple"), o("apple_2", 0.10, -0.18, cls="013_apple"),
                       o("014_lemon", -0.15, 0.20), o("029_plate", 0.25, 0.0)),
                 [g("014_lemon", "next_to", "apple_2")], term="spatial"))
@@ -525,8 +531,8 @@ def extended():
                 [g(["013_apple", "017_orange"], "on_top_of", "029_plate")], term="group"))
     s.append(sc("group_both_left", G, "Move both cans to the left of the cracker box",
                 scene(LARGE, o("003_cracker_box", 0.15, -0.10, 1.5708), o("005_tomato_soup_can", 0.35, -0.25),
-                      o("007_tuna_fish_can", -0.15, -0.25), o("024_bowl", 0.30, 0.22)),
-                [g(["005_tomato_soup_can", "007_tuna_fish_can"], "left_of", "003_cracker_box")], term="group"))
+                      o("010_potted_meat_can", -0.15, -0.25), o("024_bowl", 0.30, 0.22)),
+                [g(["005_tomato_soup_can", "010_potted_meat_can"], "left_of", "003_cracker_box")], term="group"))
 
     # ---- high-level variants -------------------------------------------------------------------
     H = "high_level"
@@ -565,7 +571,7 @@ def extended():
                 [g("024_bowl", "left_of", "029_plate"), g("025_mug", "right_of", "029_plate"),
                  g("011_banana", "on_top_of", "029_plate")]))
     s.append(sc("task_set_table", H, "Set the table for me",
-                scene(DEFAULT, o("029_plate", -0.10, 0.0), o("024_bowl", -0.10, 0.20),
+                scene(DEFAULT, o("029_plate", -0.10, 0.0), o("024_bowl", 0.15, 0.20),
                       o("025_mug", 0.0, -0.20)),
                 # for the person across the table: plate on their side, bowl on their left,
                 # mug on their right
@@ -581,10 +587,10 @@ def extended():
                       o("025_mug", 0.05, 0.25), o("005_tomato_soup_can", 0.30, -0.20)),
                 [g("024_bowl", "on_top_of", "029_plate")]))
     s.append(sc("task_salty_snack_bowl", H, "Make me a salty snack",
-                scene(DEFAULT, o("024_bowl", 0.15, 0.0), o("007_tuna_fish_can", -0.15, 0.20),
+                scene(DEFAULT, o("024_bowl", 0.15, 0.0), o("010_potted_meat_can", -0.15, 0.20),
                       o("008_pudding_box", 0.30, -0.18), o("013_apple", -0.15, -0.20)),
                 # no plate: served in the bowl
-                [g("007_tuna_fish_can", "inside", "024_bowl")]))
+                [g("010_potted_meat_can", "inside", "024_bowl")]))
     s.append(sc("task_salty_snack_cracker", H, "Could you make a salty snack?",
                 scene(LARGE, o("029_plate", 0.10, 0.0), o("003_cracker_box", -0.20, 0.25, 1.5708),
                       o("005_tomato_soup_can", 0.35, -0.25), o("009_gelatin_box", 0.35, 0.20),
@@ -592,8 +598,8 @@ def extended():
                 [g(["003_cracker_box", "005_tomato_soup_can"], "on_top_of", "029_plate")]))
     s.append(sc("task_everything_right", H, "Put everything on the right side of the table",
                 scene(DEFAULT, o("013_apple", 0.10, 0.20), o("025_mug", -0.15, 0.20),
-                      o("009_gelatin_box", 0.25, 0.05)),
-                [g(["013_apple", "025_mug", "009_gelatin_box"], "in_region", region="right_side")]))
+                      o("061_foam_brick", 0.25, 0.05)),
+                [g(["013_apple", "025_mug", "061_foam_brick"], "in_region", region="right_side")]))
     s.append(sc("task_fruits_left", H, "Move all the fruits to the left side of the table",
                 scene(DEFAULT, o("013_apple", 0.10, -0.20), o("018_plum", -0.15, -0.22),
                       o("025_mug", 0.20, 0.15), o("014_lemon", 0.25, -0.05)),
@@ -625,6 +631,15 @@ def extended():
     s.append(sc("clutter_sugar_near_soup", X, "Put the sugar box near the soup can",
                 scene(LARGE, *clutter12_large()),
                 [g("004_sugar_box", "near", "005_tomato_soup_can")], term="near"))
+    s.append(sc("clutter_banana_between", X, "Put the banana between the plate and the mug",
+                scene(SMALL, *clutter9_small()),
+                [g("011_banana", "between", ["029_plate", "025_mug"])], term="between"))
+    s.append(sc("clutter_lemon_far", X, "Put the lemon as far from the plate as you can",
+                scene(SMALL, *clutter9_small()),
+                [g("014_lemon", "far_from", "029_plate")], term="far_from"))
+    s.append(sc("clutter_small_fruit_bowl", "high_level", "Make a bowl of fruits",
+                scene(SMALL, *clutter9_small()),
+                [g(cat("fruit"), "inside", "024_bowl")]))
     s.append(sc("clutter_fruit_bowl", "high_level", "Make a bowl of fruits",
                 scene(DEFAULT, *clutter15()),
                 [g(cat("fruit"), "inside", "024_bowl")]))
@@ -661,26 +676,29 @@ def extended():
                 scene(DEFAULT, o("029_plate", 0.10, 0.0), o("013_apple", -0.18, 0.20),
                       o("011_banana", 0.30, -0.18, 0.4)), refuse=True))
     # geometric: no room left
+    # the plate is taken by a pudding box with fruit on it: no room for the apple
     s.append(sc("infeasible_plate_full", I, "Put the apple on the plate",
-                scene(DEFAULT, o("029_plate", 0.10, 0.0),
-                      o("009_gelatin_box", 0.10, 0.0, z=PLATE_TOP),
-                      o("014_lemon", 0.195, 0.0, z=PLATE_TOP), o("018_plum", 0.015, 0.0, z=PLATE_TOP),
-                      o("015_peach", 0.10, 0.091, z=PLATE_TOP), o("007_tuna_fish_can", 0.10, -0.103, z=PLATE_TOP),
-                      o("013_apple", -0.18, 0.20)), refuse=True))
+                scene(DEFAULT, o("029_plate", 0.10, 0.0), o("008_pudding_box", 0.10, 0.0, z=PLATE_TOP),
+                      o("014_lemon", 0.07, 0.03, z=PLATE_TOP + 0.0389),
+                      o("018_plum", 0.13, -0.03, z=PLATE_TOP + 0.0389),
+                      o("013_apple", -0.18, 0.20), o("024_bowl", 0.25, -0.18)), refuse=True))
     s.append(sc("infeasible_left_of_edge", I, "Put the plate to the left of the bowl",
                 scene(DEFAULT, o("024_bowl", 0.10, 0.21), o("029_plate", 0.05, -0.12),
                       o("013_apple", -0.20, 0.20)), refuse=True))
     s.append(sc("infeasible_between_tight", I, "Put the bowl between the apple and the orange",
                 scene(DEFAULT, o("013_apple", 0.10, 0.07), o("017_orange", 0.10, -0.07),
                       o("024_bowl", -0.15, 0.20), o("025_mug", 0.30, -0.20)), refuse=True))
+    # the mug in the back-left corner behind three rows of objects: no room for a plate
+    # within 10 cm of it, even with any one object taken away
     s.append(sc("infeasible_boxed_in", I, "Put the plate next to the mug",
-                scene(DEFAULT, o("025_mug", 0.15, 0.0), o("029_plate", -0.20, 0.16),
-                      o("003_cracker_box", 0.03, 0.0), o("004_sugar_box", 0.27, 0.0),
-                      o("006_mustard_bottle", 0.15, 0.105), o("005_tomato_soup_can", 0.15, -0.10),
-                      o("002_master_chef_can", 0.33, 0.17), o("021_bleach_cleanser", 0.33, -0.17),
-                      o("001_chips_can", 0.03, -0.18), o("010_potted_meat_can", 0.03, 0.20, 1.5708),
-                      o("036_wood_block", 0.17, -0.23), o("019_pitcher_base", 0.18, 0.22),
-                      o("016_pear", -0.15, -0.15)), refuse=True))
+                scene(DEFAULT, o("025_mug", 0.36, 0.22), o("029_plate", -0.17, -0.16),
+                      o("005_tomato_soup_can", 0.245, 0.22), o("014_lemon", 0.13, 0.22),
+                      o("013_apple", 0.015, 0.22), o("017_orange", 0.36, 0.105),
+                      o("015_peach", 0.245, 0.105), o("018_plum", 0.13, 0.105),
+                      o("061_foam_brick", 0.015, 0.105), o("004_sugar_box", 0.36, -0.01),
+                      o("010_potted_meat_can", 0.245, -0.01), o("006_mustard_bottle", 0.13, -0.01),
+                      o("001_chips_can", 0.36, -0.125), o("002_master_chef_can", 0.245, -0.125),
+                      o("016_pear", 0.13, -0.125)), refuse=True))
     return {"version": 1, "suite": "extended",
             "description": "Beyond the paper: other phrasings of each spatial term (viewpoints, "
                            "distances, between, regions, far from, 'give me'), sequences, colour, "

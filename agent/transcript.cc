@@ -50,7 +50,8 @@ TranscriptWriter::TranscriptWriter(const std::string& path) {
 
 void TranscriptWriter::Start(const std::string& command, const std::string& planner,
                              const std::string& placer) {
-  Write(ordered_json{{"type", "start"}, {"command", command}, {"planner", planner}, {"placer", placer}}
+  Write(ordered_json{
+      {"type", "start"}, {"command", command}, {"planner", planner}, {"placer", placer}}
             .dump());
   step_ = 0;
 }
@@ -62,12 +63,12 @@ void TranscriptWriter::Step(const agent::Step& step) {
 }
 
 void TranscriptWriter::End(const PlanOutcome& outcome) {
-  Write(ordered_json{{"type", "end"},
-                     {"status", PlanStatusName(outcome.status)},
-                     {"refused", outcome.refused()},
-                     {"final_answer", outcome.final_answer},
-                     {"error", outcome.error.empty() ? ordered_json(nullptr)
-                                                     : ordered_json(outcome.error)}}
+  Write(ordered_json{
+      {"type", "end"},
+      {"status", PlanStatusName(outcome.status)},
+      {"refused", outcome.refused()},
+      {"final_answer", outcome.final_answer},
+      {"error", outcome.error.empty() ? ordered_json(nullptr) : ordered_json(outcome.error)}}
             .dump());
 }
 

@@ -100,8 +100,9 @@ int RunEvalRun(const EvalRunArgs& args) {
     const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
     eval::RunOptions options;
     options.repeat = args.repeat;
-    options.jobs = args.jobs > 0 ? args.jobs
-                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    options.jobs = args.jobs > 0
+                       ? args.jobs
+                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const bool recording = !args.choice.record.empty() || !args.choice.record_missing.empty();
     if (recording && options.jobs > 1) {
       std::cerr << "placewise: note: recording a model's exchanges runs one job at a time\n";

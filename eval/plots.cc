@@ -40,7 +40,7 @@ void Write(const std::string& path, const cv::Mat& image) {
 
 void WriteBarCharts(const std::string& path, const std::string& title,
                     const std::vector<BarPanel>& panels) {
-  constexpr int kBarWidth = 56, kGap = 22, kPlotHeight = 260, kTop = 70, kBottom = 110;
+  constexpr int kBarWidth = 56, kGap = 22, kPlotHeight = 260, kTop = 95, kBottom = 110;
   std::vector<int> widths;
   int width = 40;
   for (const BarPanel& p : panels) {
@@ -52,7 +52,7 @@ void WriteBarCharts(const std::string& path, const std::string& title,
   int left = 40;
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const int x0 = left + 40, y0 = kTop + kPlotHeight;
-    Text(image, panels[p].title, {left + widths[p] / 2, kTop - 12}, 0.5, true);
+    Text(image, panels[p].title, {left + widths[p] / 2, kTop - 32}, 0.5, true);
     for (int pct = 0; pct <= 100; pct += 25) {
       const int y = y0 - kPlotHeight * pct / 100;
       cv::line(image, {x0, y}, {left + widths[p], y}, kGrid, 1);
@@ -78,8 +78,7 @@ void WriteBarCharts(const std::string& path, const std::string& title,
       const int h = std::min(turned.rows, kBottom - 10);
       const int w = std::min(turned.cols, kBarWidth);
       const int tx = bx + kBarWidth / 2 - w / 2;
-      turned(cv::Rect(0, turned.rows - h, w, h))
-          .copyTo(image(cv::Rect(tx, y0 + 6, w, h)));
+      turned(cv::Rect(0, turned.rows - h, w, h)).copyTo(image(cv::Rect(tx, y0 + 6, w, h)));
     }
     left += widths[p] + 30;
   }

@@ -75,8 +75,8 @@ RunRecord RunOne(const Suite& suite, const Scenario& scenario, int repeat, const
   transcript.Start(scenario.command, options.planner_name, "");
   const auto start = std::chrono::steady_clock::now();
   const agent::PlanOutcome outcome = planner(scenario, perceived, agent_options);
-  r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                  .count();
+  r.wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   transcript.End(outcome);
 
   r.status = agent::PlanStatusName(outcome.status);
@@ -96,11 +96,11 @@ RunRecord RunOne(const Suite& suite, const Scenario& scenario, int repeat, const
   const scene::Scene final_scene =
       options.perceive ? TrueFinalScene(scenario.scene, perceived, outcome.scene) : outcome.scene;
   const bool model_failed = outcome.status == agent::PlanOutcome::Status::kModelFailed;
-  const GoalCheck check = CheckGoal(scenario, final_scene,
-                                    outcome.status == agent::PlanOutcome::Status::kRefused);
+  const GoalCheck check =
+      CheckGoal(scenario, final_scene, outcome.status == agent::PlanOutcome::Status::kRefused);
   r.goal_failures = check.failures;
-  r.success = check.met && !model_failed &&
-              outcome.status != agent::PlanOutcome::Status::kStepLimit;
+  r.success =
+      check.met && !model_failed && outcome.status != agent::PlanOutcome::Status::kStepLimit;
   r.failure = FirstFailure(r, outcome);
 
   if (!options.out_dir.empty()) {
@@ -164,8 +164,8 @@ scene::Scene TrueFinalScene(const scene::Scene& truth, const scene::Scene& perce
   std::set<std::string> placed;
   for (const scene::Object& o : perceived_final.objects) {
     const scene::Object* seen = perceived.Find(o.id);
-    const bool moved = !seen || (seen->position - o.position).norm() > 1e-6 ||
-                       std::abs(seen->yaw - o.yaw) > 1e-9;
+    const bool moved =
+        !seen || (seen->position - o.position).norm() > 1e-6 || std::abs(seen->yaw - o.yaw) > 1e-9;
     if (moved && truth.Find(o.id)) {
       out.objects.push_back(o);
       placed.insert(o.id);
@@ -370,11 +370,10 @@ std::string RecordsCsv(const std::vector<RunRecord>& records) {
   out << "suite,id,category,term,repeat,seed,expected_refusal,success,refused,status,steps,"
          "prompt_tokens,completion_tokens,model_ms,wall_ms,failure,command\n";
   for (const RunRecord& r : records) {
-    out << Csv(r.suite) << ',' << Csv(r.id) << ',' << r.category << ',' << r.term << ','
-        << r.repeat << ',' << r.seed << ',' << r.expected_refusal << ',' << r.success << ','
-        << r.refused << ',' << r.status << ',' << r.steps << ',' << r.prompt_tokens << ','
-        << r.completion_tokens << ',' << r.model_ms << ',' << r.wall_ms << ',' << Csv(r.failure)
-        << ',' << Csv(r.command) << '\n';
+    out << Csv(r.suite) << ',' << Csv(r.id) << ',' << r.category << ',' << r.term << ',' << r.repeat
+        << ',' << r.seed << ',' << r.expected_refusal << ',' << r.success << ',' << r.refused << ','
+        << r.status << ',' << r.steps << ',' << r.prompt_tokens << ',' << r.completion_tokens << ','
+        << r.model_ms << ',' << r.wall_ms << ',' << Csv(r.failure) << ',' << Csv(r.command) << '\n';
   }
   return out.str();
 }
@@ -436,8 +435,8 @@ std::vector<RunRecord> MergeRecords(const std::vector<std::string>& dirs) {
       RunRecord r = ParseRecord(scene::ReadTextFile(file.string(), "record"), file.string());
       const auto [it, inserted] = seen.emplace(std::make_pair(r.id, r.repeat), dir);
       if (!inserted) {
-        throw InputError("merge", "run " + RunName(r.id, r.repeat) + " is in both '" +
-                                      it->second + "' and '" + dir + "'");
+        throw InputError("merge", "run " + RunName(r.id, r.repeat) + " is in both '" + it->second +
+                                      "' and '" + dir + "'");
       }
       if (!out.empty() && out.front().suite != r.suite) {
         throw InputError("merge", "'" + file.string() + "' is of suite '" + r.suite + "', not '" +

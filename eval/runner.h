@@ -23,8 +23,8 @@ namespace placewise::eval {
 // Plans one run: acts on `scene` (the scenario's scene, or what a simulated detector saw of it)
 // and returns the outcome with the final scene. Called from `jobs` threads at once: each call
 // makes its own planner. Throws only on bad input (a server failure is an outcome).
-using Planner = std::function<agent::PlanOutcome(const Scenario& scenario, const scene::Scene& scene,
-                                                 const agent::AgentOptions& options)>;
+using Planner = std::function<agent::PlanOutcome(
+    const Scenario& scenario, const scene::Scene& scene, const agent::AgentOptions& options)>;
 
 // A perceived scene for a seed (a simulated detector over the truth). Unset: the truth.
 using Perceive = std::function<scene::Scene(const scene::Scene& truth, std::uint64_t seed)>;

@@ -18,9 +18,9 @@ using nlohmann::json;
 using scene::InputError;
 
 const std::vector<std::string> kSuiteKeys = {"version", "suite", "description", "scenarios"};
-const std::vector<std::string> kScenarioKeys = {"id",     "category",          "term",
-                                                "command", "scene",            "goal",
-                                                "expect", "unmoved_tolerance", "max_steps"};
+const std::vector<std::string> kScenarioKeys = {
+    "id",     "category",          "term",     "command", "scene", "goal",
+    "expect", "unmoved_tolerance", "max_steps"};
 
 Category ParseCategory(const json& value, const std::string& field) {
   if (value.is_string()) {
@@ -29,7 +29,8 @@ Category ParseCategory(const json& value, const std::string& field) {
     if (name == "high_level") return Category::kHighLevel;
     if (name == "infeasible") return Category::kInfeasible;
   }
-  throw InputError(field, "expected \"simple\", \"high_level\" or \"infeasible\", got " + value.dump());
+  throw InputError(field,
+                   "expected \"simple\", \"high_level\" or \"infeasible\", got " + value.dump());
 }
 
 std::string ReadString(const json& object, const char* key, const std::string& field) {
@@ -145,7 +146,8 @@ Scenario ParseScenario(const json& value, const std::string& field) {
     throw InputError(named + ".goal", "missing (the predicates that must hold at the end)");
   }
   if (value.contains("unmoved_tolerance")) {
-    s.unmoved_tolerance = scene::ReadNumber(value.at("unmoved_tolerance"), named + ".unmoved_tolerance");
+    s.unmoved_tolerance =
+        scene::ReadNumber(value.at("unmoved_tolerance"), named + ".unmoved_tolerance");
     if (!(s.unmoved_tolerance > 0.0))
       throw InputError(named + ".unmoved_tolerance", "must be a positive distance in metres");
   }
@@ -225,7 +227,8 @@ GoalCheck CheckGoal(const Scenario& scenario, const scene::Scene& final_scene, b
         continue;
       }
       try {
-        for (const constraints::ConstraintCheck& c : constraints::CheckInScene(final_scene, term.set)) {
+        for (const constraints::ConstraintCheck& c :
+             constraints::CheckInScene(final_scene, term.set)) {
           if (!c.holds) check.failures.push_back(term.text + ": " + c.description);
         }
       } catch (const InputError& e) {

@@ -150,7 +150,8 @@ void SpatialOptions::Validate() const {
   if (!(noise >= 0.0)) throw scene::InputError("noise", "must be ≥ 0");
 }
 
-SpatialReport RunSpatial(const Suite& suite, const Planner& planner, const SpatialOptions& options) {
+SpatialReport RunSpatial(const Suite& suite, const Planner& planner,
+                         const SpatialOptions& options) {
   options.Validate();
   SpatialReport report;
   report.suite = suite.name;
@@ -281,9 +282,9 @@ std::string SpatialCsv(const SpatialReport& r) {
   for (const TermStats& t : r.terms) {
     out << t.term << ',' << t.scenarios << ',' << t.samples << ',' << t.placed << ','
         << t.mean_offset.x() << ',' << t.mean_offset.y() << ',' << t.mean_offset.z() << ','
-        << t.variance << ',' << t.satisfaction << ',' << t.collision << ','
-        << t.naive_satisfaction << ',' << t.naive_collision << ',' << t.naive_variance << ','
-        << t.solver_ms << ',' << t.grid_ms << '\n';
+        << t.variance << ',' << t.satisfaction << ',' << t.collision << ',' << t.naive_satisfaction
+        << ',' << t.naive_collision << ',' << t.naive_variance << ',' << t.solver_ms << ','
+        << t.grid_ms << '\n';
   }
   return out.str();
 }
@@ -295,32 +296,34 @@ std::string SpatialJson(const SpatialReport& r) {
   j["noise"] = r.noise;
   j["terms"] = ordered_json::array();
   for (const TermStats& t : r.terms) {
-    j["terms"].push_back({{"term", t.term},
-                          {"scenarios", t.scenarios},
-                          {"samples", t.samples},
-                          {"placed", t.placed},
-                          {"mean_offset", {t.mean_offset.x(), t.mean_offset.y(), t.mean_offset.z()}},
-                          {"variance", t.variance},
-                          {"satisfaction", t.satisfaction},
-                          {"collision", t.collision},
-                          {"naive_satisfaction", t.naive_satisfaction},
-                          {"naive_collision", t.naive_collision},
-                          {"naive_variance", t.naive_variance},
-                          {"solver_ms", t.solver_ms},
-                          {"grid_ms", t.grid_ms}});
+    j["terms"].push_back(
+        {{"term", t.term},
+         {"scenarios", t.scenarios},
+         {"samples", t.samples},
+         {"placed", t.placed},
+         {"mean_offset", {t.mean_offset.x(), t.mean_offset.y(), t.mean_offset.z()}},
+         {"variance", t.variance},
+         {"satisfaction", t.satisfaction},
+         {"collision", t.collision},
+         {"naive_satisfaction", t.naive_satisfaction},
+         {"naive_collision", t.naive_collision},
+         {"naive_variance", t.naive_variance},
+         {"solver_ms", t.solver_ms},
+         {"grid_ms", t.grid_ms}});
   }
   j["samples"] = ordered_json::array();
   for (const SpatialSample& s : r.samples) {
-    j["samples"].push_back({{"scenario", s.scenario},
-                            {"term", s.term},
-                            {"repeat", s.repeat},
-                            {"placed", s.placed},
-                            {"offset", {s.offset.x(), s.offset.y(), s.offset.z()}},
-                            {"satisfied", s.satisfied},
-                            {"collided", s.collided},
-                            {"naive_offset", {s.naive_offset.x(), s.naive_offset.y(), s.naive_offset.z()}},
-                            {"naive_satisfied", s.naive_satisfied},
-                            {"naive_collided", s.naive_collided}});
+    j["samples"].push_back(
+        {{"scenario", s.scenario},
+         {"term", s.term},
+         {"repeat", s.repeat},
+         {"placed", s.placed},
+         {"offset", {s.offset.x(), s.offset.y(), s.offset.z()}},
+         {"satisfied", s.satisfied},
+         {"collided", s.collided},
+         {"naive_offset", {s.naive_offset.x(), s.naive_offset.y(), s.naive_offset.z()}},
+         {"naive_satisfied", s.naive_satisfied},
+         {"naive_collided", s.naive_collided}});
   }
   return j.dump(2);
 }
@@ -329,7 +332,8 @@ void WriteSpatialReport(const std::string& dir, const SpatialReport& r) {
   fs::create_directories(dir);
   const auto write = [&](const std::string& name, const std::string& text) {
     std::ofstream out(fs::path(dir) / name);
-    if (!out) throw scene::InputError("out", "cannot write '" + (fs::path(dir) / name).string() + "'");
+    if (!out)
+      throw scene::InputError("out", "cannot write '" + (fs::path(dir) / name).string() + "'");
     out << text;
   };
   write("spatial.md", SpatialMarkdown(r));
@@ -344,7 +348,7 @@ void WriteSpatialReport(const std::string& dir, const SpatialReport& r) {
       naive.points.push_back(s.naive_offset.head<2>());
     }
     WriteScatter((fs::path(dir) / ("spatial_" + t.term + ".png")).string(),
-                 t.term + ": placements around the target (σ = " + Fixed(r.noise, 3) + " m)",
+                 t.term + ": placements around the target (sigma " + Fixed(r.noise, 3) + " m)",
                  {naive, ours}, 0.35);
   }
 }

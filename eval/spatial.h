@@ -22,8 +22,8 @@ namespace placewise::eval {
 struct SpatialOptions {
   int repeat = 10;
   std::uint64_t seed = 1;
-  Perceive perceive;  // unset: σ = 0
-  double noise = 0.0;  // σ of the position noise, for the report
+  Perceive perceive;           // unset: σ = 0
+  double noise = 0.0;          // σ of the position noise, for the report
   double naive_offset = 0.15;  // metres along the term's axis
   bool time_solvers = true;
 
@@ -36,7 +36,7 @@ struct SpatialSample {
   std::string scenario;
   std::string term;
   int repeat = 0;
-  bool placed = false;     // the planner put the object down (else the rest is unset)
+  bool placed = false;  // the planner put the object down (else the rest is unset)
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   bool satisfied = false;  // every goal predicate holds in the true scene
   bool collided = false;   // its footprint overlaps another object (or it is off the table)

@@ -23,6 +23,7 @@ add_subdirectory(render)
 add_subdirectory(perception)
 add_subdirectory(arm)
 add_subdirectory(agent)
+add_subdirectory(eval)
 add_subdirectory(cli)
 
 # STYLE.md: a small downstream project uses the installed package through find_package.

@@ -266,7 +266,40 @@ class ObjectResolver {
       : scene_(scene), last_(std::move(last)) {}
 
   // Resolves tokens [begin, end) to objects; throws scene::ReferenceError / scene::InputError.
+  // A list ("the apple and the orange", "the plum, the lemon and the apple") is every object it
+  // names, when no single reference reads the whole phrase.
   ObjectRef Resolve(const Tokens& t, std::size_t begin, std::size_t end) const {
+    try {
+      return ResolveOne(t, begin, end);
+    } catch (const scene::InputError&) {
+      std::vector<std::size_t> cuts;
+      for (std::size_t i = begin + 1; i + 1 < end; ++i) {
+        if (t[i] == "and" || t[i] == ",") cuts.push_back(i);
+      }
+      if (cuts.empty()) throw;
+      ObjectRef all{{}, true};
+      std::size_t from = begin;
+      cuts.push_back(end);
+      for (const std::size_t cut : cuts) {
+        std::size_t to = cut;
+        if (to > from && t[to - 1] == ",") --to;  // "the plum, and the lemon"
+        if (from < to && t[from] == "and") ++from;
+        if (from >= to) {
+          from = cut + 1;
+          continue;
+        }
+        const ObjectRef part = ResolveOne(t, from, to);
+        for (const std::string& id : part.ids) {
+          if (std::find(all.ids.begin(), all.ids.end(), id) == all.ids.end()) all.ids.push_back(id);
+        }
+        from = cut + 1;
+      }
+      return all;
+    }
+  }
+
+ private:
+  ObjectRef ResolveOne(const Tokens& t, std::size_t begin, std::size_t end) const {
     const std::string text = Join(t, begin, end);
     if (text.empty()) throw scene::InputError("object", "no object named");
     if (kPronouns.count(text)) {
@@ -289,9 +322,13 @@ class ObjectResolver {
     // and "both" mean the group.)
     const std::string& noun = t[end - 1];
     const bool plural = noun.size() > 2 && noun.back() == 's';
-    const bool collective = Has(Tokens(t.begin() + static_cast<std::ptrdiff_t>(begin),
-                                       t.begin() + static_cast<std::ptrdiff_t>(end)),
-                                {"all", "every", "each", "both", "other", "others", "everything"});
+    const bool collective =
+        Has(Tokens(t.begin() + static_cast<std::ptrdiff_t>(begin),
+                   t.begin() + static_cast<std::ptrdiff_t>(end)),
+            {"all", "every", "each", "both", "other", "others", "everything"}) ||
+        // Mass nouns that are not also count nouns: "the canned food", "the crockery".
+        (match.group && (noun == "food" || noun == "goods" || noun == "crockery" ||
+                         noun == "tableware" || noun == "supplies"));
     if (match.ids.size() > 1 && !plural && !collective) {
       throw scene::ReferenceError(scene::ReferenceError::Kind::kAmbiguous, text, match.ids,
                                   "'" + text + "' names " + std::to_string(match.ids.size()) +
@@ -505,7 +542,19 @@ ClauseResult ParseVerbClause(const Tokens& t, std::size_t at, Verb verb, const s
   const ObjectResolver resolver(scene, last);
   std::size_t end = t.size();
   // Trailing words that carry nothing: "please", "for me", "up" / "down" after the object.
-  while (end > at && (t[end - 1] == "please" || t[end - 1] == "," || t[end - 1] == "now")) --end;
+  // Trailing words that add nothing: "please", "too", "as well", "as far from X as you can".
+  for (bool trimmed = true; trimmed && end > at;) {
+    trimmed = false;
+    for (const char* tail : {"please", ",", "now", "too", "also", "again", "as well",
+                             "as you can", "as possible", "as you are able", "as it goes"}) {
+      const std::size_t n = Tokenize(tail).size();
+      if (end >= at + n + 1 && StartsWith(t, end - n, tail)) {
+        end -= n;
+        trimmed = true;
+        break;
+      }
+    }
+  }
   if (verb == Verb::kGive) {
     if (at < end && t[at] == "me") ++at;
     if (end >= at + 2 && t[end - 2] == "to" && (t[end - 1] == "me" || t[end - 1] == "us")) end -= 2;
@@ -599,6 +648,23 @@ ClauseResult ParseVerbClause(const Tokens& t, std::size_t at, Verb verb, const s
   // "move the banana" with no location: put it down somewhere else free.
   try {
     const ObjectRef ref = resolver.Resolve(t, at, end);
+    // "stack the plate and the bowl": one on another, the largest support at the bottom.
+    if (at > 0 && (t[at - 1] == "stack" || t[at - 1] == "pile") && ref.ids.size() >= 2) {
+      std::vector<const scene::Object*> pile;
+      for (const std::string& id : ref.ids) pile.push_back(scene.Find(id));
+      if (std::find(pile.begin(), pile.end(), nullptr) == pile.end()) {
+        std::stable_sort(pile.begin(), pile.end(), [](const scene::Object* a, const scene::Object* b) {
+          if (a->is_support() != b->is_support()) return a->is_support();
+          return scene::Area(a->model->footprint) > scene::Area(b->model->footprint);
+        });
+        for (std::size_t i = 1; i < pile.size(); ++i) {
+          const scene::Object* below = pile[i - 1];
+          add_objects({{pile[i]->id}, false},
+                      (below->is_support() ? "on top of " : "inside ") + below->id);
+        }
+        return out;
+      }
+    }
     add_objects(ref, "anywhere");
     return out;
   } catch (const scene::ReferenceError& e) {
@@ -633,6 +699,32 @@ ClauseResult ParseClause(const Tokens& words, const scene::Scene& scene, const s
       as_verb = unknown;
     }
     if (as_verb->understood && as_verb->refusal.empty()) return *as_verb;
+    // "put the apple on the plate and the orange in the bowl": the verb serves both halves, each
+    // with a location of its own.
+    for (std::size_t k = after + 2; k + 2 < t.size(); ++k) {
+      if (t[k] != "and" && t[k] != ",") continue;
+      Tokens right(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(after));
+      right.insert(right.end(), t.begin() + static_cast<std::ptrdiff_t>(k + 1), t.end());
+      if (right.size() > after && right[after] == "and") right.erase(right.begin() + after);
+      try {
+        ClauseResult first =
+            ParseVerbClause(Tokens(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(k)), after,
+                            verb, scene, last);
+        const ClauseResult second = ParseVerbClause(right, after, verb, scene, first.mentioned);
+        const auto located = [](const ClauseResult& r) {
+          return r.understood && r.refusal.empty() && !r.intents.empty() &&
+                 std::all_of(r.intents.begin(), r.intents.end(), [](const Intent& i) {
+                   return i.kind != Intent::Kind::kMove || (!i.where.empty() && i.where != "anywhere");
+                 });
+        };
+        if (!located(first) || !located(second)) continue;
+        first.intents.insert(first.intents.end(), second.intents.begin(), second.intents.end());
+        first.mentioned = second.mentioned;
+        return first;
+      } catch (const scene::InputError&) {
+        continue;
+      }
+    }
   }
   for (const TaskMatcher& matcher : TaskMatchers()) {
     if (!matcher.matches(t)) continue;
@@ -710,6 +802,28 @@ std::vector<const scene::Object*> TopFirst(const scene::Scene& scene,
   return objects;
 }
 
+// The largest first (a container fills best that way), except that whatever rests on one of
+// them goes before it, so that nothing is picked up from under another.
+std::vector<const scene::Object*> LargestFirst(const scene::Scene& scene,
+                                               std::vector<const scene::Object*> objects) {
+  std::stable_sort(objects.begin(), objects.end(),
+                   [](const scene::Object* a, const scene::Object* b) {
+                     return scene::Area(a->Footprint()) > scene::Area(b->Footprint());
+                   });
+  std::vector<const scene::Object*> out;
+  const std::function<void(const scene::Object*)> visit = [&](const scene::Object* o) {
+    if (std::find(out.begin(), out.end(), o) != out.end()) return;
+    for (const std::string& id : scene.ObjectsOn(o->id)) {
+      for (const scene::Object* other : objects) {
+        if (other->id == id) visit(other);
+      }
+    }
+    out.push_back(o);
+  };
+  for (const scene::Object* o : objects) visit(o);
+  return out;
+}
+
 TaskGoals BowlOfFruits(const scene::Scene& scene) {
   TaskGoals goals;
   const scene::Object* bowl = FirstOfClass(scene, "024_bowl");
@@ -730,7 +844,7 @@ TaskGoals BowlOfFruits(const scene::Scene& scene) {
   goals.summary = "made a bowl of fruits in " + bowl->id;
   if (scene.held && scene.held->HasCategory("fruit"))
     goals.pending.push_back({scene.held->id, "inside " + bowl->id});
-  for (const scene::Object* f : TopFirst(scene, fruits))
+  for (const scene::Object* f : LargestFirst(scene, fruits))
     AddPending(goals, scene, f->id, "inside " + bowl->id);
   return goals;
 }
@@ -747,10 +861,14 @@ TaskGoals CitrusDisplay(const scene::Scene& scene) {
     goals.summary = "arranged the citrus fruits on " + plate->id;
     for (const scene::Object* c : citrus) AddPending(goals, scene, c->id, "on top of " + plate->id);
   } else {
-    goals.summary = "arranged the citrus fruits in the middle of the table";
-    AddPending(goals, scene, citrus.front()->id, "in the middle of the table");
-    for (std::size_t i = 1; i < citrus.size(); ++i) {
-      AddPending(goals, scene, citrus[i]->id, "next to " + citrus[i - 1]->id);
+    // The one nearest the middle of the table stays; the others gather next to it.
+    const auto anchor = std::min_element(
+        citrus.begin(), citrus.end(), [](const scene::Object* a, const scene::Object* b) {
+          return a->FootprintCentroid().norm() < b->FootprintCentroid().norm();
+        });
+    goals.summary = "arranged the citrus fruits around " + (*anchor)->id;
+    for (const scene::Object* c : citrus) {
+      if (c != *anchor) AddPending(goals, scene, c->id, "next to " + (*anchor)->id);
     }
   }
   return goals;
@@ -933,6 +1051,26 @@ std::optional<GoalItem> FindBlocker(const scene::Scene& scene, const std::string
     return GoalItem{id, anchor ? "far from " + anchor->id : "anywhere"};
   }
   return std::nullopt;
+}
+
+// Why no pose holds for `object` `where` — with it in the hand, and after moving any one object
+// out of the way (FindBlocker) — or "" when one does (or the question cannot be asked).
+std::string NoRoom(const scene::Scene& scene, const std::string& object, const std::string& where,
+                   const std::vector<std::string>& keep, const solver::PlacementSolver& solver) {
+  const scene::Object* o = scene.Find(object);
+  if (!o || scene.held || where == "anywhere") return "";
+  scene::Scene lifted = scene;
+  lifted.held = *o;
+  std::erase_if(lifted.objects, [&](const scene::Object& x) { return x.id == object; });
+  constraints::ConstraintSet set;
+  try {
+    set = constraints::ParsePlacementPhrase(where, lifted, object);
+  } catch (const scene::InputError&) {
+    return "";
+  }
+  const solver::PlacementResult result = solver.Solve(lifted, set);
+  if (result.placed() || FindBlocker(lifted, where, keep, solver)) return "";
+  return result.message;
 }
 
 std::string CapabilityList() {
@@ -1199,6 +1337,15 @@ PolicyReply OfflinePolicy::Next(const Episode& episode) {
       // refused with the reason, and nothing moves.
       if (const std::string reason = StaticProblem(scene, object, where); !reason.empty()) {
         reply.text = Finish("I cannot put " + object + " " + where + ".",
+                            std::string(kRefusal) + " " + reason + "." +
+                                (done_.empty() ? "" : " Before that, I " + DoneList() + "."));
+        return reply;
+      }
+      // Nor is it lifted when there is no room for it there, not even after moving one object
+      // out of the way: it would only be put down somewhere else.
+      if (const std::string reason = NoRoom(scene, object, where, placed_, solver_);
+          !reason.empty()) {
+        reply.text = Finish("There is no room for " + object + " " + where + ".",
                             std::string(kRefusal) + " " + reason + "." +
                                 (done_.empty() ? "" : " Before that, I " + DoneList() + "."));
         return reply;

@@ -27,3 +27,10 @@ add_executable(cloud_bench cloud_bench.cc)
 target_link_libraries(cloud_bench PRIVATE placewise::perception placewise_testing)
 target_compile_options(cloud_bench PRIVATE ${PLACEWISE_WARNINGS})
 target_compile_definitions(cloud_bench PRIVATE PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(eval_bench eval_bench.cc)
+target_link_libraries(eval_bench PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(eval_bench PRIVATE ${PLACEWISE_WARNINGS})
+target_compile_definitions(eval_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>"
+                                              PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(eval_bench placewise)

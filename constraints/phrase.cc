@@ -373,7 +373,8 @@ const std::vector<RelationForm>& RelationForms() {
       add(spec, Prep::kNear, M::kRequired);
     }
     for (const char* spec :
-         {"far from", "far away from", "far off from", "farther|further from",
+         {"far from", "far away from", "far off from", "as far from", "as far away from",
+          "farther|further from",
           "farther|further away from", "away from", "a long way from", "a good distance from",
           "distant from", "at a distance from", "not near", "not near to", "not close to",
           "nowhere near", "well clear of", "clear of"}) {

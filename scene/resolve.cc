@@ -149,6 +149,22 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
         match.what = spaced;
         return match;
       }
+      // A head noun of everyday names: "box" for the cracker box and the sugar box, "cans".
+      if (length == 1) {
+        const std::string noun = Singular(spaced);
+        for (const Object& object : scene.objects) {
+          const std::string name = Lowercase(object.name);
+          const std::size_t space = name.rfind(' ');
+          if (space != std::string::npos && name.substr(space + 1) == noun)
+            match.ids.push_back(object.id);
+        }
+        if (!match.ids.empty()) {
+          match.known = true;
+          match.what = spaced;
+          match.group = noun != spaced;
+          return match;
+        }
+      }
       if (const auto category = catalog.CategoryNamed(spaced)) {
         match.known = true;
         match.what = spaced;

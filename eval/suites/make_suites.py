@@ -553,8 +553,8 @@ def extended():
     s.append(sc("task_citrus_no_plate", H, "Arrange the citrus fruits into a display",
                 scene(DEFAULT, o("014_lemon", -0.15, 0.20), o("017_orange", 0.30, -0.20),
                       o("024_bowl", 0.25, 0.18), o("013_apple", -0.10, -0.20)),
-                # no plate: the citrus fruits gathered together
-                [g("014_lemon", "next_to", "017_orange")]))
+                # no plate: the citrus fruits gathered together, around either of them
+                [g("014_lemon", "next_to", "017_orange"), g("017_orange", "next_to", "014_lemon")]))
     s.append(sc("task_citrus_three", H, "Create a citrus display on the plate",
                 scene(DEFAULT, o("029_plate", 0.10, 0.0), o("lemon_1", -0.15, 0.20, cls="014_lemon"),
                       o("lemon_2", 0.30, 0.22, cls="014_lemon"), o("017_orange", -0.12, -0.20),

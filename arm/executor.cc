@@ -446,9 +446,6 @@ std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
   const scene::Object& held = *scene.held;
   const std::string& id = held.id;
   const std::vector<std::string> contacts = RestingContacts(scene, held, position, turn);
-  const Eigen::Isometry3d at = ObjectPose(position, turn) * grasp_->tcp_in_object;
-  const Eigen::Isometry3d above = Translation({0.0, 0.0, options_.lift_height}) * at;
-  const Eigen::Isometry3d back = at * Translation({0.0, 0.0, -options_.approach_distance});
   // After the release: the object stands there, the fingers open around it.
   Release out;
   out.after = scene;
@@ -461,35 +458,51 @@ std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
   released.opening = ApproachOpening(*grasp_, robot_.max_opening());
   released.AllowFingers(id);
 
-  const std::vector<Eigen::VectorXd> solutions = ik_.Solve(at, q_);
-  if (!solutions.empty()) out.reachable = true;
-  for (const Eigen::VectorXd& q : solutions) {
-    for (const std::string& c : contacts) plan.world.Allow(kHeld, c);
-    const bool free = plan.Valid(q);
-    if (!free) failed(0, "at the release " + plan.Blocker(q));
-    const auto up = free ? CartesianLine(robot_, ik_, q, above, plan.Validity()) : std::nullopt;
-    for (const std::string& c : contacts) plan.world.Disallow(kHeld, c);
-    if (!free) continue;
-    if (!up) {
-      failed(1, "lowering " + id + " straight down collides or leaves the arm's reach");
-      continue;
+  // Into a container the object is lowered to its place, or — when the fingers do not fit
+  // inside beside it (a plum into a mug) — let go just above the rim, to drop the rest.
+  std::vector<double> drops = {0.0};
+  const scene::Resting resting = out.after.RestingOn(out.after.objects.back());
+  if (resting.kind == scene::Resting::Kind::kInside) {
+    if (const scene::Object* container = out.after.Find(resting.id)) {
+      const double above_rim = container->top() + 0.01 - position.z();
+      if (above_rim > 0.0) drops.push_back(above_rim);
     }
-    if (!plan.Valid(up->back())) {
-      failed(1, "above the release " + plan.Blocker(up->back()));
-      continue;
+  }
+  for (const double drop : drops) {
+    const Eigen::Isometry3d at =
+        Translation({0.0, 0.0, drop}) * ObjectPose(position, turn) * grasp_->tcp_in_object;
+    const Eigen::Isometry3d above = Translation({0.0, 0.0, options_.lift_height}) * at;
+    const Eigen::Isometry3d back = at * Translation({0.0, 0.0, -options_.approach_distance});
+    const std::vector<Eigen::VectorXd> solutions = ik_.Solve(at, q_);
+    if (!solutions.empty()) out.reachable = true;
+    for (const Eigen::VectorXd& q : solutions) {
+      for (const std::string& c : contacts) plan.world.Allow(kHeld, c);
+      const bool free = plan.Valid(q);
+      if (!free) failed(0, "at the release " + plan.Blocker(q));
+      const auto up = free ? CartesianLine(robot_, ik_, q, above, plan.Validity()) : std::nullopt;
+      for (const std::string& c : contacts) plan.world.Disallow(kHeld, c);
+      if (!free) continue;
+      if (!up) {
+        failed(1, "lowering " + id + " straight down collides or leaves the arm's reach");
+        continue;
+      }
+      if (!plan.Valid(up->back())) {
+        failed(1, "above the release " + plan.Blocker(up->back()));
+        continue;
+      }
+      if (!released.Valid(q)) {
+        failed(2, "opening the gripper there: " + released.Blocker(q));
+        continue;
+      }
+      const auto retreat = CartesianLine(robot_, ik_, q, back, released.Validity());
+      if (!retreat) {
+        failed(2, "the open gripper cannot back away from " + id);
+        continue;
+      }
+      out.lower.assign(up->rbegin(), up->rend());
+      out.retreat = *retreat;
+      return out;
     }
-    if (!released.Valid(q)) {
-      failed(2, "opening the gripper there: " + released.Blocker(q));
-      continue;
-    }
-    const auto retreat = CartesianLine(robot_, ik_, q, back, released.Validity());
-    if (!retreat) {
-      failed(2, "the open gripper cannot back away from " + id);
-      continue;
-    }
-    out.lower.assign(up->rbegin(), up->rend());
-    out.retreat = *retreat;
-    return out;
   }
   return std::nullopt;
 }

@@ -11,7 +11,8 @@ target_compile_definitions(primitives_bench PRIVATE PLACEWISE_SOURCE_DIR="${PROJ
 add_executable(agent_bench agent_bench.cc)
 target_link_libraries(agent_bench PRIVATE placewise::agent)
 target_compile_options(agent_bench PRIVATE ${PLACEWISE_WARNINGS})
-target_compile_definitions(agent_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>")
+target_compile_definitions(agent_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>"
+                                               PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(agent_bench placewise)
 
 add_executable(arm_bench arm_bench.cc)

@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
       {"paper suite, offline, with the arm", "eval run --suite " + paper, false},
       {"paper suite, offline, --arm none", "eval run --suite " + paper + " --arm none", false},
       {"extended suite, offline, --arm none", "eval run --suite " + extended + " --arm none", false},
+      {"spatial: 16 scenes x 10, sigma 0", "eval spatial --suite " + paper + " --repeat 10", true},
       {"spatial: 16 scenes x 10, sigma 1 cm",
        "eval spatial --suite " + paper + " --repeat 10 --noise 0.01", true},
   };

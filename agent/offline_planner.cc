@@ -1028,6 +1028,9 @@ std::optional<GoalItem> FindBlocker(const scene::Scene& scene, const std::string
   for (const constraints::Constraint& c : set.constraints) {
     references.insert(references.end(), c.reference.begin(), c.reference.end());
   }
+  // When there is room already, what failed was the arm (reach, the hand among neighbours):
+  // moving an object away would not help.
+  if (solver.Solve(scene, set).placed()) return std::nullopt;
   const scene::Object* anchor = references.empty() ? nullptr : scene.Find(references.front());
   const scene::Point2 target = anchor ? anchor->FootprintCentroid() : scene::Point2::Zero();
   std::vector<std::pair<double, const scene::Object*>> candidates;

@@ -132,8 +132,11 @@ ToolResult PlaceHeld(World& world, const constraints::ConstraintSet& set, const 
     if (!result.placed()) {
       if (!reason.empty()) break;  // no other pose: report why the last one failed
       const std::string why =
-          result.rejected > 0 ? "no place " + Described(set) + " is within the arm's reach"
-                              : result.message;
+          result.rejected > 0
+              ? "there is room " + Described(set) + ", but the arm cannot reach or let go of " +
+                    id + " at any of its " + std::to_string(result.rejected) +
+                    " free places (out of reach, or the hand would touch a neighbour)"
+              : result.message;
       return {"Cannot place " + id + ": " + why + ".", false, std::move(calls)};
     }
     const ExecutionResult done = executor.Place(scene, result.position(), result.pose.yaw);

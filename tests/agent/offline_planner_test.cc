@@ -552,7 +552,7 @@ TEST_F(ToolsTest, NothingReachableSaysSo) {
   ASSERT_TRUE(tools_.Run(world, "pick_object", "apple").ok);
   const ToolResult r = tools_.Run(world, "place_object", "next to the plate");
   EXPECT_FALSE(r.ok);
-  EXPECT_THAT(r.observation, HasSubstr("within the arm's reach"));
+  EXPECT_THAT(r.observation, HasSubstr("the arm cannot reach or let go of"));
   EXPECT_TRUE(picky.tried.empty());
   EXPECT_TRUE(world.scene().held);
 }

@@ -250,7 +250,7 @@ TEST(ArmTools, ObservationsNameTheReason) {
   // Far from the apple: only the reachable part of the far region will do.
   r = tools.Run(world, "place_object", "next to the apple");
   EXPECT_FALSE(r.ok);
-  EXPECT_THAT(r.observation, HasSubstr("within the arm's reach"));
+  EXPECT_THAT(r.observation, HasSubstr("the arm cannot reach or let go of"));
   EXPECT_TRUE(world.scene().held);
   r = tools.Run(world, "release_object", "");
   EXPECT_TRUE(r.ok) << r.observation;

@@ -545,8 +545,8 @@ ClauseResult ParseVerbClause(const Tokens& t, std::size_t at, Verb verb, const s
   // Trailing words that add nothing: "please", "too", "as well", "as far from X as you can".
   for (bool trimmed = true; trimmed && end > at;) {
     trimmed = false;
-    for (const char* tail : {"please", ",", "now", "too", "also", "again", "as well",
-                             "as you can", "as possible", "as you are able", "as it goes"}) {
+    for (const char* tail : {"please", ",", "now", "too", "also", "again", "as well", "as you can",
+                             "as possible", "as you are able", "as it goes"}) {
       const std::size_t n = Tokenize(tail).size();
       if (end >= at + n + 1 && StartsWith(t, end - n, tail)) {
         end -= n;
@@ -653,10 +653,11 @@ ClauseResult ParseVerbClause(const Tokens& t, std::size_t at, Verb verb, const s
       std::vector<const scene::Object*> pile;
       for (const std::string& id : ref.ids) pile.push_back(scene.Find(id));
       if (std::find(pile.begin(), pile.end(), nullptr) == pile.end()) {
-        std::stable_sort(pile.begin(), pile.end(), [](const scene::Object* a, const scene::Object* b) {
-          if (a->is_support() != b->is_support()) return a->is_support();
-          return scene::Area(a->model->footprint) > scene::Area(b->model->footprint);
-        });
+        std::stable_sort(
+            pile.begin(), pile.end(), [](const scene::Object* a, const scene::Object* b) {
+              if (a->is_support() != b->is_support()) return a->is_support();
+              return scene::Area(a->model->footprint) > scene::Area(b->model->footprint);
+            });
         for (std::size_t i = 1; i < pile.size(); ++i) {
           const scene::Object* below = pile[i - 1];
           add_objects({{pile[i]->id}, false},
@@ -714,7 +715,8 @@ ClauseResult ParseClause(const Tokens& words, const scene::Scene& scene, const s
         const auto located = [](const ClauseResult& r) {
           return r.understood && r.refusal.empty() && !r.intents.empty() &&
                  std::all_of(r.intents.begin(), r.intents.end(), [](const Intent& i) {
-                   return i.kind != Intent::Kind::kMove || (!i.where.empty() && i.where != "anywhere");
+                   return i.kind != Intent::Kind::kMove ||
+                          (!i.where.empty() && i.where != "anywhere");
                  });
         };
         if (!located(first) || !located(second)) continue;
@@ -1035,9 +1037,14 @@ std::optional<GoalItem> FindBlocker(const scene::Scene& scene, const std::string
   const scene::Point2 target = anchor ? anchor->FootprintCentroid() : scene::Point2::Zero();
   std::vector<std::pair<double, const scene::Object*>> candidates;
   for (const scene::Object& o : scene.objects) {
+    // On the table, or inside the container it should go into (an orange in the way of a banana).
+    const scene::Resting resting = scene.RestingOn(o);
+    const bool inside_reference =
+        resting.kind == scene::Resting::Kind::kInside &&
+        std::find(references.begin(), references.end(), resting.id) != references.end();
     if (!o.graspable || std::find(references.begin(), references.end(), o.id) != references.end() ||
         std::find(keep.begin(), keep.end(), o.id) != keep.end() || !scene.ObjectsOn(o.id).empty() ||
-        scene.RestingOn(o).kind != scene::Resting::Kind::kTable) {
+        (resting.kind != scene::Resting::Kind::kTable && !inside_reference)) {
       continue;
     }
     candidates.emplace_back((o.FootprintCentroid() - target).norm(), &o);
@@ -1105,7 +1112,21 @@ Understanding UnderstandCommand(const std::string& command, const scene::Scene& 
     return out;
   }
   std::string last;
-  for (const Tokens& clause : clauses) {
+  std::vector<std::string> named;  // every object the clauses so far moved or placed against
+  for (const Tokens& said : clauses) {
+    // "… and finally put the sugar box behind them": a plural pronoun after several objects were
+    // named is all of them.
+    Tokens clause;
+    for (const std::string& word : said) {
+      if ((word == "them" || word == "those" || word == "these") && named.size() >= 2) {
+        for (std::size_t i = 0; i < named.size(); ++i) {
+          if (i > 0) clause.push_back("and");
+          clause.push_back(named[i]);
+        }
+      } else {
+        clause.push_back(word);
+      }
+    }
     ClauseResult r = ParseClause(clause, scene, last);
     if (!r.refusal.empty()) {
       out.refusal = r.refusal;
@@ -1116,6 +1137,22 @@ Understanding UnderstandCommand(const std::string& command, const scene::Scene& 
       return out;
     }
     if (!r.mentioned.empty()) last = r.mentioned;
+    const auto name = [&](const std::string& id) {
+      if (!id.empty() && scene.Find(id) && std::find(named.begin(), named.end(), id) == named.end())
+        named.push_back(id);
+    };
+    for (const Intent& intent : r.intents) {
+      name(intent.object);
+      if (intent.where.empty() || intent.object.empty()) continue;
+      try {
+        const constraints::ConstraintSet set =
+            constraints::ParsePlacementPhrase(intent.where, scene, intent.object);
+        for (const constraints::Constraint& c : set.constraints) {
+          for (const std::string& id : c.reference) name(id);
+        }
+      } catch (const scene::InputError&) {
+      }
+    }
     out.intents.insert(out.intents.end(), r.intents.begin(), r.intents.end());
   }
   return out;

@@ -103,7 +103,8 @@ ToolResult PickObject(World& world, std::string_view input) {
 // "left of 029_plate and near 013_apple"; "anywhere free" for no constraints.
 std::string Described(const constraints::ConstraintSet& set) {
   std::vector<std::string> parts;
-  for (const constraints::Constraint& c : set.constraints) parts.push_back(constraints::Describe(c));
+  for (const constraints::Constraint& c : set.constraints)
+    parts.push_back(constraints::Describe(c));
   return parts.empty() ? "anywhere free" : scene::JoinList(parts);
 }
 

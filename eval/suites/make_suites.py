@@ -420,12 +420,12 @@ def extended():
                 [g("013_apple", "on_top_of", "029_plate"), g("017_orange", "inside", "024_bowl")],
                 term="sequence"))
     s.append(sc("sequence_three_steps", Q,
-                "Move the soup can next to the spam, then put the tuna can next to the soup can, and finally put the sugar box behind them",
+                "Move the soup can next to the spam, then put the mustard next to the soup can, and finally put the sugar box behind them",
                 scene(LARGE, o("010_potted_meat_can", 0.0, 0.0), o("005_tomato_soup_can", 0.30, 0.25),
-                      o("007_tuna_fish_can", -0.20, -0.25), o("004_sugar_box", 0.30, -0.25, 1.5708)),
+                      o("006_mustard_bottle", -0.20, -0.25), o("004_sugar_box", 0.30, -0.25, 1.5708)),
                 [g("005_tomato_soup_can", "next_to", "010_potted_meat_can"),
-                 g("007_tuna_fish_can", "next_to", "005_tomato_soup_can"),
-                 g("004_sugar_box", "behind", ["005_tomato_soup_can", "010_potted_meat_can", "007_tuna_fish_can"])],
+                 g("006_mustard_bottle", "next_to", "005_tomato_soup_can"),
+                 g("004_sugar_box", "behind", ["005_tomato_soup_can", "010_potted_meat_can", "006_mustard_bottle"])],
                 term="sequence"))
     s.append(sc("sequence_take_place", Q, "Take the pear and place it to the right of the plate",
                 scene(DEFAULT, o("029_plate", 0.10, 0.08), o("016_pear", -0.20, 0.20, 0.3),
@@ -640,9 +640,10 @@ def extended():
     s.append(sc("clutter_small_fruit_bowl", "high_level", "Make a bowl of fruits",
                 scene(SMALL, *clutter9_small()),
                 [g(cat("fruit"), "inside", "024_bowl")]))
+    # Five fruits, one already in the bowl in the way: room to repack needs more than 16 steps.
     s.append(sc("clutter_fruit_bowl", "high_level", "Make a bowl of fruits",
                 scene(DEFAULT, *clutter15()),
-                [g(cat("fruit"), "inside", "024_bowl")]))
+                [g(cat("fruit"), "inside", "024_bowl")], max_steps=30))
     s.append(sc("clutter_breakfast", "high_level", "Prepare breakfast",
                 scene(LARGE, *clutter12_large()),
                 [g("024_bowl", "left_of", "029_plate"), g("025_mug", "right_of", "029_plate"),

@@ -260,10 +260,93 @@ INSTANTIATE_TEST_SUITE_P(
         SequenceCase{"Place the banana behind the plate and move the apple next to the bowl",
                      "011_banana", "behind 029_plate", "013_apple", "next to 024_bowl"},
         SequenceCase{"move the spam to the right of the plate. After that, give me the banana",
-                     "010_potted_meat_can", "right of 029_plate", "011_banana", "in front of me"}),
+                     "010_potted_meat_can", "right of 029_plate", "011_banana", "in front of me"},
+        // One verb for two clauses, each with its own location.
+        SequenceCase{"put the banana on the plate and the apple in the bowl", "011_banana",
+                     "on 029_plate", "013_apple", "in 024_bowl"},
+        // A list of objects to one place.
+        SequenceCase{"put the apple and the spam next to the plate", "013_apple",
+                     "next to 029_plate", "010_potted_meat_can", "next to 029_plate"}),
     [](const ::testing::TestParamInfo<SequenceCase>& info) {
       return "Case" + std::to_string(info.index);
     });
+
+// ---- Lists, pronouns, head nouns, stacking ---------------------------------------------------
+
+TEST(OfflineReferences, ThemIsEverythingNamedSoFar) {
+  const PlanRun run = Plan(Shipped("breakfast.json"),
+                           "move the apple next to the plate, then put the spam next to the apple, "
+                           "and finally put the banana behind them",
+                           20);
+  ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
+  EXPECT_TRUE(Holds(run.outcome.scene, "011_banana",
+                    "behind 013_apple and 029_plate and 010_potted_meat_can"))
+      << Trace(run.outcome);
+}
+
+TEST(OfflineReferences, AHeadNounAndAColourPickOneOfTheBoxes) {
+  const scene::Scene scene = Build(
+      {{"003_cracker_box", 0.25, -0.15}, {"004_sugar_box", -0.1, 0.2}, {"029_plate", 0.05, 0.1}});
+  const PlanRun run = Plan(scene, "put the white box next to the red box");
+  ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
+  EXPECT_TRUE(Holds(run.outcome.scene, "004_sugar_box", "next to 003_cracker_box"));
+  ExpectOnlyMoved(run, {"004_sugar_box"});
+}
+
+TEST(OfflineReferences, AMassNounIsEveryOneOfThem) {
+  const scene::Scene scene = Build({{"005_tomato_soup_can", -0.1, -0.2},
+                                    {"010_potted_meat_can", 0.2, 0.2},
+                                    {"029_plate", 0.05, 0.0}});
+  const PlanRun run = Plan(scene, "move the canned food to the right side of the table", 20);
+  ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
+  for (const char* can : {"005_tomato_soup_can", "010_potted_meat_can"})
+    EXPECT_TRUE(Holds(run.outcome.scene, can, "on the right side of the table")) << can;
+}
+
+TEST(OfflineReferences, FillersAtTheEndAreIgnored) {
+  PlanRun run = Plan(Shipped("breakfast.json"), "put the apple on the plate too");
+  ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
+  EXPECT_TRUE(Holds(run.outcome.scene, "013_apple", "on 029_plate"));
+  run = Plan(Shipped("breakfast.json"), "put the apple as far from the plate as you can");
+  ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
+  EXPECT_TRUE(Holds(run.outcome.scene, "013_apple", "far from 029_plate"));
+}
+
+TEST(OfflineTasks, StackTwoNamedDishesTheSupportAtTheBottom) {
+  const scene::Scene scene = Build({{"024_bowl", -0.2, 0.15}, {"029_plate", 0.1, -0.05}});
+  const PlanRun run = Plan(scene, "stack the bowl and the plate");
+  ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
+  EXPECT_TRUE(Holds(run.outcome.scene, "024_bowl", "on 029_plate")) << Trace(run.outcome);
+  ExpectOnlyMoved(run, {"024_bowl"});
+}
+
+TEST(OfflineRoom, NothingIsLiftedWhenThereIsNoRoomThere) {
+  // The plate is covered: a cracker box lying across it leaves no room for the apple, and moving
+  // one object would not do either (the box is not graspable from where it lies).
+  scene::Scene scene = Build({{"029_plate", 0.05, 0.0}, {"013_apple", -0.2, 0.2}});
+  scene::Object box = scene::MakeCustomObject("box", scene::Shape::Box(0.26, 0.26, 0.02));
+  box.position = {0.05, 0.0, scene.Find("029_plate")->top()};
+  box.graspable = false;
+  scene.objects.push_back(box);
+  const PlanRun run = Plan(scene, "put the apple on the plate");
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kRefused) << Trace(run.outcome);
+  for (const Step& step : run.outcome.steps)
+    EXPECT_NE(step.action, "pick_object") << Trace(run.outcome);
+  ExpectOnlyMoved(run, {});
+}
+
+TEST(OfflineRoom, AContentInTheWayIsTakenOutAndPutBack) {
+  // An orange in the middle of the bowl leaves no room for the banana: it comes out first, the
+  // banana goes in, and the orange goes back on top.
+  scene::Scene scene = Build({{"024_bowl", 0.1, 0.0}, {"011_banana", -0.2, 0.2}});
+  scene::Object orange = scene::MakeObject("017_orange", "017_orange");
+  orange.position = {0.1, 0.0, scene.Find("024_bowl")->InnerBottom()};
+  scene.objects.push_back(orange);
+  const PlanRun run = Plan(scene, "make a bowl of fruits", 30);
+  ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
+  for (const char* fruit : {"011_banana", "017_orange"})
+    EXPECT_TRUE(Holds(run.outcome.scene, fruit, "inside 024_bowl")) << fruit << Trace(run.outcome);
+}
 
 // ---- The task library -----------------------------------------------------------------------
 

@@ -290,6 +290,9 @@ int RunCatalog(const CatalogArgs& args) {
 int RunSceneCheck(const SceneCheckArgs& args) {
   return Guard(args.json, [&]() -> int {
     const scene::Scene scene = ReadScene(args.scene, args.models);
+    // An imported scene's imperfections (overlaps kept from real detections) are warnings.
+    const std::vector<std::string> warnings = scene::ValidateScene(scene);
+    for (const std::string& w : warnings) std::cerr << "placewise: warning: " << w << "\n";
     ordered_json resting = ordered_json::array();
     std::vector<std::string> stacked;
     for (const scene::Object& object : scene.objects) {
@@ -309,6 +312,8 @@ int RunSceneCheck(const SceneCheckArgs& args) {
       out["objects"] = scene.ids();
       out["resting"] = resting;
       out["held"] = scene.held ? ordered_json(scene.held->id) : ordered_json(nullptr);
+      out["warnings"] = warnings;
+      if (scene.imported_from) out["imported_from"] = *scene.imported_from;
       std::cout << out.dump(2) << "\n";
     } else {
       std::cout << args.scene << ": ok — " << scene.objects.size() << " object"

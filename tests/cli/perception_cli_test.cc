@@ -134,6 +134,11 @@ TEST_F(PerceptionCli, ImportedOverlapsWarnAndStillPlace) {
   const RunResult place = Exec({"place", "--scene", Path("s.json"), "--object", "025_mug",
                                 "--where", "to the left of the plate", "--json"});
   EXPECT_EQ(place.exit_code, 0) << place.err;
+  // scene check passes it and says what is imperfect.
+  const RunResult check = Exec({"scene", "check", Path("s.json"), "--json"});
+  ASSERT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_THAT(check.err, HasSubstr("warning: "));
+  EXPECT_EQ(check.json()["warnings"].size(), 1u);
   const RunResult plan = Exec({"plan", "--scene", Path("s.json"), "--arm", "none", "--json",
                                "put the banana... pick up the apple"});
   EXPECT_NE(plan.exit_code, 2)

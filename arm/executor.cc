@@ -459,15 +459,26 @@ std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
   released.AllowFingers(id);
 
   // Into a container the object is lowered to its place, or — when the fingers do not fit
-  // inside beside it (a plum into a mug) — let go just above the rim, to drop the rest.
+  // inside beside it (a plum into a mug, a fruit among others in a bowl) — let go just above the
+  // rim, or just above the contents piled around the place, to drop the rest.
   std::vector<double> drops = {0.0};
   const scene::Resting resting = out.after.RestingOn(out.after.objects.back());
   if (resting.kind == scene::Resting::Kind::kInside) {
     if (const scene::Object* container = out.after.Find(resting.id)) {
-      const double above_rim = container->top() + 0.01 - position.z();
-      if (above_rim > 0.0) drops.push_back(above_rim);
+      double rim = container->top();
+      drops.push_back(rim + 0.01 - position.z());
+      const scene::Point2 centre = out.after.objects.back().FootprintCentroid();
+      for (const scene::Object& o : out.after.objects) {
+        if (o.id == id || o.id == container->id) continue;
+        const scene::Resting r = out.after.RestingOn(o);
+        if (r.kind != scene::Resting::Kind::kInside || r.id != container->id) continue;
+        // Within reach of the open fingers (half the hand's width around the place).
+        if (scene::PointSignedDistance(o.Footprint(), centre) < 0.1) rim = std::max(rim, o.top());
+      }
+      if (rim > container->top()) drops.push_back(rim + 0.01 - position.z());
     }
   }
+  std::erase_if(drops, [](double d) { return d < 0.0; });
   for (const double drop : drops) {
     const Eigen::Isometry3d at =
         Translation({0.0, 0.0, drop}) * ObjectPose(position, turn) * grasp_->tcp_in_object;

@@ -134,15 +134,12 @@ int main(int argc, char** argv) {
     std::fputs(kScene, f);
     std::fclose(f);
   }
-  // The planner on its own (--arm none), and with every motion planned for the arm: the
-  // README's demo (scenes/fruits.json, four fruits; with the arm, a fifth fruit on top of four
-  // in this bowl finds no pose the hand can let go at — a limit noted in the README).
+  // The planner on its own (--arm none), and with every motion planned for the arm.
   std::vector<double> arm_ms;
-  const std::string demo = std::string(PLACEWISE_SOURCE_DIR) + "/scenes/fruits.json";
   for (const std::string arm : {"none", "panda"}) {
     const std::string cli = std::string("'") + PLACEWISE_BINARY + "' plan --arm " + arm +
-                            " --scene '" + (arm == "none" ? scene_path : demo) + "' '" +
-                            kCommand + "' --json >/dev/null 2>&1";
+                            " --scene '" + scene_path + "' '" + kCommand +
+                            "' --json >/dev/null 2>&1";
     for (int i = 0; i < std::max(3, runs / 4); ++i) {
       const auto start = Clock::now();
       const int rc = std::system(cli.c_str());
@@ -202,7 +199,7 @@ int main(int argc, char** argv) {
   std::printf("%-44s %8.1f ms %7.1f ms %7s %8s\n", "`placewise plan --arm none`, process wall",
               Percentile(cli_ms, 0.5), Percentile(cli_ms, 0.95), "500 ms",
               Percentile(cli_ms, 0.5) <= 500.0 ? "yes" : "NO");
-  std::printf("%-44s %8.1f ms %7.1f ms\n", "`placewise plan` with the arm (demo), wall",
+  std::printf("%-44s %8.1f ms %7.1f ms\n", "`placewise plan` with the arm, process wall",
               Percentile(arm_ms, 0.5), Percentile(arm_ms, 0.95));
   std::printf("%-44s %8.2f ms %7.2f ms %7s %8s\n", "replayed model: planner overhead per step",
               Percentile(per_step_ms, 0.5), Percentile(per_step_ms, 0.95), "5 ms",

@@ -7,4 +7,4 @@ placewise_module(eval
   HEADERS plots.h runner.h scenario.h spatial.h
   DEPENDS placewise::agent placewise::solver placewise::constraints placewise::scene
   PRIVATE_DEPENDS placewise::render nlohmann_json::nlohmann_json opencv_core opencv_imgproc
-                  opencv_imgcodecs Threads::Threads)
+                  Threads::Threads)

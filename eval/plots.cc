@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "render/png.h"
 #include "scene/error.h"
 
 namespace placewise::eval {
@@ -27,13 +27,8 @@ void Text(cv::Mat& image, const std::string& text, cv::Point at, double scale, b
 }
 
 void Write(const std::string& path, const cv::Mat& image) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, image);
-  } catch (const cv::Exception&) {
-    ok = false;
-  }
-  if (!ok) throw scene::InputError("out", "cannot write '" + path + "'");
+  const cv::Mat packed = image.isContinuous() ? image : image.clone();
+  render::WritePngFile(path, packed.cols, packed.rows, render::PngFormat::kBgr8, packed.data);
 }
 
 }  // namespace

@@ -9,7 +9,8 @@ placewise_module(perception
   HEADERS camera.h cloud.h detections.h detector_service.h rgbd.h scene_file_source.h
           scene_source.h settle.h simulated_detector.h
   DEPENDS placewise::scene Eigen3::Eigen
-  PRIVATE_DEPENDS nlohmann_json::nlohmann_json CURL::libcurl opencv_core opencv_imgproc
-                  opencv_imgcodecs opencv_calib3d pcl_common pcl_io pcl_filters
+  # render: only its PNG writer (render/png.h)
+  PRIVATE_DEPENDS placewise::render nlohmann_json::nlohmann_json CURL::libcurl opencv_core
+                  opencv_imgproc opencv_calib3d pcl_common pcl_io pcl_filters
                   pcl_sample_consensus pcl_segmentation pcl_search pcl_kdtree)
 target_include_directories(placewise_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -7,10 +7,10 @@
 #include <limits>
 #include <numbers>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
+#include "render/png.h"
 #include "scene/catalog.h"
 #include "scene/error.h"
 
@@ -305,17 +305,11 @@ void WriteRgbd(const RgbdImage& image, const Camera& camera, const std::string& 
   std::filesystem::create_directories(dir, error);
   if (error) throw InputError("output", "cannot create '" + dir + "': " + error.message());
   const std::filesystem::path base(dir);
-  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<std::uint8_t*>(image.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  std::vector<std::uint16_t> raw = image.DepthRaw(camera.depth_scale);
-  cv::Mat depth(image.height, image.width, CV_16UC1, raw.data());
-  const std::string rgb_path = (base / "rgb.png").string();
-  const std::string depth_path = (base / "depth.png").string();
-  if (!cv::imwrite(rgb_path, bgr)) throw InputError("output", "cannot write '" + rgb_path + "'");
-  if (!cv::imwrite(depth_path, depth)) {
-    throw InputError("output", "cannot write '" + depth_path + "'");
-  }
+  const std::vector<std::uint16_t> raw = image.DepthRaw(camera.depth_scale);
+  render::WritePngFile((base / "rgb.png").string(), image.width, image.height,
+                       render::PngFormat::kRgb8, image.rgb.data());
+  render::WritePngFile((base / "depth.png").string(), image.width, image.height,
+                       render::PngFormat::kGray16, raw.data());
   WriteBopCameraFile(camera, (base / "scene_camera.json").string());
 }
 

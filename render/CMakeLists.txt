@@ -1,5 +1,8 @@
+# Top-down pictures of scenes (OpenCV drawing), written as PNG with libpng.
+find_package(PNG REQUIRED)
+
 placewise_module(render
-  SOURCES render.cc
-  HEADERS render.h
+  SOURCES png.cc render.cc
+  HEADERS png.h render.h
   DEPENDS placewise::scene
-  PRIVATE_DEPENDS opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE_DEPENDS opencv_core opencv_imgproc PNG::PNG)

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <fstream>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string_view>
 
+#include "render/png.h"
 #include "scene/catalog.h"
 #include "scene/error.h"
 #include "scene/polygon.h"
@@ -672,25 +672,7 @@ void WritePng(const Image& image, const std::string& path) {
     throw scene::InputError("image", "cannot write PNG '" + path + "': the image is empty or its " +
                                          "pixel buffer does not match width x height x 3");
   }
-  const cv::Mat rgb(image.height, image.width, CV_8UC3,
-                    const_cast<std::uint8_t*>(image.rgb.data()));
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  const auto fail = [&path]() {
-    return scene::InputError("output", "cannot write PNG '" + path + "'");
-  };
-  // imwrite picks the format from the extension; this must be a PNG whatever the name says.
-  std::vector<std::uint8_t> png;
-  try {
-    if (!cv::imencode(".png", bgr, png)) throw fail();
-  } catch (const cv::Exception&) {
-    throw fail();
-  }
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throw fail();
-  file.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-  file.close();
-  if (!file) throw fail();
+  WritePngFile(path, image.width, image.height, PngFormat::kRgb8, image.rgb.data());
 }
 
 }  // namespace placewise::render

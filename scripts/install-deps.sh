@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   cmake g++ make pkg-config git python3
-  libeigen3-dev libceres-dev libnlopt-cxx-dev libcgal-dev libpcl-dev libopencv-dev
+  libeigen3-dev libceres-dev libnlopt-cxx-dev libcgal-dev libpcl-dev libopencv-dev libpng-dev
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcurl4-openssl-dev libcpp-httplib-dev libreadline-dev
   liburdfdom-dev liborocos-kdl-dev libfcl-dev libompl-dev

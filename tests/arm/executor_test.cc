@@ -9,7 +9,9 @@
 #include <cmath>
 #include <string>
 
+#include "agent/agent.h"
 #include "agent/arm_executor.h"
+#include "agent/offline_planner.h"
 #include "agent/placing_reasoner.h"
 #include "agent/tools.h"
 #include "arm/grasps.h"
@@ -258,6 +260,36 @@ TEST(ArmTools, ObservationsNameTheReason) {
   ASSERT_NE(banana, nullptr);
   EXPECT_LT((banana->position.head<2>() - arm.robot().base_pose().translation().head<2>()).norm(),
             1.0);
+}
+
+TEST(ArmTools, AFifthFruitIsLetGoAboveThePileInTheBowl) {
+  // Four fruits in the bowl leave no room for the fingers beside a fifth: it is let go just
+  // above the fruits around its place, and lands where the solver put it.
+  const scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "024_bowl", "position": [0.1, 0.0, 0.0]},
+                  {"id": "011_banana", "position": [-0.25, 0.2, 0.0]},
+                  {"id": "013_apple", "position": [0.0, -0.2, 0.0]},
+                  {"id": "017_orange", "position": [0.22, -0.2, 0.0]},
+                  {"id": "014_lemon", "position": [0.18, 0.22, 0.0]},
+                  {"id": "018_plum", "position": [0.02, 0.2, 0.0]}]})");
+  MotionExecutor arm(MountedPanda(scene), {});
+  agent::ArmExecutor executor(arm);
+  agent::PhraseReasoner reasoner;
+  agent::World world(scene, executor, reasoner);
+  agent::OfflinePolicy policy;
+  const agent::PlanOutcome outcome = agent::RunAgent("make a bowl of fruits", world, policy, {});
+  ASSERT_EQ(outcome.status, agent::PlanOutcome::Status::kDone) << outcome.final_answer;
+  for (const char* fruit : {"011_banana", "013_apple", "017_orange", "014_lemon", "018_plum"}) {
+    EXPECT_TRUE(constraints::HoldsInScene(
+        outcome.scene, constraints::ParsePlacementPhrase("inside 024_bowl", outcome.scene, fruit)))
+        << fruit;
+  }
+  // The last place let go higher than the plum's bottom: above the fruits beside it.
+  const Motion& lower = arm.trajectory()[arm.trajectory().size() - 2];
+  ASSERT_EQ(lower.label, "place 018_plum: lower");
+  const scene::Object& plum = *outcome.scene.Find("018_plum");
+  const Eigen::Isometry3d released = arm.robot().ToolPose(lower.trajectory.positions.back());
+  EXPECT_GT(released.translation().z(), plum.position.z() + plum.height() / 2 + 0.005);
 }
 
 }  // namespace

@@ -1014,25 +1014,16 @@ std::string StaticProblem(const scene::Scene& scene, const std::string& object,
   }
 }
 
-// An object whose removal lets the held object stand `where`: the nearest movable one to the
-// place that is not a reference and not put there by this command; with where it goes.
-std::optional<GoalItem> FindBlocker(const scene::Scene& scene, const std::string& where,
-                                    const std::vector<std::string>& keep,
-                                    const solver::PlacementSolver& solver) {
-  if (!scene.held) return std::nullopt;
-  constraints::ConstraintSet set;
-  try {
-    set = constraints::ParsePlacementPhrase(where, scene, scene.held->id);
-  } catch (const scene::InputError&) {
-    return std::nullopt;
-  }
+// An object whose removal lets the held object's request `set` (no pose in `scene` as it is)
+// hold: the nearest movable one to the place that is not a reference and not put there by this
+// command; with where it goes.
+std::optional<GoalItem> BlockerOf(const scene::Scene& scene, const constraints::ConstraintSet& set,
+                                  const std::vector<std::string>& keep,
+                                  const solver::PlacementSolver& solver) {
   std::vector<std::string> references;
   for (const constraints::Constraint& c : set.constraints) {
     references.insert(references.end(), c.reference.begin(), c.reference.end());
   }
-  // When there is room already, what failed was the arm (reach, the hand among neighbours):
-  // moving an object away would not help.
-  if (solver.Solve(scene, set).placed()) return std::nullopt;
   const scene::Object* anchor = references.empty() ? nullptr : scene.Find(references.front());
   const scene::Point2 target = anchor ? anchor->FootprintCentroid() : scene::Point2::Zero();
   std::vector<std::pair<double, const scene::Object*>> candidates;
@@ -1063,8 +1054,25 @@ std::optional<GoalItem> FindBlocker(const scene::Scene& scene, const std::string
   return std::nullopt;
 }
 
+// The object in the way of the held object going `where`, if one is.
+std::optional<GoalItem> FindBlocker(const scene::Scene& scene, const std::string& where,
+                                    const std::vector<std::string>& keep,
+                                    const solver::PlacementSolver& solver) {
+  if (!scene.held) return std::nullopt;
+  constraints::ConstraintSet set;
+  try {
+    set = constraints::ParsePlacementPhrase(where, scene, scene.held->id);
+  } catch (const scene::InputError&) {
+    return std::nullopt;
+  }
+  // When there is room already, what failed was the arm (reach, the hand among neighbours):
+  // moving an object away would not help.
+  if (solver.Solve(scene, set).placed()) return std::nullopt;
+  return BlockerOf(scene, set, keep, solver);
+}
+
 // Why no pose holds for `object` `where` — with it in the hand, and after moving any one object
-// out of the way (FindBlocker) — or "" when one does (or the question cannot be asked).
+// out of the way (BlockerOf) — or "" when one does (or the question cannot be asked).
 std::string NoRoom(const scene::Scene& scene, const std::string& object, const std::string& where,
                    const std::vector<std::string>& keep, const solver::PlacementSolver& solver) {
   const scene::Object* o = scene.Find(object);
@@ -1079,7 +1087,7 @@ std::string NoRoom(const scene::Scene& scene, const std::string& object, const s
     return "";
   }
   const solver::PlacementResult result = solver.Solve(lifted, set);
-  if (result.placed() || FindBlocker(lifted, where, keep, solver)) return "";
+  if (result.placed() || BlockerOf(lifted, set, keep, solver)) return "";
   return result.message;
 }
 

@@ -11,6 +11,7 @@
 #include "arm/executor.h"
 #include "arm/robot_model.h"
 #include "cli/commands.h"
+#include "perception/simulated_detector.h"
 #include "scene/scene.h"
 
 namespace placewise::cli {
@@ -33,6 +34,8 @@ scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
 // The scene as the chosen perception sees it (--perception sim: through the simulated detector),
 // its warnings on stderr; `truth` itself with --perception none. In cli/perception.cc.
 scene::Scene Perceive(scene::Scene truth, const PerceptionArgs& perception);
+// The simulated detector --perception sim asks for; throws InputError for another mode.
+perception::SimulatedDetectorOptions DetectorOptionsOf(const PerceptionArgs& perception);
 
 // The tool centre's path along `motions`, seen from above (table frame x, y), for render.
 std::vector<Eigen::Vector2d> TopDownToolPath(const arm::RobotModel& robot,

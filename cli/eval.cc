@@ -23,13 +23,7 @@ namespace {
 // progress output (the transcripts show what the planner saw).
 eval::Perceive PerceiveFor(const PerceptionArgs& args) {
   if (args.mode == "none") return {};
-  if (args.mode != "sim")
-    throw scene::InputError("perception", "unknown perception '" + args.mode + "' (none or sim)");
-  perception::SimulatedDetectorOptions options;
-  options.position_noise = args.noise;
-  options.yaw_noise = args.yaw_noise;
-  options.miss_rate = args.miss_rate;
-  options.false_positive_rate = args.false_positive_rate;
+  const perception::SimulatedDetectorOptions options = DetectorOptionsOf(args);
   std::string error;
   if (!options.IsValid(&error)) throw scene::InputError("noise", error);
   return [options](const scene::Scene& truth, std::uint64_t seed) {

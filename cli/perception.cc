@@ -33,8 +33,7 @@ std::unique_ptr<perception::SceneSource> ImportSource(const SceneImportArgs& arg
 
 }  // namespace
 
-scene::Scene Perceive(scene::Scene truth, const PerceptionArgs& perception) {
-  if (perception.mode == "none") return truth;
+perception::SimulatedDetectorOptions DetectorOptionsOf(const PerceptionArgs& perception) {
   if (perception.mode != "sim") {
     throw scene::InputError("perception",
                             "unknown perception '" + perception.mode + "' (none or sim)");
@@ -45,7 +44,12 @@ scene::Scene Perceive(scene::Scene truth, const PerceptionArgs& perception) {
   options.miss_rate = perception.miss_rate;
   options.false_positive_rate = perception.false_positive_rate;
   options.seed = perception.seed;
-  const perception::SimulatedSource source(std::move(truth), options);
+  return options;
+}
+
+scene::Scene Perceive(scene::Scene truth, const PerceptionArgs& perception) {
+  if (perception.mode == "none") return truth;
+  const perception::SimulatedSource source(std::move(truth), DetectorOptionsOf(perception));
   perception::ImportedScene imported = source.Load();
   PrintWarnings(imported.warnings);
   return std::move(imported.scene);

@@ -79,7 +79,8 @@ std::optional<Eigen::Vector3d> NaivePosition(const scene::Scene& seen, const sce
       axis = {1.0, 0.0};
       break;
     case Relation::kFarFrom:
-      axis = {0.0, offset < 0.35 ? 0.4 / offset : 1.0};
+      axis = {0.0, 1.0};
+      if (offset < 0.35) offset = 0.4;  // a fixed offset that is far
       break;
     case Relation::kOnTopOf:
       z = ref->top();
@@ -171,12 +172,10 @@ SpatialReport RunSpatial(const Suite& suite, const Planner& planner,
     a.scenarios.insert(s.id);
     if (options.time_solvers && !truth_problem.infeasibility()) {
       const auto t0 = std::chrono::steady_clock::now();
-      const solver::PlacementResult solved = solver::PlacementSolver().Solve(truth_problem);
+      (void)solver::PlacementSolver().Solve(truth_problem);
       const auto t1 = std::chrono::steady_clock::now();
-      const solver::PlacementResult grid = solver::GridSearch(truth_problem);
+      (void)solver::GridSearch(truth_problem);
       const auto t2 = std::chrono::steady_clock::now();
-      (void)solved;
-      (void)grid;
       a.solver_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
       a.grid_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
     }

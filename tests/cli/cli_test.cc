@@ -13,77 +13,27 @@
 #include <vector>
 
 #include "scene/scene_io.h"
+#include "tests/cli/cli_fixture.h"
 
 namespace {
 
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-  nlohmann::json json() const { return nlohmann::json::parse(out); }
-};
+using placewise::testing::CliFixture;
+using placewise::testing::RunResult;
 
-std::string Quote(const std::string& arg) {
-  std::string out = "'";
-  for (char c : arg) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
-class Cli : public ::testing::Test {
+class Cli : public CliFixture {
  protected:
+  Cli() : CliFixture("placewise_cli_") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("placewise_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    CliFixture::SetUp();
     Write("scene.json", R"({"version": 1, "table": {"size": [0.9, 0.6]},
       "objects": [{"id": "029_plate", "position": [0.05, 0.0, 0.0]},
                   {"id": "011_banana", "position": [-0.2, -0.15, 0.0], "yaw": 0.3},
                   {"id": "apple_1", "class": "013_apple", "position": [0.3, 0.2, 0.0]},
                   {"id": "apple_2", "class": "013_apple", "position": [0.3, -0.2, 0.0]}], "held": null})");
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string Write(const std::string& name, const std::string& text) const {
-    std::ofstream(Path(name)) << text;
-    return Path(name);
-  }
-
-  RunResult Exec(const std::vector<std::string>& args, const std::string& stdin_path = "") const {
-    std::string command = Quote(PLACEWISE_BINARY);
-    for (const std::string& arg : args) {
-      command += ' ';
-      command += Quote(arg);
-    }
-    const std::string err_path = Path("stderr.txt");
-    command += " 2>";
-    command += Quote(err_path);
-    command += " <" + Quote(stdin_path.empty() ? "/dev/null" : stdin_path);
-    RunResult run;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (!pipe) return run;
-    char buffer[4096];
-    while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) run.out.append(buffer, n);
-    const int status = ::pclose(pipe);
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream err(err_path);
-    std::stringstream text;
-    text << err.rdbuf();
-    run.err = text.str();
-    return run;
-  }
-
-  fs::path dir_;
 };
 
 TEST_F(Cli, PlaceWhereAnswersWithTheContractFields) {

@@ -14,65 +14,18 @@
 #include <vector>
 
 #include "scene/scene_io.h"
+#include "tests/cli/cli_fixture.h"
 
 namespace {
 
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using placewise::testing::RunResult;
 
-std::string Quote(const std::string& arg) {
-  std::string out = "'";
-  for (char c : arg) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
-class PerceptionCli : public ::testing::Test {
+class PerceptionCli : public placewise::testing::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("placewise_perception_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
-  RunResult Exec(const std::vector<std::string>& args) const {
-    std::string command = Quote(PLACEWISE_BINARY);
-    for (const std::string& arg : args) {
-      command += ' ';
-      command += Quote(arg);
-    }
-    command += " 2>";
-    command += Quote(Path("stderr.txt"));
-    command += " </dev/null";
-    RunResult run;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (!pipe) return run;
-    char buffer[4096];
-    while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) run.out.append(buffer, n);
-    const int status = ::pclose(pipe);
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream err(Path("stderr.txt"));
-    std::stringstream text;
-    text << err.rdbuf();
-    run.err = text.str();
-    return run;
-  }
-
-  fs::path dir_;
+  PerceptionCli() : CliFixture("placewise_perception_cli_") {}
 };
 
 TEST_F(PerceptionCli, RenderRgbdThenImportCloudRecoversTheScene) {

@@ -15,6 +15,7 @@
 #include "perception/detections.h"
 #include "perception/simulated_detector.h"
 #include "scene/scene_io.h"
+#include "tests/cli/cli_fixture.h"
 
 namespace {
 
@@ -22,24 +23,8 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 using namespace placewise;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-  nlohmann::json json() const { return nlohmann::json::parse(out); }
-};
-
-std::string Quote(const std::string& arg) {
-  std::string out = "'";
-  for (char c : arg) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
+using placewise::testing::CliFixture;
+using placewise::testing::RunResult;
 
 const char* kTruth = R"({"version": 1, "table": {"size": [0.9, 0.6]},
   "objects": [{"id": "029_plate", "position": [0.05, 0.0, 0.0]},
@@ -47,21 +32,12 @@ const char* kTruth = R"({"version": 1, "table": {"size": [0.9, 0.6]},
               {"id": "013_apple", "position": [0.3, 0.2, 0.0]},
               {"id": "017_orange", "position": [0.3, -0.2, 0.0]}], "held": null})";
 
-class PerceptionCli : public ::testing::Test {
+class PerceptionCli : public CliFixture {
  protected:
+  PerceptionCli() : CliFixture("placewise_perception_cli_") {}
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("placewise_perception_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
+    CliFixture::SetUp();
     Write("truth.json", kTruth);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string Write(const std::string& name, const std::string& text) const {
-    std::ofstream(Path(name)) << text;
-    return Path(name);
   }
   // The detections a noiseless detector reports for `truth`, written to `name`.
   std::string Detections(const std::string& name, const scene::Scene& truth,
@@ -69,31 +45,6 @@ class PerceptionCli : public ::testing::Test {
     const perception::SimulatedDetections d = perception::SimulateDetections(truth, options);
     return Write(name, perception::WriteDetections(d.frames.at(0)));
   }
-
-  RunResult Exec(const std::vector<std::string>& args) const {
-    std::string command = Quote(PLACEWISE_BINARY);
-    for (const std::string& arg : args) {
-      command += ' ';
-      command += Quote(arg);
-    }
-    command += " 2>";
-    command += Quote(Path("stderr.txt"));
-    command += " </dev/null";
-    RunResult run;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (!pipe) return run;
-    char buffer[4096];
-    while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) run.out.append(buffer, n);
-    const int status = ::pclose(pipe);
-    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream err(Path("stderr.txt"));
-    std::stringstream text;
-    text << err.rdbuf();
-    run.err = text.str();
-    return run;
-  }
-
-  fs::path dir_;
 };
 
 TEST_F(PerceptionCli, ImportWritesASceneThatLoadsAgain) {

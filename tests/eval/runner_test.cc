@@ -10,10 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "agent/executor.h"
-#include "agent/offline_planner.h"
-#include "agent/placing_reasoner.h"
 #include "scene/error.h"
+#include "tests/eval/plan_offline.h"
 
 namespace placewise::eval {
 namespace {
@@ -23,14 +21,7 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 
 // The offline planner with immediate moves, a fresh one per run (as the CLI makes them).
-agent::PlanOutcome PlanOffline(const Scenario& scenario, const scene::Scene& scene,
-                               const agent::AgentOptions& options) {
-  agent::ImmediateExecutor executor;
-  agent::PhraseReasoner reasoner;
-  agent::OfflinePolicy policy;
-  agent::World world(scene, executor, reasoner);
-  return agent::RunAgent(scenario.command, world, policy, options);
-}
+using testing::PlanOffline;
 
 Suite SmallSuite() {
   const json scene = json::parse(R"({"version": 1, "table": {"size": [0.9, 0.6]},

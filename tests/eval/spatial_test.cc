@@ -8,24 +8,15 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "agent/executor.h"
-#include "agent/offline_planner.h"
-#include "agent/placing_reasoner.h"
 #include "scene/error.h"
+#include "tests/eval/plan_offline.h"
 
 namespace placewise::eval {
 namespace {
 
 using nlohmann::json;
 
-agent::PlanOutcome PlanOffline(const Scenario& scenario, const scene::Scene& scene,
-                               const agent::AgentOptions& options) {
-  agent::ImmediateExecutor executor;
-  agent::PhraseReasoner reasoner;
-  agent::OfflinePolicy policy;
-  agent::World world(scene, executor, reasoner);
-  return agent::RunAgent(scenario.command, world, policy, options);
-}
+using testing::PlanOffline;
 
 Suite TermSuite() {
   // A mug between the plate and the banana: "next to the plate" at a fixed 15 cm along +y lands

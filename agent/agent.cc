@@ -32,6 +32,8 @@ const char* PlanStatusName(PlanOutcome::Status status) {
       return "step limit";
     case PlanOutcome::Status::kModelFailed:
       return "model failed";
+    case PlanOutcome::Status::kNeedsClarification:
+      return "needs_clarification";
   }
   return "?";
 }

@@ -42,6 +42,7 @@ struct [[nodiscard]] PlanOutcome {
     kRefused,      // a final answer that starts with kRefusal
     kStepLimit,    // the step budget ran out
     kModelFailed,  // a model server failed; the steps so far are kept
+    kNeedsClarification,  // the planner asked a question (`question`, `candidates`)
   };
   Status status = Status::kDone;
   std::string command;
@@ -49,8 +50,14 @@ struct [[nodiscard]] PlanOutcome {
   std::vector<Step> steps;
   scene::Scene scene;  // the final scene
   std::string error;   // kModelFailed: the server's message
+  // kRefused: why, as a code (missing_object, off_table, not_movable, unsupported_action,
+  // unsafe, infeasible, not_understood), "" when the planner gave none.
+  std::string reason;
+  // kNeedsClarification: the question asked and the objects it offers (ids).
+  std::string question;
+  std::vector<std::string> candidates;
 
-  bool refused() const { return status != Status::kDone; }
+  bool refused() const { return status != Status::kDone && status != Status::kNeedsClarification; }
 };
 
 const char* PlanStatusName(PlanOutcome::Status status);

@@ -29,6 +29,7 @@ using nlohmann::ordered_json;
 
 ordered_json ReferenceJson(const constraints::Constraint& c) {
   if (c.relation == constraints::Relation::kInRegion) return constraints::RegionName(c.region);
+  if (c.relation == constraints::Relation::kAt) return ordered_json::array({c.point.x(), c.point.y()});
   if (c.reference.size() == 1 && c.relation != constraints::Relation::kBetween)
     return c.reference.front();
   return c.reference;

@@ -132,6 +132,11 @@ struct EvalRunArgs {
   bool no_renders = false;
   bool json = false;
 };
+// `placewise eval check`: validate a suite file and say what it holds.
+struct EvalCheckArgs {
+  std::string suite;
+  bool json = false;
+};
 struct EvalMergeArgs {
   std::vector<std::string> dirs;
   std::string out;
@@ -159,6 +164,7 @@ int RunSceneCheck(const SceneCheckArgs& args);
 int RunSceneImport(const SceneImportArgs& args);
 int RunEvalRun(const EvalRunArgs& args);
 int RunEvalMerge(const EvalMergeArgs& args);
+int RunEvalCheck(const EvalCheckArgs& args);
 int RunEvalSpatial(const EvalSpatialArgs& args);
 
 }  // namespace placewise::cli

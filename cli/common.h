@@ -46,11 +46,14 @@ std::vector<Eigen::Vector2d> TopDownToolPath(const arm::RobotModel& robot,
 arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene,
                           const std::vector<double>& base = {});
 
-// One command on `scene` with a fresh planner of the command line's choices (what `plan` runs,
-// for the evaluation; callable from several threads). In cli/plan.cc.
-agent::PlanOutcome PlanOnce(const ModelChoice& choice, const ArmChoice& arm,
-                            const agent::Prompts& prompts, const std::string& command,
-                            scene::Scene scene, const agent::AgentOptions& options);
+// Commands in order on `scene` with one fresh planner of the command line's choices, as a
+// session runs them (what `plan` runs, for the evaluation; callable from several threads): one
+// outcome per command. In cli/plan.cc.
+std::vector<agent::PlanOutcome> PlanCommands(const ModelChoice& choice, const ArmChoice& arm,
+                                             const agent::Prompts& prompts,
+                                             const std::vector<std::string>& commands,
+                                             scene::Scene scene,
+                                             const agent::AgentOptions& options);
 // "offline", or the model spec `--llm` (or $PLACEWISE_LLM) names.
 std::string PlannerName(const ModelChoice& choice);
 

@@ -1,10 +1,12 @@
-// `placewise eval run | merge | spatial`: scenario suites judged by the constraint predicates.
+// `placewise eval run | check | merge | spatial`: scenario suites judged by the constraint predicates.
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <map>
+#include <set>
 #include <thread>
 
 #include "agent/prompts.h"
@@ -15,9 +17,12 @@
 #include "eval/spatial.h"
 #include "perception/simulated_detector.h"
 #include "scene/error.h"
+#include "scene/scene_io.h"
 
 namespace placewise::cli {
 namespace {
+
+using nlohmann::ordered_json;
 
 // The simulated detector of --perception sim, seeded per run; its warnings stay out of the
 // progress output (the transcripts show what the planner saw).
@@ -37,7 +42,7 @@ eval::Planner PlannerFor(const ModelChoice& choice, const ArmChoice& arm,
                          const agent::Prompts& prompts) {
   return [choice, arm, &prompts](const eval::Scenario& scenario, const scene::Scene& scene,
                                  const agent::AgentOptions& options) {
-    return PlanOnce(choice, arm, prompts, scenario.command, scene, options);
+    return PlanCommands(choice, arm, prompts, scenario.commands, scene, options);
   };
 }
 
@@ -129,6 +134,52 @@ int RunEvalMerge(const EvalMergeArgs& args) {
     const std::vector<eval::RunRecord> records = eval::MergeRecords(args.dirs);
     if (records.empty()) throw scene::InputError("merge", "no run records in the given folders");
     Report(eval::Summarize(records), records, args.out, args.json);
+    return kDone;
+  });
+}
+
+int RunEvalCheck(const EvalCheckArgs& args) {
+  return Guard(args.json, [&]() -> int {
+    const eval::Suite suite = eval::ReadSuiteFile(args.suite);
+    std::map<std::string, int> categories, expects, tags, reasons;
+    std::set<std::string> scenes;
+    int commands = 0, sessions = 0;
+    for (const eval::Scenario& s : suite.scenarios) {
+      ++categories[eval::CategoryName(s.category)];
+      ++expects[eval::ExpectName(s.expect)];
+      for (const std::string& tag : s.tags) ++tags[tag];
+      if (!s.reason.empty()) ++reasons[s.reason];
+      scenes.insert(scene::WriteScene(s.scene));
+      commands += static_cast<int>(s.commands.size());
+      sessions += s.commands.size() > 1;
+    }
+    if (args.json) {
+      ordered_json out;
+      out["suite"] = suite.name;
+      out["scenarios"] = suite.scenarios.size();
+      out["commands"] = commands;
+      out["sessions"] = sessions;
+      out["distinct_scenes"] = scenes.size();
+      out["categories"] = categories;
+      out["expect"] = expects;
+      out["reasons"] = reasons;
+      out["tags"] = tags;
+      std::cout << out.dump(2) << "\n";
+      return kDone;
+    }
+    std::cout << suite.name << ": " << suite.scenarios.size() << " scenarios, " << commands
+              << " commands (" << sessions << " sessions of several), " << scenes.size()
+              << " distinct scenes\n";
+    const auto print = [](const char* what, const std::map<std::string, int>& counts) {
+      if (counts.empty()) return;
+      std::cout << "  " << what << ":";
+      for (const auto& [name, n] : counts) std::cout << " " << name << " " << n;
+      std::cout << "\n";
+    };
+    print("categories", categories);
+    print("expect", expects);
+    print("refusal reasons", reasons);
+    print("tags", tags);
     return kDone;
   });
 }

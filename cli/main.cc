@@ -211,6 +211,12 @@ int main(int argc, char** argv) {
   add_arm(eval_run_cmd, &eval_run.arm);
   add_perception(eval_run_cmd, &eval_run.perception, false);
 
+  EvalCheckArgs eval_check;
+  CLI::App* eval_check_cmd = eval_cmd->add_subcommand(
+      "check", "Validate a suite file (docs/suites.md) and count its scenarios by category and tag");
+  eval_check_cmd->add_option("suite", eval_check.suite, "Suite file")->required();
+  eval_check_cmd->add_flag("--json", eval_check.json, "One JSON document on stdout");
+
   EvalMergeArgs eval_merge;
   CLI::App* eval_merge_cmd =
       eval_cmd->add_subcommand("merge", "Combine the outputs of `eval run --shard` into one summary");
@@ -271,6 +277,7 @@ int main(int argc, char** argv) {
     return RunEvalRun(eval_run);
   }
   if (eval_merge_cmd->parsed()) return RunEvalMerge(eval_merge);
+  if (eval_check_cmd->parsed()) return RunEvalCheck(eval_check);
   if (eval_spatial_cmd->parsed()) {
     eval_spatial.seed = eval_spatial.arm.seed;
     return RunEvalSpatial(eval_spatial);

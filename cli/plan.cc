@@ -247,12 +247,21 @@ void PrintScene(std::ostream& out, const scene::Scene& scene) {
 
 }  // namespace
 
-agent::PlanOutcome PlanOnce(const ModelChoice& choice, const ArmChoice& arm,
-                            const agent::Prompts& prompts, const std::string& command,
-                            scene::Scene scene, const agent::AgentOptions& options) {
+std::vector<agent::PlanOutcome> PlanCommands(const ModelChoice& choice, const ArmChoice& arm,
+                                             const agent::Prompts& prompts,
+                                             const std::vector<std::string>& commands,
+                                             scene::Scene scene,
+                                             const agent::AgentOptions& options) {
   std::unique_ptr<Planner> planner = MakePlanner(choice, arm, scene, prompts);
-  agent::World world(scene, *planner->executor, *planner->reasoner);
-  return agent::RunAgent(command, world, *planner->policy, options);
+  std::vector<agent::PlanOutcome> outcomes;
+  for (const std::string& command : commands) {
+    planner->Reset(prompts);
+    agent::World world(scene, *planner->executor, *planner->reasoner);
+    outcomes.push_back(agent::RunAgent(command, world, *planner->policy, options));
+    scene = outcomes.back().scene;
+    if (outcomes.back().status == agent::PlanOutcome::Status::kModelFailed) break;
+  }
+  return outcomes;
 }
 
 std::string PlannerName(const ModelChoice& choice) { return SpecOrDefault(choice.llm); }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <numbers>
 
 #include "scene/error.h"
@@ -18,14 +19,14 @@ using scene::InputError;
 constexpr std::array kRelations = {Relation::kLeftOf,  Relation::kRightOf, Relation::kInFrontOf,
                                    Relation::kBehind,  Relation::kNextTo,  Relation::kNear,
                                    Relation::kFarFrom, Relation::kOnTopOf, Relation::kInside,
-                                   Relation::kBetween, Relation::kInRegion};
+                                   Relation::kBetween, Relation::kInRegion, Relation::kAt};
 constexpr std::array kRegions = {Region::kCenter,    Region::kLeftSide, Region::kRightSide,
                                  Region::kFrontSide, Region::kBackSide, Region::kAnywhere};
 
 const std::vector<std::string> kSetKeys = {"object", "constraints", "yaw"};
 const std::vector<std::string> kConstraintKeys = {
     "relation", "reference", "frame", "region", "weight", "required",  "min_gap",
-    "max_gap",  "max_angle", "gap",   "t_min",  "t_max",  "max_offset"};
+    "max_gap",  "max_angle", "gap",   "t_min",  "t_max",  "max_offset", "point", "tolerance", "not"};
 
 std::optional<double> OptionalNumber(const json& object, const char* key, const std::string& field,
                                      bool positive) {
@@ -119,6 +120,25 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
   if (constraint.relation == Relation::kInRegion && !constraint.reference.empty()) {
     throw InputError(field + ".reference", "in_region takes a region, not a reference");
   }
+  if (constraint.relation == Relation::kAt) {
+    if (!constraint.reference.empty())
+      throw InputError(field + ".reference", "at takes a point, not a reference");
+    if (!value.contains("point"))
+      throw InputError(field + ".point", "at needs a point [x, y] of the table (metres)");
+    const json& point = value.at("point");
+    if (!point.is_array() || point.size() != 2)
+      throw InputError(field + ".point", "expected [x, y] in metres, got " + point.dump());
+    constraint.point = {scene::ReadNumber(point[0], field + ".point[0]"),
+                        scene::ReadNumber(point[1], field + ".point[1]")};
+  } else {
+    if (value.contains("point")) throw InputError(field + ".point", "only at takes a point");
+    if (value.contains("tolerance"))
+      throw InputError(field + ".tolerance", "only at takes a tolerance");
+  }
+  if (value.contains("not")) {
+    if (!value.at("not").is_boolean()) throw InputError(field + ".not", "expected true or false");
+    constraint.negated = value.at("not").get<bool>();
+  }
   if (value.contains("weight")) constraint.weight = *OptionalNumber(value, "weight", field, true);
   if (value.contains("required")) {
     if (!value.at("required").is_boolean())
@@ -133,6 +153,7 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
   t.t_min = OptionalNumber(value, "t_min", field, false);
   t.t_max = OptionalNumber(value, "t_max", field, false);
   t.max_offset = OptionalNumber(value, "max_offset", field, true);
+  t.tolerance = OptionalNumber(value, "tolerance", field, true);
   if (t.max_angle && *t.max_angle >= std::numbers::pi / 2) {
     throw InputError(field + ".max_angle", "must be below π/2 rad (radians, not degrees)");
   }
@@ -152,6 +173,8 @@ ordered_json ConstraintJson(const Constraint& c) {
   out["relation"] = RelationName(c.relation);
   if (c.relation == Relation::kInRegion) {
     out["region"] = RegionName(c.region);
+  } else if (c.relation == Relation::kAt) {
+    out["point"] = {c.point.x(), c.point.y()};
   } else if (c.reference.size() == 1 && c.relation != Relation::kBetween) {
     out["reference"] = c.reference.front();
   } else {
@@ -168,6 +191,8 @@ ordered_json ConstraintJson(const Constraint& c) {
   if (t.t_min) out["t_min"] = *t.t_min;
   if (t.t_max) out["t_max"] = *t.t_max;
   if (t.max_offset) out["max_offset"] = *t.max_offset;
+  if (t.tolerance) out["tolerance"] = *t.tolerance;
+  if (c.negated) out["not"] = true;
   return out;
 }
 
@@ -208,6 +233,20 @@ Constraint Constraint::InRegion(Region region, Frame frame) {
   return c;
 }
 
+Constraint Constraint::At(const scene::Point2& point, double tolerance) {
+  Constraint c;
+  c.relation = Relation::kAt;
+  c.point = point;
+  c.thresholds.tolerance = tolerance;
+  return c;
+}
+
+Constraint Constraint::Not() const {
+  Constraint c = *this;
+  c.negated = !c.negated;
+  return c;
+}
+
 ConstraintSet ConstraintSet::For(std::string object, std::vector<Constraint> constraints) {
   ConstraintSet set;
   set.object = std::move(object);
@@ -241,6 +280,8 @@ const char* RelationName(Relation relation) {
       return "between";
     case Relation::kInRegion:
       return "in_region";
+    case Relation::kAt:
+      return "at";
   }
   return "?";
 }
@@ -317,7 +358,13 @@ bool SetsHeight(Relation relation) {
   return relation == Relation::kOnTopOf || relation == Relation::kInside;
 }
 
-bool NeedsReference(Relation relation) { return relation != Relation::kInRegion; }
+bool NeedsReference(Relation relation) {
+  return relation != Relation::kInRegion && relation != Relation::kAt;
+}
+
+bool SetsHeight(const Constraint& constraint) {
+  return SetsHeight(constraint.relation) && !constraint.negated;
+}
 
 Limits LimitsOf(const Constraint& constraint) {
   Limits limits;
@@ -347,12 +394,16 @@ Limits LimitsOf(const Constraint& constraint) {
       limits.t_max = 0.75;
       limits.max_offset = 0.10;
       break;
+    case Relation::kAt:
+      limits.tolerance = 0.02;
+      break;
     case Relation::kOnTopOf:
     case Relation::kInside:
     case Relation::kInRegion:
       break;
   }
   const Thresholds& t = constraint.thresholds;
+  if (t.tolerance) limits.tolerance = *t.tolerance;
   if (t.min_gap) limits.min_gap = *t.min_gap;
   if (t.max_gap) limits.max_gap = *t.max_gap;
   if (t.max_angle) limits.max_angle = *t.max_angle;
@@ -437,6 +488,10 @@ std::string WriteConstraintSet(const ConstraintSet& set) {
   return out.dump(2) + "\n";
 }
 
+std::string WriteConstraint(const Constraint& constraint) {
+  return ConstraintJson(constraint).dump();
+}
+
 std::string ReferenceText(const Constraint& constraint) {
   if (constraint.reference.size() == 1) return constraint.reference.front();
   std::string out = "[";
@@ -484,6 +539,13 @@ std::string Describe(const Constraint& c) {
     case Relation::kInRegion:
       text = RegionPhrase(c.region);
       break;
+    case Relation::kAt: {
+      char buffer[96];
+      std::snprintf(buffer, sizeof buffer, "within %s of (%.3f, %.3f)",
+                    scene::FormatMetres(LimitsOf(c).tolerance).c_str(), c.point.x(), c.point.y());
+      text = buffer;
+      break;
+    }
   }
   const bool directional_region = c.relation == Relation::kInRegion &&
                                   c.region != Region::kAnywhere && c.region != Region::kCenter;
@@ -492,7 +554,7 @@ std::string Describe(const Constraint& c) {
   } else if (IsDirectional(c.relation) && c.frame == Frame::kObject) {
     text += " (in " + reference + "'s own frame)";
   }
-  return text;
+  return c.negated ? "not " + text : text;
 }
 
 }  // namespace placewise::constraints

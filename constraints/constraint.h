@@ -10,6 +10,10 @@
 // A reference is one id or a list of ids (a group whose footprints count as one convex hull).
 // Directions are in the constraint's frame: "robot" (default: left = +y, in front = −x), "user"
 // (across the table: left = −y, in front = +x) or "object" (the reference's own axes).
+// Two relations carry no reference: in_region (a part of the table) and at (within a tolerance
+// of a point of the table: where an object stood before, for "put it back"; the language module
+// writes it, the model placer's schema does not offer it). Any constraint may be negated
+// ("not": true): it holds where the relation does not ("not inside the bowl").
 #pragma once
 
 #include <optional>
@@ -34,6 +38,7 @@ enum class Relation {
   kInside,
   kBetween,
   kInRegion,
+  kAt,
 };
 
 enum class Frame { kRobot, kUser, kObject };
@@ -53,7 +58,7 @@ std::vector<std::string> RegionNames();
 bool IsDirectional(Relation relation);  // left_of, right_of, in_front_of, behind
 // on_top_of and inside decide the object's height; the others leave it on the table.
 bool SetsHeight(Relation relation);
-bool NeedsReference(Relation relation);  // every relation but in_region
+bool NeedsReference(Relation relation);  // every relation but in_region and at
 
 // Per-constraint overrides of the relation's thresholds (metres, radians).
 struct Thresholds {
@@ -64,6 +69,7 @@ struct Thresholds {
   std::optional<double> t_min;      // between: range of the projection on the segment
   std::optional<double> t_max;
   std::optional<double> max_offset;  // between: largest distance from the segment
+  std::optional<double> tolerance;   // at: largest distance of the centroid from the point
 
   bool operator==(const Thresholds&) const = default;
 };
@@ -73,6 +79,8 @@ struct Constraint {
   std::vector<std::string> reference;  // ids; a group when several (between: exactly [B, C])
   Frame frame = Frame::kRobot;
   Region region = Region::kAnywhere;  // in_region only
+  scene::Point2 point = scene::Point2::Zero();  // at only: table frame (metres)
+  bool negated = false;                         // holds where the relation does not
   double weight = 1.0;                // scales this constraint's preference in the objective
   bool required = true;               // false: preferred, reported, but not needed to place
   Thresholds thresholds;
@@ -81,6 +89,9 @@ struct Constraint {
   static Constraint Relative(Relation relation, std::vector<std::string> reference,
                              Frame frame = Frame::kRobot);
   static Constraint InRegion(Region region, Frame frame = Frame::kRobot);
+  static Constraint At(const scene::Point2& point, double tolerance);
+  // The same constraint, negated.
+  Constraint Not() const;
 
   bool operator==(const Constraint&) const = default;
 };
@@ -104,6 +115,7 @@ struct Limits {
   double t_min = 0.0;
   double t_max = 0.0;
   double max_offset = 0.0;
+  double tolerance = 0.0;
 };
 Limits LimitsOf(const Constraint& constraint);
 
@@ -116,9 +128,16 @@ ConstraintSet ParseConstraintSet(std::string_view json_text, const scene::Scene*
 // nothing refers to the object itself.
 void ValidateConstraintSet(const ConstraintSet& set, const scene::Scene& scene);
 std::string WriteConstraintSet(const ConstraintSet& set);
+// One constraint as the JSON object of the constraint language.
+std::string WriteConstraint(const Constraint& constraint);
+
+// Whether the constraint decides the object's height: a support or container it must rest on
+// (on_top_of, inside, not negated).
+bool SetsHeight(const Constraint& constraint);
 
 // "to the left of 029_plate", "between 013_apple and 017_orange",
-// "in the centre of the table (from the user's side)".
+// "in the centre of the table (from the user's side)", "not inside 024_bowl",
+// "within 0.020 m of (0.100, 0.200)".
 std::string Describe(const Constraint& constraint);
 // "029_plate" or "[013_apple, 017_orange]".
 std::string ReferenceText(const Constraint& constraint);

@@ -110,6 +110,7 @@ int MarginCount(Relation relation) {
     case Relation::kFarFrom:
     case Relation::kOnTopOf:
     case Relation::kInRegion:
+    case Relation::kAt:
       return 1;
     case Relation::kBetween:
       return 5;
@@ -168,7 +169,7 @@ void PlacementProblem::Compile() {
   // Height: from the one support or container the constraints name.
   for (std::size_t i = 0; i < set_.constraints.size(); ++i) {
     const Constraint& c = set_.constraints[i];
-    if (!SetsHeight(c.relation)) continue;
+    if (!SetsHeight(c)) continue;
     const scene::Object& reference = *scene.Find(c.reference.front());
     if (support_constraint_ >= 0) {
       const Constraint& first = set_.constraints[support_constraint_];
@@ -271,7 +272,7 @@ void PlacementProblem::Compile() {
       k.footprint_c = c.Footprint();
       k.b = scene::Centroid(k.footprint_b);
       k.c = scene::Centroid(k.footprint_c);
-      if ((k.c - k.b).norm() < 1e-6)
+      if ((k.c - k.b).norm() < 1e-6 && !source.negated)
         fail(b.id + " and " + c.id + " are at the same place: nothing is between them", {i});
       std::vector<Point2> both(k.footprint_b.begin(), k.footprint_b.end());
       both.insert(both.end(), k.footprint_c.begin(), k.footprint_c.end());
@@ -354,8 +355,15 @@ void PlacementProblem::Compile() {
         k.target = box.center();
         break;
       }
+      case Relation::kAt:
+        k.target = source.point;
+        k.has_target = true;
+        box.min = source.point - Point2::Constant(k.limits.tolerance);
+        box.max = source.point + Point2::Constant(k.limits.tolerance);
+        break;
     }
-    if (source.required) {
+    // A negated constraint may hold anywhere its relation does not: no bound on the centroid.
+    if (source.required && !source.negated) {
       if (box.Intersection(table_box).empty()) {
         fail("no free space " + Describe(source) + " on the table", {i});
       }
@@ -521,6 +529,7 @@ double PlacementProblem::CentroidLowerBound(const Point2& centroid, double radiu
     bound += least * least;
   };
   for (const CompiledConstraint& c : compiled_) {
+    if (c.source.negated) continue;  // it prefers nothing
     const double w = c.sqrt_weight;
     const Limits& l = c.limits;
     switch (c.relation()) {
@@ -553,6 +562,9 @@ double PlacementProblem::CentroidLowerBound(const Point2& centroid, double radiu
       case Relation::kInRegion:
         if (c.has_target)
           add(c.relation() == Relation::kInRegion ? 0.5 * w : w, (centroid - c.target).norm());
+        break;
+      case Relation::kAt:
+        add(w, (centroid - c.target).norm());
         break;
     }
   }
@@ -587,7 +599,8 @@ bool PlacementProblem::CentroidMayHold(const Point2& centroid, const std::vector
     return false;
   }
   for (const CompiledConstraint& c : compiled_) {
-    if (!c.source.required) continue;
+    // A negated constraint is checked by the exact predicate only (conservatively here).
+    if (!c.source.required || c.source.negated) continue;
     const Limits& l = c.limits;
     switch (c.relation()) {
       case Relation::kLeftOf:
@@ -626,6 +639,9 @@ bool PlacementProblem::CentroidMayHold(const Point2& centroid, const std::vector
         break;
       case Relation::kInRegion:
         if (-scene::PointSignedDistance(c.area, centroid) < 0.0) return false;
+        break;
+      case Relation::kAt:
+        if ((centroid - c.target).norm() > l.tolerance) return false;
         break;
     }
   }
@@ -738,8 +754,12 @@ std::vector<Pose2> PlacementProblem::Anchors() const {
     out.push_back({origin.x(), origin.y(), yaw});
   };
   for (const CompiledConstraint& c : compiled_) {
+    if (c.source.negated) continue;  // no natural place of its own
     const Limits& l = c.limits;
     switch (c.relation()) {
+      case Relation::kAt:
+        for (double yaw : yaws) add(c.target, yaw);
+        break;
       case Relation::kLeftOf:
       case Relation::kRightOf:
       case Relation::kInFrontOf:
@@ -832,7 +852,7 @@ std::vector<ConstraintCheck> CheckInScene(const scene::Scene& scene, const Const
   const scene::Resting resting = scene.RestingOn(*object);
   for (ConstraintCheck& check : checks) {
     const Relation relation = check.constraint.relation;
-    if (!SetsHeight(relation)) continue;
+    if (!SetsHeight(check.constraint)) continue;
     const scene::Resting::Kind wanted = relation == Relation::kOnTopOf
                                             ? scene::Resting::Kind::kOnTop
                                             : scene::Resting::Kind::kInside;

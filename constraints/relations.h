@@ -18,6 +18,9 @@ namespace placewise::constraints {
 
 inline constexpr int kMaxMargins = 5;
 inline constexpr int kMaxPreferences = 2;
+// What a negated constraint writes into the margins it does not use: far above any wall band,
+// so they never count.
+inline constexpr double kUnusedMargin = 1.0;
 
 // A constraint with its references turned into geometry in the table frame.
 struct CompiledConstraint {
@@ -86,10 +89,11 @@ SegmentCoordinates<T> OnSegment(const CompiledConstraint& k, const scene::Vec2T<
   return {d.x() * u.x() + d.y() * u.y(), d.x() * u.y() - d.y() * u.x(), length};
 }
 
-// The relation's sub-margins (MarginCount of them: the predicate holds ⇔ all ≥ 0) and its
-// preference residuals (PreferenceCount of them), sharing the distance computations.
+namespace internal {
+
 template <typename T>
-void RelationTerms(const CompiledConstraint& k, const MovingT<T>& m, T* margins, T* preferences) {
+void PositiveRelationTerms(const CompiledConstraint& k, const MovingT<T>& m, T* margins,
+                           T* preferences) {
   using std::abs;
   const Limits& l = k.limits;
   const double w = k.sqrt_weight;
@@ -152,7 +156,36 @@ void RelationTerms(const CompiledConstraint& k, const MovingT<T>& m, T* margins,
       }
       return;
     }
+    case Relation::kAt: {
+      using std::sqrt;
+      const T dx = m.centroid.x() - k.target.x();
+      const T dy = m.centroid.y() - k.target.y();
+      margins[0] = l.tolerance - sqrt(dx * dx + dy * dy + 1e-12);
+      preferences[0] = w * dx;
+      preferences[1] = w * dy;
+      return;
+    }
   }
+}
+
+}  // namespace internal
+
+// The relation's sub-margins (MarginCount of them: the predicate holds ⇔ all ≥ 0) and its
+// preference residuals (PreferenceCount of them), sharing the distance computations. A negated
+// constraint holds where the relation does not: its first margin is minus the relation's least
+// margin, the others are unused, and it prefers nothing.
+template <typename T>
+void RelationTerms(const CompiledConstraint& k, const MovingT<T>& m, T* margins, T* preferences) {
+  internal::PositiveRelationTerms(k, m, margins, preferences);
+  if (!k.source.negated) return;
+  const int n = MarginCount(k.relation());
+  T least = margins[0];
+  for (int i = 1; i < n; ++i) {
+    if (margins[i] < least) least = margins[i];
+  }
+  margins[0] = -least;
+  for (int i = 1; i < n; ++i) margins[i] = T(kUnusedMargin);
+  for (int i = 0; i < PreferenceCount(k.relation()); ++i) preferences[i] = T(0);
 }
 
 // The predicate's sub-margins; returns their number.

@@ -27,7 +27,8 @@ using nlohmann::json;
 using nlohmann::ordered_json;
 using scene::InputError;
 
-constexpr Category kOrder[] = {Category::kSimple, Category::kHighLevel, Category::kInfeasible};
+constexpr Category kOrder[] = {Category::kSimple, Category::kHighLevel, Category::kInfeasible,
+                               Category::kClarification};
 
 std::string RunName(const std::string& id, int repeat) {
   return id + "_r" + std::to_string(repeat);
@@ -39,14 +40,36 @@ void WriteText(const fs::path& path, const std::string& text) {
   out << text;
 }
 
-std::string FirstFailure(const RunRecord& r, const agent::PlanOutcome& outcome) {
+std::string FirstFailure(const RunRecord& r, const agent::PlanOutcome* outcome) {
   if (r.success) return "";
-  if (outcome.status == agent::PlanOutcome::Status::kModelFailed)
-    return "model server failed: " + outcome.error;
-  if (outcome.status == agent::PlanOutcome::Status::kStepLimit) return "the step budget ran out";
-  if (r.expected_refusal && !r.refused) return "did not refuse: " + r.final_answer;
-  if (!r.expected_refusal && r.refused) return "refused: " + r.final_answer;
+  if (!outcome) return "nothing was planned";
+  if (outcome->status == agent::PlanOutcome::Status::kModelFailed)
+    return "model server failed: " + outcome->error;
+  if (outcome->status == agent::PlanOutcome::Status::kStepLimit) return "the step budget ran out";
   return r.goal_failures.empty() ? "goal not met" : r.goal_failures.front();
+}
+
+// How a plan ended, for the judge. A run that stopped at the step budget counts as a refusal
+// (it gave up), with no reason.
+PlanEnding EndingOf(const agent::PlanOutcome* outcome) {
+  PlanEnding ending;
+  if (!outcome) return ending;
+  ending.answer = outcome->final_answer;
+  switch (outcome->status) {
+    case agent::PlanOutcome::Status::kDone:
+      ending.kind = Expect::kSuccess;
+      break;
+    case agent::PlanOutcome::Status::kNeedsClarification:
+      ending.kind = Expect::kClarification;
+      ending.answer = outcome->question;
+      ending.candidates = outcome->candidates;
+      break;
+    default:
+      ending.kind = Expect::kRefusal;
+      ending.reason = outcome->reason;
+      break;
+  }
+  return ending;
 }
 
 RunRecord RunOne(const Suite& suite, const Scenario& scenario, int repeat, const Planner& planner,
@@ -56,10 +79,11 @@ RunRecord RunOne(const Suite& suite, const Scenario& scenario, int repeat, const
   r.id = scenario.id;
   r.category = CategoryName(scenario.category);
   r.term = scenario.term;
-  r.command = scenario.command;
+  r.command = scenario.CommandText();
   r.repeat = repeat;
   r.seed = RunSeed(options.seed, scenario.id, repeat);
-  r.expected_refusal = scenario.expect_refusal;
+  r.expect = ExpectName(scenario.expect);
+  r.tags = scenario.tags;
   r.planner = options.planner_name;
 
   const std::string name = RunName(scenario.id, repeat);
@@ -70,48 +94,61 @@ RunRecord RunOne(const Suite& suite, const Scenario& scenario, int repeat, const
       options.perceive ? options.perceive(scenario.scene, r.seed) : scenario.scene;
 
   agent::AgentOptions agent_options;
-  agent_options.max_steps = scenario.max_steps;
+  if (scenario.max_steps > 0) agent_options.max_steps = scenario.max_steps;
   agent_options.on_step = [&](const agent::Step& step) { transcript.Step(step); };
-  transcript.Start(scenario.command, options.planner_name, "");
+  transcript.Start(scenario.CommandText(), options.planner_name, "");
   const auto start = std::chrono::steady_clock::now();
-  const agent::PlanOutcome outcome = planner(scenario, perceived, agent_options);
+  const std::vector<agent::PlanOutcome> outcomes = planner(scenario, perceived, agent_options);
   r.wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  transcript.End(outcome);
+  const agent::PlanOutcome* last = outcomes.empty() ? nullptr : &outcomes.back();
+  if (last) transcript.End(*last);
 
-  r.status = agent::PlanStatusName(outcome.status);
-  r.refused = outcome.refused();
-  r.final_answer = outcome.final_answer;
-  for (const agent::Step& step : outcome.steps) {
-    if (!step.action.empty()) ++r.steps;
-    r.prompt_tokens += step.prompt_tokens;
-    r.completion_tokens += step.completion_tokens;
-    r.model_ms += step.model_ms;
-    for (const agent::ModelCall& call : step.tool_calls) {
-      r.prompt_tokens += call.prompt_tokens;
-      r.completion_tokens += call.completion_tokens;
-      r.model_ms += call.latency_ms;
+  std::string answers;
+  for (const agent::PlanOutcome& outcome : outcomes) {
+    const std::string said = outcome.status == agent::PlanOutcome::Status::kNeedsClarification
+                                 ? outcome.question
+                                 : outcome.final_answer;
+    answers += (answers.empty() ? "" : " | ") + said;
+    for (const agent::Step& step : outcome.steps) {
+      if (!step.action.empty()) ++r.steps;
+      r.prompt_tokens += step.prompt_tokens;
+      r.completion_tokens += step.completion_tokens;
+      r.model_ms += step.model_ms;
+      for (const agent::ModelCall& call : step.tool_calls) {
+        r.prompt_tokens += call.prompt_tokens;
+        r.completion_tokens += call.completion_tokens;
+        r.model_ms += call.latency_ms;
+      }
     }
   }
+  r.final_answer = answers;
+  const PlanEnding ending = EndingOf(last);
+  if (last) {
+    r.status = agent::PlanStatusName(last->status);
+    r.refused = last->refused();
+    r.reason = last->reason;
+    r.candidates = last->candidates;
+  }
+  const scene::Scene& planned = last ? last->scene : perceived;
   const scene::Scene final_scene =
-      options.perceive ? TrueFinalScene(scenario.scene, perceived, outcome.scene) : outcome.scene;
-  const bool model_failed = outcome.status == agent::PlanOutcome::Status::kModelFailed;
-  const GoalCheck check =
-      CheckGoal(scenario, final_scene, outcome.status == agent::PlanOutcome::Status::kRefused);
+      options.perceive ? TrueFinalScene(scenario.scene, perceived, planned) : planned;
+  const bool failed = !last || last->status == agent::PlanOutcome::Status::kModelFailed ||
+                      outcomes.size() < scenario.commands.size();
+  const GoalCheck check = CheckGoal(scenario, final_scene, ending);
   r.goal_failures = check.failures;
-  r.success =
-      check.met && !model_failed && outcome.status != agent::PlanOutcome::Status::kStepLimit;
-  r.failure = FirstFailure(r, outcome);
+  r.success = check.met && !failed;
+  r.failure = FirstFailure(r, last);
 
   if (!options.out_dir.empty()) {
     WriteText(out / "records" / (name + ".json"), RecordJson(r) + "\n");
     if (options.renders && repeat == 0) {
       render::RenderOptions before;
-      before.title = "before: " + scenario.command;
+      before.title = "before: " + scenario.CommandText();
       render::WritePng(render::RenderScene(scenario.scene, std::nullopt, before),
                        (out / "renders" / (scenario.id + "_before.png")).string());
       render::RenderOptions after;
-      after.title = std::string(r.success ? "success" : "FAILED") + ": " + scenario.command;
+      after.title = std::string(r.success ? "success" : "FAILED") + ": " + scenario.CommandText();
       render::WritePng(render::RenderScene(final_scene, std::nullopt, after),
                        (out / "renders" / (scenario.id + "_after.png")).string());
     }
@@ -272,6 +309,19 @@ Summary Summarize(const std::vector<RunRecord>& records) {
     row.success_rate = static_cast<double>(row.successes) / row.runs;
     summary.terms.push_back(row);
   }
+  std::map<std::string, TermRow> tags;
+  for (const RunRecord& r : records) {
+    for (const std::string& tag : r.tags) {
+      TermRow& row = tags[tag];
+      row.term = tag;
+      ++row.runs;
+      row.successes += r.success;
+    }
+  }
+  for (auto& [name, row] : tags) {
+    row.success_rate = static_cast<double>(row.successes) / row.runs;
+    summary.tags.push_back(row);
+  }
   std::vector<const RunRecord*> sorted;
   for (const RunRecord& r : records) sorted.push_back(&r);
   std::sort(sorted.begin(), sorted.end(), [](const RunRecord* a, const RunRecord* b) {
@@ -293,10 +343,13 @@ std::string RecordJson(const RunRecord& r) {
   j["command"] = r.command;
   j["repeat"] = r.repeat;
   j["seed"] = r.seed;
-  j["expected_refusal"] = r.expected_refusal;
+  j["expect"] = r.expect;
+  j["tags"] = r.tags;
   j["success"] = r.success;
   j["refused"] = r.refused;
   j["status"] = r.status;
+  j["reason"] = r.reason;
+  j["candidates"] = r.candidates;
   j["steps"] = r.steps;
   j["failure"] = r.failure;
   j["goal_failures"] = r.goal_failures;
@@ -320,10 +373,13 @@ RunRecord ParseRecord(std::string_view json_text, const std::string& what) {
     r.command = j.at("command").get<std::string>();
     r.repeat = j.at("repeat").get<int>();
     r.seed = j.at("seed").get<std::uint64_t>();
-    r.expected_refusal = j.at("expected_refusal").get<bool>();
+    r.expect = j.at("expect").get<std::string>();
+    r.tags = j.at("tags").get<std::vector<std::string>>();
     r.success = j.at("success").get<bool>();
     r.refused = j.at("refused").get<bool>();
     r.status = j.at("status").get<std::string>();
+    r.reason = j.at("reason").get<std::string>();
+    r.candidates = j.at("candidates").get<std::vector<std::string>>();
     r.steps = j.at("steps").get<int>();
     r.failure = j.at("failure").get<std::string>();
     r.goal_failures = j.at("goal_failures").get<std::vector<std::string>>();
@@ -358,6 +414,13 @@ std::string SummaryMarkdown(const Summary& s) {
     for (const TermRow& row : s.terms)
       out << "| " << row.term << " | " << row.runs << " | " << Percent(row.success_rate) << " |\n";
   }
+  if (!s.tags.empty()) {
+    out << "\n| Tag | Runs | Success rate |\n|---|---:|---:|\n";
+    for (const TermRow& row : s.tags) {
+      out << "| " << row.term << " | " << row.runs << " | " << Percent(row.success_rate) << " ("
+          << row.successes << "/" << row.runs << ") |\n";
+    }
+  }
   if (!s.failures.empty()) {
     out << "\nFailures:\n";
     for (const std::string& f : s.failures) out << "- " << f << "\n";
@@ -367,12 +430,12 @@ std::string SummaryMarkdown(const Summary& s) {
 
 std::string RecordsCsv(const std::vector<RunRecord>& records) {
   std::ostringstream out;
-  out << "suite,id,category,term,repeat,seed,expected_refusal,success,refused,status,steps,"
+  out << "suite,id,category,term,repeat,seed,expect,success,refused,status,reason,steps,"
          "prompt_tokens,completion_tokens,model_ms,wall_ms,failure,command\n";
   for (const RunRecord& r : records) {
     out << Csv(r.suite) << ',' << Csv(r.id) << ',' << r.category << ',' << r.term << ',' << r.repeat
-        << ',' << r.seed << ',' << r.expected_refusal << ',' << r.success << ',' << r.refused << ','
-        << r.status << ',' << r.steps << ',' << r.prompt_tokens << ',' << r.completion_tokens << ','
+        << ',' << r.seed << ',' << r.expect << ',' << r.success << ',' << r.refused << ','
+        << Csv(r.status) << ',' << r.reason << ',' << r.steps << ',' << r.prompt_tokens << ',' << r.completion_tokens << ','
         << r.model_ms << ',' << r.wall_ms << ',' << Csv(r.failure) << ',' << Csv(r.command) << '\n';
   }
   return out.str();
@@ -396,6 +459,13 @@ std::string SummaryJson(const Summary& s, const std::vector<RunRecord>& records)
                           {"runs", row.runs},
                           {"successes", row.successes},
                           {"success_rate", row.success_rate}});
+  }
+  j["tags"] = ordered_json::array();
+  for (const TermRow& row : s.tags) {
+    j["tags"].push_back({{"tag", row.term},
+                         {"runs", row.runs},
+                         {"successes", row.successes},
+                         {"success_rate", row.success_rate}});
   }
   j["failures"] = s.failures;
   j["runs"] = ordered_json::array();

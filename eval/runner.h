@@ -20,10 +20,13 @@
 
 namespace placewise::eval {
 
-// Plans one run: acts on `scene` (the scenario's scene, or what a simulated detector saw of it)
-// and returns the outcome with the final scene. Called from `jobs` threads at once: each call
-// makes its own planner. Throws only on bad input (a server failure is an outcome).
-using Planner = std::function<agent::PlanOutcome(
+// Plans one run: the scenario's commands in order, as one session, on `scene` (the scenario's
+// scene, or what a simulated detector saw of it): each command acts on the scene the one before
+// left, and a question is answered by the next command. Returns one outcome per command planned
+// (it may stop early: a model failure); the last one's scene is the final scene. Called from
+// `jobs` threads at once: each call makes its own planner. Throws only on bad input (a server
+// failure is an outcome).
+using Planner = std::function<std::vector<agent::PlanOutcome>(
     const Scenario& scenario, const scene::Scene& scene, const agent::AgentOptions& options)>;
 
 // A perceived scene for a seed (a simulated detector over the truth). Unset: the truth.
@@ -37,10 +40,15 @@ struct RunRecord {
   std::string command;
   int repeat = 0;
   std::uint64_t seed = 0;
-  bool expected_refusal = false;
+  std::string expect;  // success, refusal, clarification
+  std::vector<std::string> tags;
   bool success = false;
   bool refused = false;
-  std::string status;   // PlanStatusName: done, refused, step_limit, model_failed
+  // PlanStatusName of the last command: done, refused, step limit, model failed,
+  // needs_clarification
+  std::string status;
+  std::string reason;                   // the refusal's reason code
+  std::vector<std::string> candidates;  // the question's candidates
   int steps = 0;        // tool calls (the final answer is not counted)
   std::string failure;  // the first reason it failed; "" on success
   std::vector<std::string> goal_failures;
@@ -101,6 +109,7 @@ struct Summary {
   std::string suite;
   std::vector<CategoryRow> categories;  // in the paper's order, then "total"
   std::vector<TermRow> terms;           // simple scenarios by spatial term
+  std::vector<TermRow> tags;            // every scenario by tag (TermRow::term is the tag)
   std::vector<std::string> failures;    // "<id> r<k>: <reason>"
 };
 

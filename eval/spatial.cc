@@ -26,8 +26,11 @@ using nlohmann::ordered_json;
 
 // The goal constraints of the scenario's placed object (its first goal term's object).
 constraints::ConstraintSet PlacedSet(const Scenario& s) {
-  constraints::ConstraintSet set = constraints::ConstraintSet::For(s.goal.front().set.object);
-  for (const GoalTerm& term : s.goal) {
+  std::vector<GoalTerm> terms = s.goal.Flattened();
+  std::erase_if(terms, [](const GoalTerm& t) { return t.kind != GoalTerm::Kind::kRelation; });
+  constraints::ConstraintSet set =
+      constraints::ConstraintSet::For(terms.empty() ? "" : terms.front().set.object);
+  for (const GoalTerm& term : terms) {
     if (term.set.object != set.object) continue;
     for (const constraints::Constraint& c : term.set.constraints) set.constraints.push_back(c);
   }
@@ -166,6 +169,7 @@ SpatialReport RunSpatial(const Suite& suite, const Planner& planner,
   for (const Scenario& s : suite.scenarios) {
     if (s.category != Category::kSimple || s.goal.empty()) continue;
     const constraints::ConstraintSet set = PlacedSet(s);
+    if (set.constraints.empty()) continue;
     const constraints::Constraint& main = set.constraints.front();
     const constraints::PlacementProblem truth_problem(s.scene, set);
     Acc& a = acc[s.term];
@@ -185,8 +189,10 @@ SpatialReport RunSpatial(const Suite& suite, const Planner& planner,
       const std::uint64_t seed = RunSeed(options.seed, s.id, k);
       const scene::Scene seen = options.perceive ? options.perceive(s.scene, seed) : s.scene;
       agent::AgentOptions agent_options;
-      agent_options.max_steps = s.max_steps;
-      const agent::PlanOutcome outcome = planner(s, seen, agent_options);
+      if (s.max_steps > 0) agent_options.max_steps = s.max_steps;
+      const std::vector<agent::PlanOutcome> outcomes = planner(s, seen, agent_options);
+      if (outcomes.empty()) continue;
+      const agent::PlanOutcome& outcome = outcomes.back();
       SpatialSample sample;
       sample.scenario = s.id;
       sample.term = s.term;

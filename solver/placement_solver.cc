@@ -350,23 +350,25 @@ class Searcher {
 std::string NoSpaceReason(const constraints::Constraint& c, const std::string& object,
                           const constraints::Constraint* support = nullptr) {
   using constraints::Relation;
-  switch (c.relation) {
-    case Relation::kOnTopOf:
-      return "no free space on top of " + c.reference.front() + " for " + object;
-    case Relation::kInside:
-      return "no room left inside " + c.reference.front() + " for " + object;
-    case Relation::kInRegion:
-      return "no free space " + constraints::Describe(c) + " for " + object;
-    default:
-      if (support && support->relation == Relation::kOnTopOf) {
-        return "no free space " + constraints::Describe(c) + " on top of " +
-               support->reference.front();
-      }
-      if (support)
-        return "no free space " + constraints::Describe(c) + " inside " +
-               support->reference.front();
-      return "no free space " + constraints::Describe(c) + " on the table";
+  if (!c.negated) {
+    switch (c.relation) {
+      case Relation::kOnTopOf:
+        return "no free space on top of " + c.reference.front() + " for " + object;
+      case Relation::kInside:
+        return "no room left inside " + c.reference.front() + " for " + object;
+      case Relation::kInRegion:
+      case Relation::kAt:
+        return "no free space " + constraints::Describe(c) + " for " + object;
+      default:
+        break;
+    }
   }
+  if (support && support->relation == Relation::kOnTopOf) {
+    return "no free space " + constraints::Describe(c) + " on top of " + support->reference.front();
+  }
+  if (support)
+    return "no free space " + constraints::Describe(c) + " inside " + support->reference.front();
+  return "no free space " + constraints::Describe(c) + " on the table";
 }
 
 }  // namespace
@@ -543,7 +545,7 @@ void PlacementSolver::Diagnose(const PlacementProblem& problem, PlacementResult*
   for (std::size_t i = 0; i < request.constraints.size(); ++i) {
     if (!request.constraints[i].required) continue;
     required.push_back(i);
-    if (constraints::SetsHeight(request.constraints[i].relation) && support < 0)
+    if (constraints::SetsHeight(request.constraints[i]) && support < 0)
       support = static_cast<int>(i);
   }
   Options quick = options_;

@@ -200,6 +200,31 @@ TEST(ConstraintSet, DescribesConstraintsForPeople) {
   EXPECT_EQ(Describe(c), "near [013_apple, 017_orange]");
 }
 
+TEST(ConstraintSet, PointsAndNegationsParseAndWriteBack) {
+  const ConstraintSet set = ParseConstraintSet(R"({"object": "025_mug", "constraints": [
+      {"relation": "at", "point": [0.1, -0.2], "tolerance": 0.03},
+      {"relation": "inside", "reference": "024_bowl", "not": true}]})");
+  ASSERT_EQ(set.constraints.size(), 2u);
+  EXPECT_EQ(set.constraints[0].relation, Relation::kAt);
+  EXPECT_DOUBLE_EQ(set.constraints[0].point.y(), -0.2);
+  EXPECT_DOUBLE_EQ(LimitsOf(set.constraints[0]).tolerance, 0.03);
+  EXPECT_TRUE(set.constraints[1].negated);
+  EXPECT_FALSE(SetsHeight(set.constraints[1]));
+  EXPECT_EQ(Describe(set.constraints[1]), "not inside 024_bowl");
+  EXPECT_EQ(Describe(set.constraints[0]), "within 0.030 m of (0.100, -0.200)");
+  EXPECT_EQ(ParseConstraintSet(WriteConstraintSet(set)), set);
+  EXPECT_DOUBLE_EQ(LimitsOf(Constraint::At({0, 0}, 0.0)).tolerance, 0.0);
+  for (const char* bad : {R"({"relation": "at"})", R"({"relation": "at", "point": [1]})",
+                          R"({"relation": "at", "point": [0, 0], "reference": "x"})",
+                          R"({"relation": "near", "reference": "x", "point": [0, 0]})",
+                          R"({"relation": "near", "reference": "x", "not": "yes"})"}) {
+    SCOPED_TRACE(bad);
+    EXPECT_THROW(ParseConstraintSet(std::string(R"({"object": "o", "constraints": [)") + bad +
+                                    "]}"),
+                 scene::InputError);
+  }
+}
+
 TEST(ConstraintSet, NamesRoundTrip) {
   for (Relation relation : AllRelations())
     EXPECT_EQ(RelationNamed(RelationName(relation)), relation);

@@ -113,6 +113,29 @@ TEST(Relations, BetweenAndRegions) {
   EXPECT_GT(Margin(Constraint::InRegion(Region::kAnywhere), 0.9, -0.9), 0.0);
 }
 
+TEST(Relations, AtAPointAndNegations) {
+  // Within 0.05 m of (0.3, 0.3): the cube's centroid 0.03 m from it holds by 0.02.
+  EXPECT_NEAR(Margin(Constraint::At({0.3, 0.3}, 0.05), 0.33, 0.3), 0.02, 1e-6);
+  EXPECT_NEAR(Margin(Constraint::At({0.3, 0.3}, 0.05), 0.3, 0.4), -0.05, 1e-6);
+  // A negated relation holds where the relation does not, by minus its least margin.
+  const Constraint left = Constraint::Relative(Relation::kLeftOf, {"base"});
+  EXPECT_NEAR(Margin(left.Not(), 0.0, 0.2), -0.05, 1e-6);
+  EXPECT_NEAR(Margin(left.Not(), 0.0, -0.2), -Margin(left, 0.0, -0.2), 1e-6);
+  EXPECT_GT(Margin(left.Not(), 0.0, -0.2), 0.0);
+  // Not inside the bowl: true beside it, false in its middle.
+  const Constraint inside = Constraint::Relative(Relation::kInside, {"024_bowl"});
+  EXPECT_LT(Margin(inside.Not(), 0.5, 0.5, 0.0, "013_apple"), 0.0);
+  EXPECT_GT(Margin(inside.Not(), 0.8, 0.5, 0.0, "013_apple"), 0.0);
+  // Not on the base does not make the base a support of the cube.
+  ConstraintSet set;
+  set.object = "cube";
+  set.constraints = {Constraint::Relative(Relation::kOnTopOf, {"base"}).Not()};
+  const scene::Scene scene = BlockScene();
+  const PlacementProblem problem(scene, set);
+  EXPECT_EQ(problem.support(), "table");
+  EXPECT_DOUBLE_EQ(problem.z(), 0.0);
+}
+
 // Every relation, in one problem each, for the cost tests below.
 std::vector<ConstraintSet> OneOfEach() {
   std::vector<ConstraintSet> out;
@@ -134,6 +157,9 @@ std::vector<ConstraintSet> OneOfEach() {
   add(Constraint::Relative(Relation::kBetween, {"base", "base2"}));
   add(Constraint::InRegion(Region::kCenter));
   add(Constraint::InRegion(Region::kRightSide, Frame::kUser));
+  add(Constraint::At({0.3, -0.2}, 0.04));
+  add(Constraint::Relative(Relation::kNextTo, {"base"}).Not());
+  add(Constraint::Relative(Relation::kBetween, {"base", "base2"}).Not());
   return out;
 }
 

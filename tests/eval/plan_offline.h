@@ -2,6 +2,8 @@
 // run (as the CLI makes them).
 #pragma once
 
+#include <vector>
+
 #include "agent/agent.h"
 #include "agent/executor.h"
 #include "agent/offline_planner.h"
@@ -10,13 +12,20 @@
 
 namespace placewise::eval::testing {
 
-inline agent::PlanOutcome PlanOffline(const Scenario& scenario, const scene::Scene& scene,
-                                      const agent::AgentOptions& options) {
+inline std::vector<agent::PlanOutcome> PlanOffline(const Scenario& scenario,
+                                                   const scene::Scene& scene,
+                                                   const agent::AgentOptions& options) {
   agent::ImmediateExecutor executor;
   agent::PhraseReasoner reasoner;
-  agent::OfflinePolicy policy;
-  agent::World world(scene, executor, reasoner);
-  return agent::RunAgent(scenario.command, world, policy, options);
+  std::vector<agent::PlanOutcome> outcomes;
+  scene::Scene now = scene;
+  for (const std::string& command : scenario.commands) {
+    agent::OfflinePolicy policy;
+    agent::World world(now, executor, reasoner);
+    outcomes.push_back(agent::RunAgent(command, world, policy, options));
+    now = outcomes.back().scene;
+  }
+  return outcomes;
 }
 
 }  // namespace placewise::eval::testing

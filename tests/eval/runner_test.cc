@@ -124,14 +124,16 @@ TEST_F(Runner, ReportsInTheirFormats) {
   const std::vector<RunRecord> records = RunSuite(SmallSuite(), PlanOffline, options);
   ASSERT_EQ(records.size(), 12u);
   const Summary summary = Summarize(records);
-  ASSERT_EQ(summary.categories.size(), 4u);
+  ASSERT_EQ(summary.categories.size(), 5u);
   EXPECT_EQ(summary.categories[0].category, "simple");
   EXPECT_EQ(summary.categories[0].scenarios, 4);
   EXPECT_EQ(summary.categories[0].runs, 8);
   EXPECT_EQ(summary.categories[0].successes, 6);
   EXPECT_DOUBLE_EQ(summary.categories[0].success_rate, 0.75);
-  EXPECT_EQ(summary.categories[3].category, "total");
-  EXPECT_EQ(summary.categories[3].successes, 10);
+  EXPECT_EQ(summary.categories[3].category, "clarification");
+  EXPECT_EQ(summary.categories[3].runs, 0);
+  EXPECT_EQ(summary.categories[4].category, "total");
+  EXPECT_EQ(summary.categories[4].successes, 10);
   ASSERT_EQ(summary.failures.size(), 2u);  // "wrong", twice
   EXPECT_THAT(summary.failures[0], HasSubstr("wrong r0"));
 
@@ -146,7 +148,7 @@ TEST_F(Runner, ReportsInTheirFormats) {
   EXPECT_EQ(n, 13);  // header + one line per run
   EXPECT_THAT(csv, HasSubstr(",put the banana in front of the plate\n"));
   const json j = json::parse(SummaryJson(summary, records));
-  EXPECT_EQ(j["categories"][3]["runs"], 12);
+  EXPECT_EQ(j["categories"][4]["runs"], 12);
   EXPECT_EQ(j["runs"].size(), 12u);
   WriteRunReport(Dir("report"), summary, records);
   for (const char* f : {"summary.md", "summary.csv", "summary.json", "summary.png"})
@@ -184,6 +186,35 @@ TEST_F(Runner, ShardsMergeIntoTheSameTableAsOneRun) {
     EXPECT_THAT(e.what(), HasSubstr("is in both"));
   }
   EXPECT_THROW((void)MergeRecords({Dir("nothing")}), scene::InputError);
+}
+
+TEST_F(Runner, ASessionRunsItsCommandsInOrderOnTheSameScene) {
+  const json scene = json::parse(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "029_plate", "position": [0.05, 0.0, 0.0]},
+                  {"id": "011_banana", "position": [-0.15, -0.15, 0.0], "yaw": 0.3},
+                  {"id": "013_apple", "position": [0.25, -0.18, 0.0]}], "held": null})");
+  const json scenario = {
+      {"id", "two"},
+      {"category", "simple"},
+      {"term", "next_to"},
+      {"tags", {"session"}},
+      {"commands", {"put the banana on the plate", "put the apple next to the banana"}},
+      {"scene", scene},
+      {"goal", json::parse(R"([
+          {"object": "011_banana", "relation": "on_top_of", "reference": "029_plate"},
+          {"object": "013_apple", "relation": "next_to", "reference": "011_banana"}])")}};
+  const Suite suite = ParseSuite(
+      json{{"version", 1}, {"suite", "s"}, {"scenarios", json::array({scenario})}}.dump());
+  const std::vector<RunRecord> records = RunSuite(suite, PlanOffline, {});
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_TRUE(records[0].success) << records[0].failure;
+  EXPECT_EQ(records[0].command, "put the banana on the plate | put the apple next to the banana");
+  EXPECT_GE(records[0].steps, 4);
+  const Summary summary = Summarize(records);
+  ASSERT_EQ(summary.tags.size(), 1u);
+  EXPECT_EQ(summary.tags[0].term, "session");
+  EXPECT_EQ(summary.tags[0].successes, 1);
+  EXPECT_THAT(SummaryMarkdown(summary), HasSubstr("| session | 1 | 100.0 % (1/1) |"));
 }
 
 TEST(RunOptions, AreChecked) {

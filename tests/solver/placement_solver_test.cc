@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -72,12 +73,44 @@ TEST(PlacementSolver, EveryRelationHoldsWithoutCollision) {
                                        Constraint::Relative(Relation::kNear, {"024_bowl"})}),
       ConstraintSet::For("011_banana", {Constraint::Relative(Relation::kBehind, {"029_plate"})}),
       ConstraintSet::For("025_mug", {}),
+      ConstraintSet::For("025_mug", {Constraint::At({-0.1, -0.2}, 0.02)}),
+      ConstraintSet::For("017_orange",
+                         {Constraint::Relative(Relation::kNear, {"024_bowl"}),
+                          Constraint::Relative(Relation::kInside, {"024_bowl"}).Not()}),
+      ConstraintSet::For("025_mug", {Constraint::Relative(Relation::kLeftOf, {"029_plate"}),
+                                     Constraint::Relative(Relation::kNextTo, {"029_plate"}).Not()}),
   };
   for (const ConstraintSet& set : requests) {
     SCOPED_TRACE(constraints::WriteConstraintSet(set));
     const PlacementResult result = solver.Solve(scene, set);
     ExpectValidPlacement(scene, set, result);
   }
+}
+
+TEST(PlacementSolver, NegationsAndPointsAreHonoured) {
+  const scene::Scene scene = Breakfast();
+  const PlacementSolver solver;
+  // Left of the plate but not next to it: a gap beyond next_to's 0.10 m.
+  const ConstraintSet apart = ConstraintSet::For(
+      "025_mug", {Constraint::Relative(Relation::kLeftOf, {"029_plate"}),
+                  Constraint::Relative(Relation::kNextTo, {"029_plate"}).Not()});
+  const PlacementResult a = solver.Solve(scene, apart);
+  ASSERT_TRUE(a.placed()) << a.message;
+  EXPECT_GT(GapTo(scene, "025_mug", a, "029_plate"), 0.10);
+  // Within 2 cm of a point that is free.
+  const PlacementResult b =
+      solver.Solve(scene, ConstraintSet::For("025_mug", {Constraint::At({-0.1, -0.2}, 0.02)}));
+  ASSERT_TRUE(b.placed()) << b.message;
+  const scene::Object mug = scene::MakeObject("025_mug", "025_mug");
+  const scene::Point2 centroid =
+      scene::Point2(b.pose.x, b.pose.y) +
+      Eigen::Rotation2Dd(b.pose.yaw) * mug.model->centroid;
+  EXPECT_LE((centroid - scene::Point2(-0.1, -0.2)).norm(), 0.02 + 1e-9);
+  // A point under the plate: refused, naming it.
+  const PlacementResult c =
+      solver.Solve(scene, ConstraintSet::For("025_mug", {Constraint::At({0.05, 0.0}, 0.02)}));
+  EXPECT_FALSE(c.placed());
+  EXPECT_THAT(c.message, HasSubstr("within 0.020 m of (0.050, 0.000)"));
 }
 
 // Every relation again in the shipped scenes: a cluttered table (15 objects, things on things)

@@ -129,6 +129,10 @@ Constraint RandomScenes::RandomConstraint(const std::vector<std::string>& others
       c.region = static_cast<Region>(Integer(0, 5));
       c.frame = Chance(0.3) ? Frame::kUser : Frame::kRobot;
       break;
+    case Relation::kAt:
+      c.point = {Uniform(-0.3, 0.3), Uniform(-0.2, 0.2)};
+      c.thresholds.tolerance = Uniform(0.01, 0.08);
+      break;
     case Relation::kBetween: {
       const std::string b = pick();
       std::string d = pick();
@@ -153,6 +157,7 @@ Constraint RandomScenes::RandomConstraint(const std::vector<std::string>& others
       }
     }
   }
+  if (c.relation != Relation::kInRegion && Chance(0.08)) c.negated = true;
   return c;
 }
 

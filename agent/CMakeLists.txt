@@ -6,7 +6,7 @@ placewise_module(agent
           transcript.cc
   HEADERS agent.h arm_executor.h executor.h language_model.h offline_planner.h ollama_model.h openai_model.h
           placing_reasoner.h prompts.h react_parser.h recorded_model.h tools.h transcript.h
-  DEPENDS placewise::solver placewise::constraints placewise::scene placewise::arm
+  DEPENDS placewise::language placewise::solver placewise::constraints placewise::scene placewise::arm
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json CURL::libcurl)
 # http.h is internal (libcurl stays in http.cc), hence not installed.
 target_sources(placewise_agent PRIVATE http.h)

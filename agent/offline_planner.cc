@@ -5,10 +5,10 @@
 #include <functional>
 #include <set>
 
-#include "constraints/phrase.h"
+#include "language/location.h"
 #include "constraints/placement_problem.h"
 #include "scene/names.h"
-#include "scene/resolve.h"
+#include "language/reference.h"
 
 // How the offline planner reads a command.
 //
@@ -18,7 +18,7 @@
 // clause it follows. A clause is a task of the library ("make a bowl of fruits") or a verb with
 // an object and maybe a location: "put the banana on the plate" is read by trying every split
 // of the words after the verb into an object phrase (resolved in the scene) and a location (the
-// phrase grammar), shortest object first. Object phrases go through scene::ResolveReference,
+// phrase grammar), shortest object first. Object phrases go through language::ResolveReference,
 // plus three forms it does not know: pronouns ("it"), similarity ("an object similar to the
 // banana in colour") and spatial descriptions ("the object to the right of the banana"), which
 // are checked with the constraint predicates on the objects where they stand. Plural phrases
@@ -265,7 +265,7 @@ class ObjectResolver {
   ObjectResolver(const scene::Scene& scene, std::string last)
       : scene_(scene), last_(std::move(last)) {}
 
-  // Resolves tokens [begin, end) to objects; throws scene::ReferenceError / scene::InputError.
+  // Resolves tokens [begin, end) to objects; throws language::ReferenceError / scene::InputError.
   // A list ("the apple and the orange", "the plum, the lemon and the apple") is every object it
   // names, when no single reference reads the whole phrase.
   ObjectRef Resolve(const Tokens& t, std::size_t begin, std::size_t end) const {
@@ -316,7 +316,7 @@ class ObjectResolver {
     // "a fruit", "any apple", "one of the fruits": one of them.
     const bool indefinite = t[begin] == "a" || t[begin] == "an" || t[begin] == "any" ||
                             t[begin] == "some" || StartsWith(t, begin, "one of");
-    const scene::ReferenceMatch match = scene::ResolveReference(scene_, text, {});
+    const language::ReferenceMatch match = language::ResolveReference(scene_, text, {});
     if (indefinite && match.ids.size() > 1) return {{match.ids.front()}, false};
     // "the fruit" with several fruits on the table: which one? ("the fruits", "all the fruit"
     // and "both" mean the group.)
@@ -330,7 +330,7 @@ class ObjectResolver {
         (match.group && (noun == "food" || noun == "goods" || noun == "crockery" ||
                          noun == "tableware" || noun == "supplies"));
     if (match.ids.size() > 1 && !plural && !collective) {
-      throw scene::ReferenceError(scene::ReferenceError::Kind::kAmbiguous, text, match.ids,
+      throw language::ReferenceError(language::ReferenceError::Kind::kAmbiguous, text, match.ids,
                                   "'" + text + "' names " + std::to_string(match.ids.size()) +
                                       " objects: " + scene::JoinList(match.ids) +
                                       "; say which one");
@@ -388,7 +388,7 @@ class ObjectResolver {
       if (alike) hits.emplace_back((o.FootprintCentroid() - r.FootprintCentroid()).norm(), o.id);
     }
     if (hits.empty()) {
-      throw scene::ReferenceError(scene::ReferenceError::Kind::kUnknown, Join(t, begin, end),
+      throw language::ReferenceError(language::ReferenceError::Kind::kUnknown, Join(t, begin, end),
                                   scene_.ids(),
                                   "no object is similar to " + r.id + " in " + property);
     }
@@ -409,7 +409,7 @@ class ObjectResolver {
       const std::string relation_text = Join(t, relation_start, end);
       constraints::ConstraintSet relation;
       try {
-        relation = constraints::ParsePlacementPhrase(relation_text, scene_, "__described_object__");
+        relation = language::ParsePlacementPhrase(relation_text, scene_, "__described_object__");
       } catch (const scene::InputError&) {
         continue;
       }
@@ -427,19 +427,19 @@ class ObjectResolver {
         heads = scene_.ids();
       } else {
         try {
-          heads = scene::ResolveReference(scene_, head + "s", {}).ids;
+          heads = language::ResolveReference(scene_, head + "s", {}).ids;
         } catch (const scene::InputError&) {
           try {
-            heads = scene::ResolveReference(scene_, head, {}).ids;
-          } catch (const scene::ReferenceError& e) {
-            if (e.kind() != scene::ReferenceError::Kind::kAmbiguous) throw;
+            heads = language::ResolveReference(scene_, head, {}).ids;
+          } catch (const language::ReferenceError& e) {
+            if (e.kind() != language::ReferenceError::Kind::kAmbiguous) throw;
             heads = e.candidates();
           }
         }
       }
       const std::vector<std::string> found = Satisfying(scene_, heads, relation.constraints);
       if (found.empty()) {
-        throw scene::ReferenceError(scene::ReferenceError::Kind::kUnknown, Join(t, begin, end),
+        throw language::ReferenceError(language::ReferenceError::Kind::kUnknown, Join(t, begin, end),
                                     scene_.ids(), "no object is " + relation_text);
       }
       return ObjectRef{{found.front()}, false};
@@ -596,7 +596,7 @@ ClauseResult ParseVerbClause(const Tokens& t, std::size_t at, Verb verb, const s
     const ObjectRef ref = resolver.Resolve(t, at, end);
     if (verb == Verb::kGive) {
       for (const std::string& id : ref.ids) {
-        constraints::ParsePlacementPhrase(GiveWhere(), scene, id);  // validates the phrase
+        language::ParsePlacementPhrase(GiveWhere(), scene, id);  // validates the phrase
         out.intents.push_back({Intent::Kind::kMove, id, GiveWhere(), "", ""});
         out.mentioned = id;
       }
@@ -621,8 +621,8 @@ ClauseResult ParseVerbClause(const Tokens& t, std::size_t at, Verb verb, const s
     ObjectRef ref;
     try {
       ref = resolver.Resolve(t, at, split);
-    } catch (const scene::ReferenceError& e) {
-      if (e.kind() == scene::ReferenceError::Kind::kAmbiguous && !reference_problem)
+    } catch (const language::ReferenceError& e) {
+      if (e.kind() == language::ReferenceError::Kind::kAmbiguous && !reference_problem)
         reference_problem = e;
       continue;
     } catch (const scene::InputError&) {
@@ -631,8 +631,8 @@ ClauseResult ParseVerbClause(const Tokens& t, std::size_t at, Verb verb, const s
     if (ref.ids.empty()) continue;
     const std::string where = Join(t, split, end);
     try {
-      for (const std::string& id : ref.ids) constraints::ParsePlacementPhrase(where, scene, id);
-    } catch (const scene::ReferenceError& e) {
+      for (const std::string& id : ref.ids) language::ParsePlacementPhrase(where, scene, id);
+    } catch (const language::ReferenceError& e) {
       if (!reference_problem) reference_problem = e;
       continue;
     } catch (const scene::InputError&) {
@@ -668,7 +668,7 @@ ClauseResult ParseVerbClause(const Tokens& t, std::size_t at, Verb verb, const s
     }
     add_objects(ref, "anywhere");
     return out;
-  } catch (const scene::ReferenceError& e) {
+  } catch (const language::ReferenceError& e) {
     out.refusal = e.message();
   } catch (const scene::InputError&) {
     out.understood = false;
@@ -690,7 +690,7 @@ ClauseResult ParseClause(const Tokens& words, const scene::Scene& scene, const s
   if (verb != Verb::kNone) {
     try {
       as_verb = ParseVerbClause(t, after, verb, scene, last);
-    } catch (const scene::ReferenceError& e) {
+    } catch (const language::ReferenceError& e) {
       ClauseResult refused;
       refused.refusal = e.message();
       as_verb = refused;
@@ -782,7 +782,7 @@ bool Satisfied(const scene::Scene& scene, const std::string& object, const std::
   if (!scene.Find(object)) return false;
   try {
     return constraints::HoldsInScene(scene,
-                                     constraints::ParsePlacementPhrase(where, scene, object));
+                                     language::ParsePlacementPhrase(where, scene, object));
   } catch (const scene::InputError&) {
     return false;
   }
@@ -966,7 +966,7 @@ TaskGoals ClearTable(const scene::Scene& scene, const std::string& option) {
     for (const scene::Object& o : scene.objects) targets.push_back(&o);
   } else {
     try {
-      const scene::ReferenceMatch match = scene::ResolveReference(scene, option, {});
+      const language::ReferenceMatch match = language::ResolveReference(scene, option, {});
       for (const std::string& id : match.ids) targets.push_back(scene.Find(id));
     } catch (const scene::InputError& e) {
       goals.refusal = e.message();
@@ -1006,7 +1006,7 @@ TaskGoals OneSide(const scene::Scene& scene, const std::string& option) {
 std::string StaticProblem(const scene::Scene& scene, const std::string& object,
                           const std::string& where) {
   try {
-    const constraints::ConstraintSet set = constraints::ParsePlacementPhrase(where, scene, object);
+    const constraints::ConstraintSet set = language::ParsePlacementPhrase(where, scene, object);
     const constraints::PlacementProblem problem(scene, set);
     return problem.infeasibility() ? problem.infeasibility()->reason : "";
   } catch (const scene::InputError& e) {
@@ -1061,7 +1061,7 @@ std::optional<GoalItem> FindBlocker(const scene::Scene& scene, const std::string
   if (!scene.held) return std::nullopt;
   constraints::ConstraintSet set;
   try {
-    set = constraints::ParsePlacementPhrase(where, scene, scene.held->id);
+    set = language::ParsePlacementPhrase(where, scene, scene.held->id);
   } catch (const scene::InputError&) {
     return std::nullopt;
   }
@@ -1082,7 +1082,7 @@ std::string NoRoom(const scene::Scene& scene, const std::string& object, const s
   std::erase_if(lifted.objects, [&](const scene::Object& x) { return x.id == object; });
   constraints::ConstraintSet set;
   try {
-    set = constraints::ParsePlacementPhrase(where, lifted, object);
+    set = language::ParsePlacementPhrase(where, lifted, object);
   } catch (const scene::InputError&) {
     return "";
   }
@@ -1154,7 +1154,7 @@ Understanding UnderstandCommand(const std::string& command, const scene::Scene& 
       if (intent.where.empty() || intent.object.empty()) continue;
       try {
         const constraints::ConstraintSet set =
-            constraints::ParsePlacementPhrase(intent.where, scene, intent.object);
+            language::ParsePlacementPhrase(intent.where, scene, intent.object);
         for (const constraints::Constraint& c : set.constraints) {
           for (const std::string& id : c.reference) name(id);
         }

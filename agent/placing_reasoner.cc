@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "constraints/phrase.h"
+#include "language/location.h"
 #include "scene/error.h"
 #include "scene/json_util.h"
 #include "scene/names.h"
@@ -38,7 +38,7 @@ ReasonerResult PhraseReasoner::Reason(const scene::Scene& scene, const std::stri
                                       const std::string& where) {
   ReasonerResult result;
   try {
-    result.constraints = constraints::ParsePlacementPhrase(where, scene, object);
+    result.constraints = language::ParsePlacementPhrase(where, scene, object);
   } catch (const scene::InputError& e) {
     result.error = e.message();
   }

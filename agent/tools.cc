@@ -5,7 +5,7 @@
 #include "agent/react_parser.h"
 #include "constraints/placement_problem.h"
 #include "scene/names.h"
-#include "scene/resolve.h"
+#include "language/reference.h"
 
 namespace placewise::agent {
 namespace {
@@ -26,9 +26,9 @@ ToolResult Fail(std::string observation) { return {std::move(observation), false
 std::string ResolveOne(const scene::Scene& scene, std::string_view input) {
   const std::string text(input);
   if (scene.Find(text)) return text;
-  const scene::ReferenceMatch match = scene::ResolveReference(scene, text);
+  const language::ReferenceMatch match = language::ResolveReference(scene, text);
   if (match.ids.size() != 1) {
-    throw scene::ReferenceError(scene::ReferenceError::Kind::kAmbiguous, text, match.ids,
+    throw language::ReferenceError(language::ReferenceError::Kind::kAmbiguous, text, match.ids,
                                 "'" + text + "' names " + std::to_string(match.ids.size()) +
                                     " objects: " + scene::JoinList(match.ids) +
                                     "; name one by its id");

@@ -3,7 +3,7 @@ target_link_libraries(placement_bench PRIVATE placewise::solver placewise_testin
 target_compile_options(placement_bench PRIVATE ${PLACEWISE_WARNINGS})
 
 add_executable(primitives_bench primitives_bench.cc)
-target_link_libraries(primitives_bench PRIVATE placewise::solver placewise_testing Ceres::ceres
+target_link_libraries(primitives_bench PRIVATE placewise::language placewise::solver placewise_testing Ceres::ceres
                                                benchmark::benchmark)
 target_compile_options(primitives_bench PRIVATE ${PLACEWISE_WARNINGS})
 target_compile_definitions(primitives_bench PRIVATE PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

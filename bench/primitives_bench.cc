@@ -4,7 +4,7 @@
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 
-#include "constraints/phrase.h"
+#include "language/location.h"
 #include "constraints/placement_problem.h"
 #include "scene/scene_io.h"
 #include "scene/shape.h"
@@ -53,7 +53,7 @@ struct Case {
 
 Case Breakfast() {
   Case c{scene::ReadSceneFile(PLACEWISE_SOURCE_DIR "/scenes/cluttered.json"), {}};
-  c.request = constraints::ParsePlacementPhrase("to the left of the plate", c.scene, "025_mug");
+  c.request = language::ParsePlacementPhrase("to the left of the plate", c.scene, "025_mug");
   return c;
 }
 
@@ -109,7 +109,7 @@ BENCHMARK(BM_SolveLeftOfPlateInClutter)->Unit(benchmark::kMicrosecond);
 void BM_ParsePhrase(benchmark::State& state) {
   const Case c = Breakfast();
   for (auto _ : state) {
-    benchmark::DoNotOptimize(constraints::ParsePlacementPhrase(
+    benchmark::DoNotOptimize(language::ParsePlacementPhrase(
         "between the plate and the bowl, from my side", c.scene, "025_mug"));
   }
 }

@@ -11,14 +11,15 @@
 #include "arm/trajectory_io.h"
 #include "cli/common.h"
 #include "constraints/constraint.h"
-#include "constraints/phrase.h"
+#include "language/lexicon.h"
+#include "language/location.h"
 #include "constraints/placement_problem.h"
 #include "render/render.h"
 #include "scene/catalog.h"
 #include "scene/error.h"
 #include "scene/json_util.h"
 #include "scene/names.h"
-#include "scene/resolve.h"
+#include "language/reference.h"
 #include "scene/scene_io.h"
 #include "solver/placement_solver.h"
 
@@ -45,12 +46,12 @@ std::string ResolveObject(const scene::Scene& scene, const std::string& given) {
   if (scene.held && scene::Lowercase(scene.held->name) == scene::Lowercase(given))
     return scene.held->id;
   try {
-    const scene::ReferenceMatch match = scene::ResolveReference(scene, given);
+    const language::ReferenceMatch match = language::ResolveReference(scene, given);
     if (match.ids.size() == 1) return match.ids.front();
-  } catch (const scene::ReferenceError& e) {
-    if (e.kind() == scene::ReferenceError::Kind::kAmbiguous) throw;
+  } catch (const language::ReferenceError& e) {
+    if (e.kind() == language::ReferenceError::Kind::kAmbiguous) throw;
   }
-  const std::vector<std::string> classes = scene::Catalog::Builtin().ClassesNamed(given);
+  const std::vector<std::string> classes = language::Lexicon::Builtin().ClassesNamed(given);
   if (classes.size() == 1) return classes.front();
   std::vector<std::string> names = scene.ids();
   const auto catalog = scene::Catalog::Builtin().class_ids();
@@ -129,7 +130,7 @@ int RunPlace(const PlaceArgs& args) {
     const std::string object = ResolveObject(scene, args.object);
     constraints::ConstraintSet set;
     if (!args.where.empty()) {
-      set = constraints::ParsePlacementPhrase(args.where, scene, object);
+      set = language::ParsePlacementPhrase(args.where, scene, object);
     } else {
       const std::string text = scene::ReadTextFile(args.constraints, "constraints");
       set = constraints::ParseConstraintSet(text, &scene);
@@ -255,7 +256,7 @@ int RunCatalog(const CatalogArgs& args) {
         ordered_json c;
         c["class"] = e.class_id;
         c["name"] = e.name;
-        c["synonyms"] = e.synonyms;
+        c["synonyms"] = language::Lexicon::Builtin().SynonymsOf(e.class_id);
         c["categories"] = e.categories;
         c["tags"] = e.tags;
         c["color"] = e.color;

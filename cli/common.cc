@@ -6,9 +6,9 @@
 #include <iostream>
 
 #include "arm/trajectory_io.h"
-#include "constraints/phrase.h"
+#include "language/location.h"
 #include "scene/error.h"
-#include "scene/resolve.h"
+#include "language/reference.h"
 #include "scene/scene_io.h"
 
 namespace placewise::cli {
@@ -46,13 +46,13 @@ int Fail(bool json, int exit_code, const std::string& code, const std::string& m
 int Guard(bool json, const std::function<int()>& command) {
   try {
     return command();
-  } catch (const scene::ReferenceError& e) {
-    const bool ambiguous = e.kind() == scene::ReferenceError::Kind::kAmbiguous;
+  } catch (const language::ReferenceError& e) {
+    const bool ambiguous = e.kind() == language::ReferenceError::Kind::kAmbiguous;
     ordered_json details;
     details["candidates"] = e.candidates();
     return Fail(json, kBadInput, ambiguous ? "ambiguous_reference" : "unknown_reference",
                 e.message(), "", details);
-  } catch (const constraints::PhraseError& e) {
+  } catch (const language::PhraseError& e) {
     return Fail(json, kBadInput, "not_understood", e.message(), e.field());
   } catch (const scene::InputError& e) {
     return Fail(json, kBadInput, "bad_input", e.what(), e.field());

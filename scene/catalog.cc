@@ -58,19 +58,6 @@ bool CatalogEntry::HasCategory(std::string_view category) const {
   return std::find(categories.begin(), categories.end(), category) != categories.end();
 }
 
-std::string Singular(std::string_view word) {
-  std::string w(word);
-  auto ends = [&](std::string_view suffix) {
-    return w.size() > suffix.size() + 1 &&
-           w.compare(w.size() - suffix.size(), suffix.size(), suffix) == 0;
-  };
-  if (w == "scissors" || w == "glass" || w == "citrus" || w == "grass") return w;
-  if (ends("ies")) return w.substr(0, w.size() - 3) + "y";
-  if (ends("ches") || ends("shes") || ends("xes") || ends("sses")) return w.substr(0, w.size() - 2);
-  if (ends("s") && !ends("ss") && !ends("us")) return w.substr(0, w.size() - 1);
-  return w;
-}
-
 const Catalog& Catalog::Builtin() {
   static const Catalog catalog = Parse(kYcbModelsJson, kCatalogJson);
   return catalog;
@@ -91,22 +78,14 @@ Catalog Catalog::Parse(std::string_view models_json, std::string_view annotation
       catalog.colors_[name] =
           Eigen::Vector3i(rgb[0].get<int>(), rgb[1].get<int>(), rgb[2].get<int>());
     }
-    const json color_synonyms = annotations.value("color_synonyms", json::object());
-    for (const auto& [word, color] : color_synonyms.items()) {
-      catalog.color_synonyms_[word] = color.get<std::string>();
-    }
-    for (const auto& [category, phrases] : annotations.at("categories").items()) {
-      catalog.category_ids_.push_back(category);
-      catalog.category_names_[category] = category;
-      for (const json& phrase : phrases)
-        catalog.category_names_[phrase.get<std::string>()] = category;
+    for (const json& category : annotations.at("categories")) {
+      catalog.category_ids_.push_back(category.get<std::string>());
     }
     for (const auto& [class_id, spec] : annotations.at("classes").items()) {
       const std::string field = "classes." + class_id;
       CatalogEntry entry;
       entry.class_id = class_id;
       entry.name = spec.at("name").get<std::string>();
-      entry.synonyms = Strings(spec, "synonyms", field);
       entry.categories = Strings(spec, "categories", field);
       entry.tags = Strings(spec, "tags", field);
       entry.color = spec.at("color").get<std::string>();
@@ -114,7 +93,7 @@ Catalog Catalog::Parse(std::string_view models_json, std::string_view annotation
         throw InputError(field + ".color", "unknown colour '" + entry.color + "'");
       }
       for (const std::string& category : entry.categories) {
-        if (!catalog.category_names_.count(category)) {
+        if (!catalog.HasCategory(category)) {
           throw InputError(field + ".categories", "unknown category '" + category + "'");
         }
       }
@@ -183,17 +162,6 @@ Catalog Catalog::Parse(std::string_view models_json, std::string_view annotation
   } catch (const json::exception& e) {
     throw InputError("catalog", std::string("unexpected structure: ") + e.what());
   }
-  for (const CatalogEntry& entry : catalog.entries_) {
-    auto add = [&](const std::string& name) {
-      auto& classes = catalog.names_[Lowercase(name)];
-      if (std::find(classes.begin(), classes.end(), entry.class_id) == classes.end()) {
-        classes.push_back(entry.class_id);
-      }
-    };
-    add(entry.class_id);
-    add(entry.name);
-    for (const std::string& synonym : entry.synonyms) add(synonym);
-  }
   return catalog;
 }
 
@@ -208,29 +176,13 @@ std::vector<std::string> Catalog::class_ids() const {
   return out;
 }
 
-std::vector<std::string> Catalog::ClassesNamed(std::string_view name, bool* plural) const {
-  const std::string lower = Lowercase(name);
-  if (plural) *plural = false;
-  if (auto it = names_.find(lower); it != names_.end()) return it->second;
-  if (plural) *plural = true;
-  // Plural of a single- or multi-word name: make the last word singular.
-  const std::size_t space = lower.rfind(' ');
-  const std::string head = space == std::string::npos ? "" : lower.substr(0, space + 1);
-  const std::string last = space == std::string::npos ? lower : lower.substr(space + 1);
-  if (auto it = names_.find(head + Singular(last)); it != names_.end()) return it->second;
-  return {};
+bool Catalog::HasCategory(std::string_view category) const {
+  return std::find(category_ids_.begin(), category_ids_.end(), category) != category_ids_.end();
 }
 
-std::optional<std::string> Catalog::CategoryNamed(std::string_view phrase) const {
-  const std::string lower = Lowercase(phrase);
-  if (auto it = category_names_.find(lower); it != category_names_.end()) return it->second;
-  return std::nullopt;
-}
-
-std::optional<std::string> Catalog::ColorNamed(std::string_view word) const {
-  const std::string lower = Lowercase(word);
+std::optional<std::string> Catalog::ColorNamed(std::string_view color) const {
+  const std::string lower = Lowercase(color);
   if (colors_.count(lower)) return lower;
-  if (auto it = color_synonyms_.find(lower); it != color_synonyms_.end()) return it->second;
   return std::nullopt;
 }
 
@@ -243,15 +195,6 @@ std::vector<std::string> Catalog::color_names() const {
 Eigen::Vector3i Catalog::ColorRgb(std::string_view color) const {
   if (auto it = colors_.find(color); it != colors_.end()) return it->second;
   return Eigen::Vector3i(160, 160, 160);
-}
-
-std::vector<std::string> Catalog::AllNames() const {
-  std::vector<std::string> out;
-  for (const auto& [name, classes] : names_) out.push_back(name);
-  for (const auto& [phrase, category] : category_names_) out.push_back(phrase);
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
 }
 
 }  // namespace placewise::scene

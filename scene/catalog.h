@@ -1,10 +1,10 @@
 // The object catalog: every YCB class of both model sets (ycbv, ycb_ichores) with its model box,
-// everyday names, categories, colour and the flags the solver relies on.
+// everyday name (for messages), categories, colour and the flags the solver relies on. The words
+// people use for the classes are the language module's (language/lexicon.h).
 //
 //   const Catalog& catalog = Catalog::Builtin();
 //   const CatalogEntry* banana = catalog.Find("011_banana");
 //   bool fruit = banana->HasCategory("fruit");
-//   std::vector<std::string> classes = catalog.ClassesNamed("spam");   // {"010_potted_meat_can"}
 #pragma once
 
 #include <Eigen/Core>
@@ -45,7 +45,6 @@ struct ModelFrame {
 struct CatalogEntry {
   std::string class_id;  // "011_banana"
   std::string name;      // "banana"
-  std::vector<std::string> synonyms;
   std::vector<std::string> categories;  // "fruit", "citrus", ...
   std::vector<std::string> tags;        // free descriptions: "salty", "breakfast", ...
   std::string color;                    // a colour name of the catalog
@@ -71,34 +70,20 @@ class Catalog {
   const std::vector<CatalogEntry>& entries() const { return entries_; }
   std::vector<std::string> class_ids() const;
 
-  // Classes whose name or a synonym equals `name` (case-insensitive; singular or plural). With
-  // `plural`, tells whether the name matched only in its singular form ("apples").
-  std::vector<std::string> ClassesNamed(std::string_view name, bool* plural = nullptr) const;
-  // The category a word or phrase names ("fruits" → "fruit", "dishes" → "dish"), if any.
-  std::optional<std::string> CategoryNamed(std::string_view phrase) const;
   const std::vector<std::string>& category_ids() const { return category_ids_; }
+  bool HasCategory(std::string_view category) const;
 
-  // Colours: canonical names ("grey" for "gray"), and a display colour (RGB).
-  std::optional<std::string> ColorNamed(std::string_view word) const;
+  // Colours: the catalog's name of `color` (the same, in lower case) when it is one, and a
+  // display colour (RGB).
+  std::optional<std::string> ColorNamed(std::string_view color) const;
   std::vector<std::string> color_names() const;
   Eigen::Vector3i ColorRgb(std::string_view color) const;
-
-  // Every multi-word or single-word name the catalog knows: class names, synonyms, category
-  // phrases. Used by parsers that match phrases in free text.
-  std::vector<std::string> AllNames() const;
 
  private:
   std::vector<CatalogEntry> entries_;
   std::map<std::string, std::size_t, std::less<>> by_id_;
-  std::map<std::string, std::vector<std::string>, std::less<>> names_;  // name → classes
-  std::map<std::string, std::string, std::less<>> category_names_;      // phrase → category
   std::vector<std::string> category_ids_;
   std::map<std::string, Eigen::Vector3i, std::less<>> colors_;
-  std::map<std::string, std::string, std::less<>> color_synonyms_;
 };
-
-// Plural → singular for the common English patterns the catalog needs ("dishes", "berries",
-// "boxes", "fruits", "scissors" stays).
-std::string Singular(std::string_view word);
 
 }  // namespace placewise::scene

@@ -89,7 +89,6 @@ Object MakeObject(std::string id, std::string_view class_id, const Catalog& cata
   object.name = entry->name;
   object.color = entry->color;
   object.categories = entry->categories;
-  object.synonyms = entry->synonyms;
   object.tags = entry->tags;
   object.support_inset = entry->support_inset;
   object.container = entry->container;

@@ -44,7 +44,6 @@ struct Object {
   std::string name;   // everyday name: "banana"; the id for custom objects
   std::string color;  // a catalog colour name, or "" when unknown
   std::vector<std::string> categories;
-  std::vector<std::string> synonyms;
   std::vector<std::string> tags;
   std::optional<double> support_inset;
   std::optional<ContainerSpec> container;

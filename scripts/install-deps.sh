@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libcurl4-openssl-dev libcpp-httplib-dev libreadline-dev
   liburdfdom-dev liborocos-kdl-dev libfcl-dev libompl-dev
+  wordnet-dev wordnet-base
 )
 
 missing=()

@@ -18,6 +18,7 @@ endfunction()
 
 add_subdirectory(scene)
 add_subdirectory(constraints)
+add_subdirectory(language)
 add_subdirectory(solver)
 add_subdirectory(render)
 add_subdirectory(perception)

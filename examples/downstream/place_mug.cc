@@ -1,7 +1,7 @@
 // Places a mug to the left of a plate with the library, the way a researcher's own code would.
 #include <cstdio>
 
-#include "constraints/phrase.h"
+#include "language/location.h"
 #include "scene/scene_io.h"
 #include "solver/placement_solver.h"
 
@@ -10,7 +10,7 @@ int main() {
   const scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
       "objects": [{"id": "029_plate", "position": [0.05, 0.0, 0.0]}], "held": null})");
   const constraints::ConstraintSet request =
-      constraints::ParsePlacementPhrase("to the left of the plate", scene, "025_mug");
+      language::ParsePlacementPhrase("to the left of the plate", scene, "025_mug");
   const solver::PlacementResult result = solver::PlacementSolver().Solve(scene, request);
   if (!result.placed()) {
     std::printf("infeasible: %s\n", result.message.c_str());

@@ -14,7 +14,7 @@
 #include "agent/placing_reasoner.h"
 #include "agent/react_parser.h"
 #include "agent/tools.h"
-#include "constraints/phrase.h"
+#include "language/location.h"
 #include "constraints/placement_problem.h"
 #include "scene/scene_io.h"
 
@@ -55,7 +55,7 @@ PlanRun Plan(const scene::Scene& scene, const std::string& command, int max_step
 
 // Whether `object` stands where `phrase` says in `scene`, by the predicates.
 bool Holds(const scene::Scene& scene, const std::string& object, const std::string& phrase) {
-  return constraints::HoldsInScene(scene, constraints::ParsePlacementPhrase(phrase, scene, object));
+  return constraints::HoldsInScene(scene, language::ParsePlacementPhrase(phrase, scene, object));
 }
 
 // Every object but `moved` is where it was, within 1 mm.

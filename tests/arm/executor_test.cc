@@ -16,7 +16,7 @@
 #include "agent/tools.h"
 #include "arm/grasps.h"
 #include "arm/trajectory_io.h"
-#include "constraints/phrase.h"
+#include "language/location.h"
 #include "constraints/placement_problem.h"
 #include "scene/scene_io.h"
 #include "solver/placement_solver.h"
@@ -129,7 +129,7 @@ TEST(MotionExecutor, PickAndPlaceMoveTheObjectAndEveryMotionIsChecked) {
 
   // Place it to the left of the plate, where the solver says.
   const constraints::ConstraintSet set =
-      constraints::ParsePlacementPhrase("to the left of the plate", scene, "013_apple");
+      language::ParsePlacementPhrase("to the left of the plate", scene, "013_apple");
   const solver::PlacementResult where = solver::PlacementSolver().Solve(scene, set);
   ASSERT_TRUE(where.placed());
   const MotionOutcome placed = arm.Place(scene, where.position(), where.pose.yaw);
@@ -281,7 +281,7 @@ TEST(ArmTools, AFifthFruitIsLetGoAboveThePileInTheBowl) {
   ASSERT_EQ(outcome.status, agent::PlanOutcome::Status::kDone) << outcome.final_answer;
   for (const char* fruit : {"011_banana", "013_apple", "017_orange", "014_lemon", "018_plum"}) {
     EXPECT_TRUE(constraints::HoldsInScene(
-        outcome.scene, constraints::ParsePlacementPhrase("inside 024_bowl", outcome.scene, fruit)))
+        outcome.scene, language::ParsePlacementPhrase("inside 024_bowl", outcome.scene, fruit)))
         << fruit;
   }
   // The last place let go higher than the plum's bottom: above the fruits beside it.

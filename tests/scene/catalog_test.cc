@@ -126,50 +126,6 @@ TEST(Catalog, EveryCategoryHasAMember) {
   }
 }
 
-TEST(Catalog, SynonymsResolve) {
-  const Catalog& catalog = Catalog::Builtin();
-  EXPECT_THAT(catalog.ClassesNamed("spam"), ElementsAre("010_potted_meat_can"));
-  EXPECT_THAT(catalog.ClassesNamed("canned meat"), ElementsAre("010_potted_meat_can"));
-  EXPECT_THAT(catalog.ClassesNamed("mustard"), ElementsAre("006_mustard_bottle"));
-  EXPECT_THAT(catalog.ClassesNamed("cup"), ElementsAre("025_mug"));
-  EXPECT_THAT(catalog.ClassesNamed("banana"), ElementsAre("011_banana"));
-  EXPECT_THAT(catalog.ClassesNamed("011_banana"), ElementsAre("011_banana"));
-  EXPECT_THAT(catalog.ClassesNamed("Spam"), ElementsAre("010_potted_meat_can"));
-  EXPECT_TRUE(catalog.ClassesNamed("pineapple").empty());
-  EXPECT_TRUE(catalog.ClassesNamed("").empty());
-}
-
-TEST(Catalog, PluralNamesResolveAndSayTheyArePlural) {
-  const Catalog& catalog = Catalog::Builtin();
-  bool plural = false;
-  EXPECT_THAT(catalog.ClassesNamed("bananas", &plural), ElementsAre("011_banana"));
-  EXPECT_TRUE(plural);
-  EXPECT_THAT(catalog.ClassesNamed("banana", &plural), ElementsAre("011_banana"));
-  EXPECT_FALSE(plural);
-  EXPECT_THAT(catalog.ClassesNamed("peaches", &plural), ElementsAre("015_peach"));
-  EXPECT_TRUE(plural);
-  EXPECT_THAT(catalog.ClassesNamed("soup cans", &plural), ElementsAre("005_tomato_soup_can"));
-  EXPECT_TRUE(plural);
-  // "scissors" is its own name, not the plural of "scissor".
-  EXPECT_THAT(catalog.ClassesNamed("scissors", &plural), ElementsAre("037_scissors"));
-  EXPECT_FALSE(plural);
-}
-
-TEST(Catalog, CategoryNamed) {
-  const Catalog& catalog = Catalog::Builtin();
-  EXPECT_EQ(catalog.CategoryNamed("dishes"), "dish");
-  EXPECT_EQ(catalog.CategoryNamed("dish"), "dish");
-  EXPECT_EQ(catalog.CategoryNamed("fruits"), "fruit");
-  EXPECT_EQ(catalog.CategoryNamed("Fruit"), "fruit");
-  EXPECT_EQ(catalog.CategoryNamed("citrus fruits"), "citrus");
-  EXPECT_EQ(catalog.CategoryNamed("drinkware"), "drink ware");
-  EXPECT_EQ(catalog.CategoryNamed("tins"), "canned food");
-  EXPECT_EQ(catalog.CategoryNamed("cleaning supplies"), "cleaning");
-  EXPECT_EQ(catalog.CategoryNamed("tools"), "tool");
-  EXPECT_EQ(catalog.CategoryNamed("pineapple"), std::nullopt);
-  EXPECT_EQ(catalog.CategoryNamed("banana"), std::nullopt);
-}
-
 TEST(Catalog, Colours) {
   const Catalog& catalog = Catalog::Builtin();
   EXPECT_EQ(Entry("011_banana").color, "yellow");
@@ -180,8 +136,8 @@ TEST(Catalog, Colours) {
   EXPECT_EQ(Entry("035_power_drill").color, "black");
   EXPECT_EQ(catalog.ColorNamed("yellow"), "yellow");
   EXPECT_EQ(catalog.ColorNamed("Yellow"), "yellow");
-  EXPECT_EQ(catalog.ColorNamed("gray"), "grey");
-  EXPECT_EQ(catalog.ColorNamed("violet"), "purple");
+  // Synonyms ("gray") are words, the language module's; the catalog knows its own names.
+  EXPECT_EQ(catalog.ColorNamed("gray"), std::nullopt);
   EXPECT_EQ(catalog.ColorNamed("pink"), std::nullopt);
   EXPECT_EQ(catalog.ColorNamed("banana"), std::nullopt);
   EXPECT_EQ(catalog.ColorRgb("yellow"), Eigen::Vector3i(240, 210, 40));
@@ -221,40 +177,18 @@ TEST(Catalog, SupportAndContainerFlags) {
   EXPECT_TRUE(mug.graspable);
 }
 
-TEST(Catalog, AllNamesHoldsClassNamesSynonymsAndCategoryPhrases) {
-  const std::vector<std::string> names = Catalog::Builtin().AllNames();
-  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
-  EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end());
-  for (const char* name : {"banana", "canned meat", "dishes", "011_banana", "piece of fruit"}) {
-    EXPECT_TRUE(std::binary_search(names.begin(), names.end(), std::string(name))) << name;
-  }
-}
-
-TEST(Catalog, Singular) {
-  EXPECT_EQ(Singular("dishes"), "dish");
-  EXPECT_EQ(Singular("berries"), "berry");
-  EXPECT_EQ(Singular("boxes"), "box");
-  EXPECT_EQ(Singular("fruits"), "fruit");
-  EXPECT_EQ(Singular("peaches"), "peach");
-  EXPECT_EQ(Singular("glasses"), "glass");
-  EXPECT_EQ(Singular("scissors"), "scissors");
-  EXPECT_EQ(Singular("glass"), "glass");
-  EXPECT_EQ(Singular("citrus"), "citrus");
-  EXPECT_EQ(Singular("apple"), "apple");
-}
-
 // A minimal pair of documents that parses; each malformed variant below breaks one thing.
 constexpr const char* kModels = R"({"sets": {"s": {"1_thing": {"bop_id": 1,
     "size": [0.1, 0.2, 0.3], "bbox_min": [-0.05, -0.1, 0.0]}}}})";
 
 std::string Annotations(const std::string& class_spec,
-                        const std::string& categories = R"({"fruit": ["fruits"]})") {
+                        const std::string& categories = R"(["fruit"])") {
   return R"({"colors": {"red": [200, 45, 40]}, "categories": )" + categories +
          R"(, "classes": {"1_thing": )" + class_spec + "}}";
 }
 
 constexpr const char* kGoodClass =
-    R"({"name": "thing", "synonyms": ["gadget"], "categories": ["fruit"], "color": "red",
+    R"({"name": "thing", "categories": ["fruit"], "color": "red",
         "primitive": "box", "container": {"opening": [0.05, 0.04], "depth": 0.02}})";
 
 InputError ParseError(const std::string& models, const std::string& annotations) {
@@ -276,8 +210,8 @@ TEST(CatalogParse, MinimalDocumentsParse) {
   const CatalogEntry* thing = catalog.Find("1_thing");
   ASSERT_NE(thing, nullptr);
   EXPECT_EQ(thing->shape.size, Eigen::Vector3d(0.1, 0.2, 0.3));
-  EXPECT_THAT(catalog.ClassesNamed("gadgets"), ElementsAre("1_thing"));
-  EXPECT_EQ(catalog.CategoryNamed("fruits"), "fruit");
+  EXPECT_TRUE(catalog.HasCategory("fruit"));
+  EXPECT_THAT(thing->categories, ElementsAre("fruit"));
   ASSERT_TRUE(thing->container.has_value());
   EXPECT_EQ(thing->container->opening, Eigen::Vector2d(0.05, 0.04));
   EXPECT_EQ(thing->container->center, Eigen::Vector2d::Zero());
@@ -350,10 +284,10 @@ TEST(CatalogParse, BadClassSpecs) {
                                                 "primitive": "cone"})"))
                 .field(),
             "classes.1_thing.primitive");
-  EXPECT_EQ(ParseError(kModels, Annotations(R"({"name": "thing", "synonyms": [3], "color": "red",
+  EXPECT_EQ(ParseError(kModels, Annotations(R"({"name": "thing", "tags": [3], "color": "red",
                                                 "primitive": "box"})"))
                 .field(),
-            "classes.1_thing.synonyms");
+            "classes.1_thing.tags");
   EXPECT_EQ(ParseError(kModels, Annotations(R"({"name": "thing", "color": "red", "primitive": "box",
                                                 "container": {"opening": [0.1], "depth": 0.02}})"))
                 .field(),

@@ -162,11 +162,21 @@ TEST(ParseScene, HeldObjectHasNoPosition) {
   EXPECT_THAT(scene.ids(), ElementsAre("029_plate"));
 }
 
-TEST(ParseScene, ColourOverrideAndSynonym) {
+TEST(ParseScene, ColourOverrideNamesACatalogColour) {
   const Scene scene = ParseScene(Doc(
-      R"({"id": "crate", "class": "custom", "shape": {"box": [0.1, 0.1, 0.1]}, "color": "gray",
+      R"({"id": "crate", "class": "custom", "shape": {"box": [0.1, 0.1, 0.1]}, "color": "Grey",
           "position": [0, 0, 0]})"));
   EXPECT_EQ(scene.objects.at(0).color, "grey");
+  // A file names the catalog's colours; other words for them are the language module's.
+  try {
+    (void)ParseScene(Doc(
+        R"({"id": "crate", "class": "custom", "shape": {"box": [0.1, 0.1, 0.1]}, "color": "gray",
+            "position": [0, 0, 0]})"));
+    FAIL() << "\"gray\" was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "objects[0].color");
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("did you mean \"grey\""));
+  }
 }
 
 TEST(ParseScene, EmptySceneAndTouchingObjectsAreFine) {

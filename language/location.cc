@@ -1,4 +1,4 @@
-#include "constraints/phrase.h"
+#include "language/location.h"
 
 #include <algorithm>
 #include <cctype>
@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "language/text.h"
 #include "scene/names.h"
 
 // How the grammar reads a phrase.
@@ -28,10 +29,15 @@
 // apple" is two. So the parser backtracks: a reference may end at any later point where another
 // clause could start, longer spans first, and scene::ResolveReference decides which spans name
 // objects. When no reading works, the error reported is the one that got furthest into the text.
-namespace placewise::constraints {
+namespace placewise::language {
 namespace {
 
-using scene::ReferenceError;
+using constraints::Constraint;
+using constraints::Frame;
+using constraints::Limits;
+using constraints::Region;
+using constraints::Relation;
+using constraints::Thresholds;
 using WordSet = std::set<std::string, std::less<>>;
 
 // How far a limit is set beyond a distance that was said ("10 cm to the left" still holds at 14).
@@ -41,24 +47,6 @@ constexpr std::size_t kMaxOwnerWords = 5;
 // No reference is longer ("the apple and the orange and the big red bowl on the left" is 13);
 // the bound keeps long texts linear.
 constexpr std::size_t kMaxReferenceWords = 24;
-
-struct Token {
-  std::string text;       // lower case; punctuation tokens hold their character
-  std::size_t begin = 0;  // byte range in the original text
-  std::size_t end = 0;
-  bool separator = false;  // , ; . ! ? :
-};
-
-const WordSet kUnitWords = {"cm",          "cms", "centimetre", "centimetres", "centimeter",
-                            "centimeters", "mm",  "millimetre", "millimetres", "millimeter",
-                            "millimeters", "m",   "metre",      "metres",      "meter",
-                            "meters",      "in",  "inch",       "inches",      "ft",
-                            "foot",        "feet"};
-// Hyphenated words made of these are split ("left-hand", "front-left").
-const WordSet kDirectionParts = {"left", "right", "front", "back",   "rear",   "hand",  "side",
-                                 "near", "far",   "top",   "middle", "centre", "center"};
-// A full stop after these ends an abbreviation, not a sentence.
-const WordSet kAbbreviations = {"cm", "mm", "m", "in", "ft", "approx", "ca", "min", "max"};
 
 // Words that join clauses.
 const WordSet kJoinWords = {"and", "but", "also", "then", "plus", "so"};
@@ -83,154 +71,6 @@ const WordSet kTableNames = {"table",           "tabletop",
                              "top of the table"};
 const WordSet kUserWords = {"me", "myself", "us", "user", "person", "human", "speaker"};
 const WordSet kRobotWords = {"you", "yourself", "robot", "robot arm", "arm"};
-
-struct Normalized {
-  std::string text;
-  std::vector<std::size_t> offset;  // original byte of each byte of `text`, and one past the end
-};
-
-// Typographic apostrophes and quotes become ASCII ones, dashes become commas.
-Normalized Normalize(std::string_view text) {
-  Normalized out;
-  auto put = [&](char c, std::size_t original) {
-    out.text.push_back(c);
-    out.offset.push_back(original);
-  };
-  for (std::size_t i = 0; i < text.size();) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c == 0xE2 && i + 2 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0x80) {
-      const auto d = static_cast<unsigned char>(text[i + 2]);
-      char replacement = 0;
-      if (d == 0x98 || d == 0x99) replacement = '\'';
-      if (d == 0x9C || d == 0x9D) replacement = '"';
-      if (d == 0x93 || d == 0x94) replacement = ',';
-      if (replacement != 0) {
-        put(replacement, i);
-        i += 3;
-        continue;
-      }
-    }
-    if (c == 0xC2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0xA0) {
-      put(' ', i);
-      i += 2;
-      continue;
-    }
-    put(static_cast<char>(c), i);
-    ++i;
-  }
-  out.offset.push_back(text.size());
-  return out;
-}
-
-bool IsWordChar(unsigned char c) {
-  return std::isalnum(c) || c == '_' || c == '-' || c == '\'' || c >= 0x80;
-}
-
-bool IsNumber(std::string_view word) {
-  bool digit = false;
-  int points = 0;
-  for (char c : word) {
-    if (std::isdigit(static_cast<unsigned char>(c))) {
-      digit = true;
-    } else if (c == '.') {
-      ++points;
-    } else {
-      return false;
-    }
-  }
-  return digit && points <= 1;
-}
-
-std::vector<Token> Tokenize(std::string_view original) {
-  const Normalized norm = Normalize(original);
-  const std::string& s = norm.text;
-  std::vector<Token> tokens;
-  auto push = [&](std::size_t b, std::size_t e, bool separator) {
-    Token token;
-    token.begin = norm.offset[b];
-    token.end = norm.offset[e];
-    token.separator = separator;
-    for (std::size_t i = b; i < e; ++i) {
-      const char c = static_cast<char>(std::tolower(static_cast<unsigned char>(s[i])));
-      token.text.push_back(!separator && c == ',' ? '.' : c);  // a decimal comma inside a number
-    }
-    tokens.push_back(std::move(token));
-  };
-  auto push_word = [&](std::size_t b, std::size_t e) {
-    while (b < e && (s[b] == '\'' || s[b] == '-')) ++b;
-    while (e > b && (s[e - 1] == '\'' || s[e - 1] == '-')) --e;
-    if (b == e) return;
-    std::string lower;
-    for (std::size_t i = b; i < e; ++i)
-      lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(s[i]))));
-    // "10cm", "0.5m", "10-cm": a number glued to its unit.
-    std::size_t digits = 0;
-    while (digits < lower.size() && (std::isdigit(static_cast<unsigned char>(lower[digits])) ||
-                                     lower[digits] == '.' || lower[digits] == ',')) {
-      ++digits;
-    }
-    if (digits > 0 && digits < lower.size()) {
-      const std::size_t unit = lower[digits] == '-' ? digits + 1 : digits;
-      if (kUnitWords.count(lower.substr(unit)) > 0) {
-        push(b, b + digits, false);
-        push(b + unit, e, false);
-        return;
-      }
-    }
-    // "left-hand", "front-left": words of the grammar, not names.
-    if (lower.find('-') != std::string::npos) {
-      std::vector<std::pair<std::size_t, std::size_t>> parts;
-      std::size_t start = 0;
-      bool all_directions = true;
-      while (start <= lower.size()) {
-        std::size_t dash = lower.find('-', start);
-        if (dash == std::string::npos) dash = lower.size();
-        if (kDirectionParts.count(lower.substr(start, dash - start)) == 0) all_directions = false;
-        parts.emplace_back(start, dash);
-        start = dash + 1;
-      }
-      if (all_directions) {
-        for (const auto& [pb, pe] : parts) push(b + pb, b + pe, false);
-        return;
-      }
-    }
-    push(b, e, false);
-  };
-
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    if (IsWordChar(c)) {
-      std::size_t j = i;
-      while (j < s.size()) {
-        const auto d = static_cast<unsigned char>(s[j]);
-        if (IsWordChar(d)) {
-          ++j;
-          continue;
-        }
-        const bool decimal = (d == '.' || d == ',') && j > i && j + 1 < s.size() &&
-                             std::isdigit(static_cast<unsigned char>(s[j - 1])) &&
-                             std::isdigit(static_cast<unsigned char>(s[j + 1]));
-        if (!decimal) break;
-        ++j;
-      }
-      push_word(i, j);
-      i = j;
-    } else if (c == '&') {
-      push(i, i + 1, false);
-      tokens.back().text = "and";
-      ++i;
-    } else if (c == ',' || c == ';' || c == '.' || c == '!' || c == '?' || c == ':') {
-      const bool abbreviation = c == '.' && !tokens.empty() && !tokens.back().separator &&
-                                kAbbreviations.count(tokens.back().text) > 0;
-      if (!abbreviation) push(i, i + 1, true);
-      ++i;
-    } else {
-      ++i;  // spaces, quotes, brackets
-    }
-  }
-  return tokens;
-}
 
 // A sequence of words with alternatives and optional words: "to|on the? left hand? side? of".
 class Pattern {
@@ -468,42 +308,6 @@ const std::vector<std::pair<Pattern, Bound>>& Qualifiers() {
   return qualifiers;
 }
 
-// Metres per unit, as a divisor for the metric units so that "10 cm" is exactly 0.1.
-std::optional<double> UnitMetres(std::string_view unit, double value) {
-  static const std::map<std::string, double, std::less<>> divisors = {
-      {"cm", 100.0},          {"cms", 100.0},          {"centimetre", 100.0},
-      {"centimetres", 100.0}, {"centimeter", 100.0},   {"centimeters", 100.0},
-      {"mm", 1000.0},         {"millimetre", 1000.0},  {"millimetres", 1000.0},
-      {"millimeter", 1000.0}, {"millimeters", 1000.0}, {"m", 1.0},
-      {"metre", 1.0},         {"metres", 1.0},         {"meter", 1.0},
-      {"meters", 1.0}};
-  static const std::map<std::string, double, std::less<>> factors = {
-      {"in", 0.0254}, {"inch", 0.0254}, {"inches", 0.0254},
-      {"ft", 0.3048}, {"foot", 0.3048}, {"feet", 0.3048}};
-  if (const auto it = divisors.find(unit); it != divisors.end()) return value / it->second;
-  if (const auto it = factors.find(unit); it != factors.end()) return value * it->second;
-  return std::nullopt;
-}
-
-std::optional<int> NumberWord(std::string_view word) {
-  static const std::map<std::string, int, std::less<>> numbers = {
-      {"zero", 0},     {"one", 1},      {"two", 2},        {"three", 3},     {"four", 4},
-      {"five", 5},     {"six", 6},      {"seven", 7},      {"eight", 8},     {"nine", 9},
-      {"ten", 10},     {"eleven", 11},  {"twelve", 12},    {"thirteen", 13}, {"fourteen", 14},
-      {"fifteen", 15}, {"sixteen", 16}, {"seventeen", 17}, {"eighteen", 18}, {"nineteen", 19},
-      {"twenty", 20},  {"thirty", 30},  {"forty", 40},     {"fifty", 50},    {"sixty", 60},
-      {"seventy", 70}, {"eighty", 80},  {"ninety", 90},    {"hundred", 100}};
-  if (const auto it = numbers.find(word); it != numbers.end()) return it->second;
-  // "twenty-five"
-  const std::size_t dash = word.find('-');
-  if (dash != std::string_view::npos) {
-    const auto tens = NumberWord(word.substr(0, dash));
-    const auto ones = NumberWord(word.substr(dash + 1));
-    if (tens && ones && *tens >= 20 && *tens % 10 == 0 && *ones < 10) return *tens + *ones;
-  }
-  return std::nullopt;
-}
-
 struct Viewpoint {
   Frame frame = Frame::kRobot;
   std::string object_id;  // kObject: whose axes (empty with `own`)
@@ -611,7 +415,8 @@ class PhraseParser {
       : text_(text),
         scene_(scene),
         object_(object),
-        catalog_(options.catalog ? *options.catalog : scene::Catalog::Builtin()),
+        lexicon_(options.lexicon ? *options.lexicon : Lexicon::Builtin()),
+        catalog_(lexicon_.catalog()),
         tokens_(Tokenize(text)),
         starts_clause_(tokens_.size(), -1) {
     if (const scene::Object* found = scene.Find(object)) {
@@ -915,12 +720,12 @@ class PhraseParser {
       }
       auto cached = resolved_.find(phrase);
       if (cached == resolved_.end()) {
-        std::pair<scene::ReferenceMatch, std::exception_ptr> result;
+        std::pair<ReferenceMatch, std::exception_ptr> result;
         try {
-          scene::ResolveOptions options;
+          ResolveOptions options;
           options.exclude = {object_};
-          options.catalog = &catalog_;
-          result.first = scene::ResolveReference(scene_, phrase, options);
+          options.lexicon = &lexicon_;
+          result.first = ResolveReference(scene_, phrase, options);
         } catch (const ReferenceError&) {
           result.second = std::current_exception();
         }
@@ -930,7 +735,7 @@ class PhraseParser {
         Fail(cb, cached->second.second);
         return std::nullopt;
       }
-      const scene::ReferenceMatch& match = cached->second.first;
+      const ReferenceMatch& match = cached->second.first;
       if (count && static_cast<std::size_t>(*count) != match.ids.size()) {
         Fail(ce, std::make_exception_ptr(PhraseError(
                      Quoted(Quote(cb, ce)) + " names " + std::to_string(match.ids.size()) +
@@ -954,9 +759,9 @@ class PhraseParser {
     alone.table = scene_.table;
     alone.objects.push_back(*placed_);
     try {
-      scene::ResolveOptions options;
-      options.catalog = &catalog_;
-      const scene::ReferenceMatch match = scene::ResolveReference(alone, Quote(b, e), options);
+      ResolveOptions options;
+      options.lexicon = &lexicon_;
+      const ReferenceMatch match = ResolveReference(alone, Quote(b, e), options);
       return match.ids.size() == 1 && match.ids.front() == object_;
     } catch (const ReferenceError&) {
       return false;
@@ -1601,10 +1406,10 @@ class PhraseParser {
     std::string message = "could not understand " + Quoted(part);
     bool names_object = false;
     try {
-      scene::ResolveOptions options;
+      ResolveOptions options;
       options.exclude = {object_};
-      options.catalog = &catalog_;
-      names_object = !scene::ResolveReference(scene_, part, options).ids.empty();
+      options.lexicon = &lexicon_;
+      names_object = !ResolveReference(scene_, part, options).ids.empty();
     } catch (const ReferenceError& error) {
       names_object = error.kind() == ReferenceError::Kind::kAmbiguous;
     }
@@ -1755,13 +1560,13 @@ class PhraseParser {
   std::string_view text_;
   const scene::Scene& scene_;
   std::string object_;
+  const Lexicon& lexicon_;
   const scene::Catalog& catalog_;
   std::vector<Token> tokens_;
   std::optional<scene::Object> placed_;
   std::vector<signed char> starts_clause_;  // StartsClause, once computed
   // ResolveReference by phrase: a match, or the error it threw.
-  std::map<std::string, std::pair<scene::ReferenceMatch, std::exception_ptr>, std::less<>>
-      resolved_;
+  std::map<std::string, std::pair<ReferenceMatch, std::exception_ptr>, std::less<>> resolved_;
   std::map<std::size_t, std::optional<std::vector<Clause>>> memo_;
   std::exception_ptr best_error_;
   std::size_t best_position_ = 0;
@@ -1775,4 +1580,4 @@ ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& sc
   return parser.Parse();
 }
 
-}  // namespace placewise::constraints
+}  // namespace placewise::language

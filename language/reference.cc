@@ -1,14 +1,21 @@
-#include "scene/resolve.h"
+#include "language/reference.h"
 
 #include <algorithm>
 #include <cctype>
 #include <functional>
+#include <map>
 #include <set>
 
+#include "language/text.h"
 #include "scene/names.h"
 
-namespace placewise::scene {
+namespace placewise::language {
 namespace {
+
+using scene::JoinList;
+using scene::Lowercase;
+using scene::Object;
+using scene::Point2;
 
 const std::set<std::string, std::less<>> kArticles = {
     "the", "a", "an", "this", "that", "my", "your", "our", "its", "their", "some", "any", "of"};
@@ -20,11 +27,6 @@ const std::set<std::string, std::less<>> kGenericSingular = {"object", "thing", 
                                                              "one",    "something", "anything"};
 const std::set<std::string, std::less<>> kGenericPlural = {"objects", "things", "items",
                                                            "ones",    "stuff",  "everything"};
-// Category phrases that name a collection even in the singular ("the fruit").
-const std::set<std::string, std::less<>> kMassNouns = {
-    "fruit",      "citrus",      "crockery",     "tableware",        "drinkware",
-    "drink ware", "canned food", "canned goods", "cleaning supplies"};
-
 enum class Selector {
   kNone,
   kLeftmost,
@@ -106,7 +108,7 @@ bool Matches(const Object& object, const std::string& lower) {
 
 // The longest span of words that names an id, a class or a category.
 std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::string>& words,
-                                  const Catalog& catalog) {
+                                  const Lexicon& lexicon) {
   const std::size_t n = words.size();
   for (std::size_t length = n; length >= 1; --length) {
     // Prefer spans that end later: the head noun of an English noun phrase comes last.
@@ -126,15 +128,13 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
         return match;
       }
       bool plural = false;
-      const std::vector<std::string> classes = catalog.ClassesNamed(spaced, &plural);
+      const std::vector<std::string> classes = lexicon.ClassesNamed(spaced, &plural);
       if (!classes.empty()) {
         match.known = true;
         match.group = plural;
         match.what = spaced;
         for (const Object& object : scene.objects) {
-          if (std::find(classes.begin(), classes.end(), object.class_id) != classes.end() ||
-              std::find(object.synonyms.begin(), object.synonyms.end(), spaced) !=
-                  object.synonyms.end()) {
+          if (std::find(classes.begin(), classes.end(), object.class_id) != classes.end()) {
             match.ids.push_back(object.id);
           }
         }
@@ -165,11 +165,11 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
           return match;
         }
       }
-      if (const auto category = catalog.CategoryNamed(spaced)) {
+      if (const auto category = lexicon.CategoryNamed(spaced)) {
         match.known = true;
         match.what = spaced;
         const std::string last = words[end - 1];
-        match.group = kMassNouns.count(spaced) > 0 || Singular(last) != last;
+        match.group = lexicon.IsMassNoun(spaced) || Singular(last) != last;
         for (const Object& object : scene.objects) {
           if (object.HasCategory(*category)) match.ids.push_back(object.id);
         }
@@ -197,9 +197,9 @@ std::vector<std::string> ApplySelector(const Scene& scene, const std::vector<std
       case Selector::kBackmost:
         return c.x();
       case Selector::kLargest:
-        return Area(object.model->footprint);
+        return scene::Area(object.model->footprint);
       case Selector::kSmallest:
-        return -Area(object.model->footprint);
+        return -scene::Area(object.model->footprint);
       case Selector::kTallest:
         return object.height();
       case Selector::kNone:
@@ -220,39 +220,17 @@ std::string SceneList(const Scene& scene) {
 
 }  // namespace
 
-std::vector<std::string> Words(std::string_view text) {
-  std::vector<std::string> out;
-  std::string word;
-  for (char c : text) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (std::isalnum(u) || c == '_' || c == '-' || c == '\'') {
-      word.push_back(static_cast<char>(std::tolower(u)));
-    } else if (!word.empty()) {
-      out.push_back(word);
-      word.clear();
-    }
-  }
-  if (!word.empty()) out.push_back(word);
-  // A possessive or quote at the edges is punctuation ("plate's" keeps its ', "'plate'" does not).
-  for (std::string& w : out) {
-    while (!w.empty() && (w.front() == '\'' || w.front() == '-')) w.erase(w.begin());
-    while (!w.empty() && (w.back() == '\'' || w.back() == '-')) w.pop_back();
-  }
-  out.erase(std::remove(out.begin(), out.end(), std::string()), out.end());
-  return out;
-}
-
-bool IsReferenceWord(std::string_view word, const Catalog& catalog) {
+bool IsReferenceWord(std::string_view word, const Lexicon& lexicon) {
   const std::string w(word);
   return kArticles.count(w) || kGroupWords.count(w) || kOtherWords.count(w) ||
          kGenericSingular.count(w) || kGenericPlural.count(w) ||
-         SelectorWord(w) != Selector::kNone || catalog.ColorNamed(w) ||
-         !catalog.ClassesNamed(w).empty() || catalog.CategoryNamed(w);
+         SelectorWord(w) != Selector::kNone || lexicon.ColorNamed(w) ||
+         !lexicon.ClassesNamed(w).empty() || lexicon.CategoryNamed(w);
 }
 
 ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
                                 const ResolveOptions& options) {
-  const Catalog& catalog = *options.catalog;
+  const Lexicon& lexicon = *options.lexicon;
   std::vector<std::string> words = Words(phrase);
   const std::string shown = std::string(phrase);
   auto unknown = [&](const std::string& detail) {
@@ -270,9 +248,9 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
   std::vector<std::string> tags;
   std::vector<std::string> leftover;
 
-  std::optional<HeadMatch> head = FindHead(scene, words, catalog);
+  std::optional<HeadMatch> head = FindHead(scene, words, lexicon);
   // "the orange object": a colour that is also a fruit is a colour before a generic noun.
-  if (head && head->end == head->begin + 1 && catalog.ColorNamed(words[head->begin])) {
+  if (head && head->end == head->begin + 1 && lexicon.ColorNamed(words[head->begin])) {
     const bool generic_follows = std::any_of(words.begin(), words.end(), [](const std::string& w) {
       return kGenericSingular.count(w) || kGenericPlural.count(w);
     });
@@ -292,7 +270,7 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
     } else if (kGenericPlural.count(w)) {
       generic = true;
       group = true;
-    } else if (const auto color = catalog.ColorNamed(w)) {
+    } else if (const auto color = lexicon.ColorNamed(w)) {
       colors.push_back(*color);
     } else if (SelectorWord(w) != Selector::kNone) {
       selector = SelectorWord(w);
@@ -369,4 +347,4 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
   return match;
 }
 
-}  // namespace placewise::scene
+}  // namespace placewise::language

@@ -1,4 +1,4 @@
-#include "constraints/phrase.h"
+#include "language/location.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "constraints/constraint.h"
-#include "scene/resolve.h"
+#include "language/reference.h"
 #include "scene/scene_io.h"
 
 namespace placewise::constraints {
@@ -25,6 +25,9 @@ void PrintTo(const Constraint& c, std::ostream* os) {
 
 namespace {
 
+using language::ParsePlacementPhrase;
+using language::PhraseError;
+using language::ReferenceError;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::UnorderedElementsAre;
@@ -369,13 +372,13 @@ TEST(PhraseReferences, AmbiguousReferenceListsBothCandidates) {
   try {
     Parse("near the apple", "029_plate", TwoApples());
     FAIL() << "expected a ReferenceError";
-  } catch (const scene::ReferenceError& e) {
-    EXPECT_EQ(e.kind(), scene::ReferenceError::Kind::kAmbiguous);
+  } catch (const language::ReferenceError& e) {
+    EXPECT_EQ(e.kind(), language::ReferenceError::Kind::kAmbiguous);
     EXPECT_THAT(e.candidates(), UnorderedElementsAre("013_apple", "apple_2"));
   }
   // Also when another clause follows.
   EXPECT_THROW(Parse("left of the plate and near the apple", "025_mug", TwoApples()),
-               scene::ReferenceError);
+               language::ReferenceError);
 }
 
 TEST(PhraseReferences, UnknownReferenceIsNotInTheScene) {
@@ -384,8 +387,8 @@ TEST(PhraseReferences, UnknownReferenceIsNotInTheScene) {
     try {
       Parse(text);
       FAIL() << "expected a ReferenceError for " << text;
-    } catch (const scene::ReferenceError& e) {
-      EXPECT_EQ(e.kind(), scene::ReferenceError::Kind::kUnknown) << text;
+    } catch (const language::ReferenceError& e) {
+      EXPECT_EQ(e.kind(), language::ReferenceError::Kind::kUnknown) << text;
       EXPECT_THAT(e.what(), HasSubstr("not in the scene")) << text;
       EXPECT_THAT(e.phrase(), HasSubstr("pineapple")) << text;
     }
@@ -569,7 +572,7 @@ TEST(PhraseErrors, ReferenceErrorsAreNotPhraseErrors) {
     FAIL() << "expected a ReferenceError";
   } catch (const PhraseError&) {
     FAIL() << "a ReferenceError became a PhraseError";
-  } catch (const scene::ReferenceError& e) {
+  } catch (const language::ReferenceError& e) {
     EXPECT_EQ(e.field(), "reference");
   }
 }

@@ -13,11 +13,14 @@
 #include <string_view>
 #include <vector>
 
-#include "scene/catalog.h"
+#include "language/lexicon.h"
 #include "scene/error.h"
 #include "scene/scene.h"
 
-namespace placewise::scene {
+namespace placewise::language {
+
+using scene::InputError;
+using scene::Scene;
 
 struct ReferenceMatch {
   std::vector<std::string> ids;  // scene order
@@ -52,7 +55,7 @@ class ReferenceError : public InputError {
 struct ResolveOptions {
   // Never part of the answer (the object being placed).
   std::vector<std::string> exclude;
-  const Catalog* catalog = &Catalog::Builtin();
+  const Lexicon* lexicon = &Lexicon::Builtin();
 };
 
 ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
@@ -61,10 +64,6 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
 // True when `phrase` (lower case, no articles) is a word the resolver understands as the start
 // of a noun phrase: a determiner, colour, selector, name, category or generic noun. Parsers use
 // it to tell reference text from other words.
-bool IsReferenceWord(std::string_view word, const Catalog& catalog = Catalog::Builtin());
+bool IsReferenceWord(std::string_view word, const Lexicon& lexicon = Lexicon::Builtin());
 
-// Splits text into lower-case words: letters, digits, '_', '-' and '\'' are kept, everything
-// else separates.
-std::vector<std::string> Words(std::string_view text);
-
-}  // namespace placewise::scene
+}  // namespace placewise::language

@@ -5,7 +5,7 @@
 //   ConstraintSet set = ParsePlacementPhrase("next to the red bowl, from my side", scene,
 //   "025_mug");
 //
-// References are resolved with scene::ResolveReference (ids, names, synonyms, colours,
+// References are resolved with ResolveReference (ids, names, synonyms, colours,
 // categories, "the other objects"); the object being placed never counts as a reference.
 // Viewpoints: "to your left" / "from your side" = robot frame (the default), "on my left" /
 // "from my side" / "from my point of view" = user frame, "relative to the plate" / "in the
@@ -24,12 +24,14 @@
 #include <string_view>
 
 #include "constraints/constraint.h"
-#include "scene/catalog.h"
+#include "language/lexicon.h"
+#include "language/reference.h"
 #include "scene/error.h"
-#include "scene/resolve.h"
 #include "scene/scene.h"
 
-namespace placewise::constraints {
+namespace placewise::language {
+
+using constraints::ConstraintSet;
 
 // The text is not a location the grammar knows. The message quotes the part it could not read
 // and gives an example of what it understands.
@@ -39,12 +41,12 @@ class PhraseError : public scene::InputError {
 };
 
 struct PhraseOptions {
-  const scene::Catalog* catalog = &scene::Catalog::Builtin();
+  const Lexicon* lexicon = &Lexicon::Builtin();
 };
 
-// Throws PhraseError when the phrase cannot be read, scene::ReferenceError when a reference is
-// unknown or ambiguous (listing the candidates).
+// Throws PhraseError when the phrase cannot be read, ReferenceError when a reference is unknown
+// or ambiguous (listing the candidates).
 ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene,
                                    std::string_view object, const PhraseOptions& options = {});
 
-}  // namespace placewise::constraints
+}  // namespace placewise::language

@@ -1,4 +1,4 @@
-#include "scene/resolve.h"
+#include "language/reference.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,8 +8,10 @@
 
 #include "scene/scene.h"
 
-namespace placewise::scene {
+namespace placewise::language {
 namespace {
+
+using namespace placewise::scene;  // NOLINT: the scene's types are this test's vocabulary
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
@@ -279,4 +281,4 @@ TEST(IsReferenceWord, KnowsDeterminersNamesColoursAndSelectors) {
 }
 
 }  // namespace
-}  // namespace placewise::scene
+}  // namespace placewise::language

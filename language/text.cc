@@ -1,0 +1,269 @@
+#include "language/text.h"
+
+#include <cctype>
+#include <map>
+#include <set>
+
+namespace placewise::language {
+namespace {
+
+using WordSet = std::set<std::string, std::less<>>;
+
+const WordSet kUnitWords = {"cm",          "cms", "centimetre", "centimetres", "centimeter",
+                            "centimeters", "mm",  "millimetre", "millimetres", "millimeter",
+                            "millimeters", "m",   "metre",      "metres",      "meter",
+                            "meters",      "in",  "inch",       "inches",      "ft",
+                            "foot",        "feet"};
+// Hyphenated words made of these are split ("left-hand", "front-left").
+const WordSet kDirectionParts = {"left", "right", "front", "back",   "rear",   "hand",  "side",
+                                 "near", "far",   "top",   "middle", "centre", "center"};
+// A full stop after these ends an abbreviation, not a sentence.
+const WordSet kAbbreviations = {"cm", "mm", "m", "in", "ft", "approx", "ca", "min", "max", "e.g",
+                                "i.e", "etc"};
+
+// Contractions spelt out. "'s" is left alone: it is a possessive as often as "is".
+const std::map<std::string, std::vector<std::string>, std::less<>> kContractions = {
+    {"don't", {"do", "not"}},      {"dont", {"do", "not"}},       {"doesn't", {"does", "not"}},
+    {"didn't", {"did", "not"}},    {"can't", {"can", "not"}},     {"cannot", {"can", "not"}},
+    {"won't", {"will", "not"}},    {"wouldn't", {"would", "not"}}, {"shouldn't", {"should", "not"}},
+    {"couldn't", {"could", "not"}}, {"isn't", {"is", "not"}},      {"aren't", {"are", "not"}},
+    {"wasn't", {"was", "not"}},    {"mustn't", {"must", "not"}},  {"haven't", {"have", "not"}},
+    {"i'd", {"i", "would"}},       {"i'll", {"i", "will"}},       {"i'm", {"i", "am"}},
+    {"i've", {"i", "have"}},       {"im", {"i", "am"}},           {"you'd", {"you", "would"}},
+    {"you'll", {"you", "will"}},   {"you're", {"you", "are"}},    {"we'd", {"we", "would"}},
+    {"we'll", {"we", "will"}},     {"we're", {"we", "are"}},      {"let's", {"let", "us"}},
+    {"lets", {"let", "us"}},       {"it's", {"it", "is"}},        {"that's", {"that", "is"}},
+    {"what's", {"what", "is"}},    {"where's", {"where", "is"}},  {"there's", {"there", "is"}},
+    {"here's", {"here", "is"}},    {"who's", {"who", "is"}},      {"how's", {"how", "is"}},
+    {"gonna", {"going", "to"}},    {"wanna", {"want", "to"}},     {"gotta", {"got", "to"}},
+    {"gimme", {"give", "me"}},     {"lemme", {"let", "me"}},      {"y'all", {"you"}},
+};
+
+struct Normalized {
+  std::string text;
+  std::vector<std::size_t> offset;  // original byte of each byte of `text`, and one past the end
+};
+
+// Typographic apostrophes and quotes become ASCII ones, dashes become commas, no-break spaces
+// spaces.
+Normalized Normalize(std::string_view text) {
+  Normalized out;
+  auto put = [&](char c, std::size_t original) {
+    out.text.push_back(c);
+    out.offset.push_back(original);
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == 0xE2 && i + 2 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0x80) {
+      const auto d = static_cast<unsigned char>(text[i + 2]);
+      char replacement = 0;
+      if (d == 0x98 || d == 0x99) replacement = '\'';
+      if (d == 0x9C || d == 0x9D) replacement = '"';
+      if (d == 0x93 || d == 0x94) replacement = ',';
+      if (d == 0xA6) replacement = '.';  // an ellipsis
+      if (replacement != 0) {
+        put(replacement, i);
+        i += 3;
+        continue;
+      }
+    }
+    if (c == 0xC2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0xA0) {
+      put(' ', i);
+      i += 2;
+      continue;
+    }
+    put(static_cast<char>(c), i);
+    ++i;
+  }
+  out.offset.push_back(text.size());
+  return out;
+}
+
+bool IsWordChar(unsigned char c) {
+  return std::isalnum(c) || c == '_' || c == '-' || c == '\'' || c >= 0x80;
+}
+
+}  // namespace
+
+bool IsNumber(std::string_view word) {
+  bool digit = false;
+  int points = 0;
+  for (char c : word) {
+    if (std::isdigit(static_cast<unsigned char>(c))) {
+      digit = true;
+    } else if (c == '.') {
+      ++points;
+    } else {
+      return false;
+    }
+  }
+  return digit && points <= 1;
+}
+
+bool IsUnitWord(std::string_view word) { return kUnitWords.count(word) > 0; }
+
+std::optional<double> UnitMetres(std::string_view unit, double value) {
+  static const std::map<std::string, double, std::less<>> divisors = {
+      {"cm", 100.0},          {"cms", 100.0},          {"centimetre", 100.0},
+      {"centimetres", 100.0}, {"centimeter", 100.0},   {"centimeters", 100.0},
+      {"mm", 1000.0},         {"millimetre", 1000.0},  {"millimetres", 1000.0},
+      {"millimeter", 1000.0}, {"millimeters", 1000.0}, {"m", 1.0},
+      {"metre", 1.0},         {"metres", 1.0},         {"meter", 1.0},
+      {"meters", 1.0}};
+  static const std::map<std::string, double, std::less<>> factors = {
+      {"in", 0.0254}, {"inch", 0.0254}, {"inches", 0.0254},
+      {"ft", 0.3048}, {"foot", 0.3048}, {"feet", 0.3048}};
+  // Divisors keep the metric units exact: 10 cm is 0.1, not 0.1000000001.
+  if (const auto it = divisors.find(unit); it != divisors.end()) return value / it->second;
+  if (const auto it = factors.find(unit); it != factors.end()) return value * it->second;
+  return std::nullopt;
+}
+
+std::optional<int> NumberWord(std::string_view word) {
+  static const std::map<std::string, int, std::less<>> numbers = {
+      {"zero", 0},     {"one", 1},      {"two", 2},        {"three", 3},     {"four", 4},
+      {"five", 5},     {"six", 6},      {"seven", 7},      {"eight", 8},     {"nine", 9},
+      {"ten", 10},     {"eleven", 11},  {"twelve", 12},    {"thirteen", 13}, {"fourteen", 14},
+      {"fifteen", 15}, {"sixteen", 16}, {"seventeen", 17}, {"eighteen", 18}, {"nineteen", 19},
+      {"twenty", 20},  {"thirty", 30},  {"forty", 40},     {"fifty", 50},    {"sixty", 60},
+      {"seventy", 70}, {"eighty", 80},  {"ninety", 90},    {"hundred", 100}};
+  if (const auto it = numbers.find(word); it != numbers.end()) return it->second;
+  const std::size_t dash = word.find('-');
+  if (dash != std::string_view::npos) {
+    const auto tens = NumberWord(word.substr(0, dash));
+    const auto ones = NumberWord(word.substr(dash + 1));
+    if (tens && ones && *tens >= 20 && *tens % 10 == 0 && *ones < 10) return *tens + *ones;
+  }
+  return std::nullopt;
+}
+
+Tokens Tokenize(std::string_view original) {
+  const Normalized norm = Normalize(original);
+  const std::string& s = norm.text;
+  Tokens tokens;
+  auto push_text = [&](std::string text, std::size_t b, std::size_t e, bool separator) {
+    Token token;
+    token.begin = norm.offset[b];
+    token.end = norm.offset[e];
+    token.separator = separator;
+    token.text = std::move(text);
+    tokens.push_back(std::move(token));
+  };
+  auto push = [&](std::size_t b, std::size_t e, bool separator) {
+    std::string text;
+    for (std::size_t i = b; i < e; ++i) {
+      const char c = static_cast<char>(std::tolower(static_cast<unsigned char>(s[i])));
+      text.push_back(!separator && c == ',' ? '.' : c);  // a decimal comma inside a number
+    }
+    push_text(std::move(text), b, e, separator);
+  };
+  auto push_word = [&](std::size_t b, std::size_t e) {
+    // Quotes and dashes at the edges are punctuation ("'plate'", "apples'").
+    while (b < e && (s[b] == '\'' || s[b] == '-')) ++b;
+    while (e > b && (s[e - 1] == '\'' || s[e - 1] == '-')) --e;
+    if (b == e) return;
+    std::string lower;
+    for (std::size_t i = b; i < e; ++i)
+      lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(s[i]))));
+    if (const auto it = kContractions.find(lower); it != kContractions.end()) {
+      for (const std::string& word : it->second) push_text(word, b, e, false);
+      return;
+    }
+    // "10cm", "0.5m", "10-cm": a number glued to its unit.
+    std::size_t digits = 0;
+    while (digits < lower.size() && (std::isdigit(static_cast<unsigned char>(lower[digits])) ||
+                                     lower[digits] == '.' || lower[digits] == ',')) {
+      ++digits;
+    }
+    if (digits > 0 && digits < lower.size()) {
+      const std::size_t unit = lower[digits] == '-' ? digits + 1 : digits;
+      if (kUnitWords.count(lower.substr(unit)) > 0) {
+        push(b, b + digits, false);
+        push(b + unit, e, false);
+        return;
+      }
+    }
+    // "left-hand", "front-left": words of the grammar, not names.
+    if (lower.find('-') != std::string::npos) {
+      std::vector<std::pair<std::size_t, std::size_t>> parts;
+      std::size_t start = 0;
+      bool all_directions = true;
+      while (start <= lower.size()) {
+        std::size_t dash = lower.find('-', start);
+        if (dash == std::string::npos) dash = lower.size();
+        if (kDirectionParts.count(lower.substr(start, dash - start)) == 0) all_directions = false;
+        parts.emplace_back(start, dash);
+        start = dash + 1;
+      }
+      if (all_directions) {
+        for (const auto& [pb, pe] : parts) push(b + pb, b + pe, false);
+        return;
+      }
+    }
+    push(b, e, false);
+  };
+
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (IsWordChar(c)) {
+      std::size_t j = i;
+      while (j < s.size()) {
+        const auto d = static_cast<unsigned char>(s[j]);
+        if (IsWordChar(d)) {
+          ++j;
+          continue;
+        }
+        const bool decimal = (d == '.' || d == ',') && j > i && j + 1 < s.size() &&
+                             std::isdigit(static_cast<unsigned char>(s[j - 1])) &&
+                             std::isdigit(static_cast<unsigned char>(s[j + 1]));
+        if (!decimal) break;
+        ++j;
+      }
+      push_word(i, j);
+      i = j;
+    } else if (c == '&' || c == '+') {
+      push(i, i + 1, false);
+      tokens.back().text = "and";
+      ++i;
+    } else if (c == ',' || c == ';' || c == '.' || c == '!' || c == '?' || c == ':') {
+      const bool abbreviation = c == '.' && !tokens.empty() && !tokens.back().separator &&
+                                kAbbreviations.count(tokens.back().text) > 0;
+      if (!abbreviation) push(i, i + 1, true);
+      ++i;
+    } else {
+      ++i;  // spaces, quotes, brackets
+    }
+  }
+  return tokens;
+}
+
+std::string Join(const Tokens& tokens, std::size_t begin, std::size_t end) {
+  std::string out;
+  for (std::size_t i = begin; i < end && i < tokens.size(); ++i) {
+    if (!out.empty() && !tokens[i].separator) out += ' ';
+    out += tokens[i].text;
+  }
+  return out;
+}
+
+std::string Join(const Tokens& tokens) { return Join(tokens, 0, tokens.size()); }
+
+std::vector<std::string> Words(std::string_view text) {
+  std::vector<std::string> out;
+  for (Token& t : Tokenize(text)) {
+    if (!t.separator) out.push_back(std::move(t.text));
+  }
+  return out;
+}
+
+std::string Quote(std::string_view original, const Tokens& tokens, std::size_t begin,
+                  std::size_t end) {
+  if (begin >= end || begin >= tokens.size()) return "";
+  end = std::min(end, tokens.size());
+  const std::size_t from = tokens[begin].begin;
+  const std::size_t to = std::max(from, tokens[end - 1].end);
+  return std::string(original.substr(from, to - from));
+}
+
+}  // namespace placewise::language

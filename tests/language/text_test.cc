@@ -1,0 +1,67 @@
+// The one tokenizer: case, punctuation, curly quotes, dashes, contractions, numbers and units,
+// sentence ends, and the byte ranges that let messages quote what was written.
+#include "language/text.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace placewise::language {
+namespace {
+
+std::vector<std::string> Texts(const Tokens& tokens) {
+  std::vector<std::string> out;
+  for (const Token& t : tokens) out.push_back(t.text);
+  return out;
+}
+
+using ::testing::ElementsAre;
+
+TEST(Tokenize, LowerCaseWordsAndPunctuation) {
+  EXPECT_THAT(Texts(Tokenize("PUT the Mug, please!")),
+              ElementsAre("put", "the", "mug", ",", "please", "!"));
+  const Tokens t = Tokenize("Put it. Then the plum; thanks");
+  EXPECT_TRUE(t[2].ends_sentence());
+  EXPECT_TRUE(t[6].ends_sentence());
+  EXPECT_FALSE(Tokenize("a, b")[1].ends_sentence());
+}
+
+TEST(Tokenize, ContractionsAreSpeltOut) {
+  EXPECT_THAT(Texts(Tokenize("don't touch it")), ElementsAre("do", "not", "touch", "it"));
+  EXPECT_THAT(Texts(Tokenize("I'd like the mug")), ElementsAre("i", "would", "like", "the", "mug"));
+  EXPECT_THAT(Texts(Tokenize("let's go")), ElementsAre("let", "us", "go"));
+  EXPECT_THAT(Texts(Tokenize("can't")), ElementsAre("can", "not"));
+  // A possessive stays: "the plate's left".
+  EXPECT_THAT(Texts(Tokenize("the plate's left")), ElementsAre("the", "plate's", "left"));
+  // Curly apostrophes too.
+  EXPECT_THAT(Texts(Tokenize("don\u2019t")), ElementsAre("do", "not"));
+}
+
+TEST(Tokenize, TypographyNumbersAndUnits) {
+  EXPECT_THAT(Texts(Tokenize("10cm left \u2014 of the \u201cplate\u201d")),
+              ElementsAre("10", "cm", "left", ",", "of", "the", "plate"));
+  EXPECT_THAT(Texts(Tokenize("0.5m or 2,5 cm")), ElementsAre("0.5", "m", "or", "2.5", "cm"));
+  EXPECT_THAT(Texts(Tokenize("the front-left corner")),
+              ElementsAre("the", "front", "left", "corner"));
+  EXPECT_THAT(Texts(Tokenize("cheez-it box")), ElementsAre("cheez-it", "box"));
+  EXPECT_THAT(Texts(Tokenize("10 cm. then")), ElementsAre("10", "cm", "then"));
+  EXPECT_THAT(Texts(Tokenize("apple & pear")), ElementsAre("apple", "and", "pear"));
+  EXPECT_TRUE(IsNumber("0.25"));
+  EXPECT_FALSE(IsNumber("0.2.5"));
+  EXPECT_EQ(NumberWord("twenty-five"), 25);
+  EXPECT_EQ(NumberWord("seven"), 7);
+  EXPECT_EQ(UnitMetres("cm", 10.0), 0.1);
+  EXPECT_DOUBLE_EQ(*UnitMetres("inches", 2.0), 0.0508);
+  EXPECT_FALSE(UnitMetres("apples", 2.0));
+}
+
+TEST(Tokenize, TokensQuoteTheOriginalText) {
+  const std::string text = "Put  the \u201cBIG\u201d mug";
+  const Tokens t = Tokenize(text);
+  ASSERT_EQ(t.size(), 4u);
+  EXPECT_EQ(Quote(text, t, 1, 4), "the \u201cBIG\u201d mug");
+  EXPECT_EQ(Join(t, 1, 4), "the big mug");
+  EXPECT_THAT(Words("Hello, World!"), ElementsAre("hello", "world"));
+}
+
+}  // namespace
+}  // namespace placewise::language

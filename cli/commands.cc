@@ -92,6 +92,8 @@ ordered_json ChecksJson(const constraints::Verification& v) {
       c["frame"] = constraints::FrameName(check.constraint.frame);
     c["holds"] = check.holds;
     c["margin"] = check.margin;
+    if (check.gap) c["gap"] = *check.gap;
+    if (check.constraint.negated) c["not"] = true;
     c["required"] = check.constraint.required;
     c["description"] = check.description;
     out.push_back(c);
@@ -104,7 +106,8 @@ void PrintPlacement(const solver::PlacementResult& r) {
   std::cout << r.object << " placed at (" << Fixed(r.pose.x) << ", " << Fixed(r.pose.y) << ", "
             << Fixed(v.z) << ") m, yaw " << Fixed(r.pose.yaw) << " rad\n";
   for (const constraints::ConstraintCheck& check : v.constraints) {
-    std::cout << "  " << (check.holds ? "holds " : "FAILS ") << check.description << "  (margin "
+    std::cout << "  " << (check.holds ? "holds " : "FAILS ") << check.description << "  ("
+              << (check.gap ? "gap " + Fixed(*check.gap) + " m, " : std::string()) << "margin "
               << Fixed(check.margin) << " m" << (check.constraint.required ? "" : ", preferred")
               << ")\n";
   }

@@ -52,6 +52,9 @@ int Guard(bool json, const std::function<int()>& command) {
     details["candidates"] = e.candidates();
     return Fail(json, kBadInput, ambiguous ? "ambiguous_reference" : "unknown_reference",
                 e.message(), "", details);
+  } catch (const language::OffTableError& e) {
+    // Understood, but the place is not the table's: a refusal, not bad input.
+    return Fail(json, kInfeasible, "off_table", e.message(), e.field());
   } catch (const language::PhraseError& e) {
     return Fail(json, kBadInput, "not_understood", e.message(), e.field());
   } catch (const scene::InputError& e) {

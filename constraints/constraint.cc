@@ -554,6 +554,13 @@ std::string Describe(const Constraint& c) {
   } else if (IsDirectional(c.relation) && c.frame == Frame::kObject) {
     text += " (in " + reference + "'s own frame)";
   }
+  // A distance that was asked for: "to the left of 029_plate, 0.270–0.330 m away".
+  const Thresholds& t = c.thresholds;
+  if (t.min_gap && t.max_gap && c.relation != Relation::kBetween) {
+    char band[64];
+    std::snprintf(band, sizeof band, ", %.3f–%.3f m away", *t.min_gap, *t.max_gap);
+    text += band;
+  }
   return c.negated ? "not " + text : text;
 }
 

@@ -94,6 +94,47 @@ std::string Display(const scene::Object& object) {
   return object.is_custom() ? object.id : "the " + object.name + " (" + object.id + ")";
 }
 
+// False only when no yaw can hold `c` with the footprint's centroid at `centroid`: tested with
+// the discs the footprint contains (radius `inner`) and is contained in (`outer`).
+bool MayHoldAt(const CompiledConstraint& c, const Point2& centroid, double inner, double outer) {
+  const Limits& l = c.limits;
+  switch (c.relation()) {
+    case Relation::kLeftOf:
+    case Relation::kRightOf:
+    case Relation::kInFrontOf:
+    case Relation::kBehind: {
+      const Point2 offset = centroid - c.centroid;
+      const double along = offset.dot(c.axis);
+      const double across = offset.x() * c.axis.y() - offset.y() * c.axis.x();
+      if (along * std::sin(l.max_angle) - std::abs(across) * std::cos(l.max_angle) < 0.0)
+        return false;
+      const double d = scene::PointSignedDistance(c.footprint, centroid);
+      return !(d - inner < l.min_gap || d - outer > l.max_gap);
+    }
+    case Relation::kNextTo:
+    case Relation::kNear: {
+      const double d = scene::PointSignedDistance(c.footprint, centroid);
+      return !(d - inner < l.min_gap || d - outer > l.max_gap);
+    }
+    case Relation::kFarFrom:
+      return scene::PointSignedDistance(c.footprint, centroid) - inner >= l.min_gap;
+    case Relation::kBetween: {
+      const SegmentCoordinates<double> s = OnSegment(c, centroid);
+      if (s.along < l.t_min * s.length || s.along > l.t_max * s.length) return false;
+      return std::abs(s.off) <= l.max_offset;
+    }
+    case Relation::kOnTopOf:
+      return -scene::PointSignedDistance(c.area, centroid) >= c.inset;
+    case Relation::kInside:
+      return -scene::PointSignedDistance(c.area, centroid) >= 0.0 && c.fit_margin >= 0.0;
+    case Relation::kInRegion:
+      return -scene::PointSignedDistance(c.area, centroid) >= 0.0;
+    case Relation::kAt:
+      return (centroid - c.target).norm() <= l.tolerance;
+  }
+  return true;
+}
+
 }  // namespace
 
 int MarginCount(Relation relation) {
@@ -364,8 +405,32 @@ void PlacementProblem::Compile() {
     }
     // A negated constraint may hold anywhere its relation does not: no bound on the centroid.
     if (source.required && !source.negated) {
-      if (box.Intersection(table_box).empty()) {
-        fail("no free space " + Describe(source) + " on the table", {i});
+      // A distance asked for may reach past the table's edge ("30 cm to the left of the plate"
+      // on a narrow table): no centroid on the table could hold it, whatever else stands there.
+      bool reachable = !box.Intersection(table_box).empty();
+      if (reachable && source.thresholds.min_gap && *source.thresholds.min_gap > 0.0) {
+        reachable = false;
+        const Box2 area = box.Intersection(table_box);
+        constexpr double kStep = 0.01;
+        for (double x = area.min.x(); x <= area.max.x() + 1e-9 && !reachable; x += kStep) {
+          for (double y = area.min.y(); y <= area.max.y() + 1e-9 && !reachable; y += kStep)
+            reachable = MayHoldAt(k, Point2(x, y), inradius, radius);
+        }
+      }
+      if (!reachable) {
+        // Past the table's edge: say how big the table is along the way it would have to go.
+        std::string extent = scene::FormatMetres(scene.table.size.x()) + " × " +
+                             scene::FormatMetres(scene.table.size.y());
+        if (IsDirectional(source.relation)) {
+          extent = std::abs(k.axis.y()) > std::abs(k.axis.x())
+                       ? scene::FormatMetres(scene.table.size.y()) + " wide"
+                       : scene::FormatMetres(scene.table.size.x()) + " long";
+        }
+        const bool first = !infeasibility_;
+        fail("no place " + Describe(source) + " is on the table: that is past its edge (the table is " +
+                 extent + ")",
+             {i});
+        if (first) infeasibility_->off_table = true;
       }
       centroid_box_ = centroid_box_.Intersection(box);
     }
@@ -601,49 +666,7 @@ bool PlacementProblem::CentroidMayHold(const Point2& centroid, const std::vector
   for (const CompiledConstraint& c : compiled_) {
     // A negated constraint is checked by the exact predicate only (conservatively here).
     if (!c.source.required || c.source.negated) continue;
-    const Limits& l = c.limits;
-    switch (c.relation()) {
-      case Relation::kLeftOf:
-      case Relation::kRightOf:
-      case Relation::kInFrontOf:
-      case Relation::kBehind: {
-        const Point2 offset = centroid - c.centroid;
-        const double along = offset.dot(c.axis);
-        const double across = offset.x() * c.axis.y() - offset.y() * c.axis.x();
-        if (along * std::sin(l.max_angle) - std::abs(across) * std::cos(l.max_angle) < 0.0)
-          return false;
-        const double d = scene::PointSignedDistance(c.footprint, centroid);
-        if (d - inner < l.min_gap || d - outer > l.max_gap) return false;
-        break;
-      }
-      case Relation::kNextTo:
-      case Relation::kNear: {
-        const double d = scene::PointSignedDistance(c.footprint, centroid);
-        if (d - inner < l.min_gap || d - outer > l.max_gap) return false;
-        break;
-      }
-      case Relation::kFarFrom:
-        if (scene::PointSignedDistance(c.footprint, centroid) - inner < l.min_gap) return false;
-        break;
-      case Relation::kBetween: {
-        const SegmentCoordinates<double> s = OnSegment(c, centroid);
-        if (s.along < l.t_min * s.length || s.along > l.t_max * s.length) return false;
-        if (std::abs(s.off) > l.max_offset) return false;
-        break;
-      }
-      case Relation::kOnTopOf:
-        if (-scene::PointSignedDistance(c.area, centroid) < c.inset) return false;
-        break;
-      case Relation::kInside:
-        if (-scene::PointSignedDistance(c.area, centroid) < 0.0 || c.fit_margin < 0.0) return false;
-        break;
-      case Relation::kInRegion:
-        if (-scene::PointSignedDistance(c.area, centroid) < 0.0) return false;
-        break;
-      case Relation::kAt:
-        if ((centroid - c.target).norm() > l.tolerance) return false;
-        break;
-    }
+    if (!MayHoldAt(c, centroid, inner, outer)) return false;
   }
   thread_local std::vector<int> gathered;
   if (!near) {
@@ -699,6 +722,12 @@ Verification PlacementProblem::Verify(const Pose2& pose) const {
     check.margin = *std::min_element(margins, margins + n);
     check.holds = check.margin >= 0.0;
     check.description = Describe(c.source);
+    if (c.relation() == Relation::kBetween) {
+      check.gap = std::min(scene::SignedDistanceT(moving.footprint, c.footprint_b),
+                           scene::SignedDistanceT(moving.footprint, c.footprint_c));
+    } else if (!c.source.reference.empty()) {
+      check.gap = scene::SignedDistanceT(moving.footprint, c.footprint);
+    }
     if (c.source.required && !check.holds) constraints_hold = false;
     v.constraints.push_back(std::move(check));
   }

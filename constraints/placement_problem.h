@@ -36,6 +36,9 @@ struct ConstraintCheck {
   bool holds = false;
   double margin = 0.0;  // metres; ≥ 0 where it holds
   std::string description;
+  // The gap to the reference (a group's hull; for between the nearer of the two), the distance a
+  // person would measure; unset for relations without a reference.
+  std::optional<double> gap;
 };
 
 struct Verification {
@@ -85,6 +88,7 @@ std::vector<double> InsideLayers(const scene::Scene& scene, const std::string& c
 struct StaticInfeasibility {
   std::string reason;
   std::vector<std::size_t> constraints;  // the constraints responsible
+  bool off_table = false;                // where they ask for is past the table's edge
 };
 
 struct Obstacle {

@@ -19,7 +19,8 @@ add_custom_command(
   VERBATIM)
 
 placewise_module(language
-  SOURCES lexicon.cc location.cc reference.cc text.cc
+  SOURCES lexicon.cc location.cc location_lowering.cc reference.cc text.cc
+          location_ast.h
   HEADERS lexicon.h location.h reference.h text.h
   DEPENDS placewise::constraints placewise::scene
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)

@@ -1,4 +1,5 @@
 #include "language/location.h"
+#include "language/location_ast.h"
 
 #include <algorithm>
 #include <cctype>
@@ -38,6 +39,16 @@ using constraints::Limits;
 using constraints::Region;
 using constraints::Relation;
 using constraints::Thresholds;
+using internal::Bound;
+using internal::CheckClause;
+using internal::Clause;
+using internal::LowerLocation;
+using internal::LoweringContext;
+using internal::Prep;
+using internal::Quantity;
+using internal::Target;
+using internal::TakesDistance;
+using internal::Viewpoint;
 using WordSet = std::set<std::string, std::less<>>;
 
 // How far a limit is set beyond a distance that was said ("10 cm to the left" still holds at 14).
@@ -131,21 +142,6 @@ class Pattern {
   std::vector<Element> elements_;
 };
 
-// What a relation form says, before its reference is known.
-enum class Prep {
-  kLeft,
-  kRight,
-  kFront,
-  kBack,
-  kNextTo,
-  kNear,
-  kFar,
-  kOn,
-  kIn,
-  kBetween,
-  kMiddle,
-  kAnywhere
-};
 enum class RefMode { kNone, kOptional, kRequired };
 
 struct RelationForm {
@@ -275,15 +271,6 @@ const std::vector<Pattern>& Modifiers() {
   return patterns;
 }
 
-enum class Bound { kExact, kAtMost, kAtLeast };
-
-struct Quantity {
-  Bound bound = Bound::kExact;
-  double metres = 0.0;
-  std::size_t begin = 0;
-  std::size_t end = 0;
-};
-
 const std::vector<std::pair<Pattern, Bound>>& Qualifiers() {
   static const std::vector<std::pair<Pattern, Bound>> qualifiers = [] {
     std::vector<std::pair<Pattern, Bound>> out;
@@ -306,104 +293,6 @@ const std::vector<std::pair<Pattern, Bound>>& Qualifiers() {
     return out;
   }();
   return qualifiers;
-}
-
-struct Viewpoint {
-  Frame frame = Frame::kRobot;
-  std::string object_id;  // kObject: whose axes (empty with `own`)
-  bool own = false;       // "in its own frame": each constraint's own reference
-  std::string said;
-
-  bool SameAs(const Viewpoint& other) const {
-    return frame == other.frame && object_id == other.object_id && own == other.own;
-  }
-};
-
-// What a noun phrase names.
-struct Target {
-  enum class Kind { kObjects, kTable, kPerson };
-  Kind kind = Kind::kObjects;
-  std::vector<std::string> ids;
-  Frame person = Frame::kRobot;  // kPerson: "me" is the user, "you" the robot
-  std::string phrase;            // as written
-};
-
-// A constraint on its way out, with what the viewpoint step needs to know about it.
-struct Item {
-  Constraint constraint;
-  bool frame_sensitive = false;            // a direction or side region without its own viewpoint
-  std::optional<Relation> bare_direction;  // "on the left" with no reference
-  bool takes_distance = false;
-  bool has_distance = false;
-};
-
-struct Clause {
-  std::vector<Item> items;
-  std::optional<Viewpoint> viewpoint;
-  bool standalone = false;           // a viewpoint or distance said on its own
-  std::optional<Quantity> distance;  // a distance on its own: for a neighbouring clause
-  std::size_t begin = 0;
-  std::size_t end = 0;
-};
-
-Relation DirectionRelation(Prep prep) {
-  switch (prep) {
-    case Prep::kLeft:
-      return Relation::kLeftOf;
-    case Prep::kRight:
-      return Relation::kRightOf;
-    case Prep::kFront:
-      return Relation::kInFrontOf;
-    default:
-      return Relation::kBehind;
-  }
-}
-
-Region DirectionRegion(Prep prep) {
-  switch (prep) {
-    case Prep::kLeft:
-      return Region::kLeftSide;
-    case Prep::kRight:
-      return Region::kRightSide;
-    case Prep::kFront:
-      return Region::kFrontSide;
-    default:
-      return Region::kBackSide;
-  }
-}
-
-bool TakesDistance(Prep prep) {
-  return prep == Prep::kLeft || prep == Prep::kRight || prep == Prep::kFront ||
-         prep == Prep::kBack || prep == Prep::kNextTo || prep == Prep::kNear || prep == Prep::kFar;
-}
-
-// "on the bowl" means in it, "in the plate" means on it.
-Relation SupportOrContainer(Prep prep, const scene::Object& object) {
-  if (prep == Prep::kIn) {
-    return object.is_container() || !object.is_support() ? Relation::kInside : Relation::kOnTopOf;
-  }
-  return object.is_support() || !object.is_container() ? Relation::kOnTopOf : Relation::kInside;
-}
-
-Item RegionItem(Region region, Frame frame, bool sensitive,
-                std::optional<Relation> bare = std::nullopt) {
-  Item item;
-  item.constraint.relation = Relation::kInRegion;
-  item.constraint.region = region;
-  const bool sided = region != Region::kCenter && region != Region::kAnywhere;
-  item.constraint.frame = sided ? frame : Frame::kRobot;
-  item.frame_sensitive = sided && sensitive;
-  item.bare_direction = bare;
-  return item;
-}
-
-Item RelationItem(Relation relation, std::vector<std::string> ids, Frame frame, bool sensitive) {
-  Item item;
-  item.constraint.relation = relation;
-  item.constraint.reference = std::move(ids);
-  item.constraint.frame = IsDirectional(relation) ? frame : Frame::kRobot;
-  item.frame_sensitive = IsDirectional(relation) && sensitive;
-  return item;
 }
 
 std::string Quoted(const std::string& text) { return "\"" + text + "\""; }
@@ -458,8 +347,9 @@ class PhraseParser {
           }
           clauses = Rest(after);
           const bool locates =
-              clauses && std::any_of(clauses->begin(), clauses->end(),
-                                     [](const Clause& c) { return !c.items.empty(); });
+              clauses && std::any_of(clauses->begin(), clauses->end(), [](const Clause& c) {
+                return c.kind != Clause::Kind::kDistance && c.kind != Clause::Kind::kViewpoint;
+              });
           if (locates) break;
           clauses.reset();
         }
@@ -471,7 +361,7 @@ class PhraseParser {
       throw PhraseError("no location in " + Quoted(std::string(text_)) +
                         " — try a location such as " + Quoted(Example()));
     }
-    return Finish(std::move(*clauses));
+    return LowerLocation(*clauses, Context());
   }
 
  private:
@@ -681,6 +571,12 @@ class PhraseParser {
       target.kind = Target::Kind::kPerson;
       target.person = kUserWords.count(person) ? Frame::kUser : Frame::kRobot;
       return target;
+    }
+    // "the floor", "the sink": places that are not the table.
+    if (lexicon_.OffTable().Contains(joined(0, kTableArticles))) {
+      Fail(e, std::make_exception_ptr(OffTableError(
+                  Quoted(target.phrase) + " is not on the table: I can only put things on it")));
+      return std::nullopt;
     }
     // "the apple and the orange": one group.
     std::vector<std::pair<std::size_t, std::size_t>> conjuncts;
@@ -995,8 +891,30 @@ class PhraseParser {
 
   Clause AnywhereClause() const {
     Clause clause;
-    clause.items.push_back(RegionItem(Region::kAnywhere, Frame::kRobot, false));
+    clause.kind = Clause::Kind::kAnywhere;
     return clause;
+  }
+
+  LoweringContext Context() const {
+    LoweringContext context;
+    context.scene = &scene_;
+    context.object = object_;
+    context.quote = [this](std::size_t b, std::size_t e) { return Quote(b, e); };
+    context.text = std::string(text_);
+    context.example = Example();
+    return context;
+  }
+
+  // A clause that makes sense on its own becomes an alternative; one that does not is a failure
+  // worth reporting.
+  void Offer(Clause clause, std::size_t end, std::vector<Alternative>& out) {
+    try {
+      CheckClause(clause, Context());
+    } catch (const PhraseError&) {
+      Fail(end, std::current_exception());
+      return;
+    }
+    Attach(std::move(clause), end, out);
   }
 
   // Viewpoints said right after a clause belong to it ("left of the plate from my side").
@@ -1007,185 +925,6 @@ class PhraseParser {
       out.push_back({std::move(with), vp_end});
     }
     out.push_back({std::move(clause), end});
-  }
-
-  void ApplyDistance(Item& item, const Quantity& q, const std::string& said) const {
-    Constraint& c = item.constraint;
-    const Limits defaults = LimitsOf(c);
-    Thresholds& t = c.thresholds;
-    const double d = q.metres;
-    const std::string distance = Quoted(Quote(q.begin, q.end));
-    switch (q.bound) {
-      case Bound::kExact:
-        t.gap = d;
-        if (defaults.max_gap > 0.0 && defaults.max_gap < d + kDistanceSlack)
-          t.max_gap = d + kDistanceSlack;
-        if (c.relation == Relation::kFarFrom && d - kDistanceSlack < defaults.min_gap) {
-          t.min_gap = std::max(0.0, d - kDistanceSlack);
-        }
-        break;
-      case Bound::kAtMost:
-        if (c.relation == Relation::kFarFrom) {
-          throw PhraseError(distance + " contradicts " + Quoted(said) +
-                            " — say e.g. \"within 20 cm of the plate\"");
-        }
-        if (d <= 0.0) throw PhraseError(distance + ": the largest distance must be more than 0");
-        t.max_gap = d;
-        break;
-      case Bound::kAtLeast:
-        t.min_gap = d;
-        if (defaults.max_gap > 0.0 && defaults.max_gap < d + kDistanceSlack)
-          t.max_gap = d + kDistanceSlack;
-        break;
-    }
-    item.has_distance = true;
-  }
-
-  PhraseError NeedsObject(const Quantity& q) const {
-    return PhraseError(
-        Quoted(Quote(q.begin, q.end)) +
-        " needs an object to measure from — e.g. \"10 cm to the left of the plate\"");
-  }
-
-  // One relation form with its reference (or none) and distance (or none).
-  Clause Build(Prep prep, const Target* target, std::optional<Frame> owner,
-               const std::optional<Quantity>& q, std::size_t begin, std::size_t end) const {
-    Clause clause;
-    clause.begin = begin;
-    clause.end = end;
-    const std::string said = Quote(begin, end);
-    const Frame frame = owner.value_or(Frame::kRobot);
-    const bool sensitive = !owner.has_value();
-    const bool table = target && target->kind == Target::Kind::kTable;
-    const bool person = target && target->kind == Target::Kind::kPerson;
-    auto no_distance = [&] {
-      if (q) {
-        throw PhraseError(
-            Quoted(Quote(q->begin, q->end)) + " does not apply to " + Quoted(said) +
-            ": distances go with directions and nearness, e.g. \"10 cm to the left of the plate\"");
-      }
-    };
-    auto add = [&](Item item) { clause.items.push_back(std::move(item)); };
-    switch (prep) {
-      case Prep::kLeft:
-      case Prep::kRight:
-      case Prep::kFront:
-      case Prep::kBack: {
-        if (!target || table) {
-          if (q) throw NeedsObject(*q);
-          std::optional<Relation> bare;
-          if (!target && sensitive) bare = DirectionRelation(prep);
-          add(RegionItem(DirectionRegion(prep), frame, sensitive, bare));
-        } else if (person) {
-          no_distance();
-          if (prep == Prep::kBack) {
-            throw PhraseError(
-                Quoted(said) +
-                " is off the table — try \"in front of me\" or \"at the back of the table\"");
-          }
-          add(RegionItem(DirectionRegion(prep), target->person, false));
-        } else {
-          Item item = RelationItem(DirectionRelation(prep), target->ids, frame, sensitive);
-          item.takes_distance = true;
-          if (q) ApplyDistance(item, *q, said);
-          add(std::move(item));
-        }
-        break;
-      }
-      case Prep::kNextTo:
-      case Prep::kNear:
-      case Prep::kFar: {
-        if (table) {
-          if (prep == Prep::kFar) {
-            throw PhraseError(Quoted(said) +
-                              ": everything is on the table — try \"far from the plate\" or \"at "
-                              "the back of the table\"");
-          }
-          no_distance();
-          add(RegionItem(Region::kAnywhere, Frame::kRobot, false));
-        } else if (person) {
-          // Near a person is their side of the table, far from them the other side.
-          no_distance();
-          add(RegionItem(prep == Prep::kFar ? Region::kBackSide : Region::kFrontSide,
-                         target->person, false));
-        } else {
-          const Relation relation =
-              prep == Prep::kNextTo ? Relation::kNextTo
-                                    : (prep == Prep::kNear ? Relation::kNear : Relation::kFarFrom);
-          Item item = RelationItem(relation, target->ids, Frame::kRobot, false);
-          item.takes_distance = true;
-          if (q) ApplyDistance(item, *q, said);
-          add(std::move(item));
-        }
-        break;
-      }
-      case Prep::kOn:
-      case Prep::kIn:
-      case Prep::kMiddle: {
-        no_distance();
-        if (!target || table) {
-          add(RegionItem(prep == Prep::kMiddle ? Region::kCenter : Region::kAnywhere, Frame::kRobot,
-                         false));
-        } else if (person) {
-          throw PhraseError(Quoted(said) +
-                            ": a person is not a place on the table — try \"in front of me\"");
-        } else if (target->ids.size() == 1) {
-          const scene::Object& object = *scene_.Find(target->ids.front());
-          add(RelationItem(SupportOrContainer(prep, object), target->ids, Frame::kRobot, false));
-        } else if (prep == Prep::kMiddle) {
-          // The middle of two objects is between them; of more, among them.
-          add(RelationItem(target->ids.size() == 2 ? Relation::kBetween : Relation::kNear,
-                           target->ids, Frame::kRobot, false));
-        } else {
-          throw PhraseError(Quoted(said) + ": " + (prep == Prep::kOn ? "on" : "in") +
-                            " takes one object, but " + Quoted(target->phrase) + " names " +
-                            scene::JoinList(target->ids) + " — name one of them");
-        }
-        break;
-      }
-      case Prep::kAnywhere:
-        no_distance();
-        add(RegionItem(Region::kAnywhere, Frame::kRobot, false));
-        break;
-      case Prep::kBetween:
-        throw PhraseError(Quoted(said) + ": between needs two references");
-    }
-    return clause;
-  }
-
-  static std::string Names(const Target& target) {
-    switch (target.kind) {
-      case Target::Kind::kTable:
-        return "the table";
-      case Target::Kind::kPerson:
-        return "a person";
-      case Target::Kind::kObjects:
-        break;
-    }
-    return std::to_string(target.ids.size()) +
-           (target.ids.size() == 1 ? " object (" : " objects (") + scene::JoinList(target.ids) +
-           ")";
-  }
-
-  Clause BuildBetween(const Target& b, const Target& c, std::size_t begin, std::size_t end) const {
-    const std::string said = Quote(begin, end);
-    for (const Target* t : {&b, &c}) {
-      if (t->kind != Target::Kind::kObjects || t->ids.size() != 1) {
-        throw PhraseError(Quoted(said) +
-                          ": between needs two references, single objects on the table, but " +
-                          Quoted(t->phrase) + " names " + Names(*t));
-      }
-    }
-    if (b.ids.front() == c.ids.front()) {
-      throw PhraseError(Quoted(said) + ": between needs two references, but both name " +
-                        b.ids.front());
-    }
-    Clause clause;
-    clause.begin = begin;
-    clause.end = end;
-    clause.items.push_back(
-        RelationItem(Relation::kBetween, {b.ids.front(), c.ids.front()}, Frame::kRobot, false));
-    return clause;
   }
 
   // "between the apple and the orange", or "between the fruits" when they are two.
@@ -1204,28 +943,24 @@ class PhraseParser {
       for (std::size_t end : SlotEnds(c_begin)) {
         const auto second = ResolveSlot(c_begin, end, false);
         if (!second) continue;
-        try {
-          Attach(BuildBetween(*first, *second, begin, end), end, out);
-        } catch (const PhraseError&) {
-          Fail(end, std::current_exception());
-        }
+        Clause clause;
+        clause.kind = Clause::Kind::kBetween;
+        clause.target = *first;
+        clause.second = *second;
+        clause.begin = begin;
+        clause.end = end;
+        Offer(std::move(clause), end, out);
       }
     }
     for (std::size_t end : SlotEnds(s)) {
       const auto group = ResolveSlot(s, end, false);
       if (!group) continue;
-      if (group->kind != Target::Kind::kObjects || group->ids.size() != 2) {
-        Fail(end, std::make_exception_ptr(PhraseError(
-                      Quoted(Quote(begin, end)) + ": between needs two references, but " +
-                      Quoted(group->phrase) + " names " + Names(*group) +
-                      " — say e.g. \"between the apple and the orange\"")));
-        continue;
-      }
       Clause clause;
+      clause.kind = Clause::Kind::kBetween;
+      clause.target = *group;
       clause.begin = begin;
       clause.end = end;
-      clause.items.push_back(RelationItem(Relation::kBetween, group->ids, Frame::kRobot, false));
-      Attach(std::move(clause), end, out);
+      Offer(std::move(clause), end, out);
     }
   }
 
@@ -1244,11 +979,14 @@ class PhraseParser {
     for (const Hit& hit : hits) {
       const RelationForm& form = *hit.form;
       auto build = [&](const Target* target, std::size_t end) {
-        try {
-          Attach(Build(form.prep, target, form.owner, q, begin, end), end, out);
-        } catch (const PhraseError&) {
-          Fail(end, std::current_exception());
-        }
+        Clause clause;
+        clause.prep = form.prep;
+        if (target) clause.target = *target;
+        clause.owner = form.owner;
+        clause.distance = q;
+        clause.begin = begin;
+        clause.end = end;
+        Offer(std::move(clause), end, out);
       };
       if (q && !TakesDistance(form.prep)) {
         Fail(hit.end,
@@ -1306,29 +1044,13 @@ class PhraseParser {
       for (std::size_t end : SlotEnds(t + 1)) {
         const auto target = ResolveSlot(t + 1, end, true);
         if (!target) continue;
-        try {
-          const std::string said = Quote(begin, end);
-          if (target->kind != Target::Kind::kObjects) {
-            throw PhraseError(
-                Quoted(said) +
-                ": distances are measured from objects — e.g. \"10 cm from the plate\"");
-          }
-          Constraint far;
-          far.relation = Relation::kFarFrom;
-          const bool is_far = q->bound == Bound::kAtLeast ||
-                              (q->bound == Bound::kExact && q->metres >= LimitsOf(far).min_gap);
-          Clause clause;
-          clause.begin = begin;
-          clause.end = end;
-          Item item = RelationItem(is_far ? Relation::kFarFrom : Relation::kNear, target->ids,
-                                   Frame::kRobot, false);
-          item.takes_distance = true;
-          ApplyDistance(item, *q, said);
-          clause.items.push_back(std::move(item));
-          Attach(std::move(clause), end, out);
-        } catch (const PhraseError&) {
-          Fail(end, std::current_exception());
-        }
+        Clause clause;
+        clause.kind = Clause::Kind::kDistanceFrom;
+        clause.target = *target;
+        clause.distance = q;
+        clause.begin = begin;
+        clause.end = end;
+        Offer(std::move(clause), end, out);
       }
     }
     AddForms(t, q, begin, out);
@@ -1336,10 +1058,10 @@ class PhraseParser {
     if (Is(u, {"apart"})) ++u;
     if (u >= tokens_.size() || IsSoftBoundary(u)) {
       Clause clause;
+      clause.kind = Clause::Kind::kDistance;
       clause.begin = begin;
       clause.end = u;
       clause.distance = q;
-      clause.standalone = true;
       out.push_back({std::move(clause), u});
     }
   }
@@ -1355,12 +1077,11 @@ class PhraseParser {
     }
     auto make = [&](std::size_t end) {
       Clause clause;
+      clause.kind = Clause::Kind::kRegions;
+      clause.regions = region->regions;
+      clause.owner = region->owner;
       clause.begin = begin;
       clause.end = end;
-      for (Region r : region->regions) {
-        clause.items.push_back(
-            RegionItem(r, region->owner.value_or(Frame::kRobot), !region->owner));
-      }
       return clause;
     };
     if (!Is(region->end, {"of"})) {
@@ -1389,14 +1110,55 @@ class PhraseParser {
       AddForms(s, std::nullopt, p, out);
       for (auto& [vp, end] : Viewpoints(s, true)) {
         Clause clause;
+        clause.kind = Clause::Kind::kViewpoint;
         clause.begin = p;
         clause.end = end;
         clause.viewpoint = vp;
-        clause.standalone = true;
         out.push_back({std::move(clause), end});
       }
     }
+    AddNegation(p, out);
     return out;
+  }
+
+  // "not in the bowl", "never next to the mug", "except (for) the plate", "but not near the
+  // apple": the clause that follows, negated; after an exception a bare object is the place on
+  // or in it ("anywhere except the plate").
+  void AddNegation(std::size_t p, std::vector<Alternative>& out) {
+    std::size_t q = p;
+    bool exception = false;
+    if (Is(p, {"not", "never"})) {
+      q = p + 1;
+    } else if (const auto end = lexicon_.Exceptions().LongestAt(tokens_, p)) {
+      q = *end;
+      exception = true;
+      if (Is(q, {"on", "in", "inside", "at"}) && !AnyFormAt(q)) ++q;
+    } else {
+      return;
+    }
+    if (q >= tokens_.size() || tokens_[q].separator) return;
+    for (Alternative& alternative : ClauseAlternatives(q)) {
+      Clause& clause = alternative.clause;
+      if (clause.kind == Clause::Kind::kDistance || clause.kind == Clause::Kind::kViewpoint ||
+          clause.negated) {
+        continue;
+      }
+      clause.negated = true;
+      clause.begin = p;
+      Offer(std::move(clause), alternative.next, out);
+    }
+    if (!exception) return;
+    for (std::size_t end : SlotEnds(q)) {
+      const auto target = ResolveSlot(q, end, true);
+      if (!target || target->kind != Target::Kind::kObjects) continue;
+      Clause clause;
+      clause.prep = Prep::kOn;
+      clause.target = *target;
+      clause.negated = true;
+      clause.begin = p;
+      clause.end = end;
+      Offer(std::move(clause), end, out);
+    }
   }
 
   PhraseError CouldNotUnderstand(std::size_t p) {
@@ -1446,115 +1208,6 @@ class PhraseParser {
       }
     }
     return std::nullopt;
-  }
-
-  void ApplyViewpoint(Item& item, const Viewpoint& vp, const std::string& said) const {
-    if (!item.frame_sensitive) return;
-    Constraint& c = item.constraint;
-    if (vp.frame != Frame::kObject) {
-      c.frame = vp.frame;
-      return;
-    }
-    if (item.bare_direction) {
-      if (vp.own) {
-        throw PhraseError(Quoted(vp.said) + " needs an object for " + Quoted(said) +
-                          " — e.g. \"to the left of the plate, in its own frame\"");
-      }
-      c = Constraint{};
-      c.relation = *item.bare_direction;
-      c.reference = {vp.object_id};
-      c.frame = Frame::kObject;
-      return;
-    }
-    if (!IsDirectional(c.relation)) {
-      throw PhraseError(Quoted(vp.said) +
-                        " turns directions about an object; it does not apply to " + Quoted(said) +
-                        " — e.g. \"to the left of the plate, relative to the plate\"");
-    }
-    if (c.reference.size() != 1) {
-      throw PhraseError(Quoted(vp.said) + ": an object's frame needs one reference, but " +
-                        Quoted(said) + " has " + std::to_string(c.reference.size()));
-    }
-    if (!vp.own && c.reference.front() != vp.object_id) {
-      throw PhraseError(Quoted(vp.said) + " uses the axes of " + vp.object_id + ", but " +
-                        Quoted(said) + " is relative to " + c.reference.front() +
-                        " — an object's frame is that of the reference itself");
-    }
-    c.frame = Frame::kObject;
-  }
-
-  ConstraintSet Finish(std::vector<Clause> clauses) const {
-    // A distance said on its own goes with the clause before it ("left of the plate, by 10 cm"),
-    // or else the one after it.
-    for (std::size_t i = 0; i < clauses.size(); ++i) {
-      if (!clauses[i].distance) continue;
-      Item* target = nullptr;
-      std::size_t owner = 0;
-      auto find = [&](std::size_t j) {
-        for (Item& item : clauses[j].items) {
-          if (!target && item.takes_distance && !item.has_distance) {
-            target = &item;
-            owner = j;
-          }
-        }
-      };
-      for (std::size_t j = i; j-- > 0 && !target;) find(j);
-      for (std::size_t j = i + 1; j < clauses.size() && !target; ++j) find(j);
-      const Quantity& q = *clauses[i].distance;
-      if (!target) {
-        throw PhraseError(
-            Quoted(Quote(q.begin, q.end)) +
-            " needs an object to measure from — e.g. \"10 cm to the left of the plate\"");
-      }
-      ApplyDistance(*target, q, Quote(clauses[owner].begin, clauses[owner].end));
-    }
-    // Viewpoints: one said on its own covers the phrase; one said with a clause covers that clause,
-    // and the whole phrase when it is the only one.
-    std::optional<Viewpoint> phrase_viewpoint;
-    std::optional<Viewpoint> shared;
-    bool agree = true;
-    for (const Clause& clause : clauses) {
-      if (!clause.viewpoint) continue;
-      std::optional<Viewpoint>& slot = clause.standalone ? phrase_viewpoint : shared;
-      if (slot && !slot->SameAs(*clause.viewpoint)) {
-        if (clause.standalone) {
-          throw PhraseError("conflicting viewpoints: " + Quoted(slot->said) + " and " +
-                            Quoted(clause.viewpoint->said));
-        }
-        agree = false;
-      }
-      slot = clause.viewpoint;
-    }
-    const std::optional<Viewpoint> fallback =
-        phrase_viewpoint ? phrase_viewpoint : (agree ? shared : std::nullopt);
-    for (Clause& clause : clauses) {
-      const std::optional<Viewpoint>& vp =
-          (!clause.standalone && clause.viewpoint) ? clause.viewpoint : fallback;
-      if (!vp) continue;
-      for (Item& item : clause.items) ApplyViewpoint(item, *vp, Quote(clause.begin, clause.end));
-    }
-    ConstraintSet set;
-    set.object = object_;
-    for (const Clause& clause : clauses) {
-      for (const Item& item : clause.items) {
-        if (std::find(set.constraints.begin(), set.constraints.end(), item.constraint) ==
-            set.constraints.end()) {
-          set.constraints.push_back(item.constraint);
-        }
-      }
-    }
-    // "anywhere" adds nothing to another constraint ("somewhere near the apple").
-    if (set.constraints.size() > 1) {
-      std::erase_if(set.constraints, [](const Constraint& c) {
-        return c.relation == Relation::kInRegion && c.region == Region::kAnywhere;
-      });
-    }
-    if (set.constraints.empty()) {
-      throw PhraseError("no location in " + Quoted(std::string(text_)) +
-                        " — try a location such as " + Quoted(Example()));
-    }
-    ValidateConstraintSet(set, scene_);
-    return set;
   }
 
   std::string_view text_;

@@ -40,6 +40,12 @@ class PhraseError : public scene::InputError {
   explicit PhraseError(const std::string& message) : scene::InputError("where", message) {}
 };
 
+// The location is off the table or out of the robot's world: "behind me", "on the floor".
+class OffTableError : public PhraseError {
+ public:
+  explicit OffTableError(const std::string& message) : PhraseError(message) {}
+};
+
 struct PhraseOptions {
   const Lexicon* lexicon = &Lexicon::Builtin();
 };

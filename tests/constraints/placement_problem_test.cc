@@ -162,6 +162,30 @@ TEST(PlacementProblem, StaticallyInfeasibleRequestsSayWhy) {
   }
 }
 
+TEST(PlacementProblem, ADistancePastTheTableEdgeIsOffTheTable) {
+  const scene::Scene scene = Kitchen();
+  // The plate reaches y = ±0.13 on a table 0.6 m wide: a 0.3 m gap to its left is past the edge.
+  Constraint far_left = Constraint::Relative(Relation::kLeftOf, {"029_plate"});
+  far_left.thresholds.min_gap = 0.27;
+  far_left.thresholds.max_gap = 0.33;
+  const PlacementProblem off(scene, ConstraintSet::For("cube", {far_left}));
+  ASSERT_TRUE(off.infeasibility());
+  EXPECT_TRUE(off.infeasibility()->off_table);
+  EXPECT_THAT(off.infeasibility()->reason, HasSubstr("the table is 0.600 m wide"));
+  // 10 cm fits: no static problem, and the check reports the gap at a pose.
+  Constraint near_left = far_left;
+  near_left.thresholds.min_gap = 0.08;
+  near_left.thresholds.max_gap = 0.12;
+  const PlacementProblem fits(scene, ConstraintSet::For("cube", {near_left}));
+  EXPECT_FALSE(fits.infeasibility());
+  const Verification v = fits.Verify({0.05, 0.23, 0.0});
+  ASSERT_TRUE(v.constraints[0].gap.has_value());
+  EXPECT_NEAR(*v.constraints[0].gap, 0.23 - 0.05 - 0.1305, 0.003);
+  // Regions have no gap.
+  const PlacementProblem region(scene, ConstraintSet::For("cube", {Constraint::InRegion(Region::kCenter)}));
+  EXPECT_FALSE(region.Verify({0.0, 0.0, 0.0}).constraints[0].gap.has_value());
+}
+
 TEST(PlacementProblem, RequestsThatMakeNoSenseAreInputErrors) {
   const scene::Scene scene = Kitchen();
   EXPECT_THROW(PlacementProblem(scene, ConstraintSet::For("pineapple", {})), scene::InputError);

@@ -472,13 +472,20 @@ void ExpectThresholds(const Constraint& c, std::optional<double> gap, std::optio
   }
 }
 
-TEST(PhraseDistance, ExactDistanceIsThePreferredGap) {
+TEST(PhraseDistance, AnExactDistanceHoldsWithinItsTolerance) {
+  // The gap must be the distance said, within 10 % and never less than 2 cm either way.
   const Constraint left = One("10 cm to the left of the plate");
   EXPECT_EQ(left.relation, Relation::kLeftOf);
-  ExpectThresholds(left, 0.10, std::nullopt, std::nullopt);
-  // Beyond the relation's default largest gap (0.25 m) the limit moves with it.
-  ExpectThresholds(One("30 cm behind the plate"), 0.30, std::nullopt, 0.35);
-  ExpectThresholds(One("left of the plate by 10 cm"), 0.10, std::nullopt, std::nullopt);
+  ExpectThresholds(left, 0.10, 0.08, 0.12);
+  ExpectThresholds(One("30 cm behind the plate"), 0.30, 0.27, 0.33);
+  ExpectThresholds(One("left of the plate by 10 cm"), 0.10, 0.08, 0.12);
+  // "30 cm from the plate": a band around it, whichever way.
+  const Constraint from = One("30 cm from the plate");
+  EXPECT_EQ(from.relation, Relation::kNear);
+  ExpectThresholds(from, 0.30, 0.27, 0.33);
+  const Constraint far = One("50 cm away from the plate");
+  EXPECT_EQ(far.relation, Relation::kNear);
+  ExpectThresholds(far, 0.50, 0.45, 0.55);
 }
 
 TEST(PhraseDistance, WithinIsALargestGap) {
@@ -532,6 +539,38 @@ INSTANTIATE_TEST_SUITE_P(
                       UnitCase{"0.15 metres", 0.15}, UnitCase{"0.15 meters", 0.15},
                       UnitCase{"4 inches", 0.1016}, UnitCase{"twenty cm", 0.20}),
     [](const auto& info) { return TestName(info.param.text, info.index); });
+
+TEST(PhraseNegation, NotAndExceptNegateTheClause) {
+  EXPECT_THAT(Parse("on the table, not in the bowl").constraints,
+              ElementsAre(Constraint::Relative(Relation::kInside, kBowl).Not()));
+  EXPECT_THAT(Parse("anywhere except the plate").constraints,
+              ElementsAre(Constraint::Relative(Relation::kOnTopOf, kPlate).Not()));
+  EXPECT_THAT(Parse("anywhere except on the plate").constraints,
+              ElementsAre(Constraint::Relative(Relation::kOnTopOf, kPlate).Not()));
+  EXPECT_THAT(Parse("near the bowl but not next to the plate").constraints,
+              ElementsAre(Constraint::Relative(Relation::kNear, kBowl),
+                          Constraint::Relative(Relation::kNextTo, kPlate).Not()));
+  EXPECT_THAT(Parse("somewhere other than the bowl").constraints,
+              ElementsAre(Constraint::Relative(Relation::kInside, kBowl).Not()));
+  // Negated directions keep their viewpoint.
+  EXPECT_THAT(Parse("not to the left of the plate, from my side").constraints,
+              ElementsAre(Constraint::Relative(Relation::kLeftOf, kPlate, Frame::kUser).Not()));
+  // "not far from" is still near, not a negated far_from.
+  EXPECT_EQ(One("not far from the bowl").relation, Relation::kNear);
+  EXPECT_THROW(Parse("not anywhere"), PhraseError);
+}
+
+TEST(PhraseErrors, PlacesOffTheTableSaySo) {
+  for (const char* text : {"on the floor", "in the sink", "behind me", "into the fridge"}) {
+    try {
+      Parse(text);
+      FAIL() << "read " << text;
+    } catch (const language::OffTableError& e) {
+      EXPECT_THAT(e.what(), ::testing::AnyOf(HasSubstr("off the table"), HasSubstr("not on the table")))
+          << text;
+    }
+  }
+}
 
 TEST(PhraseErrors, NotALocationQuotesThePartAndGivesAnExample) {
   try {

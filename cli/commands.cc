@@ -11,6 +11,7 @@
 #include "arm/trajectory_io.h"
 #include "cli/common.h"
 #include "constraints/constraint.h"
+#include "language/command.h"
 #include "language/lexicon.h"
 #include "language/location.h"
 #include "constraints/placement_problem.h"
@@ -246,6 +247,80 @@ int RunRender(const RenderArgs& args) {
     }
     render::WritePng(render::RenderScene(scene, placement, options), args.output);
     std::cout << "wrote " << args.output << "\n";
+    return kDone;
+  });
+}
+
+int RunParse(const ParseArgs& args) {
+  return Guard(args.json, [&]() -> int {
+    const scene::Scene scene = ReadScene(args.scene, args.models);
+    const language::CommandParse parse = language::ParseCommand(args.command, scene);
+    auto constraints_json = [](const std::vector<constraints::Constraint>& list) {
+      ordered_json out = ordered_json::array();
+      for (const constraints::Constraint& c : list)
+        out.push_back(ordered_json::parse(constraints::WriteConstraint(c)));
+      return out;
+    };
+    if (args.json) {
+      ordered_json out;
+      out["command"] = args.command;
+      out["frames"] = ordered_json::array();
+      for (const language::Frame& f : parse.frames) {
+        ordered_json frame;
+        frame["action"] = language::ActionName(f.action);
+        frame["objects"] = f.objects;
+        frame["destination"] = constraints_json(f.destination);
+        frame["to_user"] = f.to_user;
+        if (!f.task.empty()) frame["task"] = f.task;
+        if (!f.side.empty()) frame["side"] = f.side;
+        if (!f.container.empty()) frame["container"] = f.container;
+        frame["keep_others"] = f.keep_others;
+        frame["goals"] = ordered_json::array();
+        for (const language::GoalItem& g : f.goals) {
+          frame["goals"].push_back({{"object", g.object},
+                                    {"constraints", constraints_json(g.constraints)},
+                                    {"transient", g.transient}});
+        }
+        out["frames"].push_back(frame);
+      }
+      out["notes"] = parse.notes;
+      if (parse.question) {
+        out["question"] = parse.question->text;
+        out["candidates"] = parse.question->candidates;
+      }
+      if (parse.refusal != language::Refusal::kNone) {
+        out["refusal"] = {{"reason", language::RefusalCode(parse.refusal)},
+                          {"message", parse.reason}};
+      }
+      std::cout << out.dump(2) << "\n";
+      return parse.question ? kNeedsClarification
+                            : (parse.refusal != language::Refusal::kNone ? kInfeasible : kDone);
+    }
+    for (const std::string& note : parse.notes) std::cout << "note: " << note << "\n";
+    if (parse.question) {
+      std::cout << "question: " << parse.question->text << "\n";
+      return kNeedsClarification;
+    }
+    if (parse.refusal != language::Refusal::kNone) {
+      std::cout << "refusal (" << language::RefusalCode(parse.refusal) << "): " << parse.reason
+                << "\n";
+      return kInfeasible;
+    }
+    for (const language::Frame& f : parse.frames) {
+      std::cout << language::ActionName(f.action);
+      if (!f.objects.empty()) std::cout << " " << scene::JoinList(f.objects);
+      if (f.to_user) std::cout << " to the user";
+      if (!f.task.empty()) std::cout << " (task: " << f.task << (f.side.empty() ? "" : ", " + f.side) << ")";
+      for (const constraints::Constraint& c : f.destination) std::cout << "; " << constraints::Describe(c);
+      if (f.keep_others) std::cout << " (nothing else moves)";
+      std::cout << "\n";
+      for (const language::GoalItem& g : f.goals) {
+        std::vector<std::string> parts;
+        for (const constraints::Constraint& c : g.constraints) parts.push_back(constraints::Describe(c));
+        std::cout << "  goal: " << g.object << " " << scene::JoinList(parts)
+                  << (g.transient ? " (on the way)" : "") << "\n";
+      }
+    }
     return kDone;
   });
 }

@@ -9,7 +9,14 @@
 
 namespace placewise::cli {
 
-enum ExitCode { kDone = 0, kUsage = 1, kBadInput = 2, kInfeasible = 3, kModelServer = 4 };
+enum ExitCode {
+  kDone = 0,
+  kUsage = 1,
+  kBadInput = 2,
+  kInfeasible = 3,  // infeasible or refused
+  kModelServer = 4,
+  kNeedsClarification = 5,  // a question was asked; nothing moved after it
+};
 
 // Real model meshes for the catalog classes (BOP layout), instead of fitted primitives; empty
 // means $PLACEWISE_MODELS, or none.
@@ -68,6 +75,14 @@ struct SceneCheckArgs {
 };
 
 struct CatalogArgs {
+  bool json = false;
+};
+
+// `placewise parse`: what the command grammar reads in a command, without acting on it.
+struct ParseArgs {
+  std::string scene;
+  std::string command;
+  ModelArgs models;
   bool json = false;
 };
 
@@ -159,6 +174,7 @@ int RunPlace(const PlaceArgs& args);
 int RunPlan(const PlanArgs& args);
 int RunSession(const SessionArgs& args);
 int RunCatalog(const CatalogArgs& args);
+int RunParse(const ParseArgs& args);
 int RunRender(const RenderArgs& args);
 int RunSceneCheck(const SceneCheckArgs& args);
 int RunSceneImport(const SceneImportArgs& args);

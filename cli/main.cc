@@ -246,6 +246,14 @@ int main(int argc, char** argv) {
       "catalog", "List the object classes: names, categories, colours, sizes, flags");
   catalog_cmd->add_flag("--json", catalog.json, "One JSON document on stdout");
 
+  ParseArgs parse;
+  CLI::App* parse_cmd = app.add_subcommand(
+      "parse", "Show what the command grammar reads in a command: frames, goals, notes, the "
+               "question or refusal (nothing moves)");
+  parse_cmd->add_option("--scene", parse.scene, "Scene file (JSON, version 1)")->required();
+  parse_cmd->add_option("command", parse.command, "The command, in English")->required();
+  parse_cmd->add_flag("--json", parse.json, "One JSON document on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -272,6 +280,7 @@ int main(int argc, char** argv) {
     return RunSceneImportCloud(import_cloud);
   }
   if (catalog_cmd->parsed()) return RunCatalog(catalog);
+  if (parse_cmd->parsed()) return RunParse(parse);
   if (eval_run_cmd->parsed()) {
     eval_run.seed = eval_run.arm.seed;  // --seed: of the runs (detector noise) and the arm
     return RunEvalRun(eval_run);

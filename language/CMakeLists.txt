@@ -19,12 +19,15 @@ add_custom_command(
   VERBATIM)
 
 placewise_module(language
-  SOURCES lexicon.cc location.cc location_lowering.cc reference.cc text.cc
+  SOURCES command.cc lexicon.cc location.cc location_lowering.cc reference.cc referents.cc tasks.cc
+          text.cc
           location_ast.h
-  HEADERS lexicon.h location.h reference.h text.h
+  HEADERS command.h discourse.h lexicon.h location.h reference.h tasks.h text.h
   DEPENDS placewise::constraints placewise::scene
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
 placewise_embed(TARGET placewise_language NAMESPACE placewise::language SYMBOL kLexiconJson
                 FILE data/lexicon.json)
 placewise_embed(TARGET placewise_language NAMESPACE placewise::language SYMBOL kWordnetLexiconJson
                 FILE "${wordnet_json}")
+placewise_embed(TARGET placewise_language NAMESPACE placewise::language SYMBOL kTasksJson
+                FILE data/tasks.json)

@@ -171,6 +171,8 @@ const std::vector<RelationForm>& RelationForms() {
       const std::string w(word);
       add(to + " the? far|very|extreme? " + w + " hand? " + part + "? of", prep, M::kRequired);
       add(w + " hand? side? of", prep, M::kRequired);
+      // The seed paper's non-native forms: "right to the banana", "left to the red object".
+      add(w + " to", prep, M::kRequired);
       add(to + " the? far|very|extreme? " + w + " hand? " + part + "?", prep, M::kNone);
       for (const auto& [owner, frame] : owners) {
         add(to + " " + owner + " far|very? " + w + " hand? " + part + "? of", prep, M::kRequired,
@@ -220,6 +222,11 @@ const std::vector<RelationForm>& RelationForms() {
          {"on", "onto", "on to", "upon", "on top of", "onto the top of", "on the top of",
           "to the top of", "atop", "atop of", "up on", "up onto"}) {
       add(spec, Prep::kOn, M::kRequired);
+    }
+    // "the banana to the plate", "move it over to the bowl": onto a support, into a container,
+    // beside anything else.
+    for (const char* spec : {"to", "over to", "across to", "back to", "up to", "down to"}) {
+      add(spec, Prep::kTo, M::kRequired);
     }
     for (const char* spec : {"in", "into", "in to", "inside", "inside of", "within",
                              "in the inside of", "into the inside of", "in the interior of"}) {

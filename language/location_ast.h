@@ -25,7 +25,8 @@ enum class Prep {
   kIn,
   kBetween,
   kMiddle,
-  kAnywhere
+  kAnywhere,
+  kTo,  // "to the plate": onto a support, into a container, next to anything else
 };
 
 enum class Bound { kExact, kAtMost, kAtLeast };

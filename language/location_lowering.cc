@@ -255,6 +255,27 @@ std::vector<Item> LowerForm(const Clause& clause, const LoweringContext& context
       no_distance();
       add(RegionItem(Region::kAnywhere, Frame::kRobot, false));
       break;
+    case Prep::kTo: {
+      no_distance();
+      if (!target || table) {
+        add(RegionItem(Region::kAnywhere, Frame::kRobot, false));
+      } else if (person) {
+        // "to me": the person's side of the table.
+        add(RegionItem(Region::kFrontSide, target->person, false));
+      } else if (target->ids.size() == 1) {
+        const scene::Object& object = *context.scene->Find(target->ids.front());
+        if (object.is_support() || object.is_container()) {
+          add(RelationItem(SupportOrContainer(Prep::kOn, object), target->ids, Frame::kRobot,
+                           false));
+        } else {
+          add(RelationItem(Relation::kNextTo, target->ids, Frame::kRobot, false));
+        }
+      } else {
+        // "to the fruits": among them.
+        add(RelationItem(Relation::kNear, target->ids, Frame::kRobot, false));
+      }
+      break;
+    }
     case Prep::kBetween:
       throw PhraseError(Quoted(said) + ": between needs two references");
   }

@@ -13,7 +13,9 @@
 #include <string_view>
 #include <vector>
 
+#include "language/discourse.h"
 #include "language/lexicon.h"
+#include "language/text.h"
 #include "scene/error.h"
 #include "scene/scene.h"
 
@@ -33,6 +35,8 @@ class ReferenceError : public InputError {
   enum class Kind {
     kUnknown,    // nothing in the scene answers to the phrase
     kAmbiguous,  // a singular phrase names several objects
+    kMissing,    // it names a thing that is not on the table ("the knife", "the pineapple")
+    kNoContext,  // a pronoun with nothing said or held before ("put it there")
   };
   ReferenceError(Kind kind, std::string phrase, std::vector<std::string> candidates,
                  const std::string& message)
@@ -43,7 +47,7 @@ class ReferenceError : public InputError {
 
   Kind kind() const { return kind_; }
   const std::string& phrase() const { return phrase_; }
-  // Ambiguous: the objects it could mean. Unknown: the scene's ids.
+  // Ambiguous: the objects it could mean. Unknown: the scene's ids. Missing: the word it names.
   const std::vector<std::string>& candidates() const { return candidates_; }
 
  private:
@@ -65,5 +69,59 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
 // of a noun phrase: a determiner, colour, selector, name, category or generic noun. Parsers use
 // it to tell reference text from other words.
 bool IsReferenceWord(std::string_view word, const Lexicon& lexicon = Lexicon::Builtin());
+
+// Noun phrases of commands, beyond ResolveReference: pronouns and "the other one" from the
+// discourse, lists ("the apple, the pear and the plum"), indefinites ("a fruit"), superlatives
+// with a reference ("the apple closest to the plate"), ordinals ("the second can from the
+// left"), similarity ("something similar to the banana in colour", even with no banana on the
+// table), descriptions by place ("the object right to the banana"), typos ("the bananna", with a
+// note) and words that change nothing ("the shiny apple", with a note). A phrase that names
+// something not on the table is kMissing.
+//
+//   Referents referents(scene, &discourse);
+//   Resolved r = referents.Resolve(tokens, 2, 5);   // r.ids, r.group, r.notes
+struct Resolved {
+  std::vector<std::string> ids;
+  bool group = false;
+  std::vector<std::string> notes;
+};
+
+class Referents {
+ public:
+  Referents(const Scene& scene, const Discourse* discourse,
+            const Lexicon& lexicon = Lexicon::Builtin());
+
+  // Objects the phrase may not name (the object being placed); `it` is what "it" means in the
+  // clause at hand (the object just named), overriding the discourse.
+  void set_exclude(std::vector<std::string> ids) { exclude_ = std::move(ids); }
+  void set_it(std::string id) { it_ = std::move(id); }
+
+  // Tokens [begin, end) of `tokens` (of `text`); throws ReferenceError.
+  Resolved Resolve(std::string_view text, const Tokens& tokens, std::size_t begin,
+                   std::size_t end) const;
+  Resolved Resolve(std::string_view phrase) const;
+
+ private:
+  Resolved ResolveList(std::string_view text, const Tokens& t, std::size_t b, std::size_t e,
+                       int depth) const;
+  Resolved ResolveOne(std::string_view text, const Tokens& t, std::size_t b, std::size_t e,
+                      int depth) const;
+  std::optional<Resolved> Pronoun(const std::string& phrase) const;
+  std::optional<Resolved> Similar(std::string_view text, const Tokens& t, std::size_t b,
+                                  std::size_t e, int depth) const;
+  std::optional<Resolved> Closest(std::string_view text, const Tokens& t, std::size_t b,
+                                  std::size_t e, int depth) const;
+  std::optional<Resolved> Ordinal(const Tokens& t, std::size_t b, std::size_t e) const;
+  std::optional<Resolved> Described(std::string_view text, const Tokens& t, std::size_t b,
+                                    std::size_t e) const;
+  std::vector<std::string> Heads(const std::string& head) const;
+  Resolved Base(const std::string& phrase) const;
+
+  const Scene& scene_;
+  const Discourse* discourse_;
+  const Lexicon& lexicon_;
+  std::vector<std::string> exclude_;
+  std::string it_;
+};
 
 }  // namespace placewise::language

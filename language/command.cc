@@ -1,0 +1,1345 @@
+#include "language/command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <set>
+
+#include "constraints/placement_problem.h"
+#include "language/location.h"
+#include "language/reference.h"
+#include "scene/names.h"
+#include "scene/polygon.h"
+
+// How a command is read.
+//
+// The text becomes tokens (text.h). Phrases that forbid touching anything else are taken out
+// first and become a flag of every frame. Sentences, and within them clauses, are cut at strong
+// separators ("then", "after that", "finally", ";") and at "and" / "," before a new verb; "but
+// first X" moves X before the clause it follows. A clause loses its openers and closers
+// (politeness, "okay", "thanks"), then is read as
+//   - a request without a verb: "I'd like the mug on the plate" (place), "can I have the apple"
+//     (give), "where is the apple" (show);
+//   - a verb of the lexicon with its object and location: every split of the words after the verb
+//     into an object phrase (Referents) and a location (the location grammar, or one of the forms
+//     read here: "over here", "back where it was", "a bit to the left", "the same place"), the
+//     shortest object first;
+//   - a task of the library ("make a bowl of fruits"), when no verb reading has a place;
+//   - without a verb, as the clause before it did ("pear to the plate, plum to the bowl", "then
+//     the plum too").
+// A verb that serves two halves ("the pear on the plate and the plum in the bowl") is tried at
+// every "and" / ",". What cannot be read becomes a note, a question or a refusal, never an
+// exception.
+namespace placewise::language {
+namespace {
+
+using constraints::Constraint;
+using constraints::Region;
+using constraints::Relation;
+using scene::Object;
+using WordSet = std::set<std::string, std::less<>>;
+using CFrame = language::Frame;
+
+// How far relative motions go when the amount is not said, and how exactly.
+constexpr double kDefaultShift = 0.10;
+constexpr double kLeastTolerance = 0.02;
+// "move the apple" with no place: somewhere at least this far from where it is.
+constexpr double kElsewhere = 0.05;
+// "back where it was": within this of its old place.
+constexpr double kReturnTolerance = 0.03;
+
+const WordSet kStrongSeparators = {"then", "afterwards", "finally", "lastly", "next",
+                                   "afterward", "subsequently"};
+// Words that say how an object should go there, in the object's slot: "to be", "to go".
+const WordSet kLinkWords = {"to", "be", "go", "goes", "sit", "sits", "stand", "stands", "placed",
+                            "put", "moved", "sitting", "standing", "lying", "set", "kept",
+                            "positioned", "located", "left"};
+
+struct Span {
+  std::size_t begin = 0;
+  std::size_t end = 0;
+  bool before_previous = false;  // "but first …": done before the clause it follows
+};
+
+// What went wrong in a clause, most specific first.
+struct Issue {
+  enum class Kind { kNone, kUnknown, kQuestion, kRefusal };
+  Kind kind = Kind::kNone;
+  Refusal refusal = Refusal::kNone;
+  std::string reason;
+  Question question;
+  std::size_t reach = 0;  // how far into the clause the reading got (the deepest is reported)
+
+  int Rank() const {
+    switch (kind) {
+      case Kind::kNone:
+        return 0;
+      case Kind::kUnknown:
+        return 1;
+      case Kind::kQuestion:
+        return 3;
+      case Kind::kRefusal:
+        return refusal == Refusal::kNotUnderstood ? 1 : 2;
+    }
+    return 0;
+  }
+};
+
+struct ClauseResult {
+  std::vector<CFrame> frames;
+  Issue issue;
+  bool ok() const { return issue.kind == Issue::Kind::kNone && !frames.empty(); }
+};
+
+const Object* Find(const scene::Scene& scene, const std::string& id) {
+  if (const Object* o = scene.Find(id)) return o;
+  if (scene.held && scene.held->id == id) return &*scene.held;
+  return nullptr;
+}
+
+std::string Names(const std::vector<std::string>& ids) { return scene::JoinList(ids); }
+
+std::string Gerund(const std::string& verb) {
+  std::string w = verb.substr(0, verb.find(' '));
+  if (w.empty()) return "that";
+  if (w.back() == 'e' && w.size() > 2 && w != "be") w.pop_back();
+  if (w == "cut" || w == "hit" || w == "stab" || w == "chop" || w == "drop" || w == "slam")
+    w += w.back();
+  return w + "ing";
+}
+
+class Parser {
+ public:
+  Parser(std::string_view text, const scene::Scene& scene, const Discourse& discourse,
+         const CommandOptions& options)
+      : text_(text),
+        scene_(scene),
+        local_(discourse),
+        lex_(*options.lexicon),
+        tasks_(*options.tasks) {}
+
+  CommandParse Run() {
+    // An answer to a question waiting for one: the question's command, with the answer bound.
+    if (local_.pending) {
+      const Discourse::Pending pending = *local_.pending;
+      local_.pending.reset();
+      CommandOptions options;
+      options.lexicon = &lex_;
+      options.tasks = &tasks_;
+      if (const auto ids = ResolveAnswer(text_, scene_, pending.question, options)) {
+        if (!pending.question.phrase.empty()) bindings_[Key(pending.question.phrase)] = *ids;
+        text_ = pending.command;
+      }
+    }
+    t_ = Tokenize(text_);
+    TakeOutKeepOthers();
+    std::vector<Span> spans = Clauses();
+    std::vector<CFrame> frames;
+    for (const Span& span : spans) {
+      ClauseResult r = ParseClause(span.begin, span.end);
+      if (r.issue.kind != Issue::Kind::kNone) {
+        Report(r.issue);
+        return out_;
+      }
+      for (CFrame& f : r.frames) {
+        f.keep_others = keep_others_;
+        Remember(f);
+      }
+      if (span.before_previous && !frames.empty()) {
+        frames.insert(frames.end() - 1, r.frames.begin(), r.frames.end());
+      } else {
+        frames.insert(frames.end(), r.frames.begin(), r.frames.end());
+      }
+    }
+    if (frames.empty()) {
+      out_.refusal = Refusal::kNotUnderstood;
+      out_.reason = "I do not understand \"" + text_ + "\"";
+      return out_;
+    }
+    out_.frames = std::move(frames);
+    return out_;
+  }
+
+ private:
+  // ---- Words ---------------------------------------------------------------------------------
+
+  bool Is(std::size_t i, std::initializer_list<std::string_view> words) const {
+    return i < t_.size() && !t_[i].separator &&
+           std::find(words.begin(), words.end(), t_[i].text) != words.end();
+  }
+  bool Sep(std::size_t i) const { return i < t_.size() && t_[i].separator; }
+  std::string Words(std::size_t b, std::size_t e) const {
+    std::string out;
+    for (std::size_t i = b; i < e && i < t_.size(); ++i) {
+      if (!t_[i].separator) out += (out.empty() ? "" : " ") + t_[i].text;
+    }
+    return out;
+  }
+  std::string Said(std::size_t b, std::size_t e) const {
+    return language::Quote(text_, t_, b, e);
+  }
+  static std::string Key(std::string_view phrase) {
+    std::string out;
+    for (const std::string& w : language::Words(phrase)) out += (out.empty() ? "" : " ") + w;
+    return out;
+  }
+
+  // "don't touch anything else": taken out of the words, a flag of every frame.
+  void TakeOutKeepOthers() {
+    for (std::size_t i = 0; i < t_.size();) {
+      if (const auto end = lex_.KeepOthers().LongestAt(t_, i)) {
+        std::size_t from = i;
+        while (from > 0 && (Sep(from - 1) || Is(from - 1, {"and", "but", "please"}))) --from;
+        t_.erase(t_.begin() + static_cast<std::ptrdiff_t>(from),
+                 t_.begin() + static_cast<std::ptrdiff_t>(*end));
+        keep_others_ = true;
+        i = from;
+        continue;
+      }
+      ++i;
+    }
+  }
+
+  // Openers: politeness, fillers, joining words at the start of a clause.
+  std::size_t SkipOpeners(std::size_t p, std::size_t e) const {
+    for (bool moved = true; moved && p < e;) {
+      moved = false;
+      if (Sep(p) || Is(p, {"and", "then", "first", "firstly", "also", "to", "start", "by", "but",
+                           "so", "now", "please", "just", "oh", "ok", "okay", "next"})) {
+        // "to the left", "next to": not openers when a location starts there.
+        if ((Is(p, {"to"}) || Is(p, {"next"})) && StartsLocation(p, e)) return p;
+        ++p;
+        moved = true;
+        continue;
+      }
+      if (const auto end = lex_.Politeness().LongestAt(t_, p); end && *end <= e) {
+        p = *end;
+        moved = true;
+        continue;
+      }
+      if (const auto end = lex_.Fillers().LongestAt(t_, p); end && *end <= e && *end < e &&
+                                                          !StartsLocation(p, e)) {
+        p = *end;
+        moved = true;
+      }
+    }
+    return p;
+  }
+
+  // Closers: "please", "thanks", "for me", "will you" at the end of a clause.
+  std::size_t TrimClosers(std::size_t b, std::size_t e) const {
+    for (bool moved = true; moved && e > b;) {
+      moved = false;
+      if (Sep(e - 1)) {
+        --e;
+        moved = true;
+        continue;
+      }
+      if (const auto start = lex_.Closers().LongestEndingAt(t_, b, e); start && *start > b) {
+        e = *start;
+        moved = true;
+      }
+    }
+    return e;
+  }
+
+  bool StartsLocation(std::size_t p, std::size_t e) const {
+    if (p >= e) return false;
+    static const WordSet starts = {"to",     "on",    "in",      "into",  "onto",   "next",
+                                   "near",   "beside", "behind", "between", "left", "right",
+                                   "inside", "at",    "by",      "close", "far",   "away",
+                                   "in front"};
+    return starts.count(t_[p].text) > 0;
+  }
+
+  // A new command starts at `p`: a verb, a request or politeness before one.
+  bool StartsCommand(std::size_t p, std::size_t e) const {
+    p = SkipOpeners(p, e);
+    if (p >= e) return false;
+    if (lex_.Requests().LongestAt(t_, p)) return true;
+    if (Is(p, {"where", "can", "could", "would", "will"})) return true;
+    const auto verb = lex_.VerbAt(t_, p);
+    if (!verb) return false;
+    // "the plum left of the plate": "left" is no verb; the words after a verb are not a
+    // location ("set the table" is a task, "put" a verb).
+    return !StartsLocation(p, e) || verb->lemma.find(' ') != std::string::npos;
+  }
+
+  // ---- Clauses --------------------------------------------------------------------------------
+
+  std::vector<Span> Clauses() const {
+    std::vector<Span> out;
+    Span current{0, 0, false};
+    bool before = false;
+    auto flush = [&](std::size_t end) {
+      current.end = end;
+      if (current.end > current.begin) {
+        current.before_previous = before;
+        out.push_back(current);
+      }
+      before = false;
+    };
+    for (std::size_t i = 0; i < t_.size();) {
+      if (t_[i].ends_sentence()) {
+        flush(i);
+        current.begin = ++i;
+        continue;
+      }
+      if (Is(i, {"but", "and"}) && Is(i + 1, {"first", "before"})) {
+        flush(i);
+        before = true;
+        i += Is(i + 2, {"that"}) ? 3 : 2;
+        current.begin = i;
+        continue;
+      }
+      if (Is(i, {"before"}) && Is(i + 1, {"that"})) {
+        flush(i);
+        before = true;
+        i += 2;
+        current.begin = i;
+        continue;
+      }
+      bool cut = false;
+      std::size_t skip = 0;
+      if (Is(i, {"and"}) && Is(i + 1, {"then"})) {
+        cut = true;
+        skip = 2;
+      } else if (Is(i, {"after"}) && Is(i + 1, {"that", "which", "this"})) {
+        cut = true;
+        skip = 2;
+      } else if (Is(i, {"once"}) && Is(i + 1, {"done", "that's", "that"})) {
+        cut = true;
+        skip = Is(i + 2, {"is", "done"}) ? 3 : 2;
+      } else if (i > current.begin && !t_[i].separator && kStrongSeparators.count(t_[i].text)) {
+        cut = !(Is(i, {"next"}) && Is(i + 1, {"to"}));
+        skip = 1;
+      } else if ((Is(i, {"and"}) || (Sep(i) && t_[i].text == ",")) &&
+                 StartsCommand(i + 1, t_.size())) {
+        cut = true;
+        skip = 1;
+      }
+      if (cut) {
+        flush(i);
+        i += skip;
+        current.begin = i;
+        continue;
+      }
+      ++i;
+    }
+    flush(t_.size());
+    return out;
+  }
+
+  // ---- Reading a clause -------------------------------------------------------------------------
+
+  ClauseResult ParseClause(std::size_t b, std::size_t e) {
+    const std::size_t p = SkipOpeners(b, e);
+    e = TrimClosers(p, e);
+    ClauseResult out;
+    if (p >= e) return out;  // "thank you", "okay": nothing to do
+    // Requests without a verb.
+    if (const auto end = lex_.Requests().LongestAt(t_, p); end && *end < e) {
+      const std::string kind = lex_.RequestKind(Words(p, *end));
+      std::size_t at = *end;
+      if (Is(at, {"you"}) && Is(at + 1, {"to"})) at += 2;  // "i'd like you to"
+      if (const auto verb = lex_.VerbAt(t_, at); verb && !StartsLocation(at, e)) {
+        return WithVerb(*verb, at, e);
+      }
+      return Verbless(kind == "give" ? Action::kGive : Action::kPlace, at, e, true);
+    }
+    if (Is(p, {"where"})) {
+      std::size_t at = p + 1;
+      while (Is(at, {"is", "are", "'s", "s", "did", "you", "put", "the"}) && !Is(at, {"the"})) ++at;
+      return Show(at, e);
+    }
+    if (Is(p, {"show", "find", "locate"}) && !lex_.Exceptions().LongestAt(t_, p)) {
+      std::size_t at = p + 1;
+      if (Is(at, {"me"})) ++at;
+      if (Is(at, {"where"})) {
+        ++at;
+        return Show(at, e);
+      }
+    }
+    if (const auto verb = lex_.VerbAt(t_, p)) {
+      // "left of the plate" after a comma is a location, not the verb "left".
+      if (!(verb->lemma == "leave" && Is(p, {"left"})) || !StartsLocation(p, e)) {
+        return WithVerb(*verb, p, e);
+      }
+    }
+    // A task named without a verb of the lexicon ("breakfast, please").
+    if (const auto task = tasks_.TaskIn(t_, p, e)) return Task(*task, p, e);
+    return Verbless(previous_ ? previous_->action : Action::kPlace, p, e, false);
+  }
+
+  ClauseResult WithVerb(const VerbMatch& verb, std::size_t p, std::size_t e) {
+    ClauseResult out;
+    const std::size_t after = verb.end;
+    switch (verb.action) {
+      case Action::kUnsupported:
+        return Refuse(Refusal::kUnsupportedAction,
+                      Gerund(verb.lemma) + " is not something I can do: I can pick up, move and "
+                                           "place objects on the table");
+      case Action::kUnsafe:
+        return Refuse(Refusal::kUnsafe, "I will not " + verb.lemma +
+                                            " anything: it could break it or hurt someone");
+      case Action::kShow:
+        return Show(after, e);
+      case Action::kSwap:
+        return Swap(after, e);
+      case Action::kMake:
+      case Action::kClear:
+      case Action::kArrange:
+      case Action::kStack:
+      case Action::kGather:
+      case Action::kFill:
+      case Action::kEmpty: {
+        // A task of the library, or the action over the objects the user names.
+        ClauseResult as_place;
+        if (verb.action == Action::kArrange) as_place = ObjectAndPlace(Action::kPlace, after, e, true);
+        if (as_place.ok() && !as_place.frames.front().destination.empty()) return as_place;
+        if (const auto task = tasks_.TaskIn(t_, p, e)) return Task(*task, p, e);
+        if (verb.action == Action::kMake) break;
+        return Collective(verb, after, e);
+      }
+      default:
+        break;
+    }
+    if (verb.action == Action::kMake) {
+      if (const auto task = tasks_.TaskIn(t_, p, e)) return Task(*task, p, e);
+      return Refuse(Refusal::kNotUnderstood, "I do not know how to " + Words(p, e));
+    }
+    ClauseResult r = ObjectAndPlace(verb.action, after, e, true);
+    if (r.ok() && (!r.frames.front().destination.empty() || r.frames.front().to_user ||
+                   verb.action == Action::kPick || verb.action == Action::kRelease)) {
+      return r;
+    }
+    // "set the table", "lay the table": a task whose words a verb reading cannot place.
+    if (const auto task = tasks_.TaskIn(t_, p, e)) return Task(*task, p, e);
+    if (r.ok()) return r;
+    // The verb serves two halves: "put the pear on the plate and the plum in the bowl".
+    if (auto both = Coordinated(verb.action, after, e)) return *both;
+    return r;
+  }
+
+  // A verb (or none) serving both halves: "the pear on the plate and the plum in the bowl". When
+  // the first half reads and the second names something wrong, that is the clause's issue.
+  std::optional<ClauseResult> Coordinated(Action action, std::size_t at, std::size_t e) {
+    std::optional<ClauseResult> failed;
+    for (std::size_t k = at + 1; k + 1 < e; ++k) {
+      if (!Is(k, {"and"}) && !(Sep(k) && t_[k].text == ",")) continue;
+      ClauseResult left = ObjectAndPlace(action, at, k, true);
+      if (!left.ok() || (left.frames.front().destination.empty() && !left.frames.front().to_user))
+        continue;
+      Remember(left.frames.back());
+      std::size_t from = k + 1;
+      while (from < e && (Is(from, {"and", "then"}) || Sep(from))) ++from;
+      ClauseResult right = Verbless(action, from, e, false);
+      Forget();
+      if (!right.ok()) {
+        if (!failed && (right.issue.kind == Issue::Kind::kRefusal ||
+                        right.issue.kind == Issue::Kind::kQuestion))
+          failed = right;
+        continue;
+      }
+      left.frames.insert(left.frames.end(), right.frames.begin(), right.frames.end());
+      return left;
+    }
+    return failed;
+  }
+
+  // No verb: as the clause before ("then the plum too"), or a place ("pear to the plate").
+  ClauseResult Verbless(Action action, std::size_t at, std::size_t e, bool request) {
+    if (action == Action::kPick || action == Action::kRelease || action == Action::kShow ||
+        action == Action::kSwap) {
+      action = Action::kPlace;
+    }
+    ClauseResult r = ObjectAndPlace(action, at, e, request || previous_ != nullptr);
+    if (!r.ok()) {
+      if (r.issue.kind == Issue::Kind::kNone || r.issue.kind == Issue::Kind::kUnknown) {
+        if (auto both = Coordinated(action, at, e)) return *both;
+      }
+      if (r.issue.kind == Issue::Kind::kNone) {
+        r.issue.kind = Issue::Kind::kRefusal;
+        r.issue.refusal = Refusal::kNotUnderstood;
+        r.issue.reason = "I do not understand \"" + Said(at, e) + "\"";
+      }
+      return r;
+    }
+    // "then the plum too": the place of the clause before.
+    CFrame& f = r.frames.front();
+    if (f.destination.empty() && !f.to_user && previous_ && !request) {
+      f.action = previous_->action;
+      f.destination = previous_->destination;
+      f.to_user = previous_->to_user;
+      RebuildGoals(f);
+    } else if (f.destination.empty() && !f.to_user && action != Action::kGive) {
+      // A bare object with no verb and no place is no command.
+      ClauseResult none;
+      none.issue.kind = Issue::Kind::kRefusal;
+      none.issue.refusal = Refusal::kNotUnderstood;
+      none.issue.reason = "what should I do with " + Names(f.objects) + "?";
+      return none;
+    }
+    return r;
+  }
+
+  ClauseResult Show(std::size_t at, std::size_t e) {
+    ClauseResult out;
+    Resolved objects;
+    if (!ResolveObjects(at, e, &objects, &out.issue)) return out;
+    CFrame f;
+    f.action = Action::kShow;
+    f.objects = objects.ids;
+    f.said = Said(at, e);
+    out.frames.push_back(f);
+    Note(objects.notes);
+    return out;
+  }
+
+  // ---- Objects and places ---------------------------------------------------------------------
+
+  bool ResolveObjects(std::size_t b, std::size_t e, Resolved* out, Issue* issue,
+                      const std::vector<std::string>& exclude = {}) {
+    while (b < e && (Sep(b) || Is(b, {"up", "me", "us"}))) ++b;
+    while (e > b && (Sep(e - 1) || Is(e - 1, {"up", "down", "over", "away", "aside", "off",
+                                              "around", "out", "too", "also", "again"}))) {
+      --e;
+    }
+    if (b >= e) {
+      issue->kind = Issue::Kind::kUnknown;
+      return false;
+    }
+    const std::string key = Words(b, e);
+    if (const auto bound = bindings_.find(Key(key)); bound != bindings_.end()) {
+      out->ids = bound->second;
+      out->group = out->ids.size() > 1;
+      return true;
+    }
+    // The table and fixtures are not things it moves.
+    std::string bare = key;
+    for (const char* article : {"the ", "this ", "that ", "a ", "your ", "my "}) {
+      if (bare.rfind(article, 0) == 0) bare = bare.substr(std::string(article).size());
+    }
+    if (lex_.Fixtures().Contains(bare) && lex_.ClassesNamed(bare).empty()) {
+      issue->kind = Issue::Kind::kRefusal;
+      issue->refusal = Refusal::kNotMovable;
+      issue->reason = (bare == "me" || bare == "myself" ? std::string("you are")
+                                                        : "the " + bare + " is") +
+                      " not something I can move: I move the objects on the table";
+      return false;
+    }
+    Referents referents(scene_, &local_, lex_);
+    referents.set_it(it_);
+    referents.set_exclude(exclude);
+    try {
+      *out = referents.Resolve(text_, t_, b, e);
+      return !out->ids.empty();
+    } catch (const ReferenceError& error) {
+      switch (error.kind()) {
+        case ReferenceError::Kind::kMissing:
+          issue->kind = Issue::Kind::kRefusal;
+          issue->refusal = Refusal::kMissingObject;
+          issue->reason = error.message();
+          break;
+        case ReferenceError::Kind::kAmbiguous:
+          issue->kind = Issue::Kind::kQuestion;
+          issue->question.phrase = Said(b, e);
+          issue->question.candidates = error.candidates();
+          issue->question.text = "Which one do you mean by '" + Said(b, e) + "': " +
+                                 scene::JoinList(error.candidates(), 0) + "?";
+          break;
+        case ReferenceError::Kind::kNoContext:
+          issue->kind = Issue::Kind::kQuestion;
+          issue->question.phrase = Said(b, e);
+          issue->question.text = "Which object do you mean by '" + Said(b, e) + "'?";
+          break;
+        case ReferenceError::Kind::kUnknown:
+          issue->kind = Issue::Kind::kUnknown;
+          issue->reason = error.message();
+          break;
+      }
+      return false;
+    }
+  }
+
+  // The object phrase then the place: the shortest object phrase that leaves a place the grammar
+  // reads; with no place read, the whole as the object.
+  ClauseResult ObjectAndPlace(Action action, std::size_t at, std::size_t e, bool allow_none) {
+    ClauseResult best;
+    bool to_user = false;
+    // "give me X", "hand us X", "fetch me X".
+    if ((action == Action::kGive || action == Action::kPick) && Is(at, {"me", "us"})) {
+      to_user = true;
+      ++at;
+      if (action == Action::kPick) action = Action::kGive;  // "get me the apple"
+    }
+    if (at >= e) {
+      if (action == Action::kRelease) {
+        CFrame f;
+        f.action = Action::kRelease;
+        f.said = Said(at, e);
+        best.frames.push_back(f);
+        return best;
+      }
+      best.issue.kind = Issue::Kind::kQuestion;
+      best.issue.question.text = "What should I " +
+                                 std::string(action == Action::kGive ? "give you" : "move") + "?";
+      return best;
+    }
+    auto better = [&](const Issue& issue) {
+      if (issue.Rank() > best.issue.Rank()) best.issue = issue;
+    };
+    for (std::size_t split = at + 1; split < e; ++split) {
+      if (Sep(split - 1) && split - 1 == at) continue;
+      Resolved objects;
+      Issue object_issue;
+      // The object phrase may end before link words: "the mug to be on the plate".
+      std::size_t object_end = split;
+      if (!ResolveObjects(at, object_end, &objects, &object_issue)) {
+        if (object_issue.kind != Issue::Kind::kUnknown) better(object_issue);
+        continue;
+      }
+      std::size_t where = split;
+      while (where < e && (kLinkWords.count(t_[where].text) || Sep(where)) &&
+             !StartsLocation(where, e)) {
+        ++where;
+      }
+      if (where >= e) continue;
+      CFrame f;
+      Issue place_issue;
+      if (!ReadPlace(action, objects, where, e, &f, &place_issue)) {
+        if (place_issue.kind != Issue::Kind::kNone) better(place_issue);
+        continue;
+      }
+      f.objects = objects.ids;
+      f.said = Said(at, e);
+      f.to_user = f.to_user || to_user;
+      Note(objects.notes);
+      FinishFrame(f);
+      best.frames = {f};
+      best.issue = {};
+      return best;
+    }
+    // The whole as the object, with no place said.
+    Resolved objects;
+    Issue issue;
+    if (!ResolveObjects(at, e, &objects, &issue)) {
+      better(issue);
+      if (best.issue.kind == Issue::Kind::kNone || best.issue.kind == Issue::Kind::kUnknown) {
+        if (best.issue.kind == Issue::Kind::kNone) best.issue = issue;
+      }
+      return best;
+    }
+    if (!allow_none) return best;
+    CFrame f;
+    f.action = action;
+    f.objects = objects.ids;
+    f.to_user = to_user || action == Action::kGive;
+    f.said = Said(at, e);
+    Note(objects.notes);
+    if (action == Action::kPlace && !f.to_user && f.objects.size() >= 1) {
+      // "move the banana": somewhere else, a little away from where it is.
+      for (const std::string& id : f.objects) {
+        if (const Object* o = scene_.Find(id)) {
+          f.goals.push_back(
+              {id, {Constraint::At(o->FootprintCentroid(), kElsewhere).Not()}, false});
+        }
+      }
+    }
+    FinishFrame(f);
+    best.frames = {f};
+    best.issue = {};
+    return best;
+  }
+
+  // The place for `objects` in tokens [b, e): here words, "back where it was", "the same
+  // place", relative motion, or the location grammar.
+  bool ReadPlace(Action action, const Resolved& objects, std::size_t b, std::size_t e, CFrame* f,
+                 Issue* issue) {
+    f->action = action;
+    std::size_t p = b;
+    while (p < e && Sep(p)) ++p;
+    e = TrimClosers(p, e);
+    if (p >= e) return false;
+    const std::string words = Words(p, e);
+    const std::string& first = objects.ids.front();
+    // "over here", "to me", "my way".
+    if (const auto end = lex_.HereWords().LongestAt(t_, p); end && *end >= e) {
+      f->to_user = true;
+      if (action == Action::kPlace || action == Action::kPick) f->action = Action::kGive;
+      return true;
+    }
+    if (words == "there" || words == "over there" || words == "right there") {
+      if (!local_.last_destination.empty()) {
+        f->destination = local_.last_destination;
+        return true;
+      }
+      issue->kind = Issue::Kind::kQuestion;
+      issue->question.phrase = Said(p, e);
+      issue->question.text = "Where should I put " + Names(objects.ids) + "? Say a place, e.g. "
+                             "'to the left of the plate'.";
+      return false;
+    }
+    // "back", "back where it was", "to where it was before", "to its place".
+    static const std::vector<std::string> back_forms = {
+        "back", "back where it was", "back to where it was", "where it was", "to where it was",
+        "where it was before", "back where it was before", "to where it was before",
+        "back to its place", "to its place", "back in its place", "back to its spot",
+        "to its original place", "to its original position", "back to its original place",
+        "back to its original position", "where it came from", "back where it came from",
+        "back to where it came from", "back where they were", "where they were",
+        "back to where they were", "to their places", "back to their places"};
+    if (std::find(back_forms.begin(), back_forms.end(), words) != back_forms.end() ||
+        action == Action::kReturn) {
+      if (action == Action::kReturn && std::find(back_forms.begin(), back_forms.end(), words) ==
+                                           back_forms.end()) {
+        // "return the apple to the bowl": a place like any other.
+      } else {
+        f->action = Action::kReturn;
+        return true;  // FinishFrame computes the goals from the discourse
+      }
+    }
+    // "in the same place", "the same spot", "there too".
+    static const std::vector<std::string> same_forms = {
+        "in the same place", "the same place", "same place", "to the same place",
+        "in the same spot", "the same spot", "on the same spot", "there too", "there as well",
+        "in the same place as before", "at the same place", "to the same spot", "there also"};
+    if (std::find(same_forms.begin(), same_forms.end(), words) != same_forms.end()) {
+      if (local_.last_destination.empty()) {
+        issue->kind = Issue::Kind::kQuestion;
+        issue->question.phrase = Said(p, e);
+        issue->question.text = "Which place do you mean by '" + Said(p, e) + "'?";
+        return false;
+      }
+      f->destination = local_.last_destination;
+      return true;
+    }
+    if (auto relative = RelativeMotion(first, p, e, issue)) {
+      f->destination = *relative;
+      return true;
+    }
+    if (issue->kind != Issue::Kind::kNone) return false;
+    // The location grammar, for the first object (the others take the same place).
+    try {
+      const constraints::ConstraintSet set = ParsePlacementPhrase(Said(p, e), scene_, first);
+      for (const std::string& id : objects.ids) {
+        for (const Constraint& c : set.constraints) {
+          if (std::find(c.reference.begin(), c.reference.end(), id) != c.reference.end()) {
+            issue->kind = Issue::Kind::kUnknown;
+            return false;  // "the apple and the pear next to the pear"
+          }
+        }
+      }
+      f->destination = set.constraints;
+      // "put the mug down" with no place: wherever; "down on the plate" is the plate.
+      const bool anywhere =
+          set.constraints.size() == 1 &&
+          set.constraints.front().relation == Relation::kInRegion &&
+          set.constraints.front().region == Region::kAnywhere && !set.constraints.front().negated;
+      if (anywhere && action == Action::kRelease) f->destination.clear();
+      if (action == Action::kPick || action == Action::kRelease || action == Action::kGive) {
+        // "take the apple to the plate", "drop it in the bowl", "bring the mug to the plate".
+        if (!f->destination.empty()) f->action = Action::kPlace;
+      }
+      return true;
+    } catch (const OffTableError& e) {
+      issue->kind = Issue::Kind::kRefusal;
+      issue->refusal = Refusal::kOffTable;
+      issue->reason = e.message();
+    } catch (const ReferenceError& e) {
+      Issue r;
+      if (e.kind() == ReferenceError::Kind::kAmbiguous) {
+        r.kind = Issue::Kind::kQuestion;
+        r.question.candidates = e.candidates();
+        r.question.phrase = e.phrase();
+        r.question.text = "Which one do you mean by '" + e.phrase() + "': " +
+                          scene::JoinList(e.candidates(), 0) + "?";
+      } else {
+        // The reference named nothing of the scene: a missing thing ("next to the knife"), or
+        // another reading of the words.
+        Referents referents(scene_, &local_, lex_);
+        try {
+          (void)referents.Resolve(e.phrase());
+          r.kind = Issue::Kind::kUnknown;
+        } catch (const ReferenceError& inner) {
+          if (inner.kind() == ReferenceError::Kind::kMissing) {
+            r.kind = Issue::Kind::kRefusal;
+            r.refusal = Refusal::kMissingObject;
+            r.reason = inner.message();
+          } else {
+            r.kind = Issue::Kind::kUnknown;
+            r.reason = e.message();
+          }
+        }
+      }
+      *issue = r;
+    } catch (const scene::InputError& e) {
+      issue->kind = Issue::Kind::kUnknown;
+      issue->reason = e.message();
+    }
+    return false;
+  }
+
+  // "a little to the left", "10 cm to the right", "a bit closer to me", "further back", "closer
+  // to the plate": where the object is, shifted. Nothing when the words are no relative motion.
+  std::optional<std::vector<Constraint>> RelativeMotion(const std::string& id, std::size_t p,
+                                                        std::size_t e, Issue* issue) {
+    std::optional<double> amount;
+    bool explicit_amount = false;
+    std::string direction;
+    std::size_t i = p;
+    std::optional<std::string> toward;  // "closer to the plate": an object
+    bool closer = true;
+    auto read_amount = [&]() {
+      if (i >= e) return;
+      if (const auto end = lex_.QuantityPhrases().LongestAt(t_, i); end && *end <= e) {
+        // "further"/"more" are also words of directions ("further back"): only as amounts
+        // when a direction follows.
+        if (Is(i, {"further", "farther"}) && *end < e && Is(*end, {"from", "away"})) return;
+        amount = lex_.QuantityOf(Words(i, *end));
+        i = *end;
+        return;
+      }
+      std::size_t k = i;
+      if (Is(k, {"about", "around", "roughly", "approximately", "by", "some", "exactly", "just"})) ++k;
+      double value = 0.0;
+      std::size_t after = k;
+      if (k < e && IsNumber(t_[k].text)) {
+        value = std::strtod(t_[k].text.c_str(), nullptr);
+        after = k + 1;
+      } else if (k < e) {
+        if (const auto n = NumberWord(t_[k].text)) {
+          value = *n;
+          after = k + 1;
+        }
+      }
+      if (after > k && after < e) {
+        if (const auto metres = UnitMetres(t_[after].text, value)) {
+          amount = *metres;
+          explicit_amount = true;
+          i = after + 1;
+        }
+      }
+    };
+    read_amount();
+    if (Is(i, {"more"})) ++i;
+    if (Is(i, {"to", "towards", "toward"}) && Is(i + 1, {"the"}) &&
+        Is(i + 2, {"left", "right", "front", "back"}) && (i + 3 >= e || Is(i + 3, {"side"}))) {
+      // "to the left" as a motion needs an amount ("a bit to the left"); alone it is a side.
+      if (!amount && !Is(p, {"further", "farther", "more"})) return std::nullopt;
+      direction = t_[i + 2].text;
+      i += Is(i + 3, {"side"}) ? 4 : 3;
+    } else if (const auto end = lex_.RelativeDirections().LongestAt(t_, i); end && *end <= e) {
+      direction = *lex_.RelativeDirectionOf(Words(i, *end));
+      i = *end;
+    } else if (Is(i, {"closer", "nearer"}) && Is(i + 1, {"to"})) {
+      toward = Said(i + 2, e);
+      i = e;
+    } else if (Is(i, {"further", "farther"}) && Is(i + 1, {"away", "from"})) {
+      closer = false;
+      std::size_t k = i + 1;
+      if (Is(k, {"away"})) ++k;
+      if (Is(k, {"from"})) ++k;
+      toward = Said(k, e);
+      i = e;
+    }
+    if (direction.empty() && !toward) return std::nullopt;
+    if (i < e) read_amount();
+    if (i < e) return std::nullopt;  // more words: a location of its own
+    const Object* object = Find(scene_, id);
+    if (!object) return std::nullopt;
+    // Where it is: on the table, or where it was taken from when held.
+    Eigen::Vector2d from = object->FootprintCentroid();
+    if (scene_.held && scene_.held->id == id) {
+      const auto it = local_.previous.find(id);
+      if (it == local_.previous.end()) return std::nullopt;
+      from = it->second;
+    }
+    if (toward) {
+      Referents referents(scene_, &local_, lex_);
+      referents.set_exclude({id});
+      Resolved target;
+      try {
+        target = referents.Resolve(*toward);
+      } catch (const ReferenceError& error) {
+        if (error.kind() == ReferenceError::Kind::kMissing) {
+          issue->kind = Issue::Kind::kRefusal;
+          issue->refusal = Refusal::kMissingObject;
+          issue->reason = error.message();
+        }
+        return std::nullopt;
+      }
+      if (target.ids.size() != 1 || !scene_.Find(target.ids.front())) return std::nullopt;
+      const Object& reference = *scene_.Find(target.ids.front());
+      const double gap = scene::SignedDistance(object->Footprint(), reference.Footprint());
+      Constraint c = Constraint::Relative(closer ? Relation::kNear : Relation::kFarFrom,
+                                          {reference.id});
+      if (closer) {
+        c.thresholds.max_gap = std::max(kLeastTolerance, gap - amount.value_or(0.5 * gap));
+        c.thresholds.gap = std::max(0.01, 0.5 * *c.thresholds.max_gap);
+      } else {
+        c.thresholds.min_gap = gap + amount.value_or(kDefaultShift);
+      }
+      return std::vector<Constraint>{c};
+    }
+    const double d = amount.value_or(kDefaultShift);
+    Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+    if (direction == "left") offset = {0.0, d};
+    if (direction == "right") offset = {0.0, -d};
+    if (direction == "user_left") offset = {0.0, -d};
+    if (direction == "user_right") offset = {0.0, d};
+    if (direction == "back" || direction == "user") offset = {d, 0.0};
+    if (direction == "front" || direction == "robot") offset = {-d, 0.0};
+    const double tolerance =
+        explicit_amount ? std::max(kLeastTolerance, 0.1 * d) : std::max(kLeastTolerance, 0.4 * d);
+    return std::vector<Constraint>{Constraint::At(from + offset, tolerance)};
+  }
+
+  // Goals of a frame that the planner does not compute from the task library.
+  void FinishFrame(CFrame& f) {
+    if (f.action == Action::kReturn) {
+      f.goals.clear();
+      for (const std::string& id : f.objects) {
+        const auto it = local_.previous.find(id);
+        if (it == local_.previous.end()) continue;
+        f.goals.push_back({id, {Constraint::At(it->second, kReturnTolerance)}, false});
+      }
+      return;
+    }
+    if (f.goals.empty()) RebuildGoals(f);
+  }
+
+  void RebuildGoals(CFrame& f) {
+    f.goals.clear();
+    if (f.action == Action::kPick || f.action == Action::kRelease || f.action == Action::kShow)
+      return;
+    std::vector<Constraint> where = f.destination;
+    if (f.to_user) where = {Constraint::InRegion(Region::kFrontSide, constraints::Frame::kUser)};
+    if (where.empty()) return;
+    for (const std::string& id : f.objects) f.goals.push_back({id, where, false});
+  }
+
+  // ---- Tasks and the actions over several objects -----------------------------------------------
+
+  ClauseResult Task(const std::string& task, std::size_t p, std::size_t e) {
+    ClauseResult out;
+    CFrame f;
+    f.action = Action::kMake;
+    f.task = task;
+    f.said = Said(p, e);
+    // The side: "to the right", "on my left".
+    for (std::size_t i = p; i < e; ++i) {
+      if (Is(i, {"right"})) f.side = Is(i - 1, {"my"}) ? "left_side" : "right_side";
+      if (Is(i, {"left"})) f.side = Is(i - 1, {"my"}) ? "right_side" : "left_side";
+    }
+    // The objects the user names: "clear the table of fruits", "clear the cans off the table",
+    // "make a bowl of fruits with the apple and the pear".
+    for (std::size_t i = p; i < e; ++i) {
+      std::size_t from = e;
+      std::size_t to = e;
+      if (Is(i, {"of", "with", "using"}) && i + 1 < e && !tasks_.TaskIn(t_, i, i + 3)) {
+        from = i + 1;
+      } else if (Is(i, {"from", "off"}) && Is(i + 1, {"the"}) && Is(i + 2, {"table"})) {
+        from = p;
+        while (from < i && lex_.VerbAt(t_, from)) ++from;
+        if (Is(from, {"away", "up", "off"})) ++from;
+        to = i;
+      }
+      if (from >= to) continue;
+      while (to > from && (Is(to - 1, {"to", "the", "left", "right", "side", "my", "on"}) ||
+                           Sep(to - 1))) {
+        if (Is(to - 1, {"left", "right", "side"})) {
+          std::size_t k = to - 1;
+          while (k > from && !Is(k, {"to", "on"})) --k;
+          to = k;
+          continue;
+        }
+        --to;
+      }
+      Resolved named;
+      Issue issue;
+      if (from < to && ResolveObjects(from, to, &named, &issue)) {
+        f.objects = named.ids;
+        Note(named.notes);
+        break;
+      }
+      if (issue.kind == Issue::Kind::kRefusal || issue.kind == Issue::Kind::kQuestion) {
+        out.issue = issue;
+        return out;
+      }
+    }
+    const TaskGoals goals = tasks_.Goals(task, f.objects, f.side, scene_);
+    if (!goals.refusal.empty()) return Refuse(Refusal::kInfeasible, goals.refusal);
+    out.frames.push_back(f);
+    return out;
+  }
+
+  // gather, fill, empty, stack, clear, arrange over named objects.
+  ClauseResult Collective(const VerbMatch& verb, std::size_t at, std::size_t e) {
+    ClauseResult out;
+    CFrame f;
+    f.action = verb.action;
+    f.said = Said(at, e);
+    if (verb.action == Action::kEmpty || verb.action == Action::kFill) {
+      // "fill the bowl with the fruit", "empty the bowl (onto the table)".
+      std::size_t with = e;
+      for (std::size_t i = at; i < e; ++i) {
+        if (Is(i, {"with", "of", "using"})) {
+          with = i;
+          break;
+        }
+      }
+      std::size_t container_end = with;
+      for (std::size_t i = at; i < with; ++i) {
+        if (Is(i, {"onto", "on", "into"}) && i > at) {
+          container_end = i;
+          break;
+        }
+      }
+      Resolved container;
+      if (!ResolveObjects(at, container_end, &container, &out.issue)) return out;
+      if (container.ids.size() != 1) {
+        return Refuse(Refusal::kNotUnderstood, "which container do you mean?");
+      }
+      const Object& box = *Find(scene_, container.ids.front());
+      f.container = box.id;
+      if (verb.action == Action::kEmpty) {
+        for (const Object& o : scene_.objects) {
+          const scene::Resting r = scene_.RestingOn(o);
+          if (r.kind != scene::Resting::Kind::kTable && r.id == box.id) f.objects.push_back(o.id);
+        }
+        if (f.objects.empty()) {
+          // Nothing to do is no failure: the container is empty already.
+          out.frames.push_back(f);
+          return out;
+        }
+        for (const std::string& id : f.objects) {
+          f.goals.push_back({id,
+                             {Constraint::Relative(box.is_container() ? Relation::kInside
+                                                                      : Relation::kOnTopOf,
+                                                   {box.id})
+                                  .Not(),
+                              Constraint::Relative(Relation::kNear, {box.id})},
+                             false});
+        }
+        out.frames.push_back(f);
+        return out;
+      }
+      Resolved items;
+      if (with < e) {
+        if (!ResolveObjects(with + 1, e, &items, &out.issue, {box.id})) return out;
+      } else {
+        for (const Object& o : scene_.objects) {
+          if (o.HasCategory("fruit")) items.ids.push_back(o.id);
+        }
+      }
+      if (items.ids.empty()) return Refuse(Refusal::kMissingObject, "there is nothing to fill " + box.id + " with");
+      f.objects = items.ids;
+      f.destination = {Constraint::Relative(
+          box.is_container() || !box.is_support() ? Relation::kInside : Relation::kOnTopOf,
+          {box.id})};
+      RebuildGoals(f);
+      out.frames.push_back(f);
+      return out;
+    }
+    // gather, stack, clear, arrange: the objects, then maybe where ("together in the middle").
+    ClauseResult placed = ObjectAndPlace(Action::kPlace, at, e, true);
+    if (!placed.ok()) return placed;
+    CFrame p = placed.frames.front();
+    f.objects = p.objects;
+    if (verb.action == Action::kStack) {
+      TaskGoals stack;
+      std::vector<const Object*> pile;
+      for (const std::string& id : f.objects) pile.push_back(Find(scene_, id));
+      std::stable_sort(pile.begin(), pile.end(), [](const Object* a, const Object* b) {
+        if (a->is_support() != b->is_support()) return a->is_support();
+        return scene::Area(a->model->footprint) > scene::Area(b->model->footprint);
+      });
+      if (pile.size() < 2) return Refuse(Refusal::kInfeasible, "a stack needs two objects or more");
+      if (!pile.front()->is_support())
+        return Refuse(Refusal::kInfeasible, "none of them has a flat top to stack on");
+      for (std::size_t i = 1; i < pile.size(); ++i) {
+        const Object* below = pile[i - 1];
+        f.goals.push_back(
+            {pile[i]->id,
+             {Constraint::Relative(below->is_support() ? Relation::kOnTopOf : Relation::kInside,
+                                   {below->id})},
+             false});
+      }
+      f.objects.clear();
+      for (const Object* o : pile) f.objects.push_back(o->id);
+      out.frames.push_back(f);
+      return out;
+    }
+    if (!p.destination.empty() && verb.action != Action::kGather) {
+      p.action = Action::kPlace;
+      out.frames.push_back(p);
+      return out;
+    }
+    // Gather (and clear or arrange with no place): next to each other, around the one nearest
+    // the middle of the table, or the place said.
+    if (f.objects.size() < 2 && p.destination.empty()) {
+      return Refuse(Refusal::kNotUnderstood, "gathering needs several objects");
+    }
+    std::vector<std::string> order = f.objects;
+    std::stable_sort(order.begin(), order.end(), [&](const std::string& a, const std::string& b) {
+      return Find(scene_, a)->FootprintCentroid().norm() < Find(scene_, b)->FootprintCentroid().norm();
+    });
+    const std::string anchor = order.front();
+    for (const std::string& id : order) {
+      if (!p.destination.empty()) {
+        f.goals.push_back({id, p.destination, false});
+      } else if (id != anchor) {
+        f.goals.push_back({id, {Constraint::Relative(Relation::kNextTo, {anchor})}, false});
+      }
+    }
+    out.frames.push_back(f);
+    return out;
+  }
+
+  // "swap the apple and the orange", "switch the apple with the pear", "swap the places of A and
+  // B", "exchange A for B": one is parked, the other takes its place, the first takes the other's.
+  ClauseResult Swap(std::size_t at, std::size_t e) {
+    ClauseResult out;
+    while (at < e && Is(at, {"the", "places", "place", "positions", "position", "of", "around",
+                              "over", "spots", "round"})) {
+      ++at;
+    }
+    while (e > at && Is(e - 1, {"around", "over", "round", "places", "positions", "spots",
+                                "places", "back"})) {
+      --e;
+    }
+    Resolved pair;
+    for (std::size_t k = at + 1; k + 1 < e && pair.ids.size() != 2; ++k) {
+      if (!Is(k, {"with", "for", "and"})) continue;
+      Resolved a, b;
+      Issue first, second;
+      if (!ResolveObjects(at, k, &a, &first)) {
+        if (first.kind != Issue::Kind::kUnknown) {
+          out.issue = first;
+          return out;
+        }
+        continue;
+      }
+      if (!ResolveObjects(k + 1, e, &b, &second)) {
+        if (second.kind != Issue::Kind::kUnknown) {
+          out.issue = second;
+          return out;
+        }
+        continue;
+      }
+      if (a.ids.size() == 1 && b.ids.size() == 1 && a.ids != b.ids) {
+        pair.ids = {a.ids.front(), b.ids.front()};
+        Note(a.notes);
+        Note(b.notes);
+      }
+    }
+    if (pair.ids.size() != 2) {
+      Resolved both;
+      if (!ResolveObjects(at, e, &both, &out.issue)) return out;
+      if (both.ids.size() != 2) {
+        return Refuse(Refusal::kNotUnderstood, "a swap needs two objects, but '" + Said(at, e) +
+                                                   "' names " + Names(both.ids));
+      }
+      pair = both;
+    }
+    const Object* a = scene_.Find(pair.ids[0]);
+    const Object* b = scene_.Find(pair.ids[1]);
+    if (!a || !b) return Refuse(Refusal::kInfeasible, "both objects must be on the table to swap");
+    CFrame f;
+    f.action = Action::kSwap;
+    f.objects = pair.ids;
+    f.said = Said(at, e);
+    const Eigen::Vector2d pa = a->FootprintCentroid();
+    const Eigen::Vector2d pb = b->FootprintCentroid();
+    // Parked clear of both places, then each where the other was.
+    f.goals.push_back({a->id,
+                       {Constraint::At(pa, 0.08).Not(), Constraint::At(pb, 0.12).Not()},
+                       true});
+    f.goals.push_back({b->id, {Constraint::At(pa, kReturnTolerance)}, false});
+    f.goals.push_back({a->id, {Constraint::At(pb, kReturnTolerance)}, false});
+    out.frames.push_back(f);
+    return out;
+  }
+
+  // ---- Results --------------------------------------------------------------------------------
+
+  ClauseResult Refuse(Refusal refusal, std::string reason) {
+    ClauseResult out;
+    out.issue.kind = Issue::Kind::kRefusal;
+    out.issue.refusal = refusal;
+    out.issue.reason = std::move(reason);
+    return out;
+  }
+
+  void Note(const std::vector<std::string>& notes) {
+    for (const std::string& n : notes) {
+      if (std::find(out_.notes.begin(), out_.notes.end(), n) == out_.notes.end())
+        out_.notes.push_back(n);
+    }
+  }
+
+  void Report(const Issue& issue) {
+    switch (issue.kind) {
+      case Issue::Kind::kQuestion:
+        out_.question = issue.question;
+        break;
+      case Issue::Kind::kRefusal:
+        out_.refusal = issue.refusal;
+        out_.reason = issue.reason;
+        break;
+      case Issue::Kind::kUnknown:
+      case Issue::Kind::kNone:
+        out_.refusal = Refusal::kNotUnderstood;
+        out_.reason = "I do not understand \"" + text_ + "\"" +
+                      (issue.reason.empty() ? "" : " (" + issue.reason + ")");
+        break;
+    }
+  }
+
+  // What this frame leaves for the next clause: "it", "them", "the same place".
+  void Remember(const CFrame& f) {
+    saved_.push_back({local_, it_, previous_});
+    for (const std::string& id : f.objects) local_.Mention(id);
+    if (!f.objects.empty()) it_ = f.objects.back();
+    if (f.objects.size() > 1) local_.last_group = f.objects;
+    if (!f.destination.empty()) local_.last_destination = f.destination;
+    frames_.push_back(f);
+    previous_ = &frames_.back();
+  }
+
+  // Undoes the last Remember (a reading tried and dropped).
+  void Forget() {
+    local_ = saved_.back().discourse;
+    it_ = saved_.back().it;
+    previous_ = saved_.back().previous;
+    saved_.pop_back();
+    frames_.pop_back();
+  }
+
+  struct Saved {
+    Discourse discourse;
+    std::string it;
+    const CFrame* previous;
+  };
+  std::vector<Saved> saved_;
+
+  std::string text_;
+  const scene::Scene& scene_;
+  Discourse local_;
+  const Lexicon& lex_;
+  const TaskLibrary& tasks_;
+  Tokens t_;
+  bool keep_others_ = false;
+  CommandParse out_;
+  std::map<std::string, std::vector<std::string>> bindings_;
+  std::string it_;
+  std::deque<CFrame> frames_;  // stable addresses for previous_
+  const CFrame* previous_ = nullptr;
+};
+
+}  // namespace
+
+const char* RefusalCode(Refusal refusal) {
+  switch (refusal) {
+    case Refusal::kNone:
+      return "";
+    case Refusal::kMissingObject:
+      return "missing_object";
+    case Refusal::kOffTable:
+      return "off_table";
+    case Refusal::kNotMovable:
+      return "not_movable";
+    case Refusal::kUnsupportedAction:
+      return "unsupported_action";
+    case Refusal::kUnsafe:
+      return "unsafe";
+    case Refusal::kInfeasible:
+      return "infeasible";
+    case Refusal::kNotUnderstood:
+      return "not_understood";
+  }
+  return "";
+}
+
+std::optional<Refusal> RefusalNamed(std::string_view code) {
+  for (Refusal r : {Refusal::kMissingObject, Refusal::kOffTable, Refusal::kNotMovable,
+                    Refusal::kUnsupportedAction, Refusal::kUnsafe, Refusal::kInfeasible,
+                    Refusal::kNotUnderstood}) {
+    if (code == RefusalCode(r)) return r;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> CommandParse::Mentioned() const {
+  std::vector<std::string> out;
+  auto add = [&](const std::string& id) {
+    if (!id.empty() && std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
+  };
+  for (const Frame& f : frames) {
+    for (const std::string& id : f.objects) add(id);
+    for (const Constraint& c : f.destination) {
+      for (const std::string& id : c.reference) add(id);
+    }
+  }
+  return out;
+}
+
+CommandParse ParseCommand(std::string_view command, const scene::Scene& scene,
+                          const Discourse& discourse, const CommandOptions& options) {
+  return Parser(command, scene, discourse, options).Run();
+}
+
+std::optional<std::vector<std::string>> ResolveAnswer(std::string_view answer,
+                                                      const scene::Scene& scene,
+                                                      const Question& question,
+                                                      const CommandOptions& options) {
+  if (question.candidates.empty()) return std::nullopt;
+  // The answer is read among the candidates only: "the banana", "the left one", "both".
+  scene::Scene among = scene;
+  among.objects.clear();
+  for (const std::string& id : question.candidates) {
+    if (const Object* o = scene.Find(id)) among.objects.push_back(*o);
+  }
+  Tokens tokens = Tokenize(answer);
+  std::size_t b = 0;
+  std::size_t e = tokens.size();
+  const Lexicon& lexicon = *options.lexicon;
+  while (b < e && (tokens[b].separator ||
+                   lexicon.Politeness().LongestAt(tokens, b) ||
+                   tokens[b].text == "i" || tokens[b].text == "mean" || tokens[b].text == "meant")) {
+    if (const auto end = lexicon.Politeness().LongestAt(tokens, b)) {
+      b = *end;
+    } else {
+      ++b;
+    }
+  }
+  while (e > b && (tokens[e - 1].separator || tokens[e - 1].text == "please" ||
+                   tokens[e - 1].text == "one")) {
+    if (tokens[e - 1].text == "one" && e - 1 > b && lexicon.Ordinal(tokens[e - 2].text)) break;
+    --e;
+  }
+  if (b >= e) return std::nullopt;
+  const std::string words = Join(tokens, b, e);
+  if (words == "both" || words == "all" || words == "both of them" || words == "all of them" ||
+      words == "either" || words == "any" || words == "either one" || words == "any of them") {
+    if (words.rfind("either", 0) == 0 || words.rfind("any", 0) == 0)
+      return std::vector<std::string>{question.candidates.front()};
+    return question.candidates;
+  }
+  Referents referents(among, nullptr, lexicon);
+  try {
+    const Resolved r = referents.Resolve(answer, tokens, b, e);
+    if (!r.ids.empty()) return r.ids;
+  } catch (const ReferenceError&) {
+  }
+  // "the left one", "the first", "the one on the right".
+  try {
+    const Resolved r = referents.Resolve(std::string(answer.substr(tokens[b].begin)) + " one");
+    if (!r.ids.empty()) return r.ids;
+  } catch (const ReferenceError&) {
+  }
+  return std::nullopt;
+}
+
+}  // namespace placewise::language

@@ -1,0 +1,45 @@
+// What a session remembers between commands: what was mentioned and moved, where things stood
+// before, the last destination, and a question waiting for its answer. Pronouns ("it", "them",
+// "the other one"), "the same place" and "back where it was" are read against it.
+//
+//   Discourse discourse;
+//   discourse.Mention("016_pear");            // "it" is now the pear
+//   ParseCommand("now put it in the bowl", scene, discourse);
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "constraints/constraint.h"
+
+namespace placewise::language {
+
+// A question to ask instead of guessing.
+struct Question {
+  std::string text;                     // "Which one do you mean: 011_banana or 014_lemon?"
+  std::vector<std::string> candidates;  // ids it offers ([] when it can offer none)
+  std::string phrase;                   // the words that need it ("the yellow one")
+};
+
+// What a session remembers between commands, and what the last one did.
+struct Discourse {
+  std::vector<std::string> mentioned;  // ids, most recent last
+  std::string last_moved;              // the object acted on last
+  std::vector<std::string> last_group; // the objects of the last frame with several ("them")
+  // Where objects stood before they were last moved: centroid of the footprint (table frame).
+  std::map<std::string, Eigen::Vector2d> previous;
+  std::vector<constraints::Constraint> last_destination;  // "the same place"
+  // A question asked and not answered yet: the next command may answer it.
+  struct Pending {
+    std::string command;
+    Question question;
+  };
+  std::optional<Pending> pending;
+
+  void Mention(const std::string& id);
+};
+
+}  // namespace placewise::language

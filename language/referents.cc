@@ -1,0 +1,661 @@
+// Noun phrases of commands (Referents): the forms beyond ResolveReference.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "constraints/placement_problem.h"
+#include "language/location.h"
+#include "language/reference.h"
+#include "scene/names.h"
+#include "scene/polygon.h"
+
+namespace placewise::language {
+namespace {
+
+using scene::Object;
+
+// How deep phrases may nest ("the apple closest to the bowl left of the plate"): the bound keeps
+// every phrase linear.
+constexpr int kMaxDepth = 3;
+
+const std::set<std::string, std::less<>> kIndefinite = {"a", "an", "any", "some", "either"};
+const std::set<std::string, std::less<>> kArticles = {"the", "a",  "an",    "this", "that",
+                                                      "my",  "your", "these", "those", "its"};
+// Words between a head and a description of where it is: "the apple (that is) on the plate".
+const std::set<std::string, std::less<>> kRelativeWords = {
+    "that",    "which",   "who",     "is",     "are",   "sitting", "lying",
+    "standing", "placed", "located", "resting", "being", "currently", "right", "now", "just"};
+
+std::string Joined(const Tokens& t, std::size_t b, std::size_t e) {
+  std::string out;
+  for (std::size_t i = b; i < e && i < t.size(); ++i) {
+    if (t[i].separator) continue;
+    out += (out.empty() ? "" : " ") + t[i].text;
+  }
+  return out;
+}
+
+bool Is(const Tokens& t, std::size_t i, std::initializer_list<std::string_view> words) {
+  return i < t.size() && !t[i].separator &&
+         std::find(words.begin(), words.end(), t[i].text) != words.end();
+}
+
+ReferenceError Unknown(const Scene& scene, const std::string& phrase, const std::string& detail) {
+  const auto ids = scene.ids();
+  return ReferenceError(ReferenceError::Kind::kUnknown, phrase, ids,
+                        "reference '" + phrase + "' is not in the scene" + detail + " (" +
+                            (ids.empty() ? std::string("the table is empty")
+                                         : "objects: " + scene::JoinList(ids, 30)) +
+                            ")");
+}
+
+ReferenceError Ambiguous(const std::string& phrase, const std::vector<std::string>& ids) {
+  return ReferenceError(ReferenceError::Kind::kAmbiguous, phrase, ids,
+                        "'" + phrase + "' could be " + scene::JoinList(ids) + "; say which one");
+}
+
+ReferenceError Missing(const std::string& phrase, const std::string& noun) {
+  return ReferenceError(ReferenceError::Kind::kMissing, phrase, {noun},
+                        "there is no " + noun + " on the table");
+}
+
+const Object* Find(const Scene& scene, const std::string& id) {
+  if (const Object* o = scene.Find(id)) return o;
+  if (scene.held && scene.held->id == id) return &*scene.held;
+  return nullptr;
+}
+
+bool Present(const Scene& scene, const std::string& id) { return Find(scene, id) != nullptr; }
+
+double Gap(const Object& a, const Object& b) {
+  return scene::SignedDistance(a.Footprint(), b.Footprint());
+}
+
+}  // namespace
+
+void Discourse::Mention(const std::string& id) {
+  std::erase(mentioned, id);
+  mentioned.push_back(id);
+}
+
+Referents::Referents(const Scene& scene, const Discourse* discourse, const Lexicon& lexicon)
+    : scene_(scene), discourse_(discourse), lexicon_(lexicon) {}
+
+Resolved Referents::Resolve(std::string_view phrase) const {
+  const Tokens t = Tokenize(phrase);
+  return Resolve(phrase, t, 0, t.size());
+}
+
+Resolved Referents::Resolve(std::string_view text, const Tokens& t, std::size_t begin,
+                            std::size_t end) const {
+  while (begin < end && t[begin].separator) ++begin;
+  while (end > begin && t[end - 1].separator) --end;
+  // Words after an object that add nothing: "the plum too", "the pear as well".
+  for (bool trimmed = true; trimmed && end > begin + 1;) {
+    trimmed = false;
+    for (std::initializer_list<std::string_view> tail :
+         {std::initializer_list<std::string_view>{"too"}, {"also"}, {"again"}, {"as", "well"},
+          {"please"}}) {
+      const std::size_t n = tail.size();
+      if (end < begin + n + 1) continue;
+      bool match = true;
+      std::size_t k = end - n;
+      for (std::string_view w : tail) match = match && Is(t, k++, {w});
+      if (match) {
+        end -= n;
+        trimmed = true;
+      }
+    }
+  }
+  if (begin >= end) throw Unknown(scene_, "", ": no object named");
+  return ResolveList(text, t, begin, end, 0);
+}
+
+Resolved Referents::ResolveList(std::string_view text, const Tokens& t, std::size_t b,
+                                std::size_t e, int depth) const {
+  try {
+    return ResolveOne(text, t, b, e, depth);
+  } catch (const ReferenceError& error) {
+    if (error.kind() != ReferenceError::Kind::kUnknown) throw;
+    // "the apple and the orange", "the plum, the lemon and the apple", "both the pear and the
+    // plum": every object the list names.
+    std::vector<std::size_t> cuts;
+    for (std::size_t i = b + 1; i + 1 < e; ++i) {
+      if (Is(t, i, {"and", "or"}) || (t[i].separator && t[i].text == ",")) cuts.push_back(i);
+    }
+    if (cuts.empty()) throw;
+    Resolved all;
+    all.group = true;
+    std::size_t from = b;
+    if (Is(t, from, {"both", "all"})) ++from;
+    cuts.push_back(e);
+    for (const std::size_t cut : cuts) {
+      std::size_t to = cut;
+      while (from < to && (t[from].separator || Is(t, from, {"and", "or"}))) ++from;
+      if (from >= to) {
+        from = cut + 1;
+        continue;
+      }
+      const Resolved part = ResolveOne(text, t, from, to, depth);
+      for (const std::string& id : part.ids) {
+        if (std::find(all.ids.begin(), all.ids.end(), id) == all.ids.end()) all.ids.push_back(id);
+      }
+      all.notes.insert(all.notes.end(), part.notes.begin(), part.notes.end());
+      from = cut + 1;
+    }
+    if (all.ids.empty()) throw;
+    return all;
+  }
+}
+
+Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size_t b,
+                               std::size_t e, int depth) const {
+  const std::string phrase = Joined(t, b, e);
+  if (phrase.empty()) throw Unknown(scene_, phrase, ": no object named");
+  if (auto pronoun = Pronoun(phrase)) return *pronoun;
+  // The held object by its name ("the apple" while holding it).
+  if (scene_.held) {
+    std::string bare = phrase;
+    for (const char* article : {"the ", "that ", "this ", "my "}) {
+      if (bare.rfind(article, 0) == 0) bare = bare.substr(std::string(article).size());
+    }
+    if (bare == scene_.held->id || bare == scene::Lowercase(scene_.held->name)) {
+      Resolved held;
+      held.ids = {scene_.held->id};
+      return held;
+    }
+  }
+  if (depth < kMaxDepth) {
+    if (auto similar = Similar(text, t, b, e, depth)) return *similar;
+    if (auto closest = Closest(text, t, b, e, depth)) return *closest;
+  }
+  if (auto ordinal = Ordinal(t, b, e)) return *ordinal;
+  try {
+    return Base(phrase);
+  } catch (const ReferenceError& error) {
+    if (error.kind() != ReferenceError::Kind::kUnknown) throw;
+    if (depth < kMaxDepth) {
+      if (auto described = Described(text, t, b, e)) return *described;
+    }
+    // What the words name when they do not name an object of the scene: a typo of one, a thing
+    // that is not on the table, or words that change nothing.
+    std::vector<std::string> words;
+    for (std::size_t i = b; i < e; ++i) {
+      if (!t[i].separator) words.push_back(t[i].text);
+    }
+    std::vector<std::string> names;
+    for (const Object& o : scene_.objects) {
+      for (const std::string& w : Words(scene::Lowercase(o.name))) names.push_back(w);
+      for (const std::string& synonym : lexicon_.SynonymsOf(o.class_id)) {
+        for (const std::string& w : Words(synonym)) names.push_back(w);
+      }
+    }
+    std::vector<std::string> corrected = words;
+    std::vector<std::string> notes;
+    for (std::string& w : corrected) {
+      if (lexicon_.Knows(w) || w.size() < 4) continue;
+      if (const auto nearest = scene::NearestName(w, names)) {
+        notes.push_back("taking '" + w + "' as '" + *nearest + "'");
+        w = *nearest;
+      }
+    }
+    auto join = [](const std::vector<std::string>& ws) {
+      std::string out;
+      for (const std::string& w : ws) out += (out.empty() ? "" : " ") + w;
+      return out;
+    };
+    if (!notes.empty()) {
+      try {
+        Resolved r = Base(join(corrected));
+        for (std::string& note : notes) {
+          if (r.ids.size() == 1) note += " (" + r.ids.front() + ")";
+        }
+        r.notes = notes;
+        return r;
+      } catch (const ReferenceError&) {
+      }
+    }
+    // A thing that is not on the table: the head noun (the last word that is not a function
+    // word) is a class of the catalog or a WordNet thing.
+    for (std::size_t k = words.size(); k-- > 0;) {
+      const std::string& w = words[k];
+      const bool head = k + 1 == words.size();
+      // "the orange" is a fruit at the end of a phrase, a colour before a noun.
+      if (kArticles.count(w) || lexicon_.SizeWord(w) ||
+          (lexicon_.ColorNamed(w) && !(head && !lexicon_.ClassesNamed(w).empty())))
+        continue;
+      // A word that names something on the table is not missing.
+      bool on_table = false;
+      try {
+        ResolveOptions any;
+        any.lexicon = &lexicon_;
+        on_table = !ResolveReference(scene_, w, any).ids.empty();
+      } catch (const ReferenceError& e) {
+        on_table = e.kind() == ReferenceError::Kind::kAmbiguous;
+      }
+      if (on_table) break;
+      const bool catalog_class = !lexicon_.ClassesNamed(w).empty() || lexicon_.CategoryNamed(w);
+      if (catalog_class || (lexicon_.IsThingNoun(w) && !lexicon_.GenericNoun(w))) {
+        std::string noun = k > 0 && !kArticles.count(words[k - 1]) &&
+                                   (lexicon_.ColorNamed(words[k - 1]) ||
+                                    !lexicon_.ClassesNamed(words[k - 1] + " " + w).empty())
+                               ? words[k - 1] + " " + w
+                               : w;
+        throw Missing(phrase, noun);
+      }
+      break;
+    }
+    // Words that mean nothing here ("the shiny apple"): without them.
+    std::vector<std::string> kept;
+    std::vector<std::string> dropped;
+    for (const std::string& w : corrected) (lexicon_.Knows(w) ? kept : dropped).push_back(w);
+    if (!dropped.empty() && !kept.empty()) {
+      Resolved r = Base(join(kept));
+      for (const std::string& w : dropped) r.notes.push_back("ignoring '" + w + "'");
+      r.notes.insert(r.notes.begin(), notes.begin(), notes.end());
+      return r;
+    }
+    throw;
+  }
+}
+
+Resolved Referents::Base(const std::string& phrase) const {
+  ResolveOptions options;
+  options.exclude = exclude_;
+  options.lexicon = &lexicon_;
+  const std::string first = phrase.substr(0, phrase.find(' '));
+  const bool indefinite = kIndefinite.count(first) > 0 || phrase.rfind("one of ", 0) == 0;
+  try {
+    const ReferenceMatch match = ResolveReference(scene_, phrase, options);
+    Resolved r;
+    r.ids = match.ids;
+    r.group = match.group;
+    // "a fruit", "any apple", "one of the fruits": one of them.
+    if (indefinite && r.ids.size() > 1 && phrase.find("some ") != 0) {
+      r.ids.resize(1);
+      r.group = false;
+    }
+    return r;
+  } catch (const ReferenceError& error) {
+    if (error.kind() == ReferenceError::Kind::kAmbiguous && indefinite &&
+        !error.candidates().empty()) {
+      Resolved r;
+      r.ids = {error.candidates().front()};
+      return r;
+    }
+    if (error.kind() == ReferenceError::Kind::kAmbiguous) throw Ambiguous(phrase, error.candidates());
+    throw;
+  }
+}
+
+std::optional<Resolved> Referents::Pronoun(const std::string& phrase) const {
+  const auto kind = lexicon_.PronounKind(phrase);
+  if (!kind) return std::nullopt;
+  Resolved r;
+  // What "it" is: the object just named in this command, what the hand holds, what was moved or
+  // named last.
+  auto salient = [&]() -> std::string {
+    if (!it_.empty() && Present(scene_, it_)) return it_;
+    if (scene_.held) return scene_.held->id;
+    if (discourse_) {
+      if (!discourse_->last_moved.empty() && Present(scene_, discourse_->last_moved))
+        return discourse_->last_moved;
+      for (auto it = discourse_->mentioned.rbegin(); it != discourse_->mentioned.rend(); ++it) {
+        if (Present(scene_, *it)) return *it;
+      }
+    }
+    return "";
+  };
+  if (*kind == "one") {
+    const std::string id = salient();
+    if (id.empty()) {
+      throw ReferenceError(ReferenceError::Kind::kNoContext, phrase, {},
+                           "'" + phrase + "' refers to nothing yet: say which object");
+    }
+    r.ids = {id};
+    return r;
+  }
+  if (*kind == "many") {
+    std::vector<std::string> group;
+    if (discourse_) {
+      for (const std::string& id : discourse_->last_group) {
+        if (Present(scene_, id)) group.push_back(id);
+      }
+      if (group.size() < 2) {
+        group.clear();
+        for (auto it = discourse_->mentioned.rbegin(); it != discourse_->mentioned.rend(); ++it) {
+          if (Present(scene_, *it)) group.push_back(*it);
+        }
+        std::reverse(group.begin(), group.end());
+      }
+    }
+    if (group.size() < 2) {
+      throw ReferenceError(ReferenceError::Kind::kNoContext, phrase, {},
+                           "'" + phrase + "' refers to nothing yet: say which objects");
+    }
+    r.ids = group;
+    r.group = true;
+    return r;
+  }
+  // "the other one", "the others": of the same kind as the one at hand.
+  const std::string reference = salient();
+  if (reference.empty()) {
+    throw ReferenceError(ReferenceError::Kind::kNoContext, phrase, {},
+                         "'" + phrase + "': the other of what? say which object");
+  }
+  const Object& of = *Find(scene_, reference);
+  std::vector<std::string> same;
+  for (const Object& o : scene_.objects) {
+    if (o.id != reference && o.class_id == of.class_id) same.push_back(o.id);
+  }
+  if (same.empty()) {
+    for (const Object& o : scene_.objects) {
+      if (o.id == reference) continue;
+      for (const std::string& c : of.categories) {
+        if (o.HasCategory(c) && std::find(same.begin(), same.end(), o.id) == same.end())
+          same.push_back(o.id);
+      }
+    }
+  }
+  if (same.empty()) throw Unknown(scene_, phrase, ": nothing else like " + reference);
+  if (*kind == "other" && same.size() > 1) throw Ambiguous(phrase, same);
+  r.ids = *kind == "other" ? std::vector<std::string>{same.front()} : same;
+  r.group = r.ids.size() > 1;
+  return r;
+}
+
+std::vector<std::string> Referents::Heads(const std::string& head) const {
+  std::string words = head;
+  for (const char* article : {"the ", "a ", "an ", "any ", "some ", "one of the "}) {
+    if (words.rfind(article, 0) == 0) words = words.substr(std::string(article).size());
+  }
+  if (words.empty() || lexicon_.GenericNoun(words)) {
+    std::vector<std::string> all;
+    for (const Object& o : scene_.objects) {
+      if (std::find(exclude_.begin(), exclude_.end(), o.id) == exclude_.end()) all.push_back(o.id);
+    }
+    return all;
+  }
+  ResolveOptions options;
+  options.exclude = exclude_;
+  options.lexicon = &lexicon_;
+  // The plural reads every object the head names ("apple" → "apples", "red one" → "red ones").
+  for (const std::string& form : {words + "s", words}) {
+    try {
+      return ResolveReference(scene_, form, options).ids;
+    } catch (const ReferenceError& e) {
+      if (e.kind() == ReferenceError::Kind::kAmbiguous) return e.candidates();
+    }
+  }
+  return {};
+}
+
+std::optional<Resolved> Referents::Similar(std::string_view text, const Tokens& t, std::size_t b,
+                                           std::size_t e, int depth) const {
+  // "X similar to Y (in colour)", "X the same colour as Y", "X of the same colour as Y", "X that
+  // matches Y in colour", "X like Y".
+  std::size_t at = e;
+  std::size_t ref_begin = e;
+  std::string property;
+  for (std::size_t i = b; i < e; ++i) {
+    if (Is(t, i, {"similar", "alike", "matching", "matches", "resembling", "resembles"}) &&
+        (Is(t, i + 1, {"to", "in", "with"}) || Is(t, i, {"matching", "matches", "resembling",
+                                                          "resembles"}))) {
+      at = i;
+      ref_begin = Is(t, i + 1, {"to", "with"}) ? i + 2 : i + 1;
+      break;
+    }
+    if (Is(t, i, {"same"})) {
+      std::size_t k = i + 1;
+      if (Is(t, k, {"colour", "color", "shape", "size", "kind", "type", "sort"})) {
+        property = t[k].text;
+        ++k;
+      }
+      if (Is(t, k, {"as"})) {
+        at = i;
+        ref_begin = k + 1;
+        break;
+      }
+    }
+    if (Is(t, i, {"like"}) && i > b) {
+      at = i;
+      ref_begin = i + 1;
+      break;
+    }
+  }
+  if (at >= e || ref_begin >= e) return std::nullopt;
+  // The property may come after the reference: "similar to the banana in colour".
+  std::size_t ref_end = e;
+  for (std::size_t i = ref_begin; i < e; ++i) {
+    if (Is(t, i, {"colour", "color", "colours", "colors", "shape", "size", "kind", "type",
+                  "category"})) {
+      if (property.empty()) property = t[i].text;
+      ref_end = std::min(ref_end, (i > ref_begin && Is(t, i - 1, {"in", "by", "of"})) ? i - 1 : i);
+    }
+  }
+  if (property.empty() || property == "colours" || property == "colors" || property == "color")
+    property = property.empty() ? "colour" : "colour";
+  if (property == "type" || property == "sort" || property == "category") property = "kind";
+  // The head: what is looked for ("an object", "the fruit that has").
+  std::size_t head_end = at;
+  while (head_end > b && (Is(t, head_end - 1, {"that", "which", "is", "are", "has", "have", "of",
+                                               "in", "the", "with"}) ||
+                          t[head_end - 1].separator)) {
+    --head_end;
+  }
+  const std::string head = Joined(t, b, head_end);
+  // The reference: an object of the scene, or a class the catalog knows (its colour is known even
+  // when none is on the table).
+  std::optional<scene::Object> reference;
+  Referents inner(scene_, discourse_, lexicon_);
+  try {
+    const Resolved r = inner.ResolveOne(text, t, ref_begin, ref_end, depth + 1);
+    if (r.ids.size() == 1) reference = *Find(scene_, r.ids.front());
+  } catch (const ReferenceError&) {
+  }
+  std::string what = Joined(t, ref_begin, ref_end);
+  if (!reference) {
+    std::string bare = what;
+    for (const char* article : {"the ", "a ", "an "}) {
+      if (bare.rfind(article, 0) == 0) bare = bare.substr(std::string(article).size());
+    }
+    const std::vector<std::string> classes = lexicon_.ClassesNamed(bare);
+    if (classes.empty()) return std::nullopt;
+    reference = scene::MakeObject("__reference__", classes.front(), lexicon_.catalog());
+  }
+  std::vector<std::pair<double, std::string>> hits;
+  const bool in_scene = Present(scene_, reference->id);
+  for (const std::string& id : Heads(head)) {
+    if (id == reference->id) continue;
+    const Object& o = *Find(scene_, id);
+    bool alike = false;
+    if (property == "colour") alike = !o.color.empty() && o.color == reference->color;
+    if (property == "shape") alike = o.shape.kind == reference->shape.kind;
+    if (property == "size") {
+      const double a = scene::Area(o.model->footprint);
+      const double c = scene::Area(reference->model->footprint);
+      alike = std::abs(a - c) <= 0.3 * std::max(a, c);
+    }
+    if (property == "kind") {
+      for (const std::string& c : o.categories) alike = alike || reference->HasCategory(c);
+    }
+    if (alike) {
+      const double d = in_scene ? Gap(o, *reference) : 0.0;
+      hits.emplace_back(d, id);
+    }
+  }
+  const std::string phrase = Joined(t, b, e);
+  if (hits.empty()) {
+    throw Unknown(scene_, phrase, ": no object is like " + what + " in " + property);
+  }
+  std::stable_sort(hits.begin(), hits.end());
+  Resolved r;
+  const bool indefinite = kIndefinite.count(t[b].text) > 0 || Is(t, b, {"something", "anything"});
+  if (hits.size() > 1 && !indefinite && in_scene == false) {
+    std::vector<std::string> ids;
+    for (const auto& [d, id] : hits) ids.push_back(id);
+    throw Ambiguous(phrase, ids);
+  }
+  r.ids = {hits.front().second};
+  return r;
+}
+
+std::optional<Resolved> Referents::Closest(std::string_view text, const Tokens& t, std::size_t b,
+                                           std::size_t e, int depth) const {
+  for (std::size_t k = b + 1; k < e; ++k) {
+    bool nearest = false;
+    std::size_t ref = k + 1;
+    if (Is(t, k, {"closest", "nearest", "closer", "nearer"})) {
+      nearest = true;
+      if (Is(t, ref, {"to"})) ++ref;
+    } else if (Is(t, k, {"farthest", "furthest", "farther", "further"})) {
+      if (Is(t, ref, {"away"})) ++ref;
+      if (!Is(t, ref, {"from"})) continue;
+      ++ref;
+    } else {
+      continue;
+    }
+    if (ref >= e) continue;
+    std::size_t head_end = k;
+    while (head_end > b && Is(t, head_end - 1, {"that", "which", "is", "the", "most"})) --head_end;
+    const std::string head = Joined(t, b, head_end);
+    const std::string target = Joined(t, ref, e);
+    // From a person: the user across the table (+x), the robot (−x).
+    std::optional<Eigen::Vector2d> point;
+    std::optional<scene::Object> from;
+    if (target == "me" || target == "us" || target == "the user") {
+      point = Eigen::Vector2d(0.5 * scene_.table.size.x() + 0.5, 0.0);
+    } else if (target == "you" || target == "the robot" || target == "yourself") {
+      point = Eigen::Vector2d(-0.5 * scene_.table.size.x() - 0.5, 0.0);
+    } else {
+      Referents inner(scene_, discourse_, lexicon_);
+      Resolved r;
+      try {
+        r = inner.ResolveOne(text, t, ref, e, depth + 1);
+      } catch (const ReferenceError&) {
+        continue;
+      }
+      if (r.ids.size() != 1) continue;
+      from = *Find(scene_, r.ids.front());
+    }
+    std::vector<std::pair<double, std::string>> ranked;
+    for (const std::string& id : Heads(head)) {
+      if (from && id == from->id) continue;
+      const Object& o = *Find(scene_, id);
+      const double d = from ? Gap(o, *from) : (o.FootprintCentroid() - *point).norm();
+      ranked.emplace_back(nearest ? d : -d, id);
+    }
+    if (ranked.empty()) continue;
+    std::stable_sort(ranked.begin(), ranked.end());
+    Resolved r;
+    r.ids = {ranked.front().second};
+    return r;
+  }
+  return std::nullopt;
+}
+
+std::optional<Resolved> Referents::Ordinal(const Tokens& t, std::size_t b, std::size_t e) const {
+  std::size_t k = b;
+  if (Is(t, k, {"the"})) ++k;
+  if (k >= e) return std::nullopt;
+  std::optional<int> n = lexicon_.Ordinal(t[k].text);
+  std::size_t head_begin = k + 1;
+  if (Is(t, k, {"second"}) && (Is(t, k + 1, {"last"}) || (Is(t, k + 1, {"to"}) && Is(t, k + 2, {"last"})))) {
+    n = -2;
+    head_begin = Is(t, k + 1, {"to"}) ? k + 3 : k + 2;
+  }
+  if (!n || *n == 0) return std::nullopt;
+  // "from the left", "from the right", "from the front", "from the back", "from you", "from me".
+  std::size_t head_end = e;
+  std::string side = "left";
+  for (std::size_t i = head_begin; i < e; ++i) {
+    if (!Is(t, i, {"from", "on", "counting"})) continue;
+    std::size_t j = i + 1;
+    if (Is(t, j, {"from"})) ++j;
+    if (Is(t, j, {"the", "your", "my"})) ++j;
+    if (Is(t, j, {"left", "right", "front", "back", "me", "you"}) && j + 1 >= e) {
+      side = t[j].text;
+      if (Is(t, j - 1, {"my"}) && (side == "left" || side == "right")) side = "user " + side;
+      head_end = i;
+      break;
+    }
+  }
+  const std::string head = Joined(t, head_begin, head_end);
+  if (head.empty()) return std::nullopt;
+  std::vector<std::string> candidates = Heads(head);
+  if (candidates.size() < 2) return std::nullopt;
+  // Order along the side named, the robot's view unless "my": from the left is +y first.
+  auto key = [&](const std::string& id) {
+    const Eigen::Vector2d c = Find(scene_, id)->FootprintCentroid();
+    if (side == "left" || side == "user right") return -c.y();
+    if (side == "right" || side == "user left") return c.y();
+    if (side == "front" || side == "you") return c.x();
+    return -c.x();  // back, me
+  };
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [&](const std::string& a, const std::string& c) { return key(a) < key(c); });
+  const int count = static_cast<int>(candidates.size());
+  const int index = *n > 0 ? *n - 1 : count + *n;
+  if (index < 0 || index >= count) {
+    throw Unknown(scene_, Joined(t, b, e),
+                  ": there are only " + std::to_string(count) + " " + head + (count == 1 ? "" : "s"));
+  }
+  Resolved r;
+  r.ids = {candidates[static_cast<std::size_t>(index)]};
+  return r;
+}
+
+std::optional<Resolved> Referents::Described(std::string_view text, const Tokens& t,
+                                             std::size_t b, std::size_t e) const {
+  for (std::size_t split = b + 1; split < e; ++split) {
+    std::size_t relation_start = split;
+    while (relation_start < e && kRelativeWords.count(t[relation_start].text) &&
+           relation_start < split + 3) {
+      ++relation_start;
+    }
+    if (relation_start >= e) continue;
+    constraints::ConstraintSet relation;
+    try {
+      const std::string where = Quote(text, t, relation_start, e);
+      relation = ParsePlacementPhrase(where, scene_, "__described_object__");
+    } catch (const scene::InputError&) {
+      continue;
+    }
+    const bool describes = std::none_of(
+        relation.constraints.begin(), relation.constraints.end(), [](const auto& c) {
+          return c.relation == constraints::Relation::kInRegion &&
+                 c.region == constraints::Region::kAnywhere;
+        });
+    if (!describes || relation.constraints.empty()) continue;
+    std::vector<std::pair<double, std::string>> hits;
+    for (const std::string& id : Heads(Joined(t, b, split))) {
+      bool self = false;
+      for (const auto& c : relation.constraints)
+        self = self || std::find(c.reference.begin(), c.reference.end(), id) != c.reference.end();
+      if (self || !scene_.Find(id)) continue;
+      try {
+        double margin = std::numeric_limits<double>::infinity();
+        bool holds = true;
+        for (const auto& check :
+             constraints::CheckInScene(scene_, constraints::ConstraintSet::For(id, relation.constraints))) {
+          holds = holds && check.holds;
+          margin = std::min(margin, check.margin);
+        }
+        if (holds) hits.emplace_back(-margin, id);
+      } catch (const scene::InputError&) {
+      }
+    }
+    if (hits.empty()) {
+      throw Unknown(scene_, Joined(t, b, e),
+                    ": no " + Joined(t, b, split) + " is " + Quote(text, t, relation_start, e));
+    }
+    std::stable_sort(hits.begin(), hits.end());
+    Resolved r;
+    r.ids = {hits.front().second};
+    return r;
+  }
+  return std::nullopt;
+}
+
+}  // namespace placewise::language

@@ -5,16 +5,18 @@
 //   World world(scene, executor, reasoner);
 //   OfflinePolicy policy;                                 // offline_planner.h
 //   PlanOutcome outcome = RunAgent("make a bowl of fruits", world, policy, {});
-//   outcome.final_answer, outcome.refused, outcome.steps, outcome.scene
+//   outcome.final_answer, outcome.status, outcome.steps, outcome.scene
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "agent/language_model.h"
 #include "agent/placing_reasoner.h"
 #include "agent/tools.h"
+#include "language/discourse.h"
 #include "scene/scene.h"
 
 namespace placewise::agent {
@@ -34,6 +36,7 @@ struct Step {
   int completion_tokens = 0;
   std::vector<ModelCall> tool_calls;  // model calls inside the tool (the placing reasoner)
   double tool_ms = 0.0;
+  std::shared_ptr<const ToolFacts> facts;  // the tool's facts, typed (none for a final answer)
 };
 
 struct [[nodiscard]] PlanOutcome {
@@ -62,12 +65,16 @@ struct [[nodiscard]] PlanOutcome {
 
 const char* PlanStatusName(PlanOutcome::Status status);
 
-// What a policy sees before writing its next reply.
+// What a policy sees before writing its next reply: the command, the steps so far (each with
+// its Observation and the tool's facts), the tools, and what the session remembers. A policy
+// acts on these only, as a model does; it does not look at the world.
 struct Episode {
   const std::string& command;
   const std::vector<Step>& steps;
-  const World& world;
   const ToolBox& tools;
+  // What was said and done before in a session (null outside one); a policy may add to it
+  // what its command mentions.
+  language::Discourse* discourse = nullptr;
 };
 
 struct PolicyReply {
@@ -75,6 +82,9 @@ struct PolicyReply {
   double latency_ms = 0.0;
   int prompt_tokens = 0;
   int completion_tokens = 0;
+  // A refusal's reason code (missing_object, off_table, ...), when the policy knows it; a model's
+  // is read from "[code]" after the refusal sentence.
+  std::string reason;
 };
 
 class ReActPolicy {
@@ -101,11 +111,17 @@ class ModelPolicy : public ReActPolicy {
 };
 
 struct AgentOptions {
-  int max_steps = 15;
+  // The step budget; 0: DefaultStepBudget of the scene (15, and 3 per object beyond 3).
+  int max_steps = 0;
   // Called after every step, for live output.
   std::function<void(const Step&)> on_step;
+  // What the session remembers (null: nothing).
+  language::Discourse* discourse = nullptr;
 };
 
+// Runs the loop until a final answer, a question (ask_user: kNeedsClarification, with the
+// question and the ids it names), a model failure or the budget. When the budget runs out with
+// an object in the hand, a last step puts it down.
 PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& policy,
                      const AgentOptions& options = {});
 

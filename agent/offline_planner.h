@@ -1,77 +1,32 @@
-// The offline planner: a deterministic, rule-based ReAct policy that writes the same
-// Thought / Action / Action Input text a model would, so placewise plans with no model server.
+// The offline planner: a deterministic ReAct policy that writes the same Thought / Action /
+// Action Input text a model would, so placewise plans with no model server. It reads the command
+// with the language module (language/command.h) into frames, and acts as a small state machine
+// over their goals, knowing the table only from its tools' results, as a model does:
+//
+//   get_object_list → the table; the command → frames (or a question, or a refusal)
+//   for each goal (an object and where it should be; a task's goals asked for again each step):
+//     satisfied already → next;  the hand holds another object → release_object
+//     check_placement → never: refuse with the reason;  no room, one object in the way → move it
+//                       away first (not when the user said "don't touch anything else")
+//     pick_object → place_object (the goal's constraints as JSON) → next
+//   a failure with an object in the hand → release_object, then the refusal
 //
 //   OfflinePolicy policy;
 //   PlanOutcome outcome = RunAgent("first put the banana on the plate, then give me the apple",
 //                                  world, policy);
-//
-// It understands
-// - pick / place / put / move / give / release with any location of the phrase grammar;
-// - sequences: "first … then …", "and", "after that", "but first …";
-// - references by name, synonym, colour, category ("a fruit", "the dishes", "all the fruits"),
-//   similarity ("an object similar to the banana in colour") and spatial description ("the
-//   object to the right of the banana", "the object left of the red object");
-// - a task library of high-level goals, each a set of goal constraints it satisfies step by step
-//   (see Tasks()): make a bowl of fruits, clear the table of fruits / of X, create a citrus
-//   display, prepare breakfast, set the table, stack up the dishes, make a salty snack, put
-//   everything away to one side;
-// - refusal with the reason when the scene lacks what the command needs or a placement is
-//   infeasible, and an honest "I do not understand" listing what it can do.
 #pragma once
 
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "agent/agent.h"
-#include "constraints/constraint.h"
+#include "language/command.h"
+#include "language/tasks.h"
 #include "scene/scene.h"
-#include "solver/placement_solver.h"
 
 namespace placewise::agent {
-
-// One goal of a task: an object and where it should be (a phrase of the grammar, with ids).
-struct GoalItem {
-  std::string object;
-  std::string where;
-};
-
-// What a task asks of the current scene: the goal items not yet satisfied, in order, or why it
-// cannot be done.
-struct TaskGoals {
-  std::vector<GoalItem> pending;
-  std::string refusal;  // "there is no bowl on the table"
-  std::string summary;  // "make a bowl of fruits in 024_bowl"
-};
-
-struct TaskSpec {
-  std::string name;     // "make a bowl of fruits"
-  std::string example;  // how a person says it
-};
-
-// The task library.
-const std::vector<TaskSpec>& Tasks();
-
-// One clause of a command, understood.
-struct Intent {
-  enum class Kind { kPick, kMove, kPlaceHeld, kRelease, kTask };
-  Kind kind = Kind::kMove;
-  std::string object;  // id (kPick, kMove)
-  std::string where;   // location phrase (kMove, kPlaceHeld)
-  std::string task;    // kTask: a TaskSpec name
-  std::string option;  // kTask: what the task was told ("fruit" for "clear the table of fruits")
-};
-
-// The command as a list of intents, or why not.
-struct Understanding {
-  std::vector<Intent> intents;
-  std::string refusal;          // the command needs what the scene lacks, or is impossible
-  bool not_understood = false;  // the words are not a command it knows
-};
-
-Understanding UnderstandCommand(const std::string& command, const scene::Scene& scene);
-
-// The goals of a task on the current scene.
-TaskGoals GoalsOf(const Intent& task, const scene::Scene& scene);
 
 class OfflinePolicy : public ReActPolicy {
  public:
@@ -79,30 +34,43 @@ class OfflinePolicy : public ReActPolicy {
   std::string name() const override { return "offline"; }
 
  private:
-  struct Pending {
-    enum class What { kNone, kList, kPick, kPlace, kRelease } what = What::kNone;
-    std::size_t intent = 0;
+  // What the last reply asked the tools for.
+  struct Asked {
+    enum class What { kNone, kList, kCheck, kPick, kPlace, kRelease, kAsk } what = What::kNone;
     std::string object;
-    std::string where;
+    language::GoalItem goal;
+    bool detour = false;  // a move that makes room, not one of the command's goals
   };
 
-  std::string Reply(const std::string& thought, const std::string& action,
-                    const std::string& input);
-  std::string Finish(const std::string& thought, const std::string& answer);
+  PolicyReply Act(const Episode& episode);
+  PolicyReply Reply(const std::string& thought, const std::string& action,
+                    const std::string& input, Asked asked);
+  PolicyReply Finish(const std::string& thought, const std::string& answer);
+  PolicyReply Refuse(const std::string& thought, const std::string& reason,
+                     const std::string& code);
+  // The refusal once the hand is empty: put down what it holds first.
+  PolicyReply RefuseEmptyHanded(const std::string& reason, const std::string& code);
+  // Learns from the last tool result: the table, a check, what moved.
+  void Observe(const Step& step);
+  // The goals of frame `index` on the table as believed now.
+  std::vector<language::GoalItem> GoalsOf(std::size_t index) const;
+  bool Satisfied(const language::GoalItem& goal) const;
   std::string Summary() const;
-  std::string DoneList() const;
+  std::string NotesText() const;
 
-  Understanding understanding_;
-  std::size_t current_ = 0;
-  Pending pending_;
-  std::vector<std::string> done_;  // what succeeded, for the final answer
-  int attempts_ = 0;               // actions emitted for the current intent
-  std::string failure_;            // the refusal to give once the held object is down
-  // Moves that make room for a placement that failed for lack of space, done first.
-  std::vector<GoalItem> detour_;
-  std::vector<std::string> placed_;  // objects this command has put where they belong
+  scene::Scene belief_;
+  language::CommandParse parse_;
+  std::size_t frame_ = 0;
+  std::size_t goal_ = 0;              // the next goal of a frame computed at parse time
+  std::set<std::string> checked_;     // goals check_placement found to fit ("id|constraints")
+  std::vector<std::string> done_;     // what succeeded, for the final answer
+  std::vector<std::string> settled_;  // objects put where a goal wants them: never moved away
+  std::vector<language::GoalItem> detour_;  // moves that make room, done first
   int room_tries_ = 0;
-  solver::PlacementSolver solver_;
+  std::string failure_;       // the refusal to give once the hand is empty
+  std::string failure_code_;
+  Asked asked_;
+  std::map<std::string, int> attempts_;  // actions started per goal
 };
 
 }  // namespace placewise::agent

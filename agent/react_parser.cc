@@ -38,7 +38,8 @@
 //     periods dropped, one pair of matching quotes ("", '', ``, “”, ‘’; not `"a", "b"`),
 //     back-tick runs or emphasis stars removed, and a JSON value holding exactly one string
 //     (or, with no string, one number) replaced by it ({"object": "banana"}, ["banana"],
-//     {'where': 'on the plate'}); a JSON value with no string or number ({}, []) becomes "".
+//     {'where': 'on the plate'}); a JSON value with no string or number ({}, []) becomes "";
+//     JSON with a "relation" or "constraints" key (the constraint language) is kept whole.
 //     Inner newlines of a multi-line input are kept. An empty Action Input value falls back to
 //     the call form's input. A missing Action Input means the call form's input, or "" (the
 //     tools get_object_list and release_object take none).
@@ -582,7 +583,10 @@ std::string CleanInput(std::string_view value) {
     StripQuotePair(&v);
     v = Trim(v);
     std::string next(v);
-    if (!next.empty() && (next.front() == '{' || next.front() == '[')) {
+    // JSON of the constraint language stays as it is ("[{\"relation\": \"at\", ...}]").
+    const bool constraints = next.find("\"relation\"") != std::string::npos ||
+                             next.find("\"constraints\"") != std::string::npos;
+    if (!next.empty() && (next.front() == '{' || next.front() == '[') && !constraints) {
       if (std::optional<std::string> leaf = JsonLeaves(next).Single()) next = *leaf;
     }
     if (next == s) break;

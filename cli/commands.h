@@ -120,7 +120,7 @@ struct PlanArgs {
   std::string out_scene;
   std::string transcript;
   std::string render;  // PREFIX: PREFIX_before.png and PREFIX_after.png
-  int max_steps = 15;
+  int max_steps = 0;  // 0: agent::DefaultStepBudget
   bool json = false;
 };
 
@@ -130,7 +130,7 @@ struct SessionArgs {
   ModelChoice choice;
   ArmChoice arm;
   std::string transcript;
-  int max_steps = 15;
+  int max_steps = 0;  // 0: agent::DefaultStepBudget
 };
 
 // `placewise eval run`: a suite through the planner, each run judged by its goal.

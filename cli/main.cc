@@ -135,7 +135,8 @@ int main(int argc, char** argv) {
   plan_cmd->add_option("--transcript", plan.transcript, "Append every step as JSON lines");
   plan_cmd->add_option("--render", plan.render,
                        "Write PREFIX_before.png and PREFIX_after.png (top-down)");
-  plan_cmd->add_option("--max-steps", plan.max_steps, "Step budget (default 15)");
+  plan_cmd->add_option("--max-steps", plan.max_steps,
+                       "Step budget (default 15, and 3 more per object beyond 3)");
   add_choice(plan_cmd, &plan.choice);
   add_arm(plan_cmd, &plan.arm);
   add_models(plan_cmd, &plan.models);
@@ -146,7 +147,8 @@ int main(int argc, char** argv) {
       "session", "Interactive planning session: each command acts on the evolving scene");
   session_cmd->add_option("--scene", session.scene, "Scene file (JSON, version 1)")->required();
   session_cmd->add_option("--transcript", session.transcript, "Append every step as JSON lines");
-  session_cmd->add_option("--max-steps", session.max_steps, "Step budget per command (default 15)");
+  session_cmd->add_option("--max-steps", session.max_steps,
+                          "Step budget per command (default 15, and 3 more per object beyond 3)");
   add_choice(session_cmd, &session.choice);
   add_arm(session_cmd, &session.arm);
   add_models(session_cmd, &session.models);

@@ -22,6 +22,7 @@
 #include "agent/offline_planner.h"
 #include "agent/placing_reasoner.h"
 #include "agent/prompts.h"
+#include "agent/session.h"
 #include "agent/transcript.h"
 #include "arm/trajectory_io.h"
 #include "cli/commands.h"
@@ -40,7 +41,6 @@ using nlohmann::ordered_json;
 struct Planner {
   std::unique_ptr<agent::LanguageModel> planner_model;
   std::unique_ptr<agent::LanguageModel> placer_model;  // null when the planner's is shared
-  std::unique_ptr<agent::ReActPolicy> policy;
   std::unique_ptr<agent::PlacementReasoner> reasoner;
   // The arm (default) or immediate moves; `executor` is the one in use.
   std::unique_ptr<arm::MotionExecutor> motion;
@@ -48,13 +48,14 @@ struct Planner {
   std::string planner_name;
   std::string placer_name;
 
-  // A fresh policy for the next command (the offline policy keeps per-command state).
-  void Reset(const agent::Prompts& prompts) {
-    if (planner_model) {
-      policy = std::make_unique<agent::ModelPolicy>(*planner_model, prompts.planner);
-    } else {
-      policy = std::make_unique<agent::OfflinePolicy>();
-    }
+  // A fresh policy for each command (the offline policy keeps per-command state).
+  agent::Session::PolicyFactory Policies(const agent::Prompts& prompts) const {
+    agent::LanguageModel* model = planner_model.get();
+    const std::string prompt = prompts.planner;
+    return [model, prompt]() -> std::unique_ptr<agent::ReActPolicy> {
+      if (model) return std::make_unique<agent::ModelPolicy>(*model, prompt);
+      return std::make_unique<agent::OfflinePolicy>();
+    };
   }
 };
 
@@ -154,7 +155,6 @@ std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const ArmChoice&
   }
   planner->planner_name = planner->planner_model ? planner->planner_model->name() : "offline";
   planner->placer_name = planner->reasoner->name();
-  planner->Reset(prompts);
   return planner;
 }
 
@@ -197,6 +197,8 @@ int ExitCodeOf(const agent::PlanOutcome& outcome) {
       return kDone;
     case agent::PlanOutcome::Status::kModelFailed:
       return kModelServer;
+    case agent::PlanOutcome::Status::kNeedsClarification:
+      return kNeedsClarification;
     default:
       return kInfeasible;
   }
@@ -218,23 +220,25 @@ void WriteTrajectory(const ArmChoice& choice, const arm::MotionExecutor* motion)
   out << arm::TrajectoryJson(motion->robot(), motion->trajectory()) << "\n";
 }
 
-// Runs one command on `scene` (which becomes the final scene), printing steps live.
-agent::PlanOutcome RunCommand(const std::string& command, scene::Scene& scene, Planner& planner,
-                              const agent::Prompts& prompts, Transcript& transcript, int max_steps,
+// Runs one command of a session, printing steps live.
+agent::PlanOutcome RunCommand(const std::string& command, agent::Session& session,
+                              const Planner& planner, Transcript& transcript,
                               std::ostream* live) {
-  planner.Reset(prompts);
-  agent::World world(scene, *planner.executor, *planner.reasoner);
+  transcript.Start(command, planner);
+  agent::PlanOutcome outcome = session.Run(command);
+  transcript.End(outcome);
+  return outcome;
+}
+
+// The agent's options for a command line: the budget, live steps into the transcript.
+agent::AgentOptions LiveOptions(int max_steps, Transcript& transcript, std::ostream* live) {
   agent::AgentOptions options;
   options.max_steps = max_steps;
-  options.on_step = [&](const agent::Step& step) {
+  options.on_step = [&transcript, live](const agent::Step& step) {
     transcript.Step(step);
     if (live) PrintStep(*live, step);
   };
-  transcript.Start(command, planner);
-  agent::PlanOutcome outcome = agent::RunAgent(command, world, *planner.policy, options);
-  transcript.End(outcome);
-  scene = outcome.scene;
-  return outcome;
+  return options;
 }
 
 void PrintScene(std::ostream& out, const scene::Scene& scene) {
@@ -253,12 +257,11 @@ std::vector<agent::PlanOutcome> PlanCommands(const ModelChoice& choice, const Ar
                                              scene::Scene scene,
                                              const agent::AgentOptions& options) {
   std::unique_ptr<Planner> planner = MakePlanner(choice, arm, scene, prompts);
+  agent::World world(scene, *planner->executor, *planner->reasoner);
+  agent::Session session(world, planner->Policies(prompts), options);
   std::vector<agent::PlanOutcome> outcomes;
   for (const std::string& command : commands) {
-    planner->Reset(prompts);
-    agent::World world(scene, *planner->executor, *planner->reasoner);
-    outcomes.push_back(agent::RunAgent(command, world, *planner->policy, options));
-    scene = outcomes.back().scene;
+    outcomes.push_back(session.Run(command));
     if (outcomes.back().status == agent::PlanOutcome::Status::kModelFailed) break;
   }
   return outcomes;
@@ -272,7 +275,7 @@ int RunPlan(const PlanArgs& args) {
       throw scene::InputError(
           "command", "the command is empty; say what to do, e.g. \"make a bowl of fruits\"");
     }
-    if (args.max_steps < 1) throw scene::InputError("max-steps", "must be at least 1");
+    if (args.max_steps < 0) throw scene::InputError("max-steps", "must be at least 1 (0: the default)");
     scene::Scene scene = Perceive(ReadScene(args.scene, args.models), args.perception);
     const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
     std::unique_ptr<Planner> planner = MakePlanner(args.choice, args.arm, scene, prompts);
@@ -280,9 +283,12 @@ int RunPlan(const PlanArgs& args) {
     if (!args.render.empty()) Render(scene, "before: " + args.command, args.render + "_before.png");
 
     if (!args.json) std::cout << "> " << args.command << "\n";
-    const agent::PlanOutcome outcome =
-        RunCommand(args.command, scene, *planner, prompts, transcript, args.max_steps,
-                   args.json ? nullptr : &std::cout);
+    agent::World world(scene, *planner->executor, *planner->reasoner);
+    agent::Session session(
+        world, planner->Policies(prompts),
+        LiveOptions(args.max_steps, transcript, args.json ? nullptr : &std::cout));
+    const agent::PlanOutcome outcome = RunCommand(args.command, session, *planner, transcript,
+                                                  args.json ? nullptr : &std::cout);
     if (!args.out_scene.empty()) scene::WriteSceneFile(outcome.scene, args.out_scene);
     if (!args.render.empty()) {
       Render(outcome.scene, "after: " + args.command, args.render + "_after.png",
@@ -298,6 +304,11 @@ int RunPlan(const PlanArgs& args) {
       out["final_answer"] = outcome.final_answer;
       out["refused"] = outcome.refused();
       out["status"] = agent::PlanStatusName(outcome.status);
+      if (!outcome.reason.empty()) out["reason"] = outcome.reason;
+      if (outcome.status == agent::PlanOutcome::Status::kNeedsClarification) {
+        out["question"] = outcome.question;
+        out["candidates"] = outcome.candidates;
+      }
       out["planner"] = planner->planner_name;
       out["placer"] = planner->placer_name;
       out["steps"] = ordered_json::array();
@@ -308,7 +319,11 @@ int RunPlan(const PlanArgs& args) {
       }
       std::cout << out.dump(2) << "\n";
     } else {
-      std::cout << "Final Answer: " << outcome.final_answer << "\n";
+      if (outcome.status == agent::PlanOutcome::Status::kNeedsClarification) {
+        std::cout << "Question: " << outcome.question << "\n";
+      } else {
+        std::cout << "Final Answer: " << outcome.final_answer << "\n";
+      }
       if (!args.render.empty()) {
         std::cout << "Wrote " << args.render << "_before.png and " << args.render << "_after.png\n";
       }
@@ -360,6 +375,9 @@ int RunSession(const SessionArgs& args) {
     const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
     std::unique_ptr<Planner> planner = MakePlanner(args.choice, args.arm, scene, prompts);
     Transcript transcript(args.transcript);
+    agent::World world(scene, *planner->executor, *planner->reasoner);
+    agent::Session session(world, planner->Policies(prompts),
+                           LiveOptions(args.max_steps, transcript, &std::cout));
     std::vector<scene::Scene> history;  // scenes before each command, for :undo
     const bool interactive = isatty(STDIN_FILENO) != 0;
     std::cout << "placewise session on " << args.scene << " (planner " << planner->planner_name
@@ -369,14 +387,19 @@ int RunSession(const SessionArgs& args) {
       if (line.empty()) continue;
       if (!interactive) std::cout << "placewise> " << line << "\n";
       if (line[0] != ':') {
-        history.push_back(scene);
+        history.push_back(world.scene());
         try {
           const agent::PlanOutcome outcome =
-              RunCommand(line, scene, *planner, prompts, transcript, args.max_steps, &std::cout);
-          std::cout << "Final Answer: " << outcome.final_answer << "\n";
+              RunCommand(line, session, *planner, transcript, &std::cout);
+          if (outcome.status == agent::PlanOutcome::Status::kNeedsClarification) {
+            // The next line answers it.
+            std::cout << "Question: " << outcome.question << "\n";
+          } else {
+            std::cout << "Final Answer: " << outcome.final_answer << "\n";
+          }
         } catch (const std::exception& e) {
           // The scene and the transcript so far survive a failure of one command.
-          scene = history.back();
+          world.scene() = history.back();
           history.pop_back();
           std::cout << "error: " << e.what() << "\n";
         }
@@ -391,21 +414,21 @@ int RunSession(const SessionArgs& args) {
         if (verb == "help" || verb == "h") {
           std::cout << kSessionHelp;
         } else if (verb == "scene") {
-          PrintScene(std::cout, scene);
+          PrintScene(std::cout, world.scene());
         } else if (verb == "undo") {
           if (history.empty()) {
             std::cout << "nothing to undo\n";
           } else {
-            scene = history.back();
+            world.scene() = history.back();
             history.pop_back();
             std::cout << "back to the scene before the last command\n";
           }
         } else if (verb == "render" || verb == "save") {
           if (argument.empty()) throw scene::InputError(verb, ":" + verb + " needs a file name");
           if (verb == "render") {
-            Render(scene, "", argument);
+            Render(world.scene(), "", argument);
           } else {
-            scene::WriteSceneFile(scene, argument);
+            scene::WriteSceneFile(world.scene(), argument);
           }
           std::cout << "wrote " << argument << "\n";
         } else {

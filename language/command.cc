@@ -99,6 +99,16 @@ const Object* Find(const scene::Scene& scene, const std::string& id) {
 
 std::string Names(const std::vector<std::string>& ids) { return scene::JoinList(ids); }
 
+// "011_banana or 014_lemon", "a, b or c".
+std::string Alternatives(const std::vector<std::string>& ids) {
+  std::string out;
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    if (i > 0) out += i + 1 == ids.size() ? " or " : ", ";
+    out += ids[i];
+  }
+  return out;
+}
+
 std::string Gerund(const std::string& verb) {
   std::string w = verb.substr(0, verb.find(' '));
   if (w.empty()) return "that";
@@ -546,7 +556,7 @@ class Parser {
           issue->question.phrase = Said(b, e);
           issue->question.candidates = error.candidates();
           issue->question.text = "Which one do you mean by '" + Said(b, e) + "': " +
-                                 scene::JoinList(error.candidates(), 0) + "?";
+                                 Alternatives(error.candidates()) + "?";
           break;
         case ReferenceError::Kind::kNoContext:
           issue->kind = Issue::Kind::kQuestion;
@@ -593,10 +603,12 @@ class Parser {
       if (Sep(split - 1) && split - 1 == at) continue;
       Resolved objects;
       Issue object_issue;
-      // The object phrase may end before link words: "the mug to be on the plate".
-      std::size_t object_end = split;
-      if (!ResolveObjects(at, object_end, &objects, &object_issue)) {
-        if (object_issue.kind != Issue::Kind::kUnknown) better(object_issue);
+      if (!ResolveObjects(at, split, &objects, &object_issue)) {
+        // "put the yellow one on the plate": the object's issue is the clause's when the rest
+        // is a place; otherwise the object phrase is longer.
+        if (object_issue.kind != Issue::Kind::kUnknown && ReadsAsPlace(split, e)) {
+          better(object_issue);
+        }
         continue;
       }
       std::size_t where = split;
@@ -652,6 +664,42 @@ class Parser {
     return best;
   }
 
+  // The location grammar's options: its noun phrases read as the command's do (pronouns, the
+  // discourse, superlatives, typos with a note).
+  PhraseOptions PlaceOptions() {
+    PhraseOptions options;
+    options.lexicon = &lex_;
+    options.resolve = [this](std::string_view phrase, const std::vector<std::string>& exclude) {
+      Referents referents(scene_, &local_, lex_);
+      referents.set_it(it_);
+      referents.set_exclude(exclude);
+      const Resolved r = referents.Resolve(phrase);
+      Note(r.notes);
+      ReferenceMatch match;
+      match.ids = r.ids;
+      match.group = r.group;
+      match.phrase = std::string(phrase);
+      return match;
+    };
+    return options;
+  }
+
+  // Whether tokens [b, e) read as a place (for some object): link words, then the location
+  // grammar or a form of ReadPlace.
+  bool ReadsAsPlace(std::size_t b, std::size_t e) {
+    while (b < e && (kLinkWords.count(t_[b].text) || Sep(b)) && !StartsLocation(b, e)) ++b;
+    if (b >= e) return false;
+    if (lex_.HereWords().LongestAt(t_, b)) return true;
+    try {
+      (void)ParsePlacementPhrase(Said(b, e), scene_, "__described_object__", PlaceOptions());
+      return true;
+    } catch (const OffTableError&) {
+      return true;
+    } catch (const scene::InputError&) {
+      return false;
+    }
+  }
+
   // The place for `objects` in tokens [b, e): here words, "back where it was", "the same
   // place", relative motion, or the location grammar.
   bool ReadPlace(Action action, const Resolved& objects, std::size_t b, std::size_t e, CFrame* f,
@@ -663,6 +711,12 @@ class Parser {
     if (p >= e) return false;
     const std::string words = Words(p, e);
     const std::string& first = objects.ids.front();
+    // "put it down", "set the mug down": what the hand holds goes down anywhere.
+    if (words == "down" || words == "down anywhere" || words == "down somewhere" ||
+        words == "back down") {
+      f->action = Action::kRelease;
+      return true;
+    }
     // "over here", "to me", "my way".
     if (const auto end = lex_.HereWords().LongestAt(t_, p); end && *end >= e) {
       f->to_user = true;
@@ -721,7 +775,8 @@ class Parser {
     if (issue->kind != Issue::Kind::kNone) return false;
     // The location grammar, for the first object (the others take the same place).
     try {
-      const constraints::ConstraintSet set = ParsePlacementPhrase(Said(p, e), scene_, first);
+      const constraints::ConstraintSet set =
+          ParsePlacementPhrase(Said(p, e), scene_, first, PlaceOptions());
       for (const std::string& id : objects.ids) {
         for (const Constraint& c : set.constraints) {
           if (std::find(c.reference.begin(), c.reference.end(), id) != c.reference.end()) {
@@ -753,7 +808,7 @@ class Parser {
         r.question.candidates = e.candidates();
         r.question.phrase = e.phrase();
         r.question.text = "Which one do you mean by '" + e.phrase() + "': " +
-                          scene::JoinList(e.candidates(), 0) + "?";
+                          Alternatives(e.candidates()) + "?";
       } else {
         // The reference named nothing of the scene: a missing thing ("next to the knife"), or
         // another reading of the words.
@@ -937,7 +992,7 @@ class Parser {
     for (std::size_t i = p; i < e; ++i) {
       std::size_t from = e;
       std::size_t to = e;
-      if (Is(i, {"of", "with", "using"}) && i + 1 < e && !tasks_.TaskIn(t_, i, i + 3)) {
+      if (Is(i, {"of", "with", "using"}) && i + 1 < e && !tasks_.TaskIn(t_, i, std::min(i + 3, e))) {
         from = i + 1;
       } else if (Is(i, {"from", "off"}) && Is(i + 1, {"the"}) && Is(i + 2, {"table"})) {
         from = p;
@@ -1200,6 +1255,9 @@ class Parser {
   // What this frame leaves for the next clause: "it", "them", "the same place".
   void Remember(const CFrame& f) {
     saved_.push_back({local_, it_, previous_});
+    for (const Constraint& c : f.destination) {
+      for (const std::string& id : c.reference) local_.Mention(id);
+    }
     for (const std::string& id : f.objects) local_.Mention(id);
     if (!f.objects.empty()) it_ = f.objects.back();
     if (f.objects.size() > 1) local_.last_group = f.objects;

@@ -268,6 +268,8 @@ Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
       AddKnown(word);
     }
     for (const json& noun : hand.at("mass_nouns")) mass_nouns_.push_back(noun.get<std::string>());
+    for (const json& noun : hand.at("count_or_mass"))
+      count_or_mass_.push_back(noun.get<std::string>());
     const auto map_of = [&](const char* key, std::map<std::string, std::string, std::less<>>& out,
                             PhraseSet* set) {
       for (const auto& [word, value] : hand.at(key).items()) {
@@ -428,6 +430,11 @@ std::vector<std::string> Lexicon::AllNames() const {
 
 bool Lexicon::IsMassNoun(std::string_view phrase) const {
   return std::find(mass_nouns_.begin(), mass_nouns_.end(), Lower(phrase)) != mass_nouns_.end();
+}
+
+bool Lexicon::IsCountOrMass(std::string_view phrase) const {
+  return std::find(count_or_mass_.begin(), count_or_mass_.end(), Lower(phrase)) !=
+         count_or_mass_.end();
 }
 
 bool Lexicon::IsThingNoun(std::string_view word) const {

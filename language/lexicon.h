@@ -94,6 +94,9 @@ class Lexicon {
   // Every name the lexicon knows: class names, synonyms, category phrases.
   std::vector<std::string> AllNames() const;
   bool IsMassNoun(std::string_view phrase) const;
+  // A noun that is a mass noun or a count noun ("fruit"): "the fruit" with several on the table
+  // may mean all of them or one, so a command asks which.
+  bool IsCountOrMass(std::string_view phrase) const;
   // A noun that names a thing one could have on a table (WordNet's artifacts and foods), in the
   // singular or the plural: "knife", "forks".
   bool IsThingNoun(std::string_view word) const;
@@ -153,6 +156,7 @@ class Lexicon {
   std::map<std::string, double, std::less<>> quantities_;
   std::map<std::string, std::string, std::less<>> relative_;
   std::vector<std::string> mass_nouns_;
+  std::vector<std::string> count_or_mass_;
   std::vector<std::string> thing_nouns_;  // sorted
   std::vector<std::string> known_;        // every word of every phrase, sorted
   PhraseSet politeness_, closers_, fillers_, keep_others_, here_, exceptions_, pronoun_set_,

@@ -313,6 +313,7 @@ class PhraseParser {
         object_(object),
         lexicon_(options.lexicon ? *options.lexicon : Lexicon::Builtin()),
         catalog_(lexicon_.catalog()),
+        resolve_(options.resolve),
         tokens_(Tokenize(text)),
         starts_clause_(tokens_.size(), -1) {
     if (const scene::Object* found = scene.Find(object)) {
@@ -625,10 +626,14 @@ class PhraseParser {
       if (cached == resolved_.end()) {
         std::pair<ReferenceMatch, std::exception_ptr> result;
         try {
-          ResolveOptions options;
-          options.exclude = {object_};
-          options.lexicon = &lexicon_;
-          result.first = ResolveReference(scene_, phrase, options);
+          if (resolve_) {
+            result.first = resolve_(phrase, {object_});
+          } else {
+            ResolveOptions options;
+            options.exclude = {object_};
+            options.lexicon = &lexicon_;
+            result.first = ResolveReference(scene_, phrase, options);
+          }
         } catch (const ReferenceError&) {
           result.second = std::current_exception();
         }
@@ -1222,6 +1227,7 @@ class PhraseParser {
   std::string object_;
   const Lexicon& lexicon_;
   const scene::Catalog& catalog_;
+  std::function<ReferenceMatch(std::string_view, const std::vector<std::string>&)> resolve_;
   std::vector<Token> tokens_;
   std::optional<scene::Object> placed_;
   std::vector<signed char> starts_clause_;  // StartsClause, once computed

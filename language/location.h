@@ -20,8 +20,10 @@
 // or far_from from 0.35 m on.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "constraints/constraint.h"
 #include "language/lexicon.h"
@@ -48,6 +50,12 @@ class OffTableError : public PhraseError {
 
 struct PhraseOptions {
   const Lexicon* lexicon = &Lexicon::Builtin();
+  // How the location's noun phrases resolve: by default ResolveReference (ids, names, colours,
+  // categories, selectors); the command grammar passes its own (pronouns, superlatives,
+  // ordinals, typos, the discourse). It gets the phrase and the ids it may not name, and throws
+  // ReferenceError.
+  std::function<ReferenceMatch(std::string_view phrase, const std::vector<std::string>& exclude)>
+      resolve;
 };
 
 // Throws PhraseError when the phrase cannot be read, ReferenceError when a reference is unknown

@@ -271,6 +271,11 @@ Resolved Referents::Base(const std::string& phrase) const {
     Resolved r;
     r.ids = match.ids;
     r.group = match.group;
+    // "the fruit" with several fruits: all of them, or one? Ask ("all the fruit" is all).
+    if (r.group && r.ids.size() > 1 && !indefinite && phrase.rfind("the ", 0) == 0 &&
+        lexicon_.IsCountOrMass(phrase.substr(4))) {
+      throw Ambiguous(phrase, r.ids);
+    }
     // "a fruit", "any apple", "one of the fruits": one of them.
     if (indefinite && r.ids.size() > 1 && phrase.find("some ") != 0) {
       r.ids.resize(1);

@@ -211,6 +211,7 @@ std::optional<std::string> TaskLibrary::TaskIn(const Tokens& tokens, std::size_t
                                                std::size_t end) const {
   std::optional<std::string> best;
   std::size_t best_length = 0;
+  end = std::min(end, tokens.size());
   for (const TaskSpec& spec : specs_) {
     for (const std::string& phrase : spec.says) {
       std::vector<std::string> words = language::Words(phrase);
@@ -284,8 +285,11 @@ TaskGoals TaskLibrary::Goals(const std::string& task, const std::vector<std::str
       return out;
     }
   }
+  // The library's one convention: directions are the user's. A side the user said is read as
+  // the grammar reads directions (the robot's, unless they said "my").
   const std::string region = side.empty() ? tpl->side : side;
-  const Frame frame = Frame::kUser;  // the library's one convention: the user's directions
+  const Frame frame = Frame::kUser;
+  const Frame side_frame = side.empty() ? Frame::kUser : Frame::kRobot;
   const std::vector<GoalSpec>& goals =
       (!tpl->when.empty() && bound[tpl->when].empty()) ? tpl->otherwise : tpl->goals;
   for (const GoalSpec& g : goals) {
@@ -321,7 +325,8 @@ TaskGoals TaskLibrary::Goals(const std::string& task, const std::vector<std::str
       Constraint c;
       if (g.relation == Relation::kInRegion) {
         const auto r = constraints::RegionNamed(g.region == "{side}" ? region : g.region);
-        c = Constraint::InRegion(r.value_or(constraints::Region::kAnywhere), frame);
+        c = Constraint::InRegion(r.value_or(constraints::Region::kAnywhere),
+                                 g.region == "{side}" ? side_frame : frame);
       } else {
         const Object* reference = g.kind == GoalSpec::Kind::kEachButFirst ? objects.front()
                                                                             : references.front();

@@ -51,7 +51,8 @@ class TaskLibrary {
   std::optional<std::string> TaskIn(const Tokens& tokens, std::size_t begin,
                                     std::size_t end) const;
   // The goals of `task` on `scene`: `named` objects fill the role the task marks (the fruits of a
-  // bowl of fruits, the items to clear), `side` a side region ("right_side") where it takes one.
+  // bowl of fruits, the items to clear), `side` a side region in the robot's frame
+  // ("right_side") where it takes one (empty: the task's own side, in the user's frame).
   TaskGoals Goals(const std::string& task, const std::vector<std::string>& named,
                   const std::string& side, const scene::Scene& scene) const;
 

@@ -266,7 +266,7 @@ TEST(ModelAgent, UnknownToolAndBadFormatGetCorrectiveObservations) {
   EXPECT_FALSE(outcome.steps[0].ok);
   EXPECT_EQ(outcome.steps[0].observation,
             "`teleport_object` is not a valid tool, try one of [get_object_list, get_object_pose, "
-            "pick_object, place_object, release_object].");
+            "check_placement, pick_object, place_object, release_object, ask_user].");
   EXPECT_EQ(outcome.steps[0].observation,
             UnknownToolObservation("teleport_object", ToolBox().names()));
   EXPECT_FALSE(outcome.steps[1].ok);

@@ -43,7 +43,7 @@ struct PlanRun {
   scene::Scene before;
 };
 
-PlanRun Plan(const scene::Scene& scene, const std::string& command, int max_steps = 15) {
+PlanRun Plan(const scene::Scene& scene, const std::string& command, int max_steps = 0) {
   ImmediateExecutor executor;
   PhraseReasoner reasoner;
   World world(scene, executor, reasoner);
@@ -180,11 +180,11 @@ TEST(OfflineReferences, IndefiniteCategoryMovesOneMember) {
   EXPECT_EQ(inside, 1) << Trace(run.outcome);
 }
 
-TEST(OfflineReferences, AmbiguousSingularIsRefusedListingTheCandidates) {
+TEST(OfflineReferences, AmbiguousSingularAsksWhichListingTheCandidates) {
   const PlanRun run = Plan(Shipped("breakfast.json"), "put the fruit on the plate");
-  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kRefused) << Trace(run.outcome);
-  EXPECT_THAT(run.outcome.final_answer, HasSubstr("011_banana"));
-  EXPECT_THAT(run.outcome.final_answer, HasSubstr("013_apple"));
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kNeedsClarification) << Trace(run.outcome);
+  EXPECT_THAT(run.outcome.candidates, ::testing::UnorderedElementsAre("011_banana", "013_apple"));
+  EXPECT_THAT(run.outcome.question, HasSubstr("011_banana or 013_apple"));
   ExpectOnlyMoved(run, {});
 }
 
@@ -265,8 +265,8 @@ INSTANTIATE_TEST_SUITE_P(
         SequenceCase{"put the banana on the plate and the apple in the bowl", "011_banana",
                      "on 029_plate", "013_apple", "in 024_bowl"},
         // A list of objects to one place.
-        SequenceCase{"put the apple and the spam next to the plate", "013_apple",
-                     "next to 029_plate", "010_potted_meat_can", "next to 029_plate"}),
+        SequenceCase{"put the apple and the spam behind the plate", "013_apple",
+                     "behind 029_plate", "010_potted_meat_can", "behind 029_plate"}),
     [](const ::testing::TestParamInfo<SequenceCase>& info) {
       return "Case" + std::to_string(info.index);
     });
@@ -392,7 +392,8 @@ TEST(OfflineTasks, PrepareBreakfast) {
   const PlanRun run = Plan(Shipped("breakfast.json"), "please prepare breakfast");
   ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
   const scene::Scene& s = run.outcome.scene;
-  EXPECT_TRUE(Holds(s, "024_bowl", "left of 029_plate")) << Trace(run.outcome);
+  // The task library sets the table for the person across it: the bowl on their left.
+  EXPECT_TRUE(Holds(s, "024_bowl", "left of 029_plate from my side")) << Trace(run.outcome);
   EXPECT_TRUE(Holds(s, "011_banana", "on 029_plate")) << Trace(run.outcome);
 }
 
@@ -423,7 +424,8 @@ TEST(OfflineTasks, ClearTheTableOfFruits) {
   const PlanRun run = Plan(Shipped("fruits.json"), "clear the table of fruits");
   ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
   for (const char* fruit : {"011_banana", "013_apple", "017_orange", "014_lemon"}) {
-    EXPECT_TRUE(Holds(run.outcome.scene, fruit, "on the left side of the table")) << fruit;
+    EXPECT_TRUE(Holds(run.outcome.scene, fruit, "on the left side of the table from my side"))
+        << fruit << Trace(run.outcome);
   }
   ExpectOnlyMoved(run, {"011_banana", "013_apple", "017_orange", "014_lemon"});
 }
@@ -442,11 +444,11 @@ TEST(OfflineTasks, EverythingToOneSide) {
 
 // An object on another is picked from the top: the apple on the plate goes first.
 TEST(OfflineTasks, StackedObjectsAreUnstackedFromTheTop) {
-  const PlanRun run = Plan(Shipped("cluttered.json"), "put the plate to the left of the banana");
+  const PlanRun run = Plan(Shipped("cluttered.json"), "move the plate to the right side of the table");
   // The apple rests on the plate: the plate cannot be picked until the apple is moved. The
   // planner refuses with the tool's reason rather than pretending.
   if (run.outcome.status == PlanOutcome::Status::kDone) {
-    EXPECT_TRUE(Holds(run.outcome.scene, "029_plate", "left of 011_banana"));
+    EXPECT_TRUE(Holds(run.outcome.scene, "029_plate", "on the right side of the table"));
   } else {
     EXPECT_THAT(run.outcome.final_answer, HasSubstr("013_apple")) << Trace(run.outcome);
   }
@@ -488,7 +490,8 @@ TEST(OfflineRefusal, NoBowlForABowlOfFruits) {
   const PlanRun run =
       Plan(Build({{"011_banana", 0.0, 0.0}, {"029_plate", 0.25, 0.0}}), "make a bowl of fruits");
   EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kRefused);
-  EXPECT_THAT(run.outcome.final_answer, HasSubstr("there is no bowl"));
+  EXPECT_THAT(run.outcome.final_answer, HasSubstr("here is no bowl on the table"));
+  EXPECT_EQ(run.outcome.reason, "infeasible");
 }
 
 TEST(OfflineRefusal, NotUnderstoodListsWhatItCanDo) {

@@ -239,14 +239,17 @@ PolicyReply OfflinePolicy::Act(const Episode& episode) {
       if (check->verdict == PlacementCheck::Verdict::kNever)
         return RefuseEmptyHanded(check->reason, check->code);
       const language::Frame* frame = frame_ < parse_.frames.size() ? &parse_.frames[frame_] : nullptr;
-      const bool may_move = frame && !frame->keep_others && !check->blocker.empty() &&
+      const bool kept = std::find(parse_.keep.begin(), parse_.keep.end(), check->blocker) !=
+                        parse_.keep.end();
+      const bool may_move = frame && !frame->keep_others && !kept && !check->blocker.empty() &&
                             std::find(settled_.begin(), settled_.end(), check->blocker) ==
                                 settled_.end() &&
                             room_tries_ < 2 && !asked_.detour;
       if (!may_move) {
         std::string why = check->reason;
-        if (frame && frame->keep_others && !check->blocker.empty())
-          why += " (" + check->blocker + " is in the way, and you asked me not to touch anything else)";
+        if (frame && (frame->keep_others || kept) && !check->blocker.empty())
+          why += " (" + check->blocker + " is in the way, and you asked me not to touch " +
+                 (kept ? check->blocker : std::string("anything else")) + ")";
         return RefuseEmptyHanded(why, check->code.empty() ? "infeasible" : check->code);
       }
       ++room_tries_;

@@ -30,7 +30,14 @@ PlanOutcome Session::Run(const std::string& command) {
     const scene::Object* now = after.Find(o.id);
     const bool held = after.held && after.held->id == o.id;
     if (held || (now && (now->position - o.position).norm() > 1e-6)) {
-      discourse_.previous[o.id] = o.FootprintCentroid();
+      language::Discourse::Place place;
+      place.centroid = o.FootprintCentroid();
+      const scene::Resting resting = before.RestingOn(o);
+      if (resting.kind != scene::Resting::Kind::kTable) {
+        place.on = resting.id;
+        place.inside = resting.kind == scene::Resting::Kind::kInside;
+      }
+      discourse_.previous[o.id] = place;
     }
   }
   for (const Step& step : outcome.steps) {

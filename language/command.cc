@@ -88,6 +88,7 @@ struct Issue {
 struct ClauseResult {
   std::vector<CFrame> frames;
   Issue issue;
+  bool prohibition = false;  // "don't put the apple in the bowl": what must not happen
   bool ok() const { return issue.kind == Issue::Kind::kNone && !frames.empty(); }
 };
 
@@ -145,11 +146,34 @@ class Parser {
     TakeOutKeepOthers();
     std::vector<Span> spans = Clauses();
     std::vector<CFrame> frames;
+    // What must not happen: places an object must not go ("don't put the apple in the bowl"),
+    // objects not to touch ("don't move the plate").
+    std::map<std::string, std::vector<Constraint>> forbidden;
+    bool prohibited = false;
     for (const Span& span : spans) {
       ClauseResult r = ParseClause(span.begin, span.end);
       if (r.issue.kind != Issue::Kind::kNone) {
         Report(r.issue);
         return out_;
+      }
+      if (r.prohibition) {
+        prohibited = true;
+        for (const CFrame& f : r.frames) {
+          for (const std::string& id : f.objects) {
+            local_.Mention(id);  // "don't put the apple in the bowl, put it on the plate"
+            it_ = id;
+            if (f.destination.empty() && !f.to_user) {
+              out_.keep.push_back(id);
+              continue;
+            }
+            for (const Constraint& c : f.destination) forbidden[id].push_back(c.Not());
+            if (f.to_user) {
+              forbidden[id].push_back(
+                  Constraint::InRegion(Region::kFrontSide, constraints::Frame::kUser).Not());
+            }
+          }
+        }
+        continue;
       }
       for (CFrame& f : r.frames) {
         f.keep_others = keep_others_;
@@ -161,7 +185,14 @@ class Parser {
         frames.insert(frames.end(), r.frames.begin(), r.frames.end());
       }
     }
-    if (frames.empty()) {
+    for (CFrame& f : frames) {
+      for (GoalItem& g : f.goals) {
+        const auto it = forbidden.find(g.object);
+        if (it != forbidden.end() && !g.transient)
+          g.constraints.insert(g.constraints.end(), it->second.begin(), it->second.end());
+      }
+    }
+    if (frames.empty() && !prohibited) {
       out_.refusal = Refusal::kNotUnderstood;
       out_.reason = "I do not understand \"" + text_ + "\"";
       return out_;
@@ -245,7 +276,7 @@ class Parser {
         moved = true;
         continue;
       }
-      if (const auto start = lex_.Closers().LongestEndingAt(t_, b, e); start && *start > b) {
+      if (const auto start = lex_.Closers().LongestEndingAt(t_, b, e)) {
         e = *start;
         moved = true;
       }
@@ -266,6 +297,7 @@ class Parser {
   bool StartsCommand(std::size_t p, std::size_t e) const {
     p = SkipOpeners(p, e);
     if (p >= e) return false;
+    if ((Is(p, {"do"}) && Is(p + 1, {"not"})) || Is(p, {"never"})) return true;
     if (lex_.Requests().LongestAt(t_, p)) return true;
     if (Is(p, {"where", "can", "could", "would", "will"})) return true;
     const auto verb = lex_.VerbAt(t_, p);
@@ -323,7 +355,7 @@ class Parser {
       } else if (i > current.begin && !t_[i].separator && kStrongSeparators.count(t_[i].text)) {
         cut = !(Is(i, {"next"}) && Is(i + 1, {"to"}));
         skip = 1;
-      } else if ((Is(i, {"and"}) || (Sep(i) && t_[i].text == ",")) &&
+      } else if ((Is(i, {"and", "but", "or"}) || (Sep(i) && t_[i].text == ",")) &&
                  StartsCommand(i + 1, t_.size())) {
         cut = true;
         skip = 1;
@@ -343,10 +375,31 @@ class Parser {
   // ---- Reading a clause -------------------------------------------------------------------------
 
   ClauseResult ParseClause(std::size_t b, std::size_t e) {
-    const std::size_t p = SkipOpeners(b, e);
+    std::size_t p = SkipOpeners(b, e);
     e = TrimClosers(p, e);
     ClauseResult out;
     if (p >= e) return out;  // "thank you", "okay": nothing to do
+    // "don't put the apple in the bowl", "never move the plate": a prohibition.
+    if ((Is(p, {"do"}) && Is(p + 1, {"not"})) || Is(p, {"never"})) {
+      const std::size_t at = SkipOpeners(p + (Is(p, {"never"}) ? 1 : 2), e);
+      if (const auto verb = lex_.VerbAt(t_, at)) {
+        ClauseResult r;
+        if (verb->action == Action::kUnsupported || verb->action == Action::kUnsafe) {
+          // "don't touch the plate": the objects stay where they are.
+          Resolved objects;
+          if (ResolveObjects(verb->end, e, &objects, &r.issue)) {
+            CFrame f;
+            f.objects = objects.ids;
+            r.frames = {f};
+          }
+          if (r.issue.kind == Issue::Kind::kUnknown) r.issue = {};
+        } else {
+          r = ParseClause(at, e);
+        }
+        r.prohibition = true;
+        return r;
+      }
+    }
     // Requests without a verb.
     if (const auto end = lex_.Requests().LongestAt(t_, p); end && *end < e) {
       const std::string kind = lex_.RequestKind(Words(p, *end));
@@ -463,7 +516,12 @@ class Parser {
         action == Action::kSwap) {
       action = Action::kPlace;
     }
-    ClauseResult r = ObjectAndPlace(action, at, e, request || previous_ != nullptr);
+    // "and the spam too", "then the plum": the same as before, for another object.
+    const bool also = Is(at > 0 ? at - 1 : at, {"and", "then", "now", "also"}) ||
+                      Is(e - 1, {"too", "also", "well", "again"}) || Is(e, {"too", "also", "as"});
+    ClauseResult r = ObjectAndPlace(action, at, e,
+                                    request || previous_ != nullptr ||
+                                        (also && !local_.last_destination.empty()));
     if (!r.ok()) {
       if (r.issue.kind == Issue::Kind::kNone || r.issue.kind == Issue::Kind::kUnknown) {
         if (auto both = Coordinated(action, at, e)) return *both;
@@ -475,12 +533,18 @@ class Parser {
       }
       return r;
     }
-    // "then the plum too": the place of the clause before.
+    // "then the plum too": the place of the clause before, or of the command before ("and the
+    // spam too" in a session).
     CFrame& f = r.frames.front();
     if (f.destination.empty() && !f.to_user && previous_ && !request) {
       f.action = previous_->action;
       f.destination = previous_->destination;
       f.to_user = previous_->to_user;
+      RebuildGoals(f);
+    } else if (f.destination.empty() && !f.to_user && !request && also &&
+               !local_.last_destination.empty()) {
+      f.action = Action::kPlace;
+      f.destination = local_.last_destination;
       RebuildGoals(f);
     } else if (f.destination.empty() && !f.to_user && action != Action::kGive) {
       // A bare object with no verb and no place is no command.
@@ -908,7 +972,7 @@ class Parser {
     if (scene_.held && scene_.held->id == id) {
       const auto it = local_.previous.find(id);
       if (it == local_.previous.end()) return std::nullopt;
-      from = it->second;
+      from = it->second.centroid;
     }
     if (toward) {
       Referents referents(scene_, &local_, lex_);
@@ -957,7 +1021,16 @@ class Parser {
       for (const std::string& id : f.objects) {
         const auto it = local_.previous.find(id);
         if (it == local_.previous.end()) continue;
-        f.goals.push_back({id, {Constraint::At(it->second, kReturnTolerance)}, false});
+        const Discourse::Place& was = it->second;
+        // Back on or in what it stood on, where it stood.
+        std::vector<Constraint> back = {Constraint::At(was.centroid, kReturnTolerance)};
+        if (!was.on.empty() && scene_.Find(was.on)) {
+          back.insert(back.begin(), Constraint::Relative(was.inside ? Relation::kInside
+                                                                    : Relation::kOnTopOf,
+                                                         {was.on}));
+          back.back() = Constraint::At(was.centroid, 2.0 * kReturnTolerance);
+        }
+        f.goals.push_back({id, back, false});
       }
       return;
     }

@@ -73,6 +73,8 @@ struct Frame {
 struct CommandParse {
   std::vector<Frame> frames;
   std::vector<std::string> notes;  // "taking 'bananna' as 011_banana", "ignoring 'gently'"
+  // Objects the user said not to touch ("don't move the plate"): never moved to make room.
+  std::vector<std::string> keep;
   std::optional<Question> question;
   Refusal refusal = Refusal::kNone;
   std::string reason;  // the refusal's reason, for the user: "there is no knife on the table"

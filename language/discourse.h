@@ -29,8 +29,14 @@ struct Discourse {
   std::vector<std::string> mentioned;  // ids, most recent last
   std::string last_moved;              // the object acted on last
   std::vector<std::string> last_group; // the objects of the last frame with several ("them")
-  // Where objects stood before they were last moved: centroid of the footprint (table frame).
-  std::map<std::string, Eigen::Vector2d> previous;
+  // Where objects stood before they were last moved: the centroid of the footprint (table
+  // frame), and what they stood on or in ("" for the table).
+  struct Place {
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    std::string on;       // a support or container, or "" for the table
+    bool inside = false;  // `on` is a container it was in
+  };
+  std::map<std::string, Place> previous;
   std::vector<constraints::Constraint> last_destination;  // "the same place"
   // A question asked and not answered yet: the next command may answer it.
   struct Pending {

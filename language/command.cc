@@ -579,7 +579,9 @@ class Parser {
                                               "around", "out", "too", "also", "again"}))) {
       --e;
     }
-    if (b >= e) {
+    // "the fruit that", "the mug which is": the phrase goes on.
+    if (b >= e || Is(e - 1, {"that", "which", "who", "whose", "is", "are", "was", "the", "a", "an",
+                             "of", "to", "on", "in", "at", "with", "from", "by", "for"})) {
       issue->kind = Issue::Kind::kUnknown;
       return false;
     }

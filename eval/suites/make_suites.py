@@ -6,8 +6,9 @@ next to this script. Scenes are written out by hand below; the helpers only fill
 defaults (z on the table, yaw 0) and check the few rules a scene file cannot check for itself
 (every object on the table, clear of the arm's base at (-L/2 + 0.05, 0)).
 
-Goals are what a person would judge as success, not the planner's internals; where several
-outcomes are fine the goal uses the predicate that accepts all of them.
+Goals are what a person would judge as success, written from the command and the scene, never
+from a planner's recipe: where several outcomes are fine (which fruit goes on the plate, which
+side the bowl goes) the goal accepts all of them (quantifier "any", any_of).
 """
 import json
 import math
@@ -110,6 +111,28 @@ def g(obj, relation, reference=None, **extra):
 
 def cat(name):
     return {"category": name}
+
+
+def any_of(*terms):
+    return {"any_of": list(terms)}
+
+
+def beside(obj, reference):
+    """On either side of the reference: what a person accepts for 'beside', whichever way they
+    face (the robot's left is the user's right)."""
+    return any_of(g(obj, "left_of", reference), g(obj, "right_of", reference))
+
+
+def some_fruit_on(support):
+    """A fruit, any one, on the support."""
+    return {"object": cat("fruit"), "quantifier": "any", "relation": "on_top_of",
+            "reference": support}
+
+
+def breakfast(plate="029_plate", bowl="024_bowl", cup="025_mug"):
+    """Breakfast as a person accepts it: a fruit on the plate, the bowl and the cup beside it (on
+    either side). No recipe decides which fruit or which side."""
+    return [some_fruit_on(plate), beside(bowl, plate), beside(cup, plate)]
 
 
 RELATIONS = {"left_of", "right_of", "in_front_of", "behind", "next_to", "near", "far_from",
@@ -226,8 +249,7 @@ def paper():
                 scene(DEFAULT, o("029_plate", 0.10, 0.0), o("024_bowl", 0.25, -0.20),
                       o("025_mug", 0.25, 0.20), o("011_banana", -0.20, -0.18, 0.3),
                       o("003_cracker_box", 0.36, 0.05)),
-                [g("024_bowl", "left_of", "029_plate"), g("025_mug", "right_of", "029_plate"),
-                 g("011_banana", "on_top_of", "029_plate")]))
+                breakfast()))
     s.append(sc("high_level_stack_dishes", "high_level", "Stack up the dishes",
                 scene(SMALL, o("029_plate", 0.10, -0.08), o("024_bowl", -0.10, 0.14),
                       o("025_mug", 0.22, 0.15, 0.5)),
@@ -563,21 +585,18 @@ def extended():
     s.append(sc("task_breakfast_apple", H, "Prepare breakfast for me",
                 scene(LARGE, o("029_plate", 0.05, 0.0), o("024_bowl", 0.30, 0.22), o("025_mug", -0.20, 0.25),
                       o("013_apple", 0.30, -0.22), o("004_sugar_box", 0.40, 0.0)),
-                [g("024_bowl", "left_of", "029_plate"), g("025_mug", "right_of", "029_plate"),
-                 g("013_apple", "on_top_of", "029_plate")]))
+                breakfast()))
     s.append(sc("task_breakfast_partial", H, "Get breakfast ready",
                 scene(DEFAULT, o("029_plate", 0.10, -0.03), o("024_bowl", 0.10, 0.21),
                       o("025_mug", -0.15, -0.20), o("011_banana", 0.30, -0.18, 0.2)),
-                [g("024_bowl", "left_of", "029_plate"), g("025_mug", "right_of", "029_plate"),
-                 g("011_banana", "on_top_of", "029_plate")]))
+                breakfast()))
     s.append(sc("task_set_table", H, "Set the table for me",
                 scene(DEFAULT, o("029_plate", -0.10, 0.0), o("024_bowl", 0.15, 0.20),
                       o("025_mug", 0.0, -0.20)),
-                # for the person across the table: plate on their side, bowl on their left,
-                # mug on their right
+                # for the person across the table: the plate on their side, the bowl and the mug
+                # beside it
                 [g("029_plate", "in_region", region="front_side", frame="user"),
-                 g("024_bowl", "left_of", "029_plate", frame="user"),
-                 g("025_mug", "right_of", "029_plate", frame="user")]))
+                 beside("024_bowl", "029_plate"), beside("025_mug", "029_plate")]))
     s.append(sc("task_stack_dishes_plates", H, "Stack the plate and the bowl",
                 scene(DEFAULT, o("024_bowl", 0.15, 0.10), o("029_plate", -0.10, -0.12),
                       o("013_apple", 0.30, -0.20)),
@@ -646,8 +665,7 @@ def extended():
                 [g(cat("fruit"), "inside", "024_bowl")], max_steps=30))
     s.append(sc("clutter_breakfast", "high_level", "Prepare breakfast",
                 scene(LARGE, *clutter12_large()),
-                [g("024_bowl", "left_of", "029_plate"), g("025_mug", "right_of", "029_plate"),
-                 g("011_banana", "on_top_of", "029_plate")]))
+                breakfast()))
     s.append(sc("clutter_citrus_display", "high_level", "Create a citrus display",
                 scene(LARGE, *clutter12_large()),
                 [g(cat("citrus"), "on_top_of", "029_plate")]))

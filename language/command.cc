@@ -92,6 +92,19 @@ struct ClauseResult {
   bool ok() const { return issue.kind == Issue::Kind::kNone && !frames.empty(); }
 };
 
+// Sets a flag for a scope: the collective reading inside a task or a collective verb.
+class Collectively {
+ public:
+  explicit Collectively(bool* flag) : flag_(flag), was_(*flag) { *flag_ = true; }
+  ~Collectively() { *flag_ = was_; }
+  Collectively(const Collectively&) = delete;
+  Collectively& operator=(const Collectively&) = delete;
+
+ private:
+  bool* flag_;
+  bool was_;
+};
+
 const Object* Find(const scene::Scene& scene, const std::string& id) {
   if (const Object* o = scene.Find(id)) return o;
   if (scene.held && scene.held->id == id) return &*scene.held;
@@ -279,6 +292,13 @@ class Parser {
       if (const auto start = lex_.Closers().LongestEndingAt(t_, b, e)) {
         e = *start;
         moved = true;
+        continue;
+      }
+      // ", robot", ", my friend": who is addressed, after a comma.
+      if (const auto start = lex_.Vocatives().LongestEndingAt(t_, b, e);
+          start && *start > b && Sep(*start - 1)) {
+        e = *start;
+        moved = true;
       }
     }
     return e;
@@ -356,7 +376,8 @@ class Parser {
         cut = !(Is(i, {"next"}) && Is(i + 1, {"to"}));
         skip = 1;
       } else if ((Is(i, {"and", "but", "or"}) || (Sep(i) && t_[i].text == ",")) &&
-                 StartsCommand(i + 1, t_.size())) {
+                 StartsCommand(i + 1, t_.size()) && SkipOpeners(current.begin, i + 1) < i) {
+        // (Not after openers alone: "go ahead and put …", "okay, put …".)
         cut = true;
         skip = 1;
       }
@@ -462,6 +483,16 @@ class Parser {
         if (as_place.ok() && !as_place.frames.front().destination.empty()) return as_place;
         if (const auto task = tasks_.TaskIn(t_, p, e)) return Task(*task, p, e);
         if (verb.action == Action::kMake) break;
+        // "clear the fruit off the table", "clear the cans from the table": clearing the table
+        // of what they name.
+        if (verb.action == Action::kClear) {
+          for (std::size_t i = after; i + 2 < e + 1 && i + 1 < e; ++i) {
+            if (!Is(i, {"off", "from"}) || !Is(i + 1, {"the"}) || !Is(i + 2, {"table"})) continue;
+            static const Tokens kClearTheTable = Tokenize("clear the table");
+            if (const auto task = tasks_.TaskIn(kClearTheTable, 0, kClearTheTable.size()))
+              return Task(*task, p, e);
+          }
+        }
         return Collective(verb, after, e);
       }
       default:
@@ -607,6 +638,7 @@ class Parser {
     Referents referents(scene_, &local_, lex_);
     referents.set_it(it_);
     referents.set_exclude(exclude);
+    referents.set_collective(collective_);
     try {
       *out = referents.Resolve(text_, t_, b, e);
       return !out->ids.empty();
@@ -665,8 +697,30 @@ class Parser {
     auto better = [&](const Issue& issue) {
       if (issue.Rank() > best.issue.Rank()) best.issue = issue;
     };
+    // A pick takes an object, not a place: "pick up an object right to the banana" is the object
+    // to the right of the banana. (Only a place that names nothing else makes it a move: "take
+    // the apple to the bowl".)
+    if (action == Action::kPick && !to_user) {
+      Resolved whole;
+      Issue issue;
+      if (ResolveObjects(at, e, &whole, &issue)) {
+        CFrame f;
+        f.action = Action::kPick;
+        f.objects = whole.ids;
+        f.said = Said(at, e);
+        Note(whole.notes);
+        best.frames = {f};
+        return best;
+      }
+    }
     for (std::size_t split = at + 1; split < e; ++split) {
       if (Sep(split - 1) && split - 1 == at) continue;
+      // "the apple closest | to the plate": the comparison takes its complement.
+      if (Is(split - 1, {"closest", "nearest", "farthest", "furthest", "closer", "nearer",
+                         "further", "farther", "similar", "next", "same"}) &&
+          Is(split, {"to", "from", "as"})) {
+        continue;
+      }
       Resolved objects;
       Issue object_issue;
       if (!ResolveObjects(at, split, &objects, &object_issue)) {
@@ -739,6 +793,7 @@ class Parser {
       Referents referents(scene_, &local_, lex_);
       referents.set_it(it_);
       referents.set_exclude(exclude);
+    referents.set_collective(collective_);
       const Resolved r = referents.Resolve(phrase);
       Note(r.notes);
       ReferenceMatch match;
@@ -756,6 +811,8 @@ class Parser {
     while (b < e && (kLinkWords.count(t_[b].text) || Sep(b)) && !StartsLocation(b, e)) ++b;
     if (b >= e) return false;
     if (lex_.HereWords().LongestAt(t_, b)) return true;
+    const std::string words = Words(b, e);
+    if (words == "there" || words == "over there" || words == "right there") return true;
     try {
       (void)ParsePlacementPhrase(Said(b, e), scene_, "__described_object__", PlaceOptions());
       return true;
@@ -1053,6 +1110,7 @@ class Parser {
 
   ClauseResult Task(const std::string& task, std::size_t p, std::size_t e) {
     ClauseResult out;
+    Collectively collectively(&collective_);
     CFrame f;
     f.action = Action::kMake;
     f.task = task;
@@ -1107,6 +1165,7 @@ class Parser {
   // gather, fill, empty, stack, clear, arrange over named objects.
   ClauseResult Collective(const VerbMatch& verb, std::size_t at, std::size_t e) {
     ClauseResult out;
+    Collectively collectively(&collective_);
     CFrame f;
     f.action = verb.action;
     f.said = Said(at, e);
@@ -1367,6 +1426,8 @@ class Parser {
   CommandParse out_;
   std::map<std::string, std::vector<std::string>> bindings_;
   std::string it_;
+  // Inside a task or a collective verb: "the fruit" is all of it.
+  bool collective_ = false;
   std::deque<CFrame> frames_;  // stable addresses for previous_
   const CFrame* previous_ = nullptr;
 };

@@ -300,6 +300,7 @@ Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
     };
     list_of("politeness", politeness_);
     list_of("closers", closers_);
+    list_of("vocatives", vocatives_);
     list_of("fillers", fillers_);
     list_of("keep_others", keep_others_);
     list_of("here_words", here_);

@@ -112,6 +112,8 @@ class Lexicon {
   // Phrase sets.
   const PhraseSet& Politeness() const { return politeness_; }
   const PhraseSet& Closers() const { return closers_; }
+  // Who is addressed ("robot", "buddy"), after a comma at the end: ", robot".
+  const PhraseSet& Vocatives() const { return vocatives_; }
   const PhraseSet& Fillers() const { return fillers_; }
   const PhraseSet& KeepOthers() const { return keep_others_; }
   const PhraseSet& HereWords() const { return here_; }
@@ -159,7 +161,7 @@ class Lexicon {
   std::vector<std::string> count_or_mass_;
   std::vector<std::string> thing_nouns_;  // sorted
   std::vector<std::string> known_;        // every word of every phrase, sorted
-  PhraseSet politeness_, closers_, fillers_, keep_others_, here_, exceptions_, pronoun_set_,
+  PhraseSet politeness_, closers_, vocatives_, fillers_, keep_others_, here_, exceptions_, pronoun_set_,
       off_table_, fixtures_, particles_, not_verbs_, requests_, quantity_set_, relative_set_;
 };
 

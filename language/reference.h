@@ -94,6 +94,8 @@ class Referents {
   // Objects the phrase may not name (the object being placed); `it` is what "it" means in the
   // clause at hand (the object just named), overriding the discourse.
   void set_exclude(std::vector<std::string> ids) { exclude_ = std::move(ids); }
+  // A collective reading: "the fruit" is all of it, not a question (clearing, gathering, tasks).
+  void set_collective(bool collective) { collective_ = collective; }
   void set_it(std::string id) { it_ = std::move(id); }
 
   // Tokens [begin, end) of `tokens` (of `text`); throws ReferenceError.
@@ -121,6 +123,7 @@ class Referents {
   const Discourse* discourse_;
   const Lexicon& lexicon_;
   std::vector<std::string> exclude_;
+  bool collective_ = false;
   std::string it_;
 };
 

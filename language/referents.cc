@@ -72,6 +72,47 @@ double Gap(const Object& a, const Object& b) {
   return scene::SignedDistance(a.Footprint(), b.Footprint());
 }
 
+// Edits between two words, a swap of neighbours counting as one ("bwol" → "bowl"): the
+// optimal string alignment distance.
+int TypoDistance(const std::string& a, const std::string& b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1, 0));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[n][m];
+}
+
+// The name a misspelt word most likely is: one edit for words of up to 5 letters, two beyond,
+// and only when no other name is as near.
+std::optional<std::string> NearestWord(const std::string& word,
+                                       const std::vector<std::string>& names) {
+  const int allowed = word.size() <= 5 ? 1 : 2;
+  std::optional<std::string> best;
+  int best_distance = allowed + 1;
+  bool tie = false;
+  for (const std::string& name : names) {
+    if (name.size() < 3 || name == word) continue;
+    const int d = TypoDistance(word, name);
+    if (d < best_distance) {
+      best = name;
+      best_distance = d;
+      tie = false;
+    } else if (d == best_distance && best && *best != name) {
+      tie = true;
+    }
+  }
+  if (!best || tie) return std::nullopt;
+  return best;
+}
+
 }  // namespace
 
 void Discourse::Mention(const std::string& id) {
@@ -195,7 +236,7 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
     std::vector<std::string> notes;
     for (std::string& w : corrected) {
       if (lexicon_.Knows(w) || w.size() < 4) continue;
-      if (const auto nearest = scene::NearestName(w, names)) {
+      if (const auto nearest = NearestWord(w, names)) {
         notes.push_back("taking '" + w + "' as '" + *nearest + "'");
         w = *nearest;
       }
@@ -272,7 +313,7 @@ Resolved Referents::Base(const std::string& phrase) const {
     r.ids = match.ids;
     r.group = match.group;
     // "the fruit" with several fruits: all of them, or one? Ask ("all the fruit" is all).
-    if (r.group && r.ids.size() > 1 && !indefinite && phrase.rfind("the ", 0) == 0 &&
+    if (r.group && r.ids.size() > 1 && !indefinite && !collective_ && phrase.rfind("the ", 0) == 0 &&
         lexicon_.IsCountOrMass(phrase.substr(4))) {
       throw Ambiguous(phrase, r.ids);
     }
@@ -614,25 +655,30 @@ std::optional<Resolved> Referents::Ordinal(const Tokens& t, std::size_t b, std::
 std::optional<Resolved> Referents::Described(std::string_view text, const Tokens& t,
                                              std::size_t b, std::size_t e) const {
   for (std::size_t split = b + 1; split < e; ++split) {
+    // The place starts at the split or after a few relative words ("that is", "sitting"); the
+    // first start that reads wins, so "right to the banana" is a side and "right next to" skips.
     std::size_t relation_start = split;
-    while (relation_start < e && kRelativeWords.count(t[relation_start].text) &&
-           relation_start < split + 3) {
-      ++relation_start;
-    }
-    if (relation_start >= e) continue;
     constraints::ConstraintSet relation;
-    try {
-      const std::string where = Quote(text, t, relation_start, e);
-      relation = ParsePlacementPhrase(where, scene_, "__described_object__");
-    } catch (const scene::InputError&) {
-      continue;
+    bool read = false;
+    for (; relation_start < e && relation_start <= split + 3; ++relation_start) {
+      if (relation_start > split && !kRelativeWords.count(t[relation_start - 1].text)) break;
+      try {
+        relation = ParsePlacementPhrase(Quote(text, t, relation_start, e), scene_,
+                                        "__described_object__");
+      } catch (const scene::InputError&) {
+        continue;
+      }
+      const bool describes = std::none_of(
+          relation.constraints.begin(), relation.constraints.end(), [](const auto& c) {
+            return c.relation == constraints::Relation::kInRegion &&
+                   c.region == constraints::Region::kAnywhere;
+          });
+      if (describes && !relation.constraints.empty()) {
+        read = true;
+        break;
+      }
     }
-    const bool describes = std::none_of(
-        relation.constraints.begin(), relation.constraints.end(), [](const auto& c) {
-          return c.relation == constraints::Relation::kInRegion &&
-                 c.region == constraints::Region::kAnywhere;
-        });
-    if (!describes || relation.constraints.empty()) continue;
+    if (!read) continue;
     std::vector<std::pair<double, std::string>> hits;
     for (const std::string& id : Heads(Joined(t, b, split))) {
       bool self = false;

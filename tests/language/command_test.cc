@@ -1,0 +1,389 @@
+// The command grammar on every form the issue lists, judged by the frames it reads: the action,
+// the objects (ids of the scene), the destination in the constraint language, the question or the
+// refusal with its reason. The sentences are written here, as people talk; no suite's.
+#include "language/command.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "constraints/placement_problem.h"
+#include "scene/scene_io.h"
+
+namespace placewise::language {
+namespace {
+
+using constraints::Constraint;
+using constraints::Region;
+using constraints::Relation;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::UnorderedElementsAre;
+
+// A kitchen table, robot's view (+y left, −x front): a plate in the middle, a bowl back left, a
+// mug back right, a banana and a lemon (both yellow), two apples, a soup can, a sugar box.
+const scene::Scene& Kitchen() {
+  static const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.0, 0.7]},
+    "objects": [
+      {"id": "029_plate", "position": [0.05, 0.0, 0.0]},
+      {"id": "024_bowl", "position": [0.3, 0.22, 0.0]},
+      {"id": "025_mug", "position": [0.3, -0.22, 0.0]},
+      {"id": "011_banana", "position": [-0.3, 0.22, 0.0]},
+      {"id": "014_lemon", "position": [-0.3, -0.05, 0.0]},
+      {"id": "013_apple", "position": [-0.05, 0.26, 0.0]},
+      {"id": "apple_2", "class": "013_apple", "position": [-0.12, -0.24, 0.0]},
+      {"id": "005_tomato_soup_can", "position": [0.32, 0.02, 0.0]},
+      {"id": "004_sugar_box", "position": [-0.35, -0.25, 0.0], "yaw": 1.5708}
+    ],
+    "held": null})");
+  return scene;
+}
+
+CommandParse Parse(const std::string& text, const scene::Scene& scene = Kitchen(),
+                   const Discourse& discourse = {}) {
+  return ParseCommand(text, scene, discourse);
+}
+
+// The one frame of a command (fails when there is not exactly one).
+Frame One(const std::string& text, const scene::Scene& scene = Kitchen(),
+          const Discourse& discourse = {}) {
+  const CommandParse p = Parse(text, scene, discourse);
+  EXPECT_TRUE(p.ok()) << text << ": " << p.reason << (p.question ? p.question->text : "");
+  EXPECT_EQ(p.frames.size(), 1u) << text;
+  return p.frames.empty() ? Frame{} : p.frames.front();
+}
+
+Constraint Rel(Relation r, const std::string& ref) { return Constraint::Relative(r, {ref}); }
+
+TEST(Command, RequestsOfEveryPoliteness) {
+  const std::vector<Constraint> on_plate = {Rel(Relation::kOnTopOf, "029_plate")};
+  for (const char* text :
+       {"put the banana on the plate", "Please put the banana on the plate.",
+        "could you put the banana on the plate?", "would you mind putting the banana on the plate",
+        "Would you be so kind as to put the banana on the plate, please?",
+        "I'd like the banana on the plate", "I would like the banana to be on the plate",
+        "let's put the banana on the plate", "okay, now put the banana on the plate, thanks",
+        "alright robot, the banana on the plate please", "hey, can you put the banana on the plate "
+        "for me? thank you", "I want you to put the banana on the plate",
+        "Go ahead and put the banana on the plate."}) {
+    const Frame f = One(text);
+    EXPECT_EQ(f.action, Action::kPlace) << text;
+    EXPECT_THAT(f.objects, ElementsAre("011_banana")) << text;
+    EXPECT_EQ(f.destination, on_plate) << text;
+  }
+  // "can I have": to the user.
+  const Frame have = One("can I have the banana, please?");
+  EXPECT_TRUE(have.to_user);
+  EXPECT_THAT(have.objects, ElementsAre("011_banana"));
+}
+
+TEST(Command, SeveralSentences) {
+  const CommandParse p = Parse("Okay. Put the banana on the plate. Then the lemon in the bowl. Thanks!");
+  ASSERT_TRUE(p.ok()) << p.reason;
+  ASSERT_EQ(p.frames.size(), 2u);
+  EXPECT_THAT(p.frames[0].objects, ElementsAre("011_banana"));
+  EXPECT_THAT(p.frames[1].objects, ElementsAre("014_lemon"));
+  EXPECT_EQ(p.frames[1].destination, std::vector<Constraint>{Rel(Relation::kInside, "024_bowl")});
+  // Thanks alone is nothing to do, and no failure.
+  EXPECT_TRUE(Parse("thank you!").frames.empty() || !Parse("thank you!").ok());
+}
+
+TEST(Command, RecipientsEndInFrontOfTheUser) {
+  const Constraint users_side = Constraint::InRegion(Region::kFrontSide, constraints::Frame::kUser);
+  for (const char* text : {"pass me the banana", "hand me the banana", "fetch me the banana",
+                           "give the banana to me", "the banana over here, please",
+                           "bring me the banana", "could you get me the banana",
+                           "bring the banana over to me", "hand the banana over"}) {
+    const Frame f = One(text);
+    EXPECT_TRUE(f.to_user) << text;
+    EXPECT_THAT(f.objects, ElementsAre("011_banana")) << text;
+    ASSERT_EQ(f.goals.size(), 1u) << text;
+    EXPECT_EQ(f.goals.front().constraints, std::vector<Constraint>{users_side}) << text;
+  }
+  // A place said beats the recipient: "bring the banana to the plate".
+  EXPECT_FALSE(One("bring the banana to the plate").to_user);
+}
+
+TEST(Command, VerbsFromTheLexiconMapToTheirFrames) {
+  const std::vector<Constraint> in_bowl = {Rel(Relation::kInside, "024_bowl")};
+  // Put / move senses from WordNet and the hand list, in several inflections.
+  for (const char* text : {"plonk the lemon in the bowl", "deposit the lemon in the bowl",
+                           "reposition the lemon in the bowl", "pop the lemon in the bowl",
+                           "stick the lemon into the bowl", "drop the lemon into the bowl",
+                           "slide the lemon into the bowl", "set the lemon down in the bowl",
+                           "transfer the lemon to the bowl", "shift the lemon into the bowl",
+                           "carry the lemon to the bowl", "take the lemon to the bowl"}) {
+    const Frame f = One(text);
+    EXPECT_EQ(f.action, Action::kPlace) << text;
+    EXPECT_EQ(f.destination, in_bowl) << text;
+  }
+  for (const char* text : {"grab the lemon", "pick the lemon up", "take hold of the lemon",
+                           "lift the lemon", "seize the lemon"}) {
+    EXPECT_EQ(One(text).action, Action::kPick) << text;
+  }
+  EXPECT_EQ(One("put it down", Kitchen(), [] {
+              Discourse d;
+              d.Mention("014_lemon");
+              return d;
+            }()).action,
+            Action::kRelease);
+  EXPECT_EQ(One("swap the lemon and the banana").action, Action::kSwap);
+  EXPECT_EQ(One("exchange the lemon with the banana").action, Action::kSwap);
+  EXPECT_EQ(One("gather the lemon and the banana").action, Action::kGather);
+  EXPECT_EQ(One("empty the bowl").action, Action::kEmpty);
+}
+
+TEST(Command, CoordinationAndEllipsis) {
+  auto expect = [](const CommandParse& p, const std::string& text) {
+    ASSERT_TRUE(p.ok()) << text << ": " << p.reason;
+    ASSERT_EQ(p.frames.size(), 2u) << text;
+    EXPECT_THAT(p.frames[0].objects, ElementsAre("011_banana")) << text;
+    EXPECT_EQ(p.frames[0].destination,
+              std::vector<Constraint>{Rel(Relation::kOnTopOf, "029_plate")}) << text;
+    EXPECT_THAT(p.frames[1].objects, ElementsAre("014_lemon")) << text;
+    EXPECT_EQ(p.frames[1].destination,
+              std::vector<Constraint>{Rel(Relation::kInside, "024_bowl")}) << text;
+  };
+  for (const char* text : {"put the banana on the plate and the lemon in the bowl",
+                           "banana to the plate, lemon to the bowl",
+                           "first the banana on the plate, then the lemon in the bowl",
+                           "put the lemon in the bowl but first put the banana on the plate"}) {
+    expect(Parse(text), text);
+  }
+  // "…, then the lemon too": the place before.
+  const CommandParse too = Parse("put the banana on the plate, then the lemon too");
+  ASSERT_TRUE(too.ok()) << too.reason;
+  ASSERT_EQ(too.frames.size(), 2u);
+  EXPECT_EQ(too.frames[1].destination, too.frames[0].destination);
+  // A list of three to one place.
+  const Frame three = One("put the banana, the lemon and the soup can next to the plate");
+  EXPECT_THAT(three.objects, ElementsAre("011_banana", "014_lemon", "005_tomato_soup_can"));
+  EXPECT_EQ(three.goals.size(), 3u);
+}
+
+TEST(Command, PronounsWithinACommandAndFromTheDiscourse) {
+  const CommandParse p = Parse("pick up the lemon and put it in the bowl");
+  ASSERT_TRUE(p.ok()) << p.reason;
+  ASSERT_EQ(p.frames.size(), 2u);
+  EXPECT_EQ(p.frames[0].action, Action::kPick);
+  EXPECT_THAT(p.frames[1].objects, ElementsAre("014_lemon"));
+  // "next to it": the object just named.
+  const CommandParse next = Parse("put the lemon on the plate and the banana next to it");
+  ASSERT_TRUE(next.ok()) << next.reason;
+  EXPECT_EQ(next.frames[1].destination,
+            std::vector<Constraint>{Rel(Relation::kNextTo, "014_lemon")});
+  // Across commands: what the session mentioned and moved.
+  Discourse d;
+  d.Mention("011_banana");
+  d.Mention("014_lemon");
+  d.last_moved = "014_lemon";
+  EXPECT_THAT(One("now put it in the bowl", Kitchen(), d).objects, ElementsAre("014_lemon"));
+  EXPECT_THAT(One("put that one in the bowl", Kitchen(), d).objects, ElementsAre("014_lemon"));
+  d.last_group = {"011_banana", "014_lemon"};
+  EXPECT_THAT(One("put them in the bowl", Kitchen(), d).objects,
+              ElementsAre("011_banana", "014_lemon"));
+  // "the other one": the other apple.
+  Discourse apple;
+  apple.Mention("013_apple");
+  EXPECT_THAT(One("now the other one on the plate", Kitchen(), [&] {
+                Discourse x = apple;
+                x.last_destination = {Rel(Relation::kInside, "024_bowl")};
+                return x;
+              }()).objects,
+              ElementsAre("apple_2"));
+  // "the same place".
+  Discourse same;
+  same.last_destination = {Rel(Relation::kInside, "024_bowl")};
+  EXPECT_EQ(One("put the lemon in the same place", Kitchen(), same).destination,
+            same.last_destination);
+  // "it" with nothing said: a question with no candidates.
+  const CommandParse nothing = Parse("put it there");
+  ASSERT_TRUE(nothing.question) << nothing.reason;
+  EXPECT_TRUE(nothing.question->candidates.empty());
+}
+
+TEST(Command, SuperlativesOrdinalsAndComparisons) {
+  EXPECT_THAT(One("put the apple closest to the plate in the bowl").objects,
+              ElementsAre("013_apple"));
+  EXPECT_THAT(One("put the apple farthest from the plate in the bowl").objects,
+              ElementsAre("apple_2"));
+  EXPECT_THAT(One("hand me the fruit nearest to me").objects, ElementsAre("013_apple"));
+  EXPECT_THAT(One("put the biggest fruit on the plate").objects, ElementsAre("011_banana"));
+  EXPECT_THAT(One("put the tallest object next to the plate").objects,
+              ElementsAre("004_sugar_box"));
+  // Robot's left is +y: the apple at y = 0.26 is the first from the left.
+  EXPECT_THAT(One("put the first apple from the left on the plate").objects,
+              ElementsAre("013_apple"));
+  EXPECT_THAT(One("put the second apple from the left on the plate").objects,
+              ElementsAre("apple_2"));
+  EXPECT_THAT(One("put the apple on the right on the plate").objects, ElementsAre("apple_2"));
+  EXPECT_THAT(One("put the apple that is closer to the bowl on the plate").objects,
+              ElementsAre("013_apple"));
+}
+
+TEST(Command, RelativeMotionFromWhereTheObjectIs) {
+  const scene::Object& lemon = *Kitchen().Find("014_lemon");
+  const Eigen::Vector2d at = lemon.FootprintCentroid();
+  const Frame bit = One("move the lemon a bit to the left");
+  ASSERT_EQ(bit.destination.size(), 1u) << "a bit to the left";
+  EXPECT_EQ(bit.destination[0].relation, Relation::kAt);
+  EXPECT_NEAR(bit.destination[0].point.y() - at.y(), 0.05, 1e-9);  // left is +y
+  const Frame ten = One("shift the lemon 10 cm to the right");
+  ASSERT_EQ(ten.destination.size(), 1u);
+  EXPECT_NEAR(ten.destination[0].point.y() - at.y(), -0.10, 1e-9);
+  EXPECT_NEAR(*ten.destination[0].thresholds.tolerance, 0.02, 1e-9);
+  const Frame closer = One("move the lemon closer to me");
+  ASSERT_EQ(closer.destination.size(), 1u);
+  EXPECT_GT(closer.destination[0].point.x(), at.x());  // the user is at +x
+  const Frame back = One("push the lemon further back");
+  ASSERT_EQ(back.destination.size(), 1u);
+  EXPECT_GT(back.destination[0].point.x(), at.x());
+  const Frame plate = One("move the lemon closer to the plate");
+  ASSERT_EQ(plate.destination.size(), 1u);
+  EXPECT_EQ(plate.destination[0].relation, Relation::kNear);
+  const double gap = scene::SignedDistance(lemon.Footprint(), Kitchen().Find("029_plate")->Footprint());
+  EXPECT_LT(*plate.destination[0].thresholds.max_gap, gap);
+  // "move it back where it was": where the discourse saw it before.
+  Discourse d;
+  d.Mention("014_lemon");
+  d.previous["014_lemon"] = {Eigen::Vector2d(0.1, 0.1), "", false};
+  const Frame again = One("move it back where it was", Kitchen(), d);
+  EXPECT_EQ(again.action, Action::kReturn);
+  ASSERT_EQ(again.goals.size(), 1u);
+  ASSERT_FALSE(again.goals[0].constraints.empty());
+  EXPECT_EQ(again.goals[0].constraints[0].relation, Relation::kAt);
+  EXPECT_EQ(again.goals[0].constraints[0].point, Eigen::Vector2d(0.1, 0.1));
+}
+
+TEST(Command, ExplicitDistancesAreBands) {
+  const Frame f = One("put the lemon 20 cm to the left of the plate");
+  ASSERT_EQ(f.destination.size(), 1u);
+  ASSERT_TRUE(f.destination[0].thresholds.min_gap && f.destination[0].thresholds.max_gap);
+  EXPECT_DOUBLE_EQ(*f.destination[0].thresholds.min_gap, 0.18);
+  EXPECT_DOUBLE_EQ(*f.destination[0].thresholds.max_gap, 0.22);
+}
+
+TEST(Command, NegationExceptionsAndHandsOff) {
+  EXPECT_EQ(One("put the lemon on the table, not in the bowl").destination,
+            std::vector<Constraint>{Rel(Relation::kInside, "024_bowl").Not()});
+  EXPECT_EQ(One("put the lemon anywhere except the plate").destination,
+            std::vector<Constraint>{Rel(Relation::kOnTopOf, "029_plate").Not()});
+  const CommandParse dont = Parse("don't put the lemon in the bowl, put it next to the plate");
+  ASSERT_TRUE(dont.ok()) << dont.reason;
+  ASSERT_EQ(dont.frames.size(), 1u);
+  ASSERT_FALSE(dont.frames[0].goals.empty());
+  EXPECT_THAT(dont.frames[0].goals[0].constraints,
+              ElementsAre(Rel(Relation::kNextTo, "029_plate"), Rel(Relation::kInside, "024_bowl").Not()));
+  EXPECT_TRUE(One("put the lemon in the bowl and don't touch anything else").keep_others);
+  const CommandParse keep = Parse("put the lemon in the bowl but do not move the soup can");
+  ASSERT_TRUE(keep.ok()) << keep.reason;
+  EXPECT_THAT(keep.keep, ElementsAre("005_tomato_soup_can"));
+}
+
+TEST(Command, SwapsAndActionsOverNamedObjects) {
+  const Frame swap = One("swap the lemon and the banana");
+  ASSERT_EQ(swap.goals.size(), 3u);
+  ASSERT_FALSE(swap.goals[1].constraints.empty());
+  ASSERT_FALSE(swap.goals[2].constraints.empty());
+  EXPECT_TRUE(swap.goals[0].transient);  // parked first
+  EXPECT_EQ(swap.goals[1].object, "011_banana");
+  EXPECT_EQ(swap.goals[1].constraints[0].point, Kitchen().Find("014_lemon")->FootprintCentroid());
+  EXPECT_EQ(swap.goals[2].constraints[0].point, Kitchen().Find("011_banana")->FootprintCentroid());
+  // "put all the fruit in the bowl": every fruit.
+  EXPECT_THAT(One("put all the fruit in the bowl").objects,
+              UnorderedElementsAre("011_banana", "014_lemon", "013_apple", "apple_2"));
+  const Frame fill = One("fill the bowl with the apples");
+  EXPECT_THAT(fill.objects, UnorderedElementsAre("013_apple", "apple_2"));
+  EXPECT_EQ(fill.destination, std::vector<Constraint>{Rel(Relation::kInside, "024_bowl")});
+  const Frame gather = One("gather the lemon, the banana and the soup can");
+  EXPECT_EQ(gather.goals.size(), 2u);  // around the one nearest the middle
+  const Frame clear = One("clear the table");
+  EXPECT_EQ(clear.task, "clear the table");
+  const Frame fruits = One("clear the fruit off the table");
+  EXPECT_THAT(fruits.objects, UnorderedElementsAre("011_banana", "014_lemon", "013_apple", "apple_2"));
+  EXPECT_EQ(One("make breakfast").task, "prepare breakfast");
+  EXPECT_EQ(One("could you set the table for me").task, "set the table");
+}
+
+TEST(Command, TyposAndCaseResolveWithANote) {
+  const CommandParse p = Parse("PUT THE BANNANA ON THE PLATE");
+  ASSERT_TRUE(p.ok()) << p.reason;
+  ASSERT_FALSE(p.frames.empty());
+  EXPECT_THAT(p.frames[0].objects, ElementsAre("011_banana"));
+  EXPECT_THAT(p.notes, ::testing::Contains(HasSubstr("taking 'bannana' as 'banana'")));
+  EXPECT_THAT(One("put the lemmon in the bwol").objects, ElementsAre("014_lemon"));
+}
+
+TEST(Command, TheSeedPapersPhrasings) {
+  // "right to" / "left to": to the right of, to the left of.
+  EXPECT_THAT(One("pick up an object right to the banana").objects, ElementsAre("014_lemon"));
+  EXPECT_EQ(One("put the lemon left to the mug").destination,
+            std::vector<Constraint>{Rel(Relation::kLeftOf, "025_mug")});
+  // "similar to the banana in colour", with and without a banana on the table.
+  EXPECT_THAT(One("place an object similar to the banana in colour on the plate").objects,
+              ElementsAre("014_lemon"));
+  scene::Scene no_banana = Kitchen();
+  std::erase_if(no_banana.objects, [](const scene::Object& o) { return o.id == "011_banana"; });
+  EXPECT_THAT(One("place the object similar to the banana in colour on the plate", no_banana).objects,
+              ElementsAre("014_lemon"));
+}
+
+TEST(Command, UnknownWordsThatChangeNothingAreSkippedWithANote) {
+  const CommandParse p = Parse("gently put the shiny lemon in the bowl real quick");
+  ASSERT_TRUE(p.ok()) << p.reason;
+  ASSERT_FALSE(p.frames.empty());
+  EXPECT_THAT(p.frames[0].objects, ElementsAre("014_lemon"));
+  EXPECT_THAT(p.notes, ::testing::Contains(HasSubstr("ignoring 'shiny'")));
+}
+
+TEST(Command, AmbiguityIsAQuestionWithTheCandidates) {
+  const CommandParse yellow = Parse("put the yellow one on the plate");
+  ASSERT_TRUE(yellow.question);
+  EXPECT_THAT(yellow.question->candidates, UnorderedElementsAre("011_banana", "014_lemon"));
+  EXPECT_THAT(yellow.question->text, HasSubstr("011_banana or 014_lemon"));
+  const CommandParse apple = Parse("hand me the apple");
+  ASSERT_TRUE(apple.question);
+  EXPECT_THAT(apple.question->candidates, UnorderedElementsAre("013_apple", "apple_2"));
+  // The answer, among the candidates, then the command read again with it.
+  EXPECT_EQ(ResolveAnswer("the banana", Kitchen(), *yellow.question),
+            std::vector<std::string>{"011_banana"});
+  EXPECT_EQ(ResolveAnswer("the one on the left", Kitchen(), *apple.question),
+            std::vector<std::string>{"013_apple"});
+  EXPECT_EQ(ResolveAnswer("both", Kitchen(), *apple.question), apple.question->candidates);
+  EXPECT_FALSE(ResolveAnswer("the mug", Kitchen(), *apple.question));
+  Discourse d;
+  d.pending = Discourse::Pending{"put the yellow one on the plate", *yellow.question};
+  EXPECT_THAT(One("the lemon", Kitchen(), d).objects, ElementsAre("014_lemon"));
+}
+
+TEST(Command, RefusalsNameTheRealReason) {
+  struct Case {
+    const char* text;
+    Refusal refusal;
+    const char* words;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"hand me the knife", Refusal::kMissingObject, "no knife"},
+           {"put the pineapple in the bowl", Refusal::kMissingObject, "no pineapple"},
+           {"put the lemon next to the fork", Refusal::kMissingObject, "no fork"},
+           {"put the lemon behind me", Refusal::kOffTable, "off the table"},
+           {"put the lemon on the floor", Refusal::kOffTable, "not on the table"},
+           {"move the table", Refusal::kNotMovable, "table"},
+           {"pick up the robot", Refusal::kNotMovable, "robot"},
+           {"throw the lemon", Refusal::kUnsupportedAction, "throwing"},
+           {"pour the soup into the bowl", Refusal::kUnsupportedAction, "pouring"},
+           {"cut the banana", Refusal::kUnsupportedAction, "cutting"},
+           {"smash the mug", Refusal::kUnsafe, "smash"},
+           {"crush the soup can", Refusal::kUnsafe, "crush"},
+           {"what is the meaning of life", Refusal::kNotUnderstood, "understand"}}) {
+    const CommandParse p = Parse(c.text);
+    EXPECT_EQ(p.refusal, c.refusal) << c.text << ": " << p.reason;
+    EXPECT_THAT(p.reason, HasSubstr(c.words)) << c.text;
+  }
+}
+
+}  // namespace
+}  // namespace placewise::language

@@ -284,6 +284,7 @@ int RunParse(const ParseArgs& args) {
         out["frames"].push_back(frame);
       }
       out["notes"] = parse.notes;
+      out["keep"] = parse.keep;
       if (parse.question) {
         out["question"] = parse.question->text;
         out["candidates"] = parse.question->candidates;
@@ -297,6 +298,7 @@ int RunParse(const ParseArgs& args) {
                             : (parse.refusal != language::Refusal::kNone ? kInfeasible : kDone);
     }
     for (const std::string& note : parse.notes) std::cout << "note: " << note << "\n";
+    if (!parse.keep.empty()) std::cout << "keep: " << scene::JoinList(parse.keep) << " (never moved)\n";
     if (parse.question) {
       std::cout << "question: " << parse.question->text << "\n";
       return kNeedsClarification;

@@ -1,5 +1,5 @@
 placewise_test(agent_tests
-  SOURCES react_parser_test.cc offline_planner_test.cc
+  SOURCES react_parser_test.cc offline_planner_test.cc session_test.cc
   LIBS placewise::agent)
 
 # Debian's cpp-httplib is a compiled library (libcpp-httplib.so) whose header must be included

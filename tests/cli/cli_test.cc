@@ -1,5 +1,5 @@
 // The `placewise` binary as a user meets it: commands, flags, JSON fields and exit codes of
-// ../DESIGN.md's CLI contract.
+// the CLI contract (README.md, docs/).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -339,6 +339,68 @@ TEST_F(Cli, SessionActsOnTheEvolvingSceneWithUndoAndSave) {
   EXPECT_THAT(run.out, HasSubstr("unknown command ':bogus'"));
   // Nothing after :quit runs.
   EXPECT_THAT(run.out, ::testing::Not(HasSubstr("in front of me\nThought")));
+}
+
+// ---- questions, parse ------------------------------------------------------------------------
+
+TEST_F(Cli, AnAmbiguousCommandExitsFiveWithTheQuestionAndItsCandidates) {
+  const RunResult run = Exec({"plan", "--scene", Path("scene.json"), "--json",
+                              "put the apple on the plate", "--out-scene", Path("after.json")});
+  EXPECT_EQ(run.exit_code, 5) << run.err;
+  const nlohmann::json d = run.json();
+  EXPECT_EQ(d["status"], "needs_clarification");
+  EXPECT_THAT(d["question"].get<std::string>(), HasSubstr("apple_1"));
+  EXPECT_EQ(d["candidates"], (nlohmann::json{"apple_1", "apple_2"}));
+  // Nothing moved: the scene written is the scene read.
+  const placewise::scene::Scene after = placewise::scene::ReadSceneFile(Path("after.json"));
+  EXPECT_NEAR(after.Find("apple_1")->position.x(), 0.3, 1e-9);
+  EXPECT_NEAR(after.Find("apple_2")->position.y(), -0.2, 1e-9);
+  EXPECT_FALSE(after.held);
+}
+
+TEST_F(Cli, ARefusalCarriesItsReasonCode) {
+  const RunResult run =
+      Exec({"plan", "--scene", Path("scene.json"), "--json", "throw the banana at the wall"});
+  EXPECT_EQ(run.exit_code, 3) << run.err;
+  EXPECT_EQ(run.json()["reason"], "unsupported_action");
+}
+
+TEST_F(Cli, ParseShowsWhatACommandReadsAs) {
+  RunResult run = Exec({"parse", "--scene", Path("scene.json"), "--json",
+                        "put the banana left of the plate, but don't move apple_1"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  nlohmann::json d = run.json();
+  ASSERT_EQ(d["frames"].size(), 1u) << d.dump();
+  EXPECT_EQ(d["frames"][0]["action"], "place");
+  EXPECT_EQ(d["frames"][0]["objects"], (nlohmann::json{"011_banana"}));
+  EXPECT_EQ(d["frames"][0]["destination"][0]["relation"], "left_of");
+  EXPECT_EQ(d["frames"][0]["destination"][0]["reference"], "029_plate");
+  EXPECT_EQ(d["keep"], (nlohmann::json{"apple_1"}));
+
+  run = Exec({"parse", "--scene", Path("scene.json"), "--json", "put the apple on the plate"});
+  EXPECT_EQ(run.exit_code, 5);
+  EXPECT_EQ(run.json()["candidates"], (nlohmann::json{"apple_1", "apple_2"}));
+
+  run = Exec({"parse", "--scene", Path("scene.json"), "--json", "put the knife on the plate"});
+  EXPECT_EQ(run.exit_code, 3);
+  EXPECT_EQ(run.json()["refusal"]["reason"], "missing_object");
+  EXPECT_THAT(run.json()["refusal"]["message"].get<std::string>(), HasSubstr("knife"));
+
+  run = Exec({"parse", "--scene", Path("scene.json"), "put the banana 15 cm in front of the plate"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("place 011_banana"));
+}
+
+TEST_F(Cli, InASessionTheNextLineAnswersTheQuestion) {
+  Write("input.txt", "put the apple on the plate\n"
+                     "apple_2\n"
+                     ":save " + Path("after.json") + "\n");
+  const RunResult run = Exec({"session", "--scene", Path("scene.json")}, Path("input.txt"));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("apple_1 or apple_2"));
+  const placewise::scene::Scene after = placewise::scene::ReadSceneFile(Path("after.json"));
+  EXPECT_EQ(after.RestingOn(*after.Find("apple_2")).id, "029_plate");
+  EXPECT_EQ(after.RestingOn(*after.Find("apple_1")).kind, placewise::scene::Resting::Kind::kTable);
 }
 
 // ---- the arm ---------------------------------------------------------------------------------

@@ -35,3 +35,11 @@ target_compile_options(eval_bench PRIVATE ${PLACEWISE_WARNINGS})
 target_compile_definitions(eval_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>"
                                               PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(eval_bench placewise)
+
+add_executable(language_bench language_bench.cc)
+target_link_libraries(language_bench PRIVATE placewise::eval placewise::language)
+target_include_directories(language_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(language_bench PRIVATE ${PLACEWISE_WARNINGS})
+target_compile_definitions(language_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>"
+                                                  PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(language_bench placewise)

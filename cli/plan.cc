@@ -220,10 +220,9 @@ void WriteTrajectory(const ArmChoice& choice, const arm::MotionExecutor* motion)
   out << arm::TrajectoryJson(motion->robot(), motion->trajectory()) << "\n";
 }
 
-// Runs one command of a session, printing steps live.
+// Runs one command of a session (its options print the steps live).
 agent::PlanOutcome RunCommand(const std::string& command, agent::Session& session,
-                              const Planner& planner, Transcript& transcript,
-                              std::ostream* live) {
+                              const Planner& planner, Transcript& transcript) {
   transcript.Start(command, planner);
   agent::PlanOutcome outcome = session.Run(command);
   transcript.End(outcome);
@@ -287,8 +286,7 @@ int RunPlan(const PlanArgs& args) {
     agent::Session session(
         world, planner->Policies(prompts),
         LiveOptions(args.max_steps, transcript, args.json ? nullptr : &std::cout));
-    const agent::PlanOutcome outcome = RunCommand(args.command, session, *planner, transcript,
-                                                  args.json ? nullptr : &std::cout);
+    const agent::PlanOutcome outcome = RunCommand(args.command, session, *planner, transcript);
     if (!args.out_scene.empty()) scene::WriteSceneFile(outcome.scene, args.out_scene);
     if (!args.render.empty()) {
       Render(outcome.scene, "after: " + args.command, args.render + "_after.png",
@@ -390,7 +388,7 @@ int RunSession(const SessionArgs& args) {
         history.push_back(world.scene());
         try {
           const agent::PlanOutcome outcome =
-              RunCommand(line, session, *planner, transcript, &std::cout);
+              RunCommand(line, session, *planner, transcript);
           if (outcome.status == agent::PlanOutcome::Status::kNeedsClarification) {
             // The next line answers it.
             std::cout << "Question: " << outcome.question << "\n";

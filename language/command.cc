@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <set>
 
@@ -152,6 +153,7 @@ class Parser {
       options.tasks = &tasks_;
       if (const auto ids = ResolveAnswer(text_, scene_, pending.question, options)) {
         if (!pending.question.phrase.empty()) bindings_[Key(pending.question.phrase)] = *ids;
+        Changed();
         text_ = pending.command;
       }
     }
@@ -175,6 +177,7 @@ class Parser {
           for (const std::string& id : f.objects) {
             local_.Mention(id);  // "don't put the apple in the bowl, put it on the plate"
             it_ = id;
+            Changed();
             if (f.destination.empty() && !f.to_user) {
               out_.keep.push_back(id);
               continue;
@@ -605,6 +608,23 @@ class Parser {
 
   bool ResolveObjects(std::size_t b, std::size_t e, Resolved* out, Issue* issue,
                       const std::vector<std::string>& exclude = {}) {
+    std::string key = std::to_string(b) + ":" + std::to_string(e) + ":" +
+                      std::to_string(generation_) + (collective_ ? ":c:" : ":s:") + it_;
+    for (const std::string& id : exclude) key += "|" + id;
+    if (const auto hit = resolved_.find(key); hit != resolved_.end()) {
+      *out = hit->second.resolved;
+      if (!hit->second.ok) *issue = hit->second.issue;
+      return hit->second.ok;
+    }
+    Issue found;
+    const bool ok = ResolveObjectsAnew(b, e, out, &found, exclude);
+    if (!ok) *issue = found;
+    resolved_.emplace(std::move(key), Memo{ok, *out, found});
+    return ok;
+  }
+
+  bool ResolveObjectsAnew(std::size_t b, std::size_t e, Resolved* out, Issue* issue,
+                          const std::vector<std::string>& exclude) {
     while (b < e && (Sep(b) || Is(b, {"up", "me", "us"}))) ++b;
     while (e > b && (Sep(e - 1) || Is(e - 1, {"up", "down", "over", "away", "aside", "off",
                                               "around", "out", "too", "also", "again"}))) {
@@ -639,6 +659,7 @@ class Parser {
     referents.set_it(it_);
     referents.set_exclude(exclude);
     referents.set_collective(collective_);
+    referents.set_cache(&referent_cache_);
     try {
       *out = referents.Resolve(text_, t_, b, e);
       return !out->ids.empty();
@@ -794,6 +815,7 @@ class Parser {
       referents.set_it(it_);
       referents.set_exclude(exclude);
     referents.set_collective(collective_);
+    referents.set_cache(&referent_cache_);
       const Resolved r = referents.Resolve(phrase);
       Note(r.notes);
       ReferenceMatch match;
@@ -1388,7 +1410,8 @@ class Parser {
 
   // What this frame leaves for the next clause: "it", "them", "the same place".
   void Remember(const CFrame& f) {
-    saved_.push_back({local_, it_, previous_});
+    saved_.push_back({local_, it_, previous_, generation_});
+    Changed();
     for (const Constraint& c : f.destination) {
       for (const std::string& id : c.reference) local_.Mention(id);
     }
@@ -1405,6 +1428,7 @@ class Parser {
     local_ = saved_.back().discourse;
     it_ = saved_.back().it;
     previous_ = saved_.back().previous;
+    generation_ = saved_.back().generation;
     saved_.pop_back();
     frames_.pop_back();
   }
@@ -1413,8 +1437,23 @@ class Parser {
     Discourse discourse;
     std::string it;
     const CFrame* previous;
+    std::uint64_t generation;
   };
   std::vector<Saved> saved_;
+
+  // The discourse changed (a clause remembered, a binding made): what noun phrases resolve to
+  // may change with it. Each state has its own number; Forget returns to the one before.
+  void Changed() { generation_ = ++last_generation_; }
+  std::uint64_t generation_ = 0;
+  std::uint64_t last_generation_ = 0;
+  // ResolveObjects' answers in this parse: the grammar tries the same spans under many readings.
+  struct Memo {
+    bool ok;
+    Resolved resolved;
+    Issue issue;
+  };
+  std::map<std::string, Memo> resolved_;
+  ReferentCache referent_cache_;
 
   std::string text_;
   const scene::Scene& scene_;

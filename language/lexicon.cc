@@ -16,13 +16,7 @@ namespace {
 
 using nlohmann::json;
 
-std::vector<std::string> Split(std::string_view phrase) {
-  std::vector<std::string> out;
-  for (const Token& t : Tokenize(phrase)) {
-    if (!t.separator) out.push_back(t.text);
-  }
-  return out;
-}
+std::vector<std::string> Split(std::string_view phrase) { return Words(phrase); }
 
 std::string Lower(std::string_view text) {
   std::string out;
@@ -255,6 +249,13 @@ Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
         AddKnown(phrase.get<std::string>());
       }
     }
+    auto words_in = [](const std::string& phrase) {
+      return static_cast<std::size_t>(std::count(phrase.begin(), phrase.end(), ' ')) + 1;
+    };
+    for (const auto& [name, ids] : names_)
+      longest_name_words_ = std::max(longest_name_words_, words_in(name));
+    for (const auto& [phrase, category] : category_names_)
+      longest_name_words_ = std::max(longest_name_words_, words_in(phrase));
     for (const std::string& color : catalog.color_names()) {
       colors_[color] = color;
       AddKnown(color);

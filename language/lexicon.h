@@ -93,6 +93,8 @@ class Lexicon {
   const std::vector<std::string>& SynonymsOf(std::string_view class_id) const;
   // Every name the lexicon knows: class names, synonyms, category phrases.
   std::vector<std::string> AllNames() const;
+  // The most words any of them has ("tomato soup can": 3): no longer span of a phrase names one.
+  std::size_t LongestNameWords() const { return longest_name_words_; }
   bool IsMassNoun(std::string_view phrase) const;
   // A noun that is a mass noun or a count noun ("fruit"): "the fruit" with several on the table
   // may mean all of them or one, so a command asks which.
@@ -148,6 +150,7 @@ class Lexicon {
   std::vector<std::vector<std::string>> multiword_verbs_;  // longest first
   std::map<std::string, std::vector<std::string>, std::less<>> names_;  // name → classes
   std::map<std::string, std::string, std::less<>> category_names_;      // phrase → category
+  std::size_t longest_name_words_ = 1;
   std::map<std::string, std::vector<std::string>, std::less<>> synonyms_;
   std::map<std::string, std::string, std::less<>> colors_;  // word → canonical
   std::map<std::string, std::string, std::less<>> generic_;

@@ -325,6 +325,21 @@ class PhraseParser {
     }
   }
 
+  // Whether the text can begin a location: the first clause's start (after fillers) is one a
+  // clause alternative could take. A superset of what Parse reads, at a fraction of its cost.
+  bool MayStart() {
+    const std::size_t p = SkipFillers(0);
+    if (p >= tokens_.size()) return false;
+    if (Is(p, {"not", "never"}) || lexicon_.Exceptions().LongestAt(tokens_, p)) return true;
+    for (std::size_t s : ModifierStarts(p)) {
+      if (AnyFormAt(s) || ParseQuantity(s).has_value() || MatchCompoundRegion(s).has_value() ||
+          !Viewpoints(s, true).empty()) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   ConstraintSet Parse() {
     const std::size_t n = tokens_.size();
     if (std::none_of(tokens_.begin(), tokens_.end(), [](const Token& t) { return !t.separator; })) {
@@ -1244,6 +1259,12 @@ ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& sc
                                    std::string_view object, const PhraseOptions& options) {
   PhraseParser parser(text, scene, object, options);
   return parser.Parse();
+}
+
+bool MayStartPlacePhrase(std::string_view text, const scene::Scene& scene,
+                         const PhraseOptions& options) {
+  PhraseParser parser(text, scene, "", options);
+  return parser.MayStart();
 }
 
 }  // namespace placewise::language

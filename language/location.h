@@ -63,4 +63,10 @@ struct PhraseOptions {
 ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene,
                                    std::string_view object, const PhraseOptions& options = {});
 
+// Whether `text` can begin a location the grammar reads, without parsing it ("right to the
+// banana" can, "pear in the bowl" cannot, when the object placed is not named first): a cheap
+// test before ParsePlacementPhrase, true for everything that parses.
+bool MayStartPlacePhrase(std::string_view text, const scene::Scene& scene,
+                         const PhraseOptions& options = {});
+
 }  // namespace placewise::language

@@ -149,6 +149,15 @@ PhraseError NeedsObject(const Quantity& q, const LoweringContext& context) {
 }
 
 // A relation form with its reference (or none) and distance (or none).
+// The object a place is about, standing on the table; one in the hand is no place to put
+// anything yet.
+const scene::Object* OnTable(const LoweringContext& context, const std::string& id) {
+  if (const scene::Object* o = context.scene->Find(id)) return o;
+  if (context.scene->held && context.scene->held->id == id)
+    throw PhraseError(id + " is in the hand, not on the table: put it down first");
+  throw PhraseError("'" + id + "' is not in the scene");
+}
+
 std::vector<Item> LowerForm(const Clause& clause, const LoweringContext& context) {
   std::vector<Item> items;
   const std::string said = context.quote(clause.begin, clause.end);
@@ -231,13 +240,13 @@ std::vector<Item> LowerForm(const Clause& clause, const LoweringContext& context
         throw PhraseError(Quoted(said) +
                           ": a person is not a place on the table — try \"in front of me\"");
       } else if (target->ids.size() == 1) {
-        const scene::Object& object = *context.scene->Find(target->ids.front());
+        const scene::Object& object = *OnTable(context, target->ids.front());
         add(RelationItem(SupportOrContainer(clause.prep, object), target->ids, Frame::kRobot,
                          false));
       } else if (clause.negated && clause.prep != Prep::kMiddle) {
         // "except on the plates": on none of them.
         for (const std::string& id : target->ids) {
-          const scene::Object& object = *context.scene->Find(id);
+          const scene::Object& object = *OnTable(context, id);
           add(RelationItem(SupportOrContainer(clause.prep, object), {id}, Frame::kRobot, false));
         }
       } else if (clause.prep == Prep::kMiddle) {
@@ -263,7 +272,7 @@ std::vector<Item> LowerForm(const Clause& clause, const LoweringContext& context
         // "to me": the person's side of the table.
         add(RegionItem(Region::kFrontSide, target->person, false));
       } else if (target->ids.size() == 1) {
-        const scene::Object& object = *context.scene->Find(target->ids.front());
+        const scene::Object& object = *OnTable(context, target->ids.front());
         if (object.is_support() || object.is_container()) {
           add(RelationItem(SupportOrContainer(Prep::kOn, object), target->ids, Frame::kRobot,
                            false));

@@ -102,15 +102,24 @@ struct HeadMatch {
   std::string what;    // "bowl", "fruit": for messages
 };
 
-bool Matches(const Object& object, const std::string& lower) {
-  return Lowercase(object.id) == lower;
-}
-
 // The longest span of words that names an id, a class or a category.
 std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::string>& words,
                                   const Lexicon& lexicon) {
   const std::size_t n = words.size();
-  for (std::size_t length = n; length >= 1; --length) {
+  // The scene's names once, lower case; and the longest span that could name anything.
+  std::vector<std::string> ids, names, last_words;
+  std::size_t longest = lexicon.LongestNameWords();
+  for (const Object& object : scene.objects) {
+    ids.push_back(Lowercase(object.id));
+    names.push_back(Lowercase(object.name));
+    const std::size_t space = names.back().rfind(' ');
+    last_words.push_back(space == std::string::npos ? "" : names.back().substr(space + 1));
+    longest = std::max(longest, static_cast<std::size_t>(
+                                    std::count(ids.back().begin(), ids.back().end(), '_') + 1));
+    longest = std::max(longest, static_cast<std::size_t>(
+                                    std::count(names.back().begin(), names.back().end(), ' ') + 1));
+  }
+  for (std::size_t length = std::min(n, longest); length >= 1; --length) {
     // Prefer spans that end later: the head noun of an English noun phrase comes last.
     for (std::size_t begin = n - length + 1; begin-- > 0;) {
       const std::size_t end = begin + length;
@@ -119,8 +128,8 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
       match.end = end;
       const std::string underscored = Join(words, begin, end, '_');
       const std::string spaced = Join(words, begin, end, ' ');
-      for (const Object& object : scene.objects) {
-        if (Matches(object, underscored)) match.ids.push_back(object.id);
+      for (std::size_t k = 0; k < ids.size(); ++k) {
+        if (ids[k] == underscored) match.ids.push_back(scene.objects[k].id);
       }
       if (!match.ids.empty()) {
         match.known = true;
@@ -141,8 +150,8 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
         return match;
       }
       // A custom object's name, or a synonym carried by a scene object.
-      for (const Object& object : scene.objects) {
-        if (Lowercase(object.name) == spaced) match.ids.push_back(object.id);
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        if (names[k] == spaced) match.ids.push_back(scene.objects[k].id);
       }
       if (!match.ids.empty()) {
         match.known = true;
@@ -152,11 +161,8 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
       // A head noun of everyday names: "box" for the cracker box and the sugar box, "cans".
       if (length == 1) {
         const std::string noun = Singular(spaced);
-        for (const Object& object : scene.objects) {
-          const std::string name = Lowercase(object.name);
-          const std::size_t space = name.rfind(' ');
-          if (space != std::string::npos && name.substr(space + 1) == noun)
-            match.ids.push_back(object.id);
+        for (std::size_t k = 0; k < last_words.size(); ++k) {
+          if (!last_words[k].empty() && last_words[k] == noun) match.ids.push_back(scene.objects[k].id);
         }
         if (!match.ids.empty()) {
           match.known = true;

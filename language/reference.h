@@ -9,10 +9,13 @@
 // Singular phrases must name exactly one object; plural ones, categories and "other" name a group.
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "constraints/constraint.h"
 #include "language/discourse.h"
 #include "language/lexicon.h"
 #include "language/text.h"
@@ -86,6 +89,21 @@ struct Resolved {
   std::vector<std::string> notes;
 };
 
+// What one parse has resolved already, for its Referents to share: the grammar tries the same
+// phrases under many readings of one command. Valid for one scene and one lexicon.
+class ReferentCache {
+ public:
+  ReferentCache();
+  ~ReferentCache();
+  ReferentCache(const ReferentCache&) = delete;
+  ReferentCache& operator=(const ReferentCache&) = delete;
+
+ private:
+  friend class Referents;
+  struct Data;
+  std::unique_ptr<Data> data_;
+};
+
 class Referents {
  public:
   Referents(const Scene& scene, const Discourse* discourse,
@@ -97,6 +115,8 @@ class Referents {
   // A collective reading: "the fruit" is all of it, not a question (clearing, gathering, tasks).
   void set_collective(bool collective) { collective_ = collective; }
   void set_it(std::string id) { it_ = std::move(id); }
+  // Shares what was resolved with other Referents of the same scene (null: none).
+  void set_cache(ReferentCache* cache) { cache_ = cache; }
 
   // Tokens [begin, end) of `tokens` (of `text`); throws ReferenceError.
   Resolved Resolve(std::string_view text, const Tokens& tokens, std::size_t begin,
@@ -118,6 +138,9 @@ class Referents {
                                     std::size_t e) const;
   std::vector<std::string> Heads(const std::string& head) const;
   Resolved Base(const std::string& phrase) const;
+  // ResolveReference and ParsePlacementPhrase through the cache, when there is one.
+  ReferenceMatch CachedReference(const std::string& phrase, const ResolveOptions& options) const;
+  std::optional<constraints::ConstraintSet> DescribedPlace(const std::string& where) const;
 
   const Scene& scene_;
   const Discourse* discourse_;
@@ -125,6 +148,7 @@ class Referents {
   std::vector<std::string> exclude_;
   bool collective_ = false;
   std::string it_;
+  ReferentCache* cache_ = nullptr;
 };
 
 }  // namespace placewise::language

@@ -2,7 +2,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <optional>
 #include <set>
+#include <variant>
 
 #include "constraints/placement_problem.h"
 #include "language/location.h"
@@ -11,6 +14,17 @@
 #include "scene/polygon.h"
 
 namespace placewise::language {
+
+struct ReferentCache::Data {
+  // "phrase|excluded ids": what ResolveReference answered, or the error it threw.
+  std::map<std::string, std::variant<ReferenceMatch, ReferenceError>> references;
+  // A description's place ("right to the banana"), or nothing when it does not read as one.
+  std::map<std::string, std::optional<constraints::ConstraintSet>> places;
+};
+
+ReferentCache::ReferentCache() : data_(std::make_unique<Data>()) {}
+ReferentCache::~ReferentCache() = default;
+
 namespace {
 
 using scene::Object;
@@ -301,6 +315,40 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
   }
 }
 
+ReferenceMatch Referents::CachedReference(const std::string& phrase,
+                                          const ResolveOptions& options) const {
+  if (!cache_) return ResolveReference(scene_, phrase, options);
+  std::string key = phrase;
+  for (const std::string& id : options.exclude) key += "|" + id;
+  auto& references = cache_->data_->references;
+  auto hit = references.find(key);
+  if (hit == references.end()) {
+    try {
+      hit = references.emplace(key, ResolveReference(scene_, phrase, options)).first;
+    } catch (const ReferenceError& error) {
+      hit = references.emplace(key, error).first;
+    }
+  }
+  if (const auto* error = std::get_if<ReferenceError>(&hit->second)) throw *error;
+  return std::get<ReferenceMatch>(hit->second);
+}
+
+std::optional<constraints::ConstraintSet> Referents::DescribedPlace(const std::string& where) const {
+  auto read = [&]() -> std::optional<constraints::ConstraintSet> {
+    if (!MayStartPlacePhrase(where, scene_)) return std::nullopt;
+    try {
+      return ParsePlacementPhrase(where, scene_, "__described_object__");
+    } catch (const scene::InputError&) {
+      return std::nullopt;
+    }
+  };
+  if (!cache_) return read();
+  auto& places = cache_->data_->places;
+  auto hit = places.find(where);
+  if (hit == places.end()) hit = places.emplace(where, read()).first;
+  return hit->second;
+}
+
 Resolved Referents::Base(const std::string& phrase) const {
   ResolveOptions options;
   options.exclude = exclude_;
@@ -308,7 +356,7 @@ Resolved Referents::Base(const std::string& phrase) const {
   const std::string first = phrase.substr(0, phrase.find(' '));
   const bool indefinite = kIndefinite.count(first) > 0 || phrase.rfind("one of ", 0) == 0;
   try {
-    const ReferenceMatch match = ResolveReference(scene_, phrase, options);
+    const ReferenceMatch match = CachedReference(phrase, options);
     Resolved r;
     r.ids = match.ids;
     r.group = match.group;
@@ -662,12 +710,10 @@ std::optional<Resolved> Referents::Described(std::string_view text, const Tokens
     bool read = false;
     for (; relation_start < e && relation_start <= split + 3; ++relation_start) {
       if (relation_start > split && !kRelativeWords.count(t[relation_start - 1].text)) break;
-      try {
-        relation = ParsePlacementPhrase(Quote(text, t, relation_start, e), scene_,
-                                        "__described_object__");
-      } catch (const scene::InputError&) {
-        continue;
-      }
+      const std::optional<constraints::ConstraintSet> place =
+          DescribedPlace(Quote(text, t, relation_start, e));
+      if (!place) continue;
+      relation = *place;
       const bool describes = std::none_of(
           relation.constraints.begin(), relation.constraints.end(), [](const auto& c) {
             return c.relation == constraints::Relation::kInRegion &&

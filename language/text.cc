@@ -1,5 +1,6 @@
 #include "language/text.h"
 
+#include <algorithm>
 #include <cctype>
 #include <map>
 #include <set>
@@ -251,6 +252,21 @@ std::string Join(const Tokens& tokens) { return Join(tokens, 0, tokens.size()); 
 
 std::vector<std::string> Words(std::string_view text) {
   std::vector<std::string> out;
+  // Already words (lower-case letters, '_' and single spaces): the tokenizer would change
+  // nothing. Resolvers look up such phrases thousands of times per command.
+  const bool plain = !text.empty() && text.front() != ' ' && text.back() != ' ' &&
+                     std::all_of(text.begin(), text.end(), [](char c) {
+                       return (c >= 'a' && c <= 'z') || c == '_' || c == ' ';
+                     }) &&
+                     text.find("  ") == std::string_view::npos;
+  if (plain) {
+    for (std::size_t at = 0; at <= text.size();) {
+      const std::size_t space = std::min(text.find(' ', at), text.size());
+      out.emplace_back(text.substr(at, space - at));
+      at = space + 1;
+    }
+    return out;
+  }
   for (Token& t : Tokenize(text)) {
     if (!t.separator) out.push_back(std::move(t.text));
   }

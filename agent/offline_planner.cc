@@ -203,6 +203,11 @@ PolicyReply OfflinePolicy::Act(const Episode& episode) {
         for (const language::Frame& f : parse_.frames) {
           if (f.objects.size() > 1) episode.discourse->last_group = f.objects;
           if (!f.destination.empty()) episode.discourse->last_destination = f.destination;
+          // What a next command may leave out: a move of named objects, not a task.
+          if (f.task.empty() && (!f.destination.empty() || f.to_user)) {
+            episode.discourse->last_action = f.action;
+            episode.discourse->last_to_user = f.to_user;
+          }
         }
         episode.discourse->pending.reset();
         if (parse_.question) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <limits>
+#include <map>
 #include <set>
 
 #include "constraints/placement_problem.h"
@@ -90,6 +92,12 @@ struct ClauseResult {
   std::vector<CFrame> frames;
   Issue issue;
   bool prohibition = false;  // "don't put the apple in the bowl": what must not happen
+  // "see the plum?", "the banana and the peach are lying around": objects pointed at, for the
+  // clauses after to refer to; no action.
+  std::vector<std::string> pointed;
+  // With prohibition: the objects are where they must not be, so they move even if no other
+  // clause says so ("the plum shouldn't be on the plate").
+  bool must_leave = false;
   bool ok() const { return issue.kind == Issue::Kind::kNone && !frames.empty(); }
 };
 
@@ -164,6 +172,7 @@ class Parser {
     // What must not happen: places an object must not go ("don't put the apple in the bowl"),
     // objects not to touch ("don't move the plate").
     std::map<std::string, std::vector<Constraint>> forbidden;
+    std::vector<std::string> must_leave;
     bool prohibited = false;
     for (const Span& span : spans) {
       ClauseResult r = ParseClause(span.begin, span.end);
@@ -171,10 +180,19 @@ class Parser {
         Report(r.issue);
         return out_;
       }
+      if (!r.pointed.empty()) {
+        prohibited = true;  // something was said, though nothing is to be done for it
+        for (const std::string& id : r.pointed) local_.Mention(id);
+        if (r.pointed.size() > 1) local_.last_group = r.pointed;
+        it_ = r.pointed.back();
+        Changed();
+        continue;
+      }
       if (r.prohibition) {
         prohibited = true;
         for (const CFrame& f : r.frames) {
           for (const std::string& id : f.objects) {
+            if (r.must_leave) must_leave.push_back(id);
             local_.Mention(id);  // "don't put the apple in the bowl, put it on the plate"
             it_ = id;
             Changed();
@@ -200,6 +218,21 @@ class Parser {
       } else {
         frames.insert(frames.end(), r.frames.begin(), r.frames.end());
       }
+    }
+    // "the plum shouldn't be on the plate" with no clause saying where it goes: elsewhere.
+    for (const std::string& id : must_leave) {
+      const bool moved = std::any_of(frames.begin(), frames.end(), [&](const CFrame& f) {
+        return std::any_of(f.goals.begin(), f.goals.end(),
+                           [&](const GoalItem& g) { return g.object == id && !g.transient; });
+      });
+      const Object* o = scene_.Find(id);
+      if (moved || !o) continue;
+      CFrame f;
+      f.action = Action::kPlace;
+      f.objects = {id};
+      f.keep_others = keep_others_;
+      f.goals.push_back({id, {Constraint::At(o->FootprintCentroid(), kElsewhere).Not()}, false});
+      frames.push_back(f);
     }
     for (CFrame& f : frames) {
       for (GoalItem& g : f.goals) {
@@ -399,10 +432,29 @@ class Parser {
   // ---- Reading a clause -------------------------------------------------------------------------
 
   ClauseResult ParseClause(std::size_t b, std::size_t e) {
+    // "lemon, please": a bare object said politely is asked for.
+    polite_ = false;
+    for (std::size_t i = b; i < e; ++i) polite_ = polite_ || Is(i, {"please", "plz", "pls"});
     std::size_t p = SkipOpeners(b, e);
     e = TrimClosers(p, e);
     ClauseResult out;
     if (p >= e) return out;  // "thank you", "okay": nothing to do
+    // "thank you so much for that", "thanks, that's great": thanks, whatever follows.
+    if (Is(p, {"thank", "thanks", "thx", "cheers"})) return out;
+    // "see the plum?", "there's a mug": pointing at something.
+    if (const auto end = lex_.Pointing().LongestAt(t_, p); end && *end < e) {
+      Resolved objects;
+      Issue issue;
+      if (ResolveObjects(*end, e, &objects, &issue)) {
+        out.pointed = objects.ids;
+        Note(objects.notes);
+        return out;
+      }
+    }
+    // "I'm thirsty", "I am so hungry": a need, met by giving something that meets it.
+    if (auto need = Need(p, e)) return *need;
+    // "the banana and the peach are lying around", "the plum shouldn't be on the plate".
+    if (auto statement = Statement(p, e)) return *statement;
     // "don't put the apple in the bowl", "never move the plate": a prohibition.
     if ((Is(p, {"do"}) && Is(p + 1, {"not"})) || Is(p, {"never"})) {
       const std::size_t at = SkipOpeners(p + (Is(p, {"never"}) ? 1 : 2), e);
@@ -553,8 +605,11 @@ class Parser {
     // "and the spam too", "then the plum": the same as before, for another object.
     const bool also = Is(at > 0 ? at - 1 : at, {"and", "then", "now", "also"}) ||
                       Is(e - 1, {"too", "also", "well", "again"}) || Is(e, {"too", "also", "as"});
+    // The command before, in a session: "give me the orange" → "now the lemon too".
+    const bool session_before =
+        local_.last_action && (!local_.last_destination.empty() || local_.last_to_user);
     ClauseResult r = ObjectAndPlace(action, at, e,
-                                    request || previous_ != nullptr ||
+                                    request || polite_ || previous_ != nullptr || session_before ||
                                         (also && !local_.last_destination.empty()));
     if (!r.ok()) {
       if (r.issue.kind == Issue::Kind::kNone || r.issue.kind == Issue::Kind::kUnknown) {
@@ -575,10 +630,21 @@ class Parser {
       f.destination = previous_->destination;
       f.to_user = previous_->to_user;
       RebuildGoals(f);
+    } else if (f.destination.empty() && !f.to_user && !request && session_before) {
+      f.action = *local_.last_action;
+      f.to_user = local_.last_to_user;
+      if (!f.to_user) f.destination = local_.last_destination;
+      RebuildGoals(f);
     } else if (f.destination.empty() && !f.to_user && !request && also &&
                !local_.last_destination.empty()) {
       f.action = Action::kPlace;
       f.destination = local_.last_destination;
+      RebuildGoals(f);
+    } else if (f.destination.empty() && !f.to_user && (polite_ || request) &&
+               f.goals.size() <= f.objects.size()) {
+      // "lemon, please", "I'd like the apple": asked for.
+      f.action = Action::kGive;
+      f.to_user = true;
       RebuildGoals(f);
     } else if (f.destination.empty() && !f.to_user && action != Action::kGive) {
       // A bare object with no verb and no place is no command.
@@ -602,6 +668,133 @@ class Parser {
     out.frames.push_back(f);
     Note(objects.notes);
     return out;
+  }
+
+  // ---- Needs and statements ---------------------------------------------------------------------
+
+  // The objects on the table that meet a need (categories or tags: "drink"; "fruit", "snack"),
+  // the one nearest the user first.
+  std::vector<std::string> Meeting(const std::vector<std::string>& kinds) const {
+    std::vector<const Object*> found;
+    for (const Object& o : scene_.objects) {
+      for (const std::string& kind : kinds) {
+        const bool tagged = std::find(o.tags.begin(), o.tags.end(), kind) != o.tags.end();
+        if ((o.HasCategory(kind) || tagged) &&
+            std::find(found.begin(), found.end(), &o) == found.end()) {
+          found.push_back(&o);
+        }
+      }
+    }
+    std::stable_sort(found.begin(), found.end(), [](const Object* a, const Object* b) {
+      return a->FootprintCentroid().x() < b->FootprintCentroid().x();
+    });
+    std::vector<std::string> ids;
+    for (const Object* o : found) ids.push_back(o->id);
+    return ids;
+  }
+
+  // "I'm thirsty", "I am so hungry", "we're starving": one object that meets the need, given to
+  // the user. When the command goes on ("I'm hungry, can I have something to eat?"), the need is
+  // only the reason for what follows.
+  std::optional<ClauseResult> Need(std::size_t p, std::size_t e) {
+    if (!Is(p, {"i", "we"})) return std::nullopt;
+    std::size_t at = p + 1;
+    if (!Is(at, {"am", "are", "feel", "was", "get", "m", "re"})) return std::nullopt;
+    ++at;
+    while (Is(at, {"so", "really", "very", "quite", "a", "bit", "little", "kind", "of", "pretty",
+                   "feeling", "getting", "rather", "super", "kinda", "somewhat", "just"})) {
+      ++at;
+    }
+    const auto end = lex_.Needs().LongestAt(t_, at);
+    if (!end || *end != e) return std::nullopt;
+    ClauseResult out;
+    std::size_t rest = e;
+    while (rest < t_.size() && Sep(rest)) ++rest;
+    if (rest < t_.size()) return out;  // the reason for the request that follows
+    const std::vector<std::string>& kinds = lex_.NeedOf(Words(at, *end));
+    const std::vector<std::string> ids = Meeting(kinds);
+    if (ids.empty()) {
+      return Refuse(Refusal::kMissingObject,
+                    "there is no " + Alternatives(kinds) + " on the table");
+    }
+    CFrame f;
+    f.action = Action::kGive;
+    f.to_user = true;
+    f.objects = {ids.front()};
+    f.said = Said(p, e);
+    RebuildGoals(f);
+    out.frames.push_back(f);
+    Note({"taking '" + Said(p, e) + "' as a wish for " + ids.front()});
+    return out;
+  }
+
+  // Statements about objects: "the banana and the peach are lying around" points at them; "the
+  // plum shouldn't be on the plate" is a place it must leave; "the mug should be on the plate",
+  // "the apple belongs in the bowl" a place it must have.
+  std::optional<ClauseResult> Statement(std::size_t p, std::size_t e) {
+    for (std::size_t k = p + 1; k < e; ++k) {
+      if (!Is(k, {"is", "are", "should", "must", "needs", "need", "belongs", "belong", "ought"}))
+        continue;
+      Resolved objects;
+      Issue issue;
+      if (!ResolveObjects(p, k, &objects, &issue)) continue;
+      std::size_t at = k;
+      bool should = false;
+      bool negated = false;
+      if (Is(at, {"should", "must"})) {
+        should = true;
+        ++at;
+      } else if (Is(at, {"needs", "need", "ought"}) && Is(at + 1, {"to"})) {
+        should = true;
+        at += 2;
+      } else if (Is(at, {"belongs", "belong"})) {
+        should = true;
+        ++at;
+      } else {
+        ++at;  // "is", "are"
+      }
+      if (Is(at, {"not", "never"})) {
+        negated = true;
+        ++at;
+      }
+      if (should && Is(at, {"be", "go", "sit", "stay", "stand", "live"})) ++at;
+      if (at >= e) continue;
+      if (!should) {
+        // "X is/are ...": a description, unless a verb follows ("the apple is to be moved").
+        if (lex_.VerbAt(t_, at) && !StartsLocation(at, e) &&
+            !Is(at, {"lying", "sitting", "standing", "left", "still"})) {
+          continue;
+        }
+        ClauseResult out;
+        out.pointed = objects.ids;
+        Note(objects.notes);
+        return out;
+      }
+      CFrame f;
+      Issue place_issue;
+      if (!ReadPlace(Action::kPlace, objects, at, e, &f, &place_issue) || f.destination.empty()) {
+        if (place_issue.kind == Issue::Kind::kRefusal || place_issue.kind == Issue::Kind::kQuestion) {
+          ClauseResult out;
+          out.issue = place_issue;
+          return out;
+        }
+        continue;
+      }
+      f.objects = objects.ids;
+      f.said = Said(p, e);
+      Note(objects.notes);
+      ClauseResult out;
+      if (negated) {
+        // Not there: it leaves, unless a later clause says where it goes instead.
+        out.prohibition = true;
+        out.must_leave = true;
+      } else {
+        FinishFrame(f);
+      }
+      out.frames.push_back(f);
+      return out;
+    }
+    return std::nullopt;
   }
 
   // ---- Objects and places ---------------------------------------------------------------------
@@ -654,6 +847,21 @@ class Parser {
                                                         : "the " + bare + " is") +
                       " not something I can move: I move the objects on the table";
       return false;
+    }
+    // "something to eat", "a drink": one thing that meets the need.
+    if (const std::vector<std::string>& kinds = lex_.NeedOf(bare); !kinds.empty()) {
+      std::vector<std::string> ids = Meeting(kinds);
+      std::erase_if(ids, [&](const std::string& id) {
+        return std::find(exclude.begin(), exclude.end(), id) != exclude.end();
+      });
+      if (ids.empty()) {
+        issue->kind = Issue::Kind::kRefusal;
+        issue->refusal = Refusal::kMissingObject;
+        issue->reason = "there is no " + Alternatives(kinds) + " on the table";
+        return false;
+      }
+      out->ids = {ids.front()};
+      return true;
     }
     Referents referents(scene_, &local_, lex_);
     referents.set_it(it_);
@@ -862,6 +1070,73 @@ class Parser {
       f->action = Action::kRelease;
       return true;
     }
+    // "out of the bowl", "off the plate", "from the bowl (to the plate)": where it is taken from.
+    if (auto from = Source(objects, p, e, issue)) {
+      f->source = from->first;
+      const std::size_t rest = from->second;
+      if (rest < e) {
+        CFrame then;
+        if (!ReadPlace(action, objects, rest, e, &then, issue)) return false;
+        const std::string source = f->source;
+        *f = then;
+        f->source = source;
+        return true;
+      }
+      if (action == Action::kPick || action == Action::kGive) return true;  // into the hand
+      // "move the apple off the plate": onto the table, not on or in it.
+      const Object& box = *scene_.Find(f->source);
+      f->action = Action::kPlace;
+      f->destination = {Constraint::Relative(box.is_container() ? Relation::kInside
+                                                                : Relation::kOnTopOf,
+                                             {box.id})
+                            .Not()};
+      return true;
+    }
+    if (issue->kind != Issue::Kind::kNone) return false;
+    // "somewhere else", "out of the way (but not into the bowl)": away from where it is, and
+    // whatever the rest says.
+    if (const auto end = lex_.Elsewhere().LongestAt(t_, p)) {
+      std::size_t rest = *end;
+      while (rest < e && (Sep(rest) || Is(rest, {"but", "just", "only", "though", "and"}))) ++rest;
+      std::vector<Constraint> away;
+      for (const std::string& id : objects.ids) {
+        if (const auto from = StoodAt(id))
+          away.push_back(Constraint::At(*from, kElsewhere).Not());
+      }
+      if (rest >= e) {
+        // One object: away from where it stands; several: each has its own goal (FinishFrame).
+        if (objects.ids.size() == 1) f->destination = away;
+        if (objects.ids.size() > 1) {
+          for (std::size_t k = 0; k < objects.ids.size() && k < away.size(); ++k)
+            f->goals.push_back({objects.ids[k], {away[k]}, false});
+        }
+        f->action = Action::kPlace;
+        return !away.empty();
+      }
+      CFrame then;
+      if (!ReadPlace(action, objects, rest, e, &then, issue)) return false;
+      f->action = Action::kPlace;
+      f->destination = then.destination;
+      if (objects.ids.size() == 1 && !away.empty()) f->destination.push_back(away.front());
+      return !f->destination.empty();
+    }
+    // "where the peach was", "to where the mug stood", "in the mug's place": where another
+    // object stood before it moved.
+    if (auto spot = WhereOtherWas(objects, p, e, issue)) {
+      f->action = Action::kPlace;
+      f->destination = *spot;
+      return true;
+    }
+    if (issue->kind != Issue::Kind::kNone) return false;
+    // "with the other fruit", "together with the apples": where they are.
+    if (const auto end = lex_.WithWords().LongestAt(t_, p); end && *end < e) {
+      if (auto with = WithOthers(objects, *end, e, issue)) {
+        f->action = Action::kPlace;
+        f->destination = *with;
+        return true;
+      }
+      if (issue->kind != Issue::Kind::kNone) return false;
+    }
     // "over here", "to me", "my way".
     if (const auto end = lex_.HereWords().LongestAt(t_, p); end && *end >= e) {
       f->to_user = true;
@@ -978,6 +1253,152 @@ class Parser {
       issue->reason = e.message();
     }
     return false;
+  }
+
+  // Where an object stands: on the table, or where it was taken from when it is in the hand.
+  std::optional<Eigen::Vector2d> StoodAt(const std::string& id) const {
+    if (const Object* o = scene_.Find(id)) return o->FootprintCentroid();
+    const auto it = local_.previous.find(id);
+    if (it != local_.previous.end()) return it->second.centroid;
+    return std::nullopt;
+  }
+
+  std::optional<std::vector<Constraint>> WhereOtherWas(const Resolved& objects, std::size_t p,
+                                                       std::size_t e, Issue* issue) {
+    std::size_t b = p;
+    while (b < e && Is(b, {"to", "back", "into", "in", "at"})) ++b;
+    std::size_t np_begin = 0, np_end = 0;
+    if (Is(b, {"where"})) {
+      // "where the peach was", "where the mug used to be", "where the peach stood".
+      std::size_t k = e;
+      if (Is(e - 1, {"was", "were", "stood", "sat", "lay", "is"})) {
+        k = e - 1;
+      } else if (e >= b + 4 && Is(e - 3, {"used"}) && Is(e - 2, {"to"}) && Is(e - 1, {"be"})) {
+        k = e - 3;
+      } else if (Is(e - 1, {"before", "earlier", "originally"}) &&
+                 Is(e - 2, {"was", "were", "stood"})) {
+        k = e - 2;
+      }
+      if (k == e) return std::nullopt;
+      np_begin = b + 1;
+      np_end = k;
+    } else if (Is(b, {"place", "spot"}) && Is(b + 1, {"of"})) {
+      np_begin = b + 2;  // "in place of the mug"
+      np_end = e;
+    } else {
+      return std::nullopt;
+    }
+    if (np_begin >= np_end) return std::nullopt;
+    Resolved other;
+    Issue found;
+    if (!ResolveObjects(np_begin, np_end, &other, &found, objects.ids)) {
+      if (found.kind == Issue::Kind::kRefusal || found.kind == Issue::Kind::kQuestion) *issue = found;
+      return std::nullopt;
+    }
+    if (other.ids.size() != 1) return std::nullopt;
+    const std::string& id = other.ids.front();
+    // "where it was" of the object itself is a return (ReadPlace's back forms).
+    if (std::find(objects.ids.begin(), objects.ids.end(), id) != objects.ids.end())
+      return std::nullopt;
+    // Where it stood before it was moved, else where it stands.
+    std::optional<Eigen::Vector2d> spot;
+    if (const auto it = local_.previous.find(id); it != local_.previous.end()) {
+      spot = it->second.centroid;
+    } else {
+      spot = StoodAt(id);
+    }
+    if (!spot) return std::nullopt;
+    return std::vector<Constraint>{Constraint::At(*spot, 2.0 * kReturnTolerance)};
+  }
+
+  // "out of the bowl", "off (of) the plate", "from the bowl", "from inside the mug": the support
+  // or container the objects are taken from, and where the words after it start. The objects
+  // must be on or in it.
+  std::optional<std::pair<std::string, std::size_t>> Source(const Resolved& objects, std::size_t p,
+                                                            std::size_t e, Issue* issue) {
+    std::size_t b = p;
+    if (Is(b, {"out"}) && Is(b + 1, {"of", "from"})) {
+      b += 2;
+    } else if (Is(b, {"off"})) {
+      b += Is(b + 1, {"of", "from"}) ? 2 : 1;
+    } else if (Is(b, {"from"})) {
+      b += Is(b + 1, {"inside", "in", "on", "off", "out", "within"}) ? 2 : 1;
+      if (Is(b, {"of"})) ++b;
+    } else {
+      return std::nullopt;
+    }
+    // The container's phrase ends where a place starts ("from the bowl to the plate").
+    for (std::size_t k = e; k > b; --k) {
+      if (k < e && !(StartsLocation(k, e) || Is(k, {"and", "onto", "into"}) || Sep(k))) continue;
+      Resolved from;
+      Issue found;
+      if (!ResolveObjects(b, k, &from, &found, objects.ids)) {
+        if (k == e && found.kind == Issue::Kind::kRefusal) *issue = found;
+        continue;
+      }
+      if (from.ids.size() != 1) continue;
+      const std::string& box = from.ids.front();
+      for (const std::string& id : objects.ids) {
+        const Object* o = scene_.Find(id);
+        if (!o) continue;  // in the hand: taken already
+        const scene::Resting r = scene_.RestingOn(*o);
+        if (r.kind == scene::Resting::Kind::kTable || r.id != box) {
+          issue->kind = Issue::Kind::kRefusal;
+          issue->refusal = Refusal::kInfeasible;
+          issue->reason = id + " is not " + (Find(scene_, box)->is_container() ? "in " : "on ") +
+                          box + ": it stands " +
+                          (r.kind == scene::Resting::Kind::kTable ? std::string("on the table")
+                                                                  : "on " + r.id);
+          return std::nullopt;
+        }
+      }
+      std::size_t rest = k;
+      while (rest < e && (Sep(rest) || Is(rest, {"and"}))) ++rest;
+      return std::pair{box, rest};
+    }
+    return std::nullopt;
+  }
+
+  // "with the other fruit": in or on what most of them are in or on, or next to the nearest.
+  std::optional<std::vector<Constraint>> WithOthers(const Resolved& objects, std::size_t b,
+                                                    std::size_t e, Issue* issue) {
+    Resolved others;
+    Issue found;
+    if (!ResolveObjects(b, e, &others, &found, objects.ids)) {
+      if (found.kind == Issue::Kind::kRefusal) *issue = found;
+      return std::nullopt;
+    }
+    std::map<std::string, int> supports;
+    for (const std::string& id : others.ids) {
+      const Object* o = scene_.Find(id);
+      if (!o) continue;
+      const scene::Resting r = scene_.RestingOn(*o);
+      if (r.kind != scene::Resting::Kind::kTable) ++supports[r.id];
+    }
+    std::string best;
+    for (const auto& [id, count] : supports) {
+      if (best.empty() || count > supports[best]) best = id;
+    }
+    if (!best.empty() && 2 * supports[best] >= static_cast<int>(others.ids.size())) {
+      const Object& s = *scene_.Find(best);
+      return std::vector<Constraint>{Constraint::Relative(
+          s.is_container() ? Relation::kInside : Relation::kOnTopOf, {best})};
+    }
+    // Next to the nearest of them.
+    const std::optional<Eigen::Vector2d> from = StoodAt(objects.ids.front());
+    std::string nearest;
+    double d = std::numeric_limits<double>::infinity();
+    for (const std::string& id : others.ids) {
+      const Object* o = scene_.Find(id);
+      if (!o) continue;
+      const double here = from ? (o->FootprintCentroid() - *from).norm() : 0.0;
+      if (here < d) {
+        d = here;
+        nearest = id;
+      }
+    }
+    if (nearest.empty()) return std::nullopt;
+    return std::vector<Constraint>{Constraint::Relative(Relation::kNextTo, {nearest})};
   }
 
   // "a little to the left", "10 cm to the right", "a bit closer to me", "further back", "closer
@@ -1191,7 +1612,23 @@ class Parser {
     CFrame f;
     f.action = verb.action;
     f.said = Said(at, e);
-    if (verb.action == Action::kEmpty || verb.action == Action::kFill) {
+    Action act = verb.action;
+    // "clear (off) the plate", "clear the bowl": what is on or in it comes off, as emptying.
+    if (act == Action::kClear) {
+      std::size_t b = at;
+      while (b < e && Is(b, {"off", "up", "away", "out"})) ++b;
+      Resolved one;
+      Issue ignored;
+      if (ResolveObjects(b, e, &one, &ignored) && one.ids.size() == 1) {
+        const Object* o = Find(scene_, one.ids.front());
+        if (o && (o->is_container() || o->is_support())) {
+          act = Action::kEmpty;
+          f.action = Action::kEmpty;
+          at = b;
+        }
+      }
+    }
+    if (act == Action::kEmpty || act == Action::kFill) {
       // "fill the bowl with the fruit", "empty the bowl (onto the table)".
       std::size_t with = e;
       for (std::size_t i = at; i < e; ++i) {
@@ -1214,7 +1651,7 @@ class Parser {
       }
       const Object& box = *Find(scene_, container.ids.front());
       f.container = box.id;
-      if (verb.action == Action::kEmpty) {
+      if (act == Action::kEmpty) {
         for (const Object& o : scene_.objects) {
           const scene::Resting r = scene_.RestingOn(o);
           if (r.kind != scene::Resting::Kind::kTable && r.id == box.id) f.objects.push_back(o.id);
@@ -1467,6 +1904,8 @@ class Parser {
   std::string it_;
   // Inside a task or a collective verb: "the fruit" is all of it.
   bool collective_ = false;
+  // The clause at hand said "please".
+  bool polite_ = false;
   std::deque<CFrame> frames_;  // stable addresses for previous_
   const CFrame* previous_ = nullptr;
 };
@@ -1518,9 +1957,49 @@ std::vector<std::string> CommandParse::Mentioned() const {
   return out;
 }
 
+namespace {
+
+// The command with its misspelt words corrected ("mvoe the plum nxet to the pear"), and a note
+// for each; nothing when no word needs it. Words of the scene's names are never corrected.
+std::optional<std::pair<std::string, std::vector<std::string>>> Corrected(
+    std::string_view command, const scene::Scene& scene, const Lexicon& lexicon) {
+  std::set<std::string, std::less<>> names;
+  for (const Object& o : scene.objects) {
+    for (const std::string& w : language::Words(scene::Lowercase(o.name))) names.insert(w);
+    names.insert(scene::Lowercase(o.id));
+  }
+  std::string out;
+  std::vector<std::string> notes;
+  std::size_t copied = 0;
+  for (const Token& t : Tokenize(command)) {
+    if (t.separator || names.count(t.text)) continue;
+    const std::string written = scene::Lowercase(command.substr(t.begin, t.end - t.begin));
+    if (written != t.text) continue;  // a contraction spelt out, a unit split: not a typo
+    const auto fix = lexicon.Correction(t.text);
+    if (!fix) continue;
+    out += std::string(command.substr(copied, t.begin - copied)) + *fix;
+    copied = t.end;
+    notes.push_back("taking '" + std::string(command.substr(t.begin, t.end - t.begin)) +
+                    "' as '" + *fix + "'");
+  }
+  if (notes.empty()) return std::nullopt;
+  out += std::string(command.substr(copied));
+  return std::pair{out, notes};
+}
+
+}  // namespace
+
 CommandParse ParseCommand(std::string_view command, const scene::Scene& scene,
                           const Discourse& discourse, const CommandOptions& options) {
-  return Parser(command, scene, discourse, options).Run();
+  CommandParse first = Parser(command, scene, discourse, options).Run();
+  if (first.refusal != Refusal::kNotUnderstood) return first;
+  // Read again with the words it does not know taken as the known words they misspell.
+  const auto corrected = Corrected(command, scene, *options.lexicon);
+  if (!corrected) return first;
+  CommandParse second = Parser(corrected->first, scene, discourse, options).Run();
+  if (second.refusal == Refusal::kNotUnderstood) return first;
+  second.notes.insert(second.notes.begin(), corrected->second.begin(), corrected->second.end());
+  return second;
 }
 
 std::optional<std::vector<std::string>> ResolveAnswer(std::string_view answer,

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "constraints/constraint.h"
+#include "language/lexicon.h"
 
 namespace placewise::language {
 
@@ -38,6 +39,11 @@ struct Discourse {
   };
   std::map<std::string, Place> previous;
   std::vector<constraints::Constraint> last_destination;  // "the same place"
+  // What the last command did, for the next one to leave out ("now the lemon too", "and the
+  // other one", "no, the orange"): its action, and whether it went to the user (its place is
+  // last_destination).
+  std::optional<Action> last_action;
+  bool last_to_user = false;
   // A question asked and not answered yet: the next command may answer it.
   struct Pending {
     std::string command;

@@ -302,6 +302,15 @@ Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
     list_of("politeness", politeness_);
     list_of("closers", closers_);
     list_of("vocatives", vocatives_);
+    list_of("pointing", pointing_);
+    list_of("elsewhere", elsewhere_);
+    list_of("with_words", with_words_);
+    for (const auto& [phrase, kinds] : hand.at("needs").items()) {
+      std::vector<std::string>& out = needs_[Lower(phrase)];
+      for (const json& kind : kinds) out.push_back(kind.get<std::string>());
+      need_set_.Add(phrase);
+      AddKnown(phrase);
+    }
     list_of("fillers", fillers_);
     list_of("keep_others", keep_others_);
     list_of("here_words", here_);
@@ -430,6 +439,12 @@ std::vector<std::string> Lexicon::AllNames() const {
   return out;
 }
 
+const std::vector<std::string>& Lexicon::NeedOf(std::string_view phrase) const {
+  static const std::vector<std::string> kNone;
+  const auto it = needs_.find(Lower(phrase));
+  return it == needs_.end() ? kNone : it->second;
+}
+
 bool Lexicon::IsMassNoun(std::string_view phrase) const {
   return std::find(mass_nouns_.begin(), mass_nouns_.end(), Lower(phrase)) != mass_nouns_.end();
 }
@@ -506,6 +521,42 @@ bool Lexicon::Knows(std::string_view word) const {
   if (std::binary_search(known_.begin(), known_.end(), Singular(w))) return true;
   if (VerbLemma(w)) return true;
   return IsThingNoun(w);
+}
+
+std::optional<std::string> Lexicon::Correction(std::string_view word) const {
+  if (word.size() < 2 || Knows(word)) return std::nullopt;
+  if (!std::all_of(word.begin(), word.end(), [](char c) { return c >= 'a' && c <= 'z'; }))
+    return std::nullopt;
+  const int allowed = word.size() <= 5 ? 1 : 2;
+  std::optional<std::string> best;
+  int best_distance = allowed + 1;
+  bool tie = false;
+  auto consider = [&](const std::string& candidate) {
+    if (candidate.size() < 2 || candidate == best) return;
+    // Two letters: only a swap ("ot" → "to"); otherwise lengths within the edits allowed.
+    if (word.size() == 2 && (candidate.size() != 2 || candidate[0] != word[1] ||
+                             candidate[1] != word[0])) {
+      return;
+    }
+    if (candidate.size() < 3 && word.size() > 2) return;
+    const int gap = static_cast<int>(candidate.size()) - static_cast<int>(word.size());
+    if (gap > allowed || -gap > allowed) return;
+    const int d = TypoDistance(word, candidate);
+    if (d < best_distance) {
+      best = candidate;
+      best_distance = d;
+      tie = false;
+    } else if (d == best_distance) {
+      tie = true;
+    }
+  };
+  for (const std::string& w : known_) consider(w);
+  for (const auto& [form, lemma] : verb_forms_) consider(form);
+  for (const auto& [lemma, action] : actions_) {
+    if (lemma.find(' ') == std::string::npos) consider(lemma);
+  }
+  if (!best || tie) return std::nullopt;
+  return best;
 }
 
 }  // namespace placewise::language

@@ -116,6 +116,16 @@ class Lexicon {
   const PhraseSet& Closers() const { return closers_; }
   // Who is addressed ("robot", "buddy"), after a comma at the end: ", robot".
   const PhraseSet& Vocatives() const { return vocatives_; }
+  // "see the plum?", "there's a mug": a sentence that points at something, no command.
+  const PhraseSet& Pointing() const { return pointing_; }
+  // "somewhere else", "out of the way": a place away from where the object is.
+  const PhraseSet& Elsewhere() const { return elsewhere_; }
+  // "with", "together with", "among": where the objects named are.
+  const PhraseSet& WithWords() const { return with_words_; }
+  // "thirsty", "something to eat": what a person needs, as the categories or tags of the objects
+  // that meet it ("drink"; "fruit", "snack"); empty for other phrases.
+  const PhraseSet& Needs() const { return need_set_; }
+  const std::vector<std::string>& NeedOf(std::string_view phrase) const;
   const PhraseSet& Fillers() const { return fillers_; }
   const PhraseSet& KeepOthers() const { return keep_others_; }
   const PhraseSet& HereWords() const { return here_; }
@@ -138,6 +148,10 @@ class Lexicon {
   // Whether a word means anything to the lexicon (a verb, a name, a function word of the
   // grammar, a thing noun): words that are none of these are typos or extras.
   bool Knows(std::string_view word) const;
+  // The known word a word it does not know most likely misspells ("mvoe" → "move", "nxet" →
+  // "next", "giv" → "give"): one edit for words of up to 5 letters (a swap only for 2), two
+  // beyond, and only when no other word is as near.
+  std::optional<std::string> Correction(std::string_view word) const;
 
  private:
   void AddKnown(std::string_view phrase);
@@ -159,11 +173,13 @@ class Lexicon {
   std::map<std::string, std::string, std::less<>> pronouns_;
   std::map<std::string, std::string, std::less<>> request_kinds_;
   std::map<std::string, double, std::less<>> quantities_;
+  std::map<std::string, std::vector<std::string>, std::less<>> needs_;
   std::map<std::string, std::string, std::less<>> relative_;
   std::vector<std::string> mass_nouns_;
   std::vector<std::string> count_or_mass_;
   std::vector<std::string> thing_nouns_;  // sorted
   std::vector<std::string> known_;        // every word of every phrase, sorted
+  PhraseSet pointing_, need_set_, elsewhere_, with_words_;
   PhraseSet politeness_, closers_, vocatives_, fillers_, keep_others_, here_, exceptions_, pronoun_set_,
       off_table_, fixtures_, particles_, not_verbs_, requests_, quantity_set_, relative_set_;
 };

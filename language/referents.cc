@@ -86,24 +86,6 @@ double Gap(const Object& a, const Object& b) {
   return scene::SignedDistance(a.Footprint(), b.Footprint());
 }
 
-// Edits between two words, a swap of neighbours counting as one ("bwol" → "bowl"): the
-// optimal string alignment distance.
-int TypoDistance(const std::string& a, const std::string& b) {
-  const std::size_t n = a.size(), m = b.size();
-  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1, 0));
-  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
-  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
-  for (std::size_t i = 1; i <= n; ++i) {
-    for (std::size_t j = 1; j <= m; ++j) {
-      const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[n][m];
-}
-
 // The name a misspelt word most likely is: one edit for words of up to 5 letters, two beyond,
 // and only when no other name is as near.
 std::optional<std::string> NearestWord(const std::string& word,
@@ -304,8 +286,14 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
     // Words that mean nothing here ("the shiny apple"): without them.
     std::vector<std::string> kept;
     std::vector<std::string> dropped;
-    for (const std::string& w : corrected) (lexicon_.Knows(w) ? kept : dropped).push_back(w);
-    if (!dropped.empty() && !kept.empty()) {
+    bool misspelt = false;
+    for (const std::string& w : corrected) {
+      (lexicon_.Knows(w) ? kept : dropped).push_back(w);
+      // A misspelt word of the grammar ("nxet", "frnot") is not an extra: the command is read
+      // again with it corrected.
+      misspelt = misspelt || (!lexicon_.Knows(w) && lexicon_.Correction(w));
+    }
+    if (!dropped.empty() && !kept.empty() && !misspelt) {
       Resolved r = Base(join(kept));
       for (const std::string& w : dropped) r.notes.push_back("ignoring '" + w + "'");
       r.notes.insert(r.notes.begin(), notes.begin(), notes.end());
@@ -354,7 +342,8 @@ Resolved Referents::Base(const std::string& phrase) const {
   options.exclude = exclude_;
   options.lexicon = &lexicon_;
   const std::string first = phrase.substr(0, phrase.find(' '));
-  const bool indefinite = kIndefinite.count(first) > 0 || phrase.rfind("one of ", 0) == 0;
+  const bool indefinite = kIndefinite.count(first) > 0 || phrase.rfind("one of ", 0) == 0 ||
+                          first == "something" || first == "anything";
   try {
     const ReferenceMatch match = CachedReference(phrase, options);
     Resolved r;

@@ -48,6 +48,10 @@ std::optional<int> NumberWord(std::string_view word);
 std::optional<double> UnitMetres(std::string_view unit, double value);
 bool IsUnitWord(std::string_view word);
 
+// Edits between two words, a swap of neighbours counting as one ("bwol" → "bowl"): the optimal
+// string alignment distance.
+int TypoDistance(std::string_view a, std::string_view b);
+
 // The original text of tokens [begin, end).
 std::string Quote(std::string_view original, const Tokens& tokens, std::size_t begin,
                   std::size_t end);

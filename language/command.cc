@@ -62,6 +62,8 @@ struct Span {
   std::size_t begin = 0;
   std::size_t end = 0;
   bool before_previous = false;  // "but first …": done before the clause it follows
+  // "from where I'm standing, put …": whose left and right the sentence's places are in.
+  std::string viewpoint;
 };
 
 // What went wrong in a clause, most specific first.
@@ -175,6 +177,7 @@ class Parser {
     std::vector<std::string> must_leave;
     bool prohibited = false;
     for (const Span& span : spans) {
+      viewpoint_ = span.viewpoint;
       ClauseResult r = ParseClause(span.begin, span.end);
       if (r.issue.kind != Issue::Kind::kNone) {
         Report(r.issue);
@@ -377,10 +380,26 @@ class Parser {
       }
       before = false;
     };
-    for (std::size_t i = 0; i < t_.size();) {
+    // A viewpoint said first, before a comma, holds for the sentence.
+    auto sentence_start = [&](std::size_t at) {
+      current.viewpoint.clear();
+      if (at >= t_.size()) return at;
+      const std::string rest(text_.substr(t_[at].begin));
+      PhraseOptions options;
+      options.lexicon = &lex_;
+      const std::size_t n = LeadingViewpointLength(rest, scene_, options);
+      if (n > 0 && Sep(at + n) && t_[at + n].text == ",") {
+        current.viewpoint = Said(at, at + n);
+        return at + n + 1;
+      }
+      return at;
+    };
+    current.begin = sentence_start(0);
+    for (std::size_t i = current.begin; i < t_.size();) {
       if (t_[i].ends_sentence()) {
         flush(i);
-        current.begin = ++i;
+        current.begin = sentence_start(++i);
+        i = current.begin;
         continue;
       }
       if (Is(i, {"but", "and"}) && Is(i + 1, {"first", "before"})) {
@@ -625,28 +644,29 @@ class Parser {
     // "then the plum too": the place of the clause before, or of the command before ("and the
     // spam too" in a session).
     CFrame& f = r.frames.front();
-    if (f.destination.empty() && !f.to_user && previous_ && !request) {
+    // The clause said where ("next to each other" is said in the goals alone).
+    const bool placed = !f.destination.empty() || f.to_user || SaysWhere(f);
+    if (!placed && previous_ && !request) {
       f.action = previous_->action;
       f.destination = previous_->destination;
       f.to_user = previous_->to_user;
       RebuildGoals(f);
-    } else if (f.destination.empty() && !f.to_user && !request && session_before) {
+    } else if (!placed && !request && session_before) {
       f.action = *local_.last_action;
       f.to_user = local_.last_to_user;
       if (!f.to_user) f.destination = local_.last_destination;
       RebuildGoals(f);
-    } else if (f.destination.empty() && !f.to_user && !request && also &&
+    } else if (!placed && !request && also &&
                !local_.last_destination.empty()) {
       f.action = Action::kPlace;
       f.destination = local_.last_destination;
       RebuildGoals(f);
-    } else if (f.destination.empty() && !f.to_user && (polite_ || request) &&
-               f.goals.size() <= f.objects.size()) {
+    } else if (!placed && (polite_ || request)) {
       // "lemon, please", "I'd like the apple": asked for.
       f.action = Action::kGive;
       f.to_user = true;
       RebuildGoals(f);
-    } else if (f.destination.empty() && !f.to_user && action != Action::kGive) {
+    } else if (!placed && action != Action::kGive) {
       // A bare object with no verb and no place is no command.
       ClauseResult none;
       none.issue.kind = Issue::Kind::kRefusal;
@@ -655,6 +675,16 @@ class Parser {
       return none;
     }
     return r;
+  }
+
+  // Whether a frame's goals say a place of their own beyond "somewhere else".
+  static bool SaysWhere(const CFrame& f) {
+    for (const GoalItem& g : f.goals) {
+      for (const Constraint& c : g.constraints) {
+        if (!(c.relation == Relation::kAt && c.negated)) return true;
+      }
+    }
+    return false;
   }
 
   ClauseResult Show(std::size_t at, std::size_t e) {
@@ -797,6 +827,54 @@ class Parser {
     return std::nullopt;
   }
 
+  // "the two mugs" (all of them, and there must be two), "two of the apples", "three apples"
+  // (that many of them, the first in the scene's order).
+  std::optional<bool> Counted(std::size_t b, std::size_t e, Resolved* out, Issue* issue,
+                              const std::vector<std::string>& exclude) {
+    const bool definite = Is(b, {"the", "these", "those", "my", "your", "all"});
+    const std::size_t at = definite ? b + 1 : b;
+    if (at >= e) return std::nullopt;
+    int n = 0;
+    if (IsNumber(t_[at].text)) {
+      n = std::atoi(t_[at].text.c_str());
+    } else if (const auto word = NumberWord(t_[at].text)) {
+      n = *word;
+    }
+    if (n < 2 || at + 1 >= e) return std::nullopt;
+    std::size_t rest = at + 1;
+    const bool partitive = Is(rest, {"of"});
+    if (partitive) ++rest;
+    if (rest >= e) return std::nullopt;
+    Resolved group;
+    Issue found;
+    if (!ResolveObjects(rest, e, &group, &found, exclude)) {
+      *issue = found;
+      return false;
+    }
+    const int count = static_cast<int>(group.ids.size());
+    if (count < n) {
+      issue->kind = Issue::Kind::kRefusal;
+      issue->refusal = Refusal::kMissingObject;
+      issue->reason = "there " + std::string(count == 1 ? "is" : "are") + " only " +
+                      std::to_string(count) + " of " + Said(rest, e) + " on the table (" +
+                      Names(group.ids) + "), not " + std::to_string(n);
+      return false;
+    }
+    if (definite && !partitive && count > n) {
+      // "the two apples" with three: which two?
+      issue->kind = Issue::Kind::kQuestion;
+      issue->question.phrase = Said(b, e);
+      issue->question.candidates = group.ids;
+      issue->question.text = "Which " + std::to_string(n) + " do you mean by '" + Said(b, e) +
+                             "': " + Alternatives(group.ids) + "?";
+      return false;
+    }
+    group.ids.resize(static_cast<std::size_t>(n));
+    group.group = true;
+    *out = group;
+    return true;
+  }
+
   // ---- Objects and places ---------------------------------------------------------------------
 
   bool ResolveObjects(std::size_t b, std::size_t e, Resolved* out, Issue* issue,
@@ -824,8 +902,10 @@ class Parser {
       --e;
     }
     // "the fruit that", "the mug which is": the phrase goes on.
-    if (b >= e || Is(e - 1, {"that", "which", "who", "whose", "is", "are", "was", "the", "a", "an",
-                             "of", "to", "on", "in", "at", "with", "from", "by", "for"})) {
+    if (b >= e || (e - 1 > b && Is(e - 1, {"that", "which", "who", "whose", "is", "are", "was",
+                                         "the", "a", "an", "of", "to", "on", "in", "at", "with",
+                                         "from", "by", "for"})) ||
+        (e - 1 == b && !Is(b, {"that", "this"}) && Is(b, {"which", "who", "the", "a", "an"}))) {
       issue->kind = Issue::Kind::kUnknown;
       return false;
     }
@@ -848,6 +928,8 @@ class Parser {
                       " not something I can move: I move the objects on the table";
       return false;
     }
+    // "the two mugs", "two of the apples", "three apples": a number of them.
+    if (auto counted = Counted(b, e, out, issue, exclude)) return *counted;
     // "something to eat", "a drink": one thing that meets the need.
     if (const std::vector<std::string>& kinds = lex_.NeedOf(bare); !kinds.empty()) {
       std::vector<std::string> ids = Meeting(kinds);
@@ -904,6 +986,9 @@ class Parser {
   ClauseResult ObjectAndPlace(Action action, std::size_t at, std::size_t e, bool allow_none) {
     ClauseResult best;
     bool to_user = false;
+    // Moving "the fruit" somewhere moves all of it; only a hand that holds one asks which.
+    std::optional<Collectively> collectively;
+    if (action != Action::kPick && action != Action::kShow) collectively.emplace(&collective_);
     // "give me X", "hand us X", "fetch me X".
     if ((action == Action::kGive || action == Action::kPick) && Is(at, {"me", "us"})) {
       to_user = true;
@@ -926,6 +1011,8 @@ class Parser {
     auto better = [&](const Issue& issue) {
       if (issue.Rank() > best.issue.Rank()) best.issue = issue;
     };
+    // "all the fruit on the plate except the banana": the exception is among the objects.
+    if (auto excepted = ExceptObjects(action, at, e, allow_none)) return *excepted;
     // A pick takes an object, not a place: "pick up an object right to the banana" is the object
     // to the right of the banana. (Only a place that names nothing else makes it a move: "take
     // the apple to the bowl".)
@@ -950,6 +1037,12 @@ class Parser {
           Is(split, {"to", "from", "as"})) {
         continue;
       }
+      // "the fruit that is on the plate": a relative clause goes on describing the object.
+      if (Is(split, {"that", "which", "who"}) && Is(split + 1, {"is", "are", "was", "were", "sits",
+                                                               "stands", "lies", "sit", "stand"}))
+        continue;
+      // "the one in the middle", "the ones on the left": "the one" wants what follows.
+      if (!bare_one_ && split == at + 2 && Is(at, {"the"}) && Is(at + 1, {"one", "ones"})) continue;
       Resolved objects;
       Issue object_issue;
       if (!ResolveObjects(at, split, &objects, &object_issue)) {
@@ -972,7 +1065,7 @@ class Parser {
         if (place_issue.kind != Issue::Kind::kNone) better(place_issue);
         continue;
       }
-      f.objects = objects.ids;
+      if (f.objects.empty()) f.objects = objects.ids;
       f.said = Said(at, e);
       f.to_user = f.to_user || to_user;
       Note(objects.notes);
@@ -985,6 +1078,13 @@ class Parser {
     Resolved objects;
     Issue issue;
     if (!ResolveObjects(at, e, &objects, &issue)) {
+      // "put the one in the bowl": "the one" alone after all, when nothing longer reads.
+      if (!bare_one_ && Is(at, {"the"}) && Is(at + 1, {"one", "ones"})) {
+        bare_one_ = true;
+        ClauseResult again = ObjectAndPlace(action, at, e, allow_none);
+        bare_one_ = false;
+        if (again.ok()) return again;
+      }
       better(issue);
       if (best.issue.kind == Issue::Kind::kNone || best.issue.kind == Issue::Kind::kUnknown) {
         if (best.issue.kind == Issue::Kind::kNone) best.issue = issue;
@@ -1013,6 +1113,45 @@ class Parser {
     return best;
   }
 
+  // A clause ending in an exception that names some of its objects ("put all the fruit on the
+  // plate except the banana", "the boxes to the left, but not the cracker box"): the clause
+  // before it, without them.
+  std::optional<ClauseResult> ExceptObjects(Action action, std::size_t at, std::size_t e,
+                                            bool allow_none) {
+    for (std::size_t x = at + 2; x < e; ++x) {
+      const auto end = lex_.Exceptions().LongestAt(t_, x);
+      if (!end || *end >= e) continue;
+      std::size_t b = *end;
+      if (Is(b, {"for"})) ++b;
+      Resolved excluded;
+      Issue ignored;
+      if (!ResolveObjects(b, e, &excluded, &ignored)) continue;
+      std::size_t before = x;
+      while (before > at && (Sep(before - 1) || Is(before - 1, {"but", "and"}))) --before;
+      ClauseResult r = ObjectAndPlace(action, at, before, allow_none);
+      if (!r.ok()) continue;
+      bool all_among = true;
+      for (const std::string& id : excluded.ids) {
+        bool found = false;
+        for (const CFrame& f : r.frames)
+          found = found || std::find(f.objects.begin(), f.objects.end(), id) != f.objects.end();
+        all_among = all_among && found;
+      }
+      if (!all_among) continue;
+      for (CFrame& f : r.frames) {
+        auto out = [&](const std::string& id) {
+          return std::find(excluded.ids.begin(), excluded.ids.end(), id) != excluded.ids.end();
+        };
+        std::erase_if(f.objects, out);
+        std::erase_if(f.goals, [&](const GoalItem& g) { return out(g.object); });
+      }
+      std::erase_if(r.frames, [](const CFrame& f) { return f.objects.empty(); });
+      if (r.frames.empty()) continue;
+      return r;
+    }
+    return std::nullopt;
+  }
+
   // The location grammar's options: its noun phrases read as the command's do (pronouns, the
   // discourse, superlatives, typos with a note).
   PhraseOptions PlaceOptions() {
@@ -1021,6 +1160,14 @@ class Parser {
     options.resolve = [this](std::string_view phrase, const std::vector<std::string>& exclude) {
       Referents referents(scene_, &local_, lex_);
       referents.set_it(it_);
+      // "(the lemon in the bowl on the left) and the orange in the other one": the other of the
+      // place said before, not of the object being placed.
+      const auto kind = lex_.PronounKind(phrase);
+      if (kind && (*kind == "other" || *kind == "others")) {
+        for (const Constraint& c : local_.last_destination) {
+          if (!c.reference.empty() && !c.negated) referents.set_it(c.reference.front());
+        }
+      }
       referents.set_exclude(exclude);
     referents.set_collective(collective_);
     referents.set_cache(&referent_cache_);
@@ -1070,32 +1217,9 @@ class Parser {
       f->action = Action::kRelease;
       return true;
     }
-    // "out of the bowl", "off the plate", "from the bowl (to the plate)": where it is taken from.
-    if (auto from = Source(objects, p, e, issue)) {
-      f->source = from->first;
-      const std::size_t rest = from->second;
-      if (rest < e) {
-        CFrame then;
-        if (!ReadPlace(action, objects, rest, e, &then, issue)) return false;
-        const std::string source = f->source;
-        *f = then;
-        f->source = source;
-        return true;
-      }
-      if (action == Action::kPick || action == Action::kGive) return true;  // into the hand
-      // "move the apple off the plate": onto the table, not on or in it.
-      const Object& box = *scene_.Find(f->source);
-      f->action = Action::kPlace;
-      f->destination = {Constraint::Relative(box.is_container() ? Relation::kInside
-                                                                : Relation::kOnTopOf,
-                                             {box.id})
-                            .Not()};
-      return true;
-    }
-    if (issue->kind != Issue::Kind::kNone) return false;
     // "somewhere else", "out of the way (but not into the bowl)": away from where it is, and
     // whatever the rest says.
-    if (const auto end = lex_.Elsewhere().LongestAt(t_, p)) {
+    if (const auto end = lex_.Elsewhere().LongestAt(t_, p); end && !Is(*end, {"from", "of"})) {
       std::size_t rest = *end;
       while (rest < e && (Sep(rest) || Is(rest, {"but", "just", "only", "though", "and"}))) ++rest;
       std::vector<Constraint> away;
@@ -1119,6 +1243,46 @@ class Parser {
       f->destination = then.destination;
       if (objects.ids.size() == 1 && !away.empty()) f->destination.push_back(away.front());
       return !f->destination.empty();
+    }
+    // "out of the bowl", "off the plate", "from the bowl (to the plate)": where it is taken from.
+    if (auto from = Source(objects, p, e, issue)) {
+      f->source = from->first;
+      const std::size_t rest = from->second;
+      if (rest < e) {
+        CFrame then;
+        if (!ReadPlace(action, objects, rest, e, &then, issue)) return false;
+        const std::string source = f->source;
+        *f = then;
+        f->source = source;
+        return true;
+      }
+      if (action == Action::kPick || action == Action::kGive) return true;  // into the hand
+      // "move the apple off the plate": onto the table, not on or in it.
+      const Object& box = *scene_.Find(f->source);
+      f->action = Action::kPlace;
+      f->destination = {Constraint::Relative(box.is_container() ? Relation::kInside
+                                                                : Relation::kOnTopOf,
+                                             {box.id})
+                            .Not()};
+      return true;
+    }
+    if (issue->kind != Issue::Kind::kNone) return false;
+    // "a bowl on each plate", "an apple in every bowl": one of its kind for each.
+    if (auto each = Distributive(objects, p, e, f, issue)) return *each;
+    // "together (on the left side)", "next to each other": next to one another, there.
+    if (const auto end = lex_.Together().LongestAt(t_, p); end && objects.ids.size() > 1) {
+      std::size_t rest = *end;
+      while (rest < e && (Sep(rest) || Is(rest, {"and"}))) ++rest;
+      std::vector<Constraint> where;
+      if (rest < e) {
+        CFrame then;
+        if (!ReadPlace(action, objects, rest, e, &then, issue)) return false;
+        where = then.destination;
+      }
+      f->action = Action::kPlace;
+      f->destination = where;
+      f->goals = Together(objects.ids, where);
+      return true;
     }
     // "where the peach was", "to where the mug stood", "in the mug's place": where another
     // object stood before it moved.
@@ -1196,7 +1360,8 @@ class Parser {
     // The location grammar, for the first object (the others take the same place).
     try {
       const constraints::ConstraintSet set =
-          ParsePlacementPhrase(Said(p, e), scene_, first, PlaceOptions());
+          ParsePlacementPhrase(viewpoint_.empty() ? Said(p, e) : Said(p, e) + ", " + viewpoint_,
+                               scene_, first, PlaceOptions());
       for (const std::string& id : objects.ids) {
         for (const Constraint& c : set.constraints) {
           if (std::find(c.reference.begin(), c.reference.end(), id) != c.reference.end()) {
@@ -1357,6 +1522,71 @@ class Parser {
       return std::pair{box, rest};
     }
     return std::nullopt;
+  }
+
+  // "on each plate", "in every bowl", "next to each mug": as many objects of the kind named as
+  // there are references, each with its own, the nearest pairs first.
+  std::optional<bool> Distributive(const Resolved& objects, std::size_t p, std::size_t e,
+                                   CFrame* f, Issue* issue) {
+    std::size_t k = p;
+    while (k < e && !Is(k, {"each", "every"})) ++k;
+    if (k >= e || k == p || k + 1 >= e) return std::nullopt;
+    Resolved references;
+    Issue found;
+    {
+      Collectively all(&collective_);
+      if (!ResolveObjects(k, e, &references, &found, objects.ids) || references.ids.size() < 2)
+        return std::nullopt;
+    }
+    // Objects of the same kind as the one named ("a bowl": the bowls), not among the references.
+    const Object* kind = Find(scene_, objects.ids.front());
+    if (!kind) return std::nullopt;
+    std::vector<std::string> pool = objects.ids;
+    if (pool.size() < references.ids.size()) {
+      pool.clear();
+      for (const Object& o : scene_.objects) {
+        if (o.class_id == kind->class_id &&
+            std::find(references.ids.begin(), references.ids.end(), o.id) == references.ids.end())
+          pool.push_back(o.id);
+      }
+    }
+    if (pool.size() < references.ids.size()) {
+      issue->kind = Issue::Kind::kRefusal;
+      issue->refusal = Refusal::kMissingObject;
+      issue->reason = "'" + Said(k, e) + "' is " + std::to_string(references.ids.size()) + " (" +
+                      Names(references.ids) + "), but there " +
+                      (pool.size() == 1 ? "is only one " + kind->name
+                                        : "are only " + std::to_string(pool.size()) + " " +
+                                              kind->name + "s") +
+                      " to go with them";
+      return false;
+    }
+    // The words before "each" with one reference: "on" + the reference, read by the grammar.
+    const std::string prep = Said(p, k);
+    std::vector<std::string> free = pool;
+    f->goals.clear();
+    f->objects.clear();
+    for (const std::string& reference : references.ids) {
+      const Eigen::Vector2d at = Find(scene_, reference)->FootprintCentroid();
+      auto nearest = std::min_element(free.begin(), free.end(), [&](const auto& a, const auto& b) {
+        return (StoodAt(a).value_or(at) - at).norm() < (StoodAt(b).value_or(at) - at).norm();
+      });
+      const std::string id = *nearest;
+      free.erase(nearest);
+      try {
+        const ConstraintSet set =
+            ParsePlacementPhrase(prep + " " + reference, scene_, id, PlaceOptions());
+        f->goals.push_back({id, set.constraints, false});
+        f->objects.push_back(id);
+      } catch (const scene::InputError& error) {
+        issue->kind = Issue::Kind::kUnknown;
+        issue->reason = error.message();
+        return false;
+      }
+    }
+    f->action = Action::kPlace;
+    f->destination.clear();
+    return true;
   }
 
   // "with the other fruit": in or on what most of them are in or on, or next to the nearest.
@@ -1729,20 +1959,31 @@ class Parser {
     if (f.objects.size() < 2 && p.destination.empty()) {
       return Refuse(Refusal::kNotUnderstood, "gathering needs several objects");
     }
-    std::vector<std::string> order = f.objects;
-    std::stable_sort(order.begin(), order.end(), [&](const std::string& a, const std::string& b) {
-      return Find(scene_, a)->FootprintCentroid().norm() < Find(scene_, b)->FootprintCentroid().norm();
-    });
-    const std::string anchor = order.front();
-    for (const std::string& id : order) {
-      if (!p.destination.empty()) {
-        f.goals.push_back({id, p.destination, false});
-      } else if (id != anchor) {
-        f.goals.push_back({id, {Constraint::Relative(Relation::kNextTo, {anchor})}, false});
-      }
-    }
+    f.goals = SaysWhere(p) && p.destination.empty() ? p.goals : Together(f.objects, p.destination);
+    if (f.objects.size() < 2) f.goals = p.goals;
     out.frames.push_back(f);
     return out;
+  }
+
+  // Objects next to one another, around the one nearest the middle of the table (it goes first),
+  // all of them `where` when a place is said.
+  std::vector<GoalItem> Together(const std::vector<std::string>& ids,
+                                 const std::vector<Constraint>& where) const {
+    std::vector<std::string> order = ids;
+    auto centre = [&](const std::string& id) {
+      const std::optional<Eigen::Vector2d> at = StoodAt(id);
+      return at ? at->norm() : 0.0;
+    };
+    std::stable_sort(order.begin(), order.end(), [&](const std::string& a, const std::string& b) {
+      return centre(a) < centre(b);
+    });
+    std::vector<GoalItem> goals;
+    for (const std::string& id : order) {
+      std::vector<Constraint> c = where;
+      if (id != order.front()) c.push_back(Constraint::Relative(Relation::kNextTo, {order.front()}));
+      if (!c.empty()) goals.push_back({id, c, false});
+    }
+    return goals;
   }
 
   // "swap the apple and the orange", "switch the apple with the pear", "swap the places of A and
@@ -1906,6 +2147,10 @@ class Parser {
   bool collective_ = false;
   // The clause at hand said "please".
   bool polite_ = false;
+  // ObjectAndPlace's second pass, where "the one" may stand alone.
+  bool bare_one_ = false;
+  // The viewpoint its sentence began with ("from where I'm standing, …"), "" for none.
+  std::string viewpoint_;
   std::deque<CFrame> frames_;  // stable addresses for previous_
   const CFrame* previous_ = nullptr;
 };

@@ -305,6 +305,7 @@ Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
     list_of("pointing", pointing_);
     list_of("elsewhere", elsewhere_);
     list_of("with_words", with_words_);
+    list_of("together", together_);
     for (const auto& [phrase, kinds] : hand.at("needs").items()) {
       std::vector<std::string>& out = needs_[Lower(phrase)];
       for (const json& kind : kinds) out.push_back(kind.get<std::string>());

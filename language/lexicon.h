@@ -122,6 +122,8 @@ class Lexicon {
   const PhraseSet& Elsewhere() const { return elsewhere_; }
   // "with", "together with", "among": where the objects named are.
   const PhraseSet& WithWords() const { return with_words_; }
+  // "together", "next to each other", "in one place": the objects named, next to one another.
+  const PhraseSet& Together() const { return together_; }
   // "thirsty", "something to eat": what a person needs, as the categories or tags of the objects
   // that meet it ("drink"; "fruit", "snack"); empty for other phrases.
   const PhraseSet& Needs() const { return need_set_; }
@@ -179,7 +181,7 @@ class Lexicon {
   std::vector<std::string> count_or_mass_;
   std::vector<std::string> thing_nouns_;  // sorted
   std::vector<std::string> known_;        // every word of every phrase, sorted
-  PhraseSet pointing_, need_set_, elsewhere_, with_words_;
+  PhraseSet pointing_, need_set_, elsewhere_, with_words_, together_;
   PhraseSet politeness_, closers_, vocatives_, fillers_, keep_others_, here_, exceptions_, pronoun_set_,
       off_table_, fixtures_, particles_, not_verbs_, requests_, quantity_set_, relative_set_;
 };

@@ -278,6 +278,23 @@ const std::vector<Pattern>& Modifiers() {
   return patterns;
 }
 
+// Gaps said without a number: "almost touching", "right up against".
+const std::vector<std::pair<Pattern, double>>& TouchingPhrases() {
+  static const std::vector<std::pair<Pattern, double>> phrases = [] {
+    std::vector<std::pair<Pattern, double>> out;
+    out.emplace_back(Pattern("almost|nearly|practically|virtually touching"), 0.03);
+    out.emplace_back(Pattern("close to touching"), 0.03);
+    out.emplace_back(Pattern("just|barely touching"), 0.015);
+    out.emplace_back(Pattern("touching"), 0.01);
+    out.emplace_back(Pattern("right|snug up against"), 0.02);
+    out.emplace_back(Pattern("flush against|with"), 0.01);
+    out.emplace_back(Pattern("with no|little gap"), 0.015);
+    out.emplace_back(Pattern("with hardly|barely any gap"), 0.02);
+    return out;
+  }();
+  return phrases;
+}
+
 const std::vector<std::pair<Pattern, Bound>>& Qualifiers() {
   static const std::vector<std::pair<Pattern, Bound>> qualifiers = [] {
     std::vector<std::pair<Pattern, Bound>> out;
@@ -338,6 +355,13 @@ class PhraseParser {
       }
     }
     return false;
+  }
+
+  // The end of the longest viewpoint at the first token, 0 for none.
+  std::size_t LeadingViewpoint() {
+    std::size_t end = 0;
+    for (const auto& [vp, e] : Viewpoints(0, true)) end = std::max(end, e);
+    return end;
   }
 
   ConstraintSet Parse() {
@@ -545,6 +569,16 @@ class PhraseParser {
         q.bound = bound;
       }
     }
+    if (i == s) {
+      for (const auto& [pattern, gap] : TouchingPhrases()) {
+        if (const auto end = pattern.Match(tokens_, s)) {
+          q.bound = Bound::kAtMost;
+          q.metres = gap;
+          q.end = *end;
+          return q;
+        }
+      }
+    }
     const auto number = ParseNumber(i);
     if (!number) return std::nullopt;
     const std::size_t u = number->second;
@@ -722,12 +756,16 @@ class PhraseParser {
       std::vector<std::pair<Pattern, Frame>> v;
       for (const char* spec :
            {"as you see it|them|things", "the way you see it", "as the robot sees it",
-            "from where you are|stand|sit|standing|sitting", "for you"}) {
+            "from where you are|stand|sit|standing|sitting", "from where you are standing|sitting",
+            "for you", "from your end", "as you look at it", "the way you look at it"}) {
         v.emplace_back(Pattern(spec), Frame::kRobot);
       }
       for (const char* spec :
            {"as i see it|them|things", "the way i see it",
             "from where i am|stand|sit|standing|sitting", "from where i'm standing|sitting",
+            "from where i am standing|sitting", "from where we are|stand|sit|standing|sitting",
+            "from where we are standing|sitting", "from my end", "on my end", "as i look at it",
+            "looking from my side", "the way i look at it", "as i face it", "facing me",
             "for me", "from here", "from over here"}) {
         v.emplace_back(Pattern(spec), Frame::kUser);
       }
@@ -1265,6 +1303,12 @@ bool MayStartPlacePhrase(std::string_view text, const scene::Scene& scene,
                          const PhraseOptions& options) {
   PhraseParser parser(text, scene, "", options);
   return parser.MayStart();
+}
+
+std::size_t LeadingViewpointLength(std::string_view text, const scene::Scene& scene,
+                                   const PhraseOptions& options) {
+  PhraseParser parser(text, scene, "", options);
+  return parser.LeadingViewpoint();
 }
 
 }  // namespace placewise::language

@@ -69,4 +69,9 @@ ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& sc
 bool MayStartPlacePhrase(std::string_view text, const scene::Scene& scene,
                          const PhraseOptions& options = {});
 
+// How many tokens (of Tokenize(text)) a viewpoint at the start of `text` takes ("from where I'm
+// standing, put …" → 5), 0 when it starts with none: a command may say whose left first.
+std::size_t LeadingViewpointLength(std::string_view text, const scene::Scene& scene,
+                                   const PhraseOptions& options = {});
+
 }  // namespace placewise::language

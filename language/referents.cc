@@ -359,12 +359,28 @@ Resolved Referents::Base(const std::string& phrase) const {
       r.ids.resize(1);
       r.group = false;
     }
+    // "some apples": a couple of them; "some fruit": a piece of it.
+    if (phrase.rfind("some ", 0) == 0 && r.ids.size() > 1) {
+      const std::string last = phrase.substr(phrase.rfind(' ') + 1);
+      const bool plural = Singular(last) != last && !lexicon_.IsMassNoun(phrase.substr(5));
+      r.ids.resize(plural ? 2 : 1);
+      r.group = r.ids.size() > 1;
+    }
     return r;
   } catch (const ReferenceError& error) {
     if (error.kind() == ReferenceError::Kind::kAmbiguous && indefinite &&
         !error.candidates().empty()) {
       Resolved r;
       r.ids = {error.candidates().front()};
+      return r;
+    }
+    // Moving "the citrus fruit" somewhere: all of it.
+    if (error.kind() == ReferenceError::Kind::kAmbiguous && collective_ &&
+        phrase.rfind("the ", 0) == 0 && lexicon_.IsCountOrMass(phrase.substr(4)) &&
+        !error.candidates().empty()) {
+      Resolved r;
+      r.ids = error.candidates();
+      r.group = true;
       return r;
     }
     if (error.kind() == ReferenceError::Kind::kAmbiguous) throw Ambiguous(phrase, error.candidates());
@@ -399,6 +415,15 @@ std::optional<Resolved> Referents::Pronoun(const std::string& phrase) const {
     r.ids = {id};
     return r;
   }
+  if (*kind == "held") {
+    // "the thing you're holding", "what's in your hand".
+    if (!scene_.held) {
+      throw ReferenceError(ReferenceError::Kind::kNoContext, phrase, {},
+                           "'" + phrase + "': I am not holding anything");
+    }
+    r.ids = {scene_.held->id};
+    return r;
+  }
   if (*kind == "many") {
     std::vector<std::string> group;
     if (discourse_) {
@@ -413,7 +438,9 @@ std::optional<Resolved> Referents::Pronoun(const std::string& phrase) const {
         std::reverse(group.begin(), group.end());
       }
     }
-    if (group.size() < 2) {
+    // "pick the scissors up and set them down": one thing with a plural name.
+    if (group.size() < 2 && !it_.empty() && Present(scene_, it_)) group = {it_};
+    if (group.empty()) {
       throw ReferenceError(ReferenceError::Kind::kNoContext, phrase, {},
                            "'" + phrase + "' refers to nothing yet: say which objects");
     }
@@ -431,6 +458,14 @@ std::optional<Resolved> Referents::Pronoun(const std::string& phrase) const {
   std::vector<std::string> same;
   for (const Object& o : scene_.objects) {
     if (o.id != reference && o.class_id == of.class_id) same.push_back(o.id);
+  }
+  if (same.empty()) {
+    // The same head noun: "the clamp" and "the extra large clamp".
+    auto head = [](const std::string& name) { return name.substr(name.rfind(' ') + 1); };
+    for (const Object& o : scene_.objects) {
+      if (o.id != reference && head(scene::Lowercase(o.name)) == head(scene::Lowercase(of.name)))
+        same.push_back(o.id);
+    }
   }
   if (same.empty()) {
     for (const Object& o : scene_.objects) {
@@ -648,7 +683,7 @@ std::optional<Resolved> Referents::Ordinal(const Tokens& t, std::size_t b, std::
     n = -2;
     head_begin = Is(t, k + 1, {"to"}) ? k + 3 : k + 2;
   }
-  if (!n || *n == 0) return std::nullopt;
+  if (!n) return std::nullopt;
   // "from the left", "from the right", "from the front", "from the back", "from you", "from me".
   std::size_t head_end = e;
   std::string side = "left";
@@ -679,6 +714,31 @@ std::optional<Resolved> Referents::Ordinal(const Tokens& t, std::size_t b, std::
   std::stable_sort(candidates.begin(), candidates.end(),
                    [&](const std::string& a, const std::string& c) { return key(a) < key(c); });
   const int count = static_cast<int>(candidates.size());
+  if (*n == 0) {
+    // "the middle apple": the one between the others, along the line they spread most on.
+    double spread_y = 0.0, spread_x = 0.0;
+    for (const std::string& a : candidates) {
+      for (const std::string& c : candidates) {
+        const Eigen::Vector2d d =
+            Find(scene_, a)->FootprintCentroid() - Find(scene_, c)->FootprintCentroid();
+        spread_y = std::max(spread_y, std::abs(d.y()));
+        spread_x = std::max(spread_x, std::abs(d.x()));
+      }
+    }
+    if (spread_x > spread_y) {
+      std::stable_sort(candidates.begin(), candidates.end(), [&](const std::string& a,
+                                                                 const std::string& c) {
+        return Find(scene_, a)->FootprintCentroid().x() < Find(scene_, c)->FootprintCentroid().x();
+      });
+    }
+    if (count % 2 == 0) {
+      throw Ambiguous(Joined(t, b, e), {candidates[static_cast<std::size_t>(count / 2 - 1)],
+                                        candidates[static_cast<std::size_t>(count / 2)]});
+    }
+    Resolved r;
+    r.ids = {candidates[static_cast<std::size_t>(count / 2)]};
+    return r;
+  }
   const int index = *n > 0 ? *n - 1 : count + *n;
   if (index < 0 || index >= count) {
     throw Unknown(scene_, Joined(t, b, e),

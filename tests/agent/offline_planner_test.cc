@@ -181,11 +181,19 @@ TEST(OfflineReferences, IndefiniteCategoryMovesOneMember) {
 }
 
 TEST(OfflineReferences, AmbiguousSingularAsksWhichListingTheCandidates) {
-  const PlanRun run = Plan(Shipped("breakfast.json"), "put the fruit on the plate");
+  // One hand: "the fruit" to pick up is one of them, and which one is a question.
+  const PlanRun run = Plan(Shipped("breakfast.json"), "pick up the fruit");
   EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kNeedsClarification) << Trace(run.outcome);
   EXPECT_THAT(run.outcome.candidates, ::testing::UnorderedElementsAre("011_banana", "013_apple"));
   EXPECT_THAT(run.outcome.question, HasSubstr("011_banana or 013_apple"));
   ExpectOnlyMoved(run, {});
+}
+
+TEST(OfflineReferences, TheFruitMovedSomewhereIsAllOfIt) {
+  const PlanRun run = Plan(Shipped("breakfast.json"), "put the fruit in front of me");
+  ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
+  for (const char* fruit : {"011_banana", "013_apple"})
+    EXPECT_TRUE(Holds(run.outcome.scene, fruit, "in front of me")) << fruit << Trace(run.outcome);
 }
 
 // ---- Pick, release, pronouns, sequences -----------------------------------------------------

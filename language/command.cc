@@ -249,6 +249,22 @@ class Parser {
       out_.reason = "I do not understand \"" + text_ + "\"";
       return out_;
     }
+    // "grab the lemon and the orange and put them on the plate": the place moves each of them
+    // in turn; a pick of several first would need several hands.
+    for (std::size_t i = 0; i + 1 < frames.size();) {
+      const CFrame& pick = frames[i];
+      const CFrame& next = frames[i + 1];
+      const bool covered = pick.action == Action::kPick && pick.objects.size() > 1 &&
+                           std::all_of(pick.objects.begin(), pick.objects.end(), [&](const auto& id) {
+                             return std::find(next.objects.begin(), next.objects.end(), id) !=
+                                    next.objects.end();
+                           });
+      if (covered) {
+        frames.erase(frames.begin() + static_cast<std::ptrdiff_t>(i));
+      } else {
+        ++i;
+      }
+    }
     out_.frames = std::move(frames);
     return out_;
   }
@@ -472,6 +488,20 @@ class Parser {
     }
     // "I'm thirsty", "I am so hungry": a need, met by giving something that meets it.
     if (auto need = Need(p, e)) return *need;
+    // "I'm sitting on the other side", "I am over here": where the user is; the user's side of
+    // the table is the side across from the robot.
+    if (Is(p, {"i", "we"}) && Is(p + 1, {"am", "are", "m", "re"}) &&
+        Is(p + 2, {"sitting", "standing", "seated", "over", "at", "on", "here", "right"})) {
+      Note({"taking '" + Said(p, e) + "' as where you are: your side is the one across from me"});
+      return out;
+    }
+    // "not that one, the orange", "the lemon, not the banana": the object corrected.
+    {
+      const auto [from, to] = WithoutCorrection(p, e);
+      p = from;
+      e = to;
+      if (p >= e) return out;
+    }
     // "the banana and the peach are lying around", "the plum shouldn't be on the plate".
     if (auto statement = Statement(p, e)) return *statement;
     // "don't put the apple in the bowl", "never move the plate": a prohibition.
@@ -698,6 +728,27 @@ class Parser {
     out.frames.push_back(f);
     Note(objects.notes);
     return out;
+  }
+
+  // The clause without the part that says which object is not meant: "not that one, the
+  // orange" → "the orange"; "the lemon, not the banana" → "the lemon".
+  std::pair<std::size_t, std::size_t> WithoutCorrection(std::size_t p, std::size_t e) {
+    if (Is(p, {"not"})) {
+      for (std::size_t c = p + 1; c < e; ++c) {
+        if (!(Sep(c) && t_[c].text == ",")) continue;
+        Resolved wrong;
+        Issue ignored;
+        if (c > p + 1 && ResolveObjects(p + 1, c, &wrong, &ignored)) return {c + 1, e};
+        break;
+      }
+    }
+    for (std::size_t c = e; c-- > p + 1;) {
+      if (!(Sep(c) && t_[c].text == ",") || !Is(c + 1, {"not"}) || c + 2 >= e) continue;
+      Resolved wrong;
+      Issue ignored;
+      if (ResolveObjects(c + 2, e, &wrong, &ignored) && !ReadsAsPlace(c + 1, e)) return {p, c};
+    }
+    return {p, e};
   }
 
   // ---- Needs and statements ---------------------------------------------------------------------
@@ -1048,7 +1099,8 @@ class Parser {
       if (!ResolveObjects(at, split, &objects, &object_issue)) {
         // "put the yellow one on the plate": the object's issue is the clause's when the rest
         // is a place; otherwise the object phrase is longer.
-        if (object_issue.kind != Issue::Kind::kUnknown && ReadsAsPlace(split, e)) {
+        if (object_issue.kind != Issue::Kind::kUnknown &&
+            (object_issue.refusal == Refusal::kNotMovable || ReadsAsPlace(split, e))) {
           better(object_issue);
         }
         continue;
@@ -1158,6 +1210,14 @@ class Parser {
     PhraseOptions options;
     options.lexicon = &lex_;
     options.resolve = [this](std::string_view phrase, const std::vector<std::string>& exclude) {
+      // The answer to the question this command asked: "the plate" → the left one.
+      if (const auto bound = bindings_.find(Key(phrase)); bound != bindings_.end()) {
+        ReferenceMatch match;
+        match.ids = bound->second;
+        match.group = match.ids.size() > 1;
+        match.phrase = std::string(phrase);
+        return match;
+      }
       Referents referents(scene_, &local_, lex_);
       referents.set_it(it_);
       // "(the lemon in the bowl on the left) and the orange in the other one": the other of the
@@ -1371,6 +1431,7 @@ class Parser {
         }
       }
       f->destination = set.constraints;
+      OnTheSameSupport(first, f->destination);
       // "put the mug down" with no place: wherever; "down on the plate" is the plate.
       const bool anywhere =
           set.constraints.size() == 1 &&
@@ -1529,7 +1590,7 @@ class Parser {
   std::optional<bool> Distributive(const Resolved& objects, std::size_t p, std::size_t e,
                                    CFrame* f, Issue* issue) {
     std::size_t k = p;
-    while (k < e && !Is(k, {"each", "every"})) ++k;
+    while (k < e && !(Is(k, {"each", "every"}) && !Is(k + 1, {"other"}))) ++k;
     if (k >= e || k == p || k + 1 >= e) return std::nullopt;
     Resolved references;
     Issue found;
@@ -1631,6 +1692,30 @@ class Parser {
     return std::vector<Constraint>{Constraint::Relative(Relation::kNextTo, {nearest})};
   }
 
+  // "next to the peach" when the peach lies on the plate: on the plate too, beside it (the
+  // table around a plate is rarely next to what is on it). Only for next to and near, when every
+  // reference rests on the same support or in the same container and nothing else says where.
+  void OnTheSameSupport(const std::string& object, std::vector<Constraint>& destination) const {
+    std::string support;
+    bool inside = false;
+    for (const Constraint& c : destination) {
+      if (constraints::SetsHeight(c.relation) && !c.negated) return;
+      if (c.negated || c.reference.empty()) continue;
+      if (c.relation != Relation::kNextTo && c.relation != Relation::kNear) return;
+      for (const std::string& id : c.reference) {
+        const Object* o = scene_.Find(id);
+        if (!o) return;
+        const scene::Resting r = scene_.RestingOn(*o);
+        if (r.kind == scene::Resting::Kind::kTable || (!support.empty() && r.id != support)) return;
+        support = r.id;
+        inside = r.kind == scene::Resting::Kind::kInside;
+      }
+    }
+    if (support.empty() || support == object) return;
+    destination.insert(destination.begin(),
+                       Constraint::Relative(inside ? Relation::kInside : Relation::kOnTopOf, {support}));
+  }
+
   // "a little to the left", "10 cm to the right", "a bit closer to me", "further back", "closer
   // to the plate": where the object is, shifted. Nothing when the words are no relative motion.
   std::optional<std::vector<Constraint>> RelativeMotion(const std::string& id, std::size_t p,
@@ -1655,7 +1740,15 @@ class Parser {
       if (Is(k, {"about", "around", "roughly", "approximately", "by", "some", "exactly", "just"})) ++k;
       double value = 0.0;
       std::size_t after = k;
-      if (k < e && IsNumber(t_[k].text)) {
+      if (Is(k, {"half"})) {
+        // "half a metre"
+        value = 0.5;
+        after = Is(k + 1, {"a", "an"}) ? k + 2 : k + 1;
+      } else if (Is(k, {"a", "an", "one"}) && k + 1 < e && UnitMetres(t_[k + 1].text, 1.0)) {
+        // "a metre", "an inch"
+        value = 1.0;
+        after = k + 1;
+      } else if (k < e && IsNumber(t_[k].text)) {
         value = std::strtod(t_[k].text.c_str(), nullptr);
         after = k + 1;
       } else if (k < e) {
@@ -1743,7 +1836,18 @@ class Parser {
     if (direction == "front" || direction == "robot") offset = {-d, 0.0};
     const double tolerance =
         explicit_amount ? std::max(kLeastTolerance, 0.1 * d) : std::max(kLeastTolerance, 0.4 * d);
-    return std::vector<Constraint>{Constraint::At(from + offset, tolerance)};
+    // Past the edge: no pose there, and the user should hear why.
+    const Eigen::Vector2d to = from + offset;
+    const Eigen::Vector2d half = 0.5 * scene_.table.size;
+    if (std::abs(to.x()) > half.x() + tolerance || std::abs(to.y()) > half.y() + tolerance) {
+      issue->kind = Issue::Kind::kRefusal;
+      issue->refusal = Refusal::kOffTable;
+      issue->reason = "'" + Said(p, e) + "' takes " + id + " past the table's edge (the table is " +
+                      scene::FormatMetres(scene_.table.size.y()) + " wide and " +
+                      scene::FormatMetres(scene_.table.size.x()) + " deep)";
+      return std::nullopt;
+    }
+    return std::vector<Constraint>{Constraint::At(to, tolerance)};
   }
 
   // Goals of a frame that the planner does not compute from the task library.
@@ -1926,26 +2030,22 @@ class Parser {
     CFrame p = placed.frames.front();
     f.objects = p.objects;
     if (verb.action == Action::kStack) {
-      TaskGoals stack;
+      // "stack the tuna can on the pudding box": a place said is the place.
+      if (!p.destination.empty()) {
+        p.action = Action::kPlace;
+        out.frames.push_back(p);
+        return out;
+      }
       std::vector<const Object*> pile;
       for (const std::string& id : f.objects) pile.push_back(Find(scene_, id));
-      std::stable_sort(pile.begin(), pile.end(), [](const Object* a, const Object* b) {
-        if (a->is_support() != b->is_support()) return a->is_support();
-        return scene::Area(a->model->footprint) > scene::Area(b->model->footprint);
-      });
-      if (pile.size() < 2) return Refuse(Refusal::kInfeasible, "a stack needs two objects or more");
-      if (!pile.front()->is_support())
-        return Refuse(Refusal::kInfeasible, "none of them has a flat top to stack on");
-      for (std::size_t i = 1; i < pile.size(); ++i) {
-        const Object* below = pile[i - 1];
-        f.goals.push_back(
-            {pile[i]->id,
-             {Constraint::Relative(below->is_support() ? Relation::kOnTopOf : Relation::kInside,
-                                   {below->id})},
-             false});
-      }
+      const TaskGoals stack = StackGoals(pile);
+      if (stack.items.empty()) return Refuse(Refusal::kInfeasible, stack.refusal);
+      if (!stack.refusal.empty()) Note({"leaving out of the stack: " + stack.refusal});
+      f.goals = stack.items;
       f.objects.clear();
-      for (const Object* o : pile) f.objects.push_back(o->id);
+      if (const Object* bottom = Find(scene_, stack.items.front().constraints.front().reference.front()))
+        f.objects.push_back(bottom->id);
+      for (const GoalItem& g : stack.items) f.objects.push_back(g.object);
       out.frames.push_back(f);
       return out;
     }
@@ -1977,9 +2077,35 @@ class Parser {
     std::stable_sort(order.begin(), order.end(), [&](const std::string& a, const std::string& b) {
       return centre(a) < centre(b);
     });
+    std::vector<Constraint> in = where;
+    if (in.empty() && order.size() > 2) {
+      // No place said: one part of the table, the one most of them are in already; the first
+      // of them there is the one the others gather around.
+      int best = 0;
+      for (const Region region : {Region::kCenter, Region::kLeftSide, Region::kRightSide,
+                                  Region::kFrontSide, Region::kBackSide}) {
+        const Constraint c = Constraint::InRegion(region);
+        std::vector<std::string> inside;
+        for (const std::string& id : order) {
+          if (!scene_.Find(id)) continue;
+          try {
+            if (constraints::HoldsInScene(scene_, constraints::ConstraintSet::For(id, {c})))
+              inside.push_back(id);
+          } catch (const scene::InputError&) {
+          }
+        }
+        if (static_cast<int>(inside.size()) > best) {
+          best = static_cast<int>(inside.size());
+          in = {c};
+          std::stable_partition(order.begin(), order.end(), [&](const std::string& id) {
+            return id == inside.front();
+          });
+        }
+      }
+    }
     std::vector<GoalItem> goals;
     for (const std::string& id : order) {
-      std::vector<Constraint> c = where;
+      std::vector<Constraint> c = in;
       if (id != order.front()) c.push_back(Constraint::Relative(Relation::kNextTo, {order.front()}));
       if (!c.empty()) goals.push_back({id, c, false});
     }
@@ -2252,49 +2378,60 @@ std::optional<std::vector<std::string>> ResolveAnswer(std::string_view answer,
                                                       const Question& question,
                                                       const CommandOptions& options) {
   if (question.candidates.empty()) return std::nullopt;
-  // The answer is read among the candidates only: "the banana", "the left one", "both".
-  scene::Scene among = scene;
-  among.objects.clear();
-  for (const std::string& id : question.candidates) {
-    if (const Object* o = scene.Find(id)) among.objects.push_back(*o);
-  }
+  // The answer is read in the whole scene ("the one closer to the pear", "the one on your
+  // right"), and only the candidates may be it: "the banana", "the left one", "both".
   Tokens tokens = Tokenize(answer);
   std::size_t b = 0;
   std::size_t e = tokens.size();
   const Lexicon& lexicon = *options.lexicon;
-  while (b < e && (tokens[b].separator ||
-                   lexicon.Politeness().LongestAt(tokens, b) ||
-                   tokens[b].text == "i" || tokens[b].text == "mean" || tokens[b].text == "meant")) {
+  while (b < e && (tokens[b].separator || lexicon.Politeness().LongestAt(tokens, b) ||
+                   tokens[b].text == "i" || tokens[b].text == "mean" || tokens[b].text == "meant" ||
+                   tokens[b].text == "meaning")) {
     if (const auto end = lexicon.Politeness().LongestAt(tokens, b)) {
       b = *end;
     } else {
       ++b;
     }
   }
+  // "the lemon, not the banana": the part that says which is not meant goes.
+  for (std::size_t k = b + 1; k < e; ++k) {
+    if (tokens[k].text == "not" && !tokens[k].separator) {
+      e = k;
+      break;
+    }
+  }
   while (e > b && (tokens[e - 1].separator || tokens[e - 1].text == "please" ||
-                   tokens[e - 1].text == "one")) {
+                   tokens[e - 1].text == "one" || tokens[e - 1].text == "but")) {
     if (tokens[e - 1].text == "one" && e - 1 > b && lexicon.Ordinal(tokens[e - 2].text)) break;
     --e;
   }
   if (b >= e) return std::nullopt;
   const std::string words = Join(tokens, b, e);
   if (words == "both" || words == "all" || words == "both of them" || words == "all of them" ||
-      words == "either" || words == "any" || words == "either one" || words == "any of them") {
-    if (words.rfind("either", 0) == 0 || words.rfind("any", 0) == 0)
-      return std::vector<std::string>{question.candidates.front()};
-    return question.candidates;
+      words == "either" || words == "any" || words == "either one" || words == "any of them" ||
+      words == "whichever" || words == "doesn't matter" || words == "does not matter" ||
+      words == "any one" || words == "you choose" || words == "you pick") {
+    if (words.rfind("both", 0) == 0 || words.rfind("all", 0) == 0) return question.candidates;
+    return std::vector<std::string>{question.candidates.front()};
   }
-  Referents referents(among, nullptr, lexicon);
-  try {
-    const Resolved r = referents.Resolve(answer, tokens, b, e);
-    if (!r.ids.empty()) return r.ids;
-  } catch (const ReferenceError&) {
+  // Among the candidates alone first (the left one of them), then in the whole scene.
+  scene::Scene among = scene;
+  among.objects.clear();
+  for (const std::string& id : question.candidates) {
+    if (const Object* o = scene.Find(id)) among.objects.push_back(*o);
   }
-  // "the left one", "the first", "the one on the right".
-  try {
-    const Resolved r = referents.Resolve(std::string(answer.substr(tokens[b].begin)) + " one");
-    if (!r.ids.empty()) return r.ids;
-  } catch (const ReferenceError&) {
+  const std::string said(answer.substr(tokens[b].begin, tokens[e - 1].end - tokens[b].begin));
+  for (const scene::Scene* in : {static_cast<const scene::Scene*>(&among), &scene}) {
+    Referents referents(*in, nullptr, lexicon);
+    referents.set_among(question.candidates);
+    // "the left", "the first": the same with "one".
+    for (const std::string& phrase : {said, said + " one"}) {
+      try {
+        const Resolved r = referents.Resolve(phrase);
+        if (!r.ids.empty()) return r.ids;
+      } catch (const scene::InputError&) {
+      }
+    }
   }
   return std::nullopt;
 }

@@ -115,6 +115,9 @@ class Referents {
   // A collective reading: "the fruit" is all of it, not a question (clearing, gathering, tasks).
   void set_collective(bool collective) { collective_ = collective; }
   void set_it(std::string id) { it_ = std::move(id); }
+  // Only these may be the answer (the candidates of a question); descriptions and superlatives
+  // choose among them ("the one closer to the pear"). Empty: any object.
+  void set_among(std::vector<std::string> ids) { among_ = std::move(ids); }
   // Shares what was resolved with other Referents of the same scene (null: none).
   void set_cache(ReferentCache* cache) { cache_ = cache; }
 
@@ -149,6 +152,7 @@ class Referents {
   bool collective_ = false;
   std::string it_;
   ReferentCache* cache_ = nullptr;
+  std::vector<std::string> among_;
 };
 
 }  // namespace placewise::language

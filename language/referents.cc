@@ -146,7 +146,15 @@ Resolved Referents::Resolve(std::string_view text, const Tokens& t, std::size_t 
     }
   }
   if (begin >= end) throw Unknown(scene_, "", ": no object named");
-  return ResolveList(text, t, begin, end, 0);
+  Resolved r = ResolveList(text, t, begin, end, 0);
+  if (!among_.empty()) {
+    std::erase_if(r.ids, [&](const std::string& id) {
+      return std::find(among_.begin(), among_.end(), id) == among_.end();
+    });
+    if (r.ids.empty())
+      throw Unknown(scene_, Joined(t, begin, end), ": none of " + scene::JoinList(among_));
+  }
+  return r;
 }
 
 Resolved Referents::ResolveList(std::string_view text, const Tokens& t, std::size_t b,
@@ -488,12 +496,20 @@ std::vector<std::string> Referents::Heads(const std::string& head) const {
   for (const char* article : {"the ", "a ", "an ", "any ", "some ", "one of the "}) {
     if (words.rfind(article, 0) == 0) words = words.substr(std::string(article).size());
   }
+  const auto allowed = [&](std::vector<std::string> ids) {
+    if (!among_.empty()) {
+      std::erase_if(ids, [&](const std::string& id) {
+        return std::find(among_.begin(), among_.end(), id) == among_.end();
+      });
+    }
+    return ids;
+  };
   if (words.empty() || lexicon_.GenericNoun(words)) {
     std::vector<std::string> all;
     for (const Object& o : scene_.objects) {
       if (std::find(exclude_.begin(), exclude_.end(), o.id) == exclude_.end()) all.push_back(o.id);
     }
-    return all;
+    return allowed(all);
   }
   ResolveOptions options;
   options.exclude = exclude_;
@@ -501,9 +517,9 @@ std::vector<std::string> Referents::Heads(const std::string& head) const {
   // The plural reads every object the head names ("apple" → "apples", "red one" → "red ones").
   for (const std::string& form : {words + "s", words}) {
     try {
-      return ResolveReference(scene_, form, options).ids;
+      return allowed(ResolveReference(scene_, form, options).ids);
     } catch (const ReferenceError& e) {
-      if (e.kind() == ReferenceError::Kind::kAmbiguous) return e.candidates();
+      if (e.kind() == ReferenceError::Kind::kAmbiguous) return allowed(e.candidates());
     }
   }
   return {};

@@ -297,24 +297,13 @@ TaskGoals TaskLibrary::Goals(const std::string& task, const std::vector<std::str
     if (tpl->order == "largest_first") LargestFirst(scene, objects);
     if (tpl->order == "top_first") TopFirst(objects);
     if (g.kind == GoalSpec::Kind::kStack) {
-      // The largest support at the bottom, the rest on it in turn (inside it when it is a
-      // container without a flat top).
-      std::stable_sort(objects.begin(), objects.end(), [](const Object* a, const Object* b) {
-        if (a->is_support() != b->is_support()) return a->is_support();
-        return scene::Area(a->model->footprint) > scene::Area(b->model->footprint);
-      });
-      if (!objects.empty() && !objects.front()->is_support()) {
-        out.refusal = "none of them has a flat top to stack on";
+      // What does not fit is left where it is; a stack of fewer than two is no stack.
+      const TaskGoals stack = StackGoals(objects);
+      if (stack.items.empty()) {
+        out.refusal = stack.refusal;
         return out;
       }
-      for (std::size_t i = 1; i < objects.size(); ++i) {
-        const Object* below = objects[i - 1];
-        out.items.push_back(
-            {objects[i]->id,
-             {Constraint::Relative(below->is_support() ? Relation::kOnTopOf : Relation::kInside,
-                                   {below->id})},
-             false});
-      }
+      out.items.insert(out.items.end(), stack.items.begin(), stack.items.end());
       continue;
     }
     const std::vector<const Object*>& references = bound[g.reference];
@@ -352,6 +341,46 @@ TaskGoals TaskLibrary::Goals(const std::string& task, const std::vector<std::str
                                                                                 : scene::JoinList(ids));
   }
   out.summary = Fill(tpl->summary, values);
+  return out;
+}
+
+TaskGoals StackGoals(std::vector<const Object*> objects) {
+  TaskGoals out;
+  std::erase(objects, nullptr);
+  // Flat tops first, then the larger before the smaller.
+  std::stable_sort(objects.begin(), objects.end(), [](const Object* a, const Object* b) {
+    if (a->is_support() != b->is_support()) return a->is_support();
+    return scene::Area(a->model->footprint) > scene::Area(b->model->footprint);
+  });
+  if (objects.size() < 2) {
+    out.refusal = "a stack needs two objects or more";
+    return out;
+  }
+  std::vector<const Object*> pile = {objects.front()};
+  std::vector<std::string> left_out;
+  for (std::size_t i = 1; i < objects.size(); ++i) {
+    const Object* top = pile.back();
+    const Object* o = objects[i];
+    if (top->is_support()) {
+      out.items.push_back({o->id, {Constraint::Relative(Relation::kOnTopOf, {top->id})}, false});
+      pile.push_back(o);
+      continue;
+    }
+    const double opening = top->is_container() ? scene::MinWidth(top->Opening()) : 0.0;
+    const double needed = scene::MinWidth(o->model->footprint);
+    if (top->is_container() && needed <= opening + 0.001) {
+      out.items.push_back({o->id, {Constraint::Relative(Relation::kInside, {top->id})}, false});
+      pile.push_back(o);
+      continue;
+    }
+    left_out.push_back(o->id + (top->is_container()
+                                    ? " does not fit inside " + top->id + " (its opening is " +
+                                          scene::FormatMetres(opening) + " wide, " + o->id +
+                                          " needs " + scene::FormatMetres(needed) + ")"
+                                    : " cannot go on " + top->id + ": it has no flat top"));
+  }
+  if (!left_out.empty()) out.refusal = scene::JoinList(left_out);
+  if (pile.size() < 2) out.items.clear();
   return out;
 }
 

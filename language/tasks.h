@@ -40,6 +40,12 @@ struct TaskSpec {
   std::vector<std::string> says;  // "bowl of fruit", "fruit bowl", ...
 };
 
+// A stack of `objects`: the largest flat top at the bottom, each next one on the one below, or
+// inside it when that is a container whose opening it fits. What fits nowhere is left out and
+// named in `refusal` ("bowl_2 does not fit inside bowl_1 ..."); with fewer than two in the
+// stack, `items` is empty.
+TaskGoals StackGoals(std::vector<const scene::Object*> objects);
+
 class TaskLibrary {
  public:
   static const TaskLibrary& Builtin();

@@ -299,7 +299,15 @@ TEST(Command, SwapsAndActionsOverNamedObjects) {
   EXPECT_THAT(fill.objects, UnorderedElementsAre("013_apple", "apple_2"));
   EXPECT_EQ(fill.destination, std::vector<Constraint>{Rel(Relation::kInside, "024_bowl")});
   const Frame gather = One("gather the lemon, the banana and the soup can");
-  EXPECT_EQ(gather.goals.size(), 2u);  // around the one nearest the middle
+  // In one part of the table, around the first of them there, the others next to it.
+  ASSERT_EQ(gather.goals.size(), 3u);
+  const std::string anchor = gather.goals[0].object;
+  for (const GoalItem& g : gather.goals) {
+    ASSERT_FALSE(g.constraints.empty());
+    EXPECT_EQ(g.constraints[0].relation, Relation::kInRegion);
+    EXPECT_EQ(g.constraints[0].region, gather.goals[0].constraints[0].region);
+    if (g.object != anchor) EXPECT_EQ(g.constraints.back(), Rel(Relation::kNextTo, anchor));
+  }
   const Frame clear = One("clear the table");
   EXPECT_EQ(clear.task, "clear the table");
   const Frame fruits = One("clear the fruit off the table");

@@ -167,6 +167,17 @@ bool OfflinePolicy::Satisfied(const GoalItem& goal) const {
   }
 }
 
+bool OfflinePolicy::Loosen(const GoalItem& goal) {
+  if (frame_ >= parse_.frames.size()) return false;
+  for (GoalItem& g : parse_.frames[frame_].goals) {
+    if (Key(g) != Key(goal) || g.otherwise.empty()) continue;
+    g.constraints = std::move(g.otherwise);
+    g.otherwise.clear();
+    return true;
+  }
+  return false;
+}
+
 std::string OfflinePolicy::NotesText() const {
   if (parse_.notes.empty()) return "";
   std::string out;
@@ -241,6 +252,9 @@ PolicyReply OfflinePolicy::Act(const Episode& episode) {
         checked_.insert(Key(asked_.goal));
         break;
       }
+      // No room where it was said: the looser place the words also mean ("next to the peach"
+      // on the table when the plate the peach lies on is full).
+      if (!asked_.detour && !asked_.goal.otherwise.empty() && Loosen(asked_.goal)) break;
       if (check->verdict == PlacementCheck::Verdict::kNever)
         return RefuseEmptyHanded(check->reason, check->code);
       const language::Frame* frame = frame_ < parse_.frames.size() ? &parse_.frames[frame_] : nullptr;

@@ -234,7 +234,7 @@ class Parser {
       f.action = Action::kPlace;
       f.objects = {id};
       f.keep_others = keep_others_;
-      f.goals.push_back({id, {Constraint::At(o->FootprintCentroid(), kElsewhere).Not()}, false});
+      f.goals.push_back({id, {Constraint::At(o->FootprintCentroid(), kElsewhere).Not()}, false, {}});
       frames.push_back(f);
     }
     for (CFrame& f : frames) {
@@ -386,7 +386,7 @@ class Parser {
 
   std::vector<Span> Clauses() const {
     std::vector<Span> out;
-    Span current{0, 0, false};
+    Span current{};
     bool before = false;
     auto flush = [&](std::size_t end) {
       current.end = end;
@@ -679,6 +679,7 @@ class Parser {
     if (!placed && previous_ && !request) {
       f.action = previous_->action;
       f.destination = previous_->destination;
+      f.otherwise = previous_->otherwise;
       f.to_user = previous_->to_user;
       RebuildGoals(f);
     } else if (!placed && !request && session_before) {
@@ -1155,7 +1156,7 @@ class Parser {
       for (const std::string& id : f.objects) {
         if (const Object* o = scene_.Find(id)) {
           f.goals.push_back(
-              {id, {Constraint::At(o->FootprintCentroid(), kElsewhere).Not()}, false});
+              {id, {Constraint::At(o->FootprintCentroid(), kElsewhere).Not()}, false, {}});
         }
       }
     }
@@ -1292,7 +1293,7 @@ class Parser {
         if (objects.ids.size() == 1) f->destination = away;
         if (objects.ids.size() > 1) {
           for (std::size_t k = 0; k < objects.ids.size() && k < away.size(); ++k)
-            f->goals.push_back({objects.ids[k], {away[k]}, false});
+            f->goals.push_back({objects.ids[k], {away[k]}, false, {}});
         }
         f->action = Action::kPlace;
         return !away.empty();
@@ -1301,7 +1302,11 @@ class Parser {
       if (!ReadPlace(action, objects, rest, e, &then, issue)) return false;
       f->action = Action::kPlace;
       f->destination = then.destination;
-      if (objects.ids.size() == 1 && !away.empty()) f->destination.push_back(away.front());
+      f->otherwise = then.otherwise;
+      if (objects.ids.size() == 1 && !away.empty()) {
+        f->destination.push_back(away.front());
+        if (!f->otherwise.empty()) f->otherwise.push_back(away.front());
+      }
       return !f->destination.empty();
     }
     // "out of the bowl", "off the plate", "from the bowl (to the plate)": where it is taken from.
@@ -1431,7 +1436,7 @@ class Parser {
         }
       }
       f->destination = set.constraints;
-      OnTheSameSupport(first, f->destination);
+      if (OnTheSameSupport(first, f->destination)) f->otherwise = set.constraints;
       // "put the mug down" with no place: wherever; "down on the plate" is the plate.
       const bool anywhere =
           set.constraints.size() == 1 &&
@@ -1637,7 +1642,7 @@ class Parser {
       try {
         const ConstraintSet set =
             ParsePlacementPhrase(prep + " " + reference, scene_, id, PlaceOptions());
-        f->goals.push_back({id, set.constraints, false});
+        f->goals.push_back({id, set.constraints, false, {}});
         f->objects.push_back(id);
       } catch (const scene::InputError& error) {
         issue->kind = Issue::Kind::kUnknown;
@@ -1695,25 +1700,28 @@ class Parser {
   // "next to the peach" when the peach lies on the plate: on the plate too, beside it (the
   // table around a plate is rarely next to what is on it). Only for next to and near, when every
   // reference rests on the same support or in the same container and nothing else says where.
-  void OnTheSameSupport(const std::string& object, std::vector<Constraint>& destination) const {
+  // True when it added the support (the place said is then the fallback: Frame::otherwise).
+  bool OnTheSameSupport(const std::string& object, std::vector<Constraint>& destination) const {
     std::string support;
     bool inside = false;
     for (const Constraint& c : destination) {
-      if (constraints::SetsHeight(c.relation) && !c.negated) return;
+      if (constraints::SetsHeight(c.relation) && !c.negated) return false;
       if (c.negated || c.reference.empty()) continue;
-      if (c.relation != Relation::kNextTo && c.relation != Relation::kNear) return;
+      if (c.relation != Relation::kNextTo && c.relation != Relation::kNear) return false;
       for (const std::string& id : c.reference) {
         const Object* o = scene_.Find(id);
-        if (!o) return;
+        if (!o) return false;
         const scene::Resting r = scene_.RestingOn(*o);
-        if (r.kind == scene::Resting::Kind::kTable || (!support.empty() && r.id != support)) return;
+        if (r.kind == scene::Resting::Kind::kTable || (!support.empty() && r.id != support))
+          return false;
         support = r.id;
         inside = r.kind == scene::Resting::Kind::kInside;
       }
     }
-    if (support.empty() || support == object) return;
+    if (support.empty() || support == object) return false;
     destination.insert(destination.begin(),
                        Constraint::Relative(inside ? Relation::kInside : Relation::kOnTopOf, {support}));
+    return true;
   }
 
   // "a little to the left", "10 cm to the right", "a bit closer to me", "further back", "closer
@@ -1866,7 +1874,7 @@ class Parser {
                                                          {was.on}));
           back.back() = Constraint::At(was.centroid, 2.0 * kReturnTolerance);
         }
-        f.goals.push_back({id, back, false});
+        f.goals.push_back({id, back, false, {}});
       }
       return;
     }
@@ -1880,7 +1888,9 @@ class Parser {
     std::vector<Constraint> where = f.destination;
     if (f.to_user) where = {Constraint::InRegion(Region::kFrontSide, constraints::Frame::kUser)};
     if (where.empty()) return;
-    for (const std::string& id : f.objects) f.goals.push_back({id, where, false});
+    for (const std::string& id : f.objects) {
+      f.goals.push_back({id, where, false, f.to_user ? std::vector<Constraint>{} : f.otherwise});
+    }
   }
 
   // ---- Tasks and the actions over several objects -----------------------------------------------
@@ -2002,7 +2012,7 @@ class Parser {
                                                    {box.id})
                                   .Not(),
                               Constraint::Relative(Relation::kNear, {box.id})},
-                             false});
+                             false, {}});
         }
         out.frames.push_back(f);
         return out;
@@ -2107,7 +2117,7 @@ class Parser {
     for (const std::string& id : order) {
       std::vector<Constraint> c = in;
       if (id != order.front()) c.push_back(Constraint::Relative(Relation::kNextTo, {order.front()}));
-      if (!c.empty()) goals.push_back({id, c, false});
+      if (!c.empty()) goals.push_back({id, c, false, {}});
     }
     return goals;
   }
@@ -2170,9 +2180,9 @@ class Parser {
     // Parked clear of both places, then each where the other was.
     f.goals.push_back({a->id,
                        {Constraint::At(pa, 0.08).Not(), Constraint::At(pb, 0.12).Not()},
-                       true});
-    f.goals.push_back({b->id, {Constraint::At(pa, kReturnTolerance)}, false});
-    f.goals.push_back({a->id, {Constraint::At(pb, kReturnTolerance)}, false});
+                       true, {}});
+    f.goals.push_back({b->id, {Constraint::At(pa, kReturnTolerance)}, false, {}});
+    f.goals.push_back({a->id, {Constraint::At(pb, kReturnTolerance)}, false, {}});
     out.frames.push_back(f);
     return out;
   }

@@ -56,6 +56,8 @@ struct Frame {
   // Where each object ends (the constraint language, for every object alike); empty for a pick,
   // a release, a swap or a task.
   std::vector<constraints::Constraint> destination;
+  // What the destination loosens to when it has no room (GoalItem::otherwise); empty: nothing.
+  std::vector<constraints::Constraint> otherwise;
   bool to_user = false;   // a recipient: it ends in front of the user
   std::string source;     // "from the bowl": where it is taken from ("" none)
   std::string container;  // kFill, kEmpty: the container the user named

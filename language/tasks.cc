@@ -330,7 +330,7 @@ TaskGoals TaskLibrary::Goals(const std::string& task, const std::vector<std::str
                                          [&](const Object* x) { return x->id == resting.id; });
         if (carried) continue;
       }
-      out.items.push_back({o->id, {c}, false});
+      out.items.push_back({o->id, {c}, false, {}});
     }
   }
   std::map<std::string, std::string> values = {{"side", SidePhrase(region)}};
@@ -362,14 +362,14 @@ TaskGoals StackGoals(std::vector<const Object*> objects) {
     const Object* top = pile.back();
     const Object* o = objects[i];
     if (top->is_support()) {
-      out.items.push_back({o->id, {Constraint::Relative(Relation::kOnTopOf, {top->id})}, false});
+      out.items.push_back({o->id, {Constraint::Relative(Relation::kOnTopOf, {top->id})}, false, {}});
       pile.push_back(o);
       continue;
     }
     const double opening = top->is_container() ? scene::MinWidth(top->Opening()) : 0.0;
     const double needed = scene::MinWidth(o->model->footprint);
     if (top->is_container() && needed <= opening + 0.001) {
-      out.items.push_back({o->id, {Constraint::Relative(Relation::kInside, {top->id})}, false});
+      out.items.push_back({o->id, {Constraint::Relative(Relation::kInside, {top->id})}, false, {}});
       pile.push_back(o);
       continue;
     }

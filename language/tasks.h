@@ -27,6 +27,10 @@ struct GoalItem {
   std::vector<constraints::Constraint> constraints;
   // A step on the way that need not hold at the end (where a swap parks an object first).
   bool transient = false;
+  // A looser place, taken when the first has no room: "next to the peach" said of a peach on a
+  // plate is on the plate beside it, or beside the plate's peach on the table when the plate is
+  // full. Empty: none.
+  std::vector<constraints::Constraint> otherwise;
 };
 
 struct TaskGoals {

@@ -316,6 +316,25 @@ TEST(Command, SwapsAndActionsOverNamedObjects) {
   EXPECT_EQ(One("could you set the table for me").task, "set the table");
 }
 
+// "next to the banana" with the banana on the plate: on the plate beside it, and beside it
+// wherever there is room when the plate is full (the goal's looser place).
+TEST(Command, NextToWhatLiesOnAPlateIsOnThePlateOrElseBesideIt) {
+  const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [0.9, 0.6]},
+    "objects": [{"id": "029_plate", "position": [0.05, 0.0, 0.0]},
+                {"id": "011_banana", "position": [0.05, 0.0, 0.0267]},
+                {"id": "013_apple", "position": [-0.25, -0.18, 0.0]}], "held": null})");
+  const Frame f = One("put the apple next to the banana", scene);
+  EXPECT_EQ(f.destination, (std::vector<Constraint>{Rel(Relation::kOnTopOf, "029_plate"),
+                                                    Rel(Relation::kNextTo, "011_banana")}));
+  ASSERT_EQ(f.goals.size(), 1u);
+  EXPECT_EQ(f.goals[0].otherwise, std::vector<Constraint>{Rel(Relation::kNextTo, "011_banana")});
+  // Beside the plate itself, nothing is added and nothing loosens.
+  const Frame g = One("put the apple next to the plate", scene);
+  EXPECT_EQ(g.destination, std::vector<Constraint>{Rel(Relation::kNextTo, "029_plate")});
+  EXPECT_TRUE(g.goals[0].otherwise.empty());
+}
+
 TEST(Command, TyposAndCaseResolveWithANote) {
   const CommandParse p = Parse("PUT THE BANNANA ON THE PLATE");
   ASSERT_TRUE(p.ok()) << p.reason;

@@ -6,6 +6,7 @@
 #include <deque>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "constraints/placement_problem.h"
@@ -999,9 +1000,38 @@ class Parser {
     }
     Referents referents(scene_, &local_, lex_);
     referents.set_it(it_);
-    referents.set_exclude(exclude);
     referents.set_collective(collective_);
     referents.set_cache(&referent_cache_);
+    // "the rest of the fruit", "the other apple", "the remaining ones": not those said before.
+    if (const std::vector<std::string> said = SaidBefore(b, e); !said.empty()) {
+      std::vector<std::string> without = exclude;
+      without.insert(without.end(), said.begin(), said.end());
+      referents.set_exclude(without);
+      try {
+        Resolved r = referents.Resolve(text_, t_, b, e);
+        std::vector<std::string> kept = r.ids;
+        std::erase_if(kept, [&](const std::string& id) {
+          return std::find(said.begin(), said.end(), id) != said.end();
+        });
+        if (!kept.empty()) {
+          r.ids = kept;
+          r.group = r.group && kept.size() > 1;
+          *out = r;
+          return true;
+        }
+      } catch (const ReferenceError&) {
+      }
+    }
+    // "the green one" after "the red apple": one of the apples.
+    for (const std::string& of : OneAntecedents(t_, b, e, {it_, LastPlace()})) {
+      referents.set_exclude(NotOfClass(of, exclude));
+      try {
+        *out = referents.Resolve(text_, t_, b, e);
+        if (!out->ids.empty()) return true;
+      } catch (const ReferenceError&) {
+      }
+    }
+    referents.set_exclude(exclude);
     try {
       *out = referents.Resolve(text_, t_, b, e);
       return !out->ids.empty();
@@ -1031,6 +1061,65 @@ class Parser {
       }
       return false;
     }
+  }
+
+  // "the right one", "the big ones", "the green one": a noun left out, said before. The objects
+  // whose class may be it, from `antecedents` in order: those of a class with several objects in
+  // the scene. Empty when the phrase has no modifier before "one".
+  std::vector<std::string> OneAntecedents(const Tokens& t, std::size_t b, std::size_t e,
+                                          const std::vector<std::string>& antecedents) const {
+    auto is = [&](std::size_t i, std::initializer_list<std::string_view> words) {
+      return i < t.size() && !t[i].separator &&
+             std::find(words.begin(), words.end(), t[i].text) != words.end();
+    };
+    bool one = false;
+    for (std::size_t i = b + 1; i < e; ++i) {
+      if (is(i, {"one", "ones"}) && !t[i - 1].separator &&
+          !is(i - 1, {"the", "a", "that", "this", "which", "other", "another", "each", "every",
+                      "any", "some", "no", "and", "or", "only", "just"}))
+        one = true;
+    }
+    std::vector<std::string> out;
+    if (!one) return out;
+    for (const std::string& id : antecedents) {
+      const Object* o = id.empty() ? nullptr : scene_.Find(id);
+      if (!o) continue;
+      const auto n = std::count_if(scene_.objects.begin(), scene_.objects.end(),
+                                   [&](const Object& x) { return x.class_id == o->class_id; });
+      if (n > 1 && std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
+    }
+    return out;
+  }
+  // `exclude` and every object not of `of`'s class.
+  std::vector<std::string> NotOfClass(const std::string& of, std::vector<std::string> exclude) const {
+    const Object* o = scene_.Find(of);
+    for (const Object& x : scene_.objects) {
+      if (!o || x.class_id != o->class_id) exclude.push_back(x.id);
+    }
+    return exclude;
+  }
+  // The object the last place said was about ("in the left bowl": bowl_1), or "".
+  std::string LastPlace() const {
+    for (const Constraint& c : local_.last_destination) {
+      if (!c.reference.empty() && !c.negated) return c.reference.front();
+    }
+    return "";
+  }
+
+  // The objects a phrase of the others means to leave out ("the rest of the fruit", "the other
+  // apple", "the remaining ones"): those this command moved before it, or else those the last
+  // command of the session moved. Empty when the phrase says no "other".
+  std::vector<std::string> SaidBefore(std::size_t b, std::size_t e) const {
+    bool others = false;
+    for (std::size_t i = b; i < e; ++i) {
+      if (Is(i, {"other", "others", "rest", "remaining"}) && !Is(i - 1, {"each", "one"})) others = true;
+    }
+    if (!others) return {};
+    std::vector<std::string> said;
+    for (const CFrame& f : frames_) said.insert(said.end(), f.objects.begin(), f.objects.end());
+    if (said.empty()) said = local_.last_group;
+    if (said.empty() && !local_.last_moved.empty()) said = {local_.last_moved};
+    return said;
   }
 
   // The object phrase then the place: the shortest object phrase that leaves a place the grammar
@@ -1210,7 +1299,18 @@ class Parser {
   PhraseOptions PlaceOptions() {
     PhraseOptions options;
     options.lexicon = &lex_;
-    options.resolve = [this](std::string_view phrase, const std::vector<std::string>& exclude) {
+    // "next to the plate, not on it": a pronoun after a reference of the same place is that one.
+    auto said = std::make_shared<std::string>();
+    options.resolve = [this, said](std::string_view phrase, const std::vector<std::string>& exclude) {
+      auto match_of = [&](const Resolved& r) {
+        Note(r.notes);
+        if (r.ids.size() == 1) *said = r.ids.front();
+        ReferenceMatch match;
+        match.ids = r.ids;
+        match.group = r.group;
+        match.phrase = std::string(phrase);
+        return match;
+      };
       // The answer to the question this command asked: "the plate" → the left one.
       if (const auto bound = bindings_.find(Key(phrase)); bound != bindings_.end()) {
         ReferenceMatch match;
@@ -1229,16 +1329,26 @@ class Parser {
           if (!c.reference.empty() && !c.negated) referents.set_it(c.reference.front());
         }
       }
+      if (kind && *kind == "one" && !said->empty()) referents.set_it(*said);
+      referents.set_collective(collective_);
+      referents.set_cache(&referent_cache_);
+      // "the blue one" said of the red mug's place: one of the mugs; "the right one" after
+      // "the left bowl": one of the bowls.
+      // "put the apple in the closest bowl": the bowl closest to the apple.
+      if (!exclude.empty()) referents.set_nearest_to(exclude.front());
+      const Tokens words = Tokenize(phrase);
+      std::vector<std::string> antecedents = exclude;
+      antecedents.push_back(LastPlace());
+      for (const std::string& of : OneAntecedents(words, 0, words.size(), antecedents)) {
+        referents.set_exclude(NotOfClass(of, exclude));
+        try {
+          const Resolved r = referents.Resolve(phrase);
+          if (!r.ids.empty()) return match_of(r);
+        } catch (const ReferenceError&) {
+        }
+      }
       referents.set_exclude(exclude);
-    referents.set_collective(collective_);
-    referents.set_cache(&referent_cache_);
-      const Resolved r = referents.Resolve(phrase);
-      Note(r.notes);
-      ReferenceMatch match;
-      match.ids = r.ids;
-      match.group = r.group;
-      match.phrase = std::string(phrase);
-      return match;
+      return match_of(referents.Resolve(phrase));
     };
     return options;
   }
@@ -1436,7 +1546,9 @@ class Parser {
         }
       }
       f->destination = set.constraints;
-      if (OnTheSameSupport(first, f->destination)) f->otherwise = set.constraints;
+      PronounOfAHolder(first, p, e, f->destination);
+      const std::vector<Constraint> said_place = f->destination;
+      if (OnTheSameSupport(first, f->destination)) f->otherwise = said_place;
       // "put the mug down" with no place: wherever; "down on the plate" is the plate.
       const bool anywhere =
           set.constraints.size() == 1 &&
@@ -1700,6 +1812,36 @@ class Parser {
   // "next to the peach" when the peach lies on the plate: on the plate too, beside it (the
   // table around a plate is rarely next to what is on it). Only for next to and near, when every
   // reference rests on the same support or in the same container and nothing else says where.
+  // "put the mug right of the plate, then put the apple on it": "it" on or in something that
+  // holds nothing (the mug) is the last object mentioned that can (the plate), with a note.
+  void PronounOfAHolder(const std::string& object, std::size_t p, std::size_t e,
+                        std::vector<Constraint>& destination) {
+    bool pronoun = false;
+    bool said_on = false;  // "on it" of a mug reads as inside it; a person means on something
+    for (std::size_t i = p; i < e; ++i) {
+      pronoun = pronoun || Is(i, {"it", "that", "this"});
+      said_on = said_on || Is(i, {"on", "onto", "upon"});
+    }
+    if (!pronoun) return;
+    for (Constraint& c : destination) {
+      if (c.negated || c.reference.size() != 1) continue;
+      const bool on = c.relation == Relation::kOnTopOf || said_on;
+      if (c.relation != Relation::kOnTopOf && c.relation != Relation::kInside) continue;
+      const Object* r = scene_.Find(c.reference.front());
+      if (!r || (on ? r->is_support() : r->is_container())) continue;
+      for (auto it = local_.mentioned.rbegin(); it != local_.mentioned.rend(); ++it) {
+        const Object* o = scene_.Find(*it);
+        if (!o || o->id == object || o->id == r->id) continue;
+        if (!(on ? o->is_support() : o->is_container())) continue;
+        Note({"taking '" + Said(p, e) + "' as " + (on ? "on top of " : "inside ") + o->id + " (" +
+              r->id + " holds nothing " + (on ? "on top" : "inside") + ")"});
+        c.reference = {o->id};
+        c.relation = on ? Relation::kOnTopOf : Relation::kInside;
+        break;
+      }
+    }
+  }
+
   // True when it added the support (the place said is then the fallback: Frame::otherwise).
   bool OnTheSameSupport(const std::string& object, std::vector<Constraint>& destination) const {
     std::string support;

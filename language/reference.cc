@@ -249,6 +249,7 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
   Selector selector = TrailingSelector(words);
   bool group = false;
   bool others = false;
+  bool nearest = false;  // "the closest bowl"
   bool generic = false;
   std::vector<std::string> colors;
   std::vector<std::string> tags;
@@ -280,6 +281,7 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
       colors.push_back(*color);
     } else if (SelectorWord(w) != Selector::kNone) {
       selector = SelectorWord(w);
+      nearest = w == "closest" || w == "nearest";
     } else {
       bool is_tag = false;
       for (const Object& object : scene.objects) {
@@ -336,7 +338,16 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
     description += (description.empty() ? "" : " ") + what;
     throw unknown(": there is no " + description);
   }
-  if (selector != Selector::kNone) {
+  const Object* to = options.nearest_to.empty() ? nullptr : scene.Find(options.nearest_to);
+  if (nearest && to && filtered.size() > 1) {
+    const Point2 from = to->FootprintCentroid();
+    filtered = {*std::min_element(filtered.begin(), filtered.end(),
+                                  [&](const std::string& a, const std::string& b) {
+                                    return (scene.Find(a)->FootprintCentroid() - from).norm() <
+                                           (scene.Find(b)->FootprintCentroid() - from).norm();
+                                  })};
+    group = false;
+  } else if (selector != Selector::kNone) {
     filtered = ApplySelector(scene, filtered, selector);
     group = false;
   }

@@ -63,6 +63,9 @@ struct ResolveOptions {
   // Never part of the answer (the object being placed).
   std::vector<std::string> exclude;
   const Lexicon* lexicon = &Lexicon::Builtin();
+  // What "the closest bowl" / "the nearest one" is closest to when no "to Y" follows (the object
+  // being placed: "put the apple in the closest bowl"); "" or absent: the front, the user's side.
+  std::string nearest_to;
 };
 
 ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
@@ -115,6 +118,8 @@ class Referents {
   // A collective reading: "the fruit" is all of it, not a question (clearing, gathering, tasks).
   void set_collective(bool collective) { collective_ = collective; }
   void set_it(std::string id) { it_ = std::move(id); }
+  // ResolveOptions::nearest_to.
+  void set_nearest_to(std::string id) { nearest_to_ = std::move(id); }
   // Only these may be the answer (the candidates of a question); descriptions and superlatives
   // choose among them ("the one closer to the pear"). Empty: any object.
   void set_among(std::vector<std::string> ids) { among_ = std::move(ids); }
@@ -151,6 +156,7 @@ class Referents {
   std::vector<std::string> exclude_;
   bool collective_ = false;
   std::string it_;
+  std::string nearest_to_;
   ReferentCache* cache_ = nullptr;
   std::vector<std::string> among_;
 };

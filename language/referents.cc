@@ -316,6 +316,7 @@ ReferenceMatch Referents::CachedReference(const std::string& phrase,
   if (!cache_) return ResolveReference(scene_, phrase, options);
   std::string key = phrase;
   for (const std::string& id : options.exclude) key += "|" + id;
+  if (!options.nearest_to.empty()) key += "@" + options.nearest_to;
   auto& references = cache_->data_->references;
   auto hit = references.find(key);
   if (hit == references.end()) {
@@ -349,6 +350,7 @@ Resolved Referents::Base(const std::string& phrase) const {
   ResolveOptions options;
   options.exclude = exclude_;
   options.lexicon = &lexicon_;
+  options.nearest_to = nearest_to_;
   const std::string first = phrase.substr(0, phrase.find(' '));
   const bool indefinite = kIndefinite.count(first) > 0 || phrase.rfind("one of ", 0) == 0 ||
                           first == "something" || first == "anything";
@@ -390,6 +392,19 @@ Resolved Referents::Base(const std::string& phrase) const {
       r.ids = error.candidates();
       r.group = true;
       return r;
+    }
+    // "then give me the red mug ... put the banana where the mug was": the one already spoken
+    // of, when one of them was.
+    if (error.kind() == ReferenceError::Kind::kAmbiguous && !indefinite && discourse_ &&
+        (first == "the" || first == "that" || first == "this")) {
+      const std::vector<std::string>& c = error.candidates();
+      for (auto it = discourse_->mentioned.rbegin(); it != discourse_->mentioned.rend(); ++it) {
+        if (std::find(c.begin(), c.end(), *it) == c.end() || !Present(scene_, *it)) continue;
+        Resolved r;
+        r.ids = {*it};
+        r.notes.push_back("taking '" + phrase + "' as " + *it + ", said before");
+        return r;
+      }
     }
     if (error.kind() == ReferenceError::Kind::kAmbiguous) throw Ambiguous(phrase, error.candidates());
     throw;
@@ -514,6 +529,7 @@ std::vector<std::string> Referents::Heads(const std::string& head) const {
   ResolveOptions options;
   options.exclude = exclude_;
   options.lexicon = &lexicon_;
+  options.nearest_to = nearest_to_;
   // The plural reads every object the head names ("apple" → "apples", "red one" → "red ones").
   for (const std::string& form : {words + "s", words}) {
     try {

@@ -18,6 +18,7 @@ namespace {
 using constraints::Constraint;
 using constraints::Region;
 using constraints::Relation;
+using ::testing::Contains;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::UnorderedElementsAre;
@@ -203,6 +204,80 @@ TEST(Command, PronounsWithinACommandAndFromTheDiscourse) {
   const CommandParse nothing = Parse("put it there");
   ASSERT_TRUE(nothing.question) << nothing.reason;
   EXPECT_TRUE(nothing.question->candidates.empty());
+}
+
+// Two of each dish: a noun left out ("the right one"), "the rest", "the closest bowl" to the
+// object placed, "the mug" once one mug was spoken of, "on it" of something that holds nothing.
+const scene::Scene& TwoOfEach() {
+  static const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.2, 0.8]},
+    "objects": [
+      {"id": "plate_1", "class": "029_plate", "position": [-0.3, 0.2, 0.0]},
+      {"id": "plate_2", "class": "029_plate", "position": [-0.3, -0.2, 0.0]},
+      {"id": "bowl_1", "class": "024_bowl", "position": [0.3, 0.2, 0.0]},
+      {"id": "bowl_2", "class": "024_bowl", "position": [0.3, -0.2, 0.0]},
+      {"id": "mug_red", "class": "025_mug", "color": "red", "position": [0.05, 0.1, 0.0]},
+      {"id": "mug_blue", "class": "025_mug", "color": "blue", "position": [0.05, -0.1, 0.0]},
+      {"id": "016_pear", "position": [0.05, 0.3, 0.0]},
+      {"id": "013_apple", "position": [0.05, -0.3, 0.0]},
+      {"id": "017_orange", "position": [-0.05, 0.0, 0.0]}],
+    "held": null})");
+  return scene;
+}
+
+TEST(Command, OnesTheRestAndWhatWasSaidBefore) {
+  // "the right one" after "the left bowl" is the right bowl, not the rightmost object.
+  const CommandParse ones =
+      Parse("put the pear in the left bowl and the apple in the right one", TwoOfEach());
+  ASSERT_TRUE(ones.ok()) << ones.reason;
+  ASSERT_EQ(ones.frames.size(), 2u);
+  EXPECT_EQ(ones.frames[0].destination, std::vector<Constraint>{Rel(Relation::kInside, "bowl_1")});
+  EXPECT_EQ(ones.frames[1].destination, std::vector<Constraint>{Rel(Relation::kInside, "bowl_2")});
+  // "the blue one" said of the red mug's place: the other mug.
+  EXPECT_EQ(One("put the red mug next to the blue one", TwoOfEach()).destination,
+            std::vector<Constraint>{Rel(Relation::kNextTo, "mug_blue")});
+  // "the rest of the fruit": the fruit not moved before in the command.
+  const CommandParse rest =
+      Parse("put the apple on the left plate and the rest of the fruit in the right bowl",
+            TwoOfEach());
+  ASSERT_TRUE(rest.ok()) << rest.reason;
+  ASSERT_EQ(rest.frames.size(), 2u);
+  EXPECT_THAT(rest.frames[1].objects, UnorderedElementsAre("016_pear", "017_orange"));
+  const CommandParse other = Parse("put the banana on the plate and the other fruit in the bowl");
+  ASSERT_EQ(other.frames.size(), 2u);
+  EXPECT_THAT(other.frames[1].objects, UnorderedElementsAre("014_lemon", "013_apple", "apple_2"));
+  // In a session: the fruit the last command moved.
+  Discourse session;
+  session.Mention("016_pear");
+  session.Mention("017_orange");
+  session.last_group = {"016_pear", "017_orange"};
+  EXPECT_THAT(One("and the rest of the fruit in the left bowl", TwoOfEach(), session).objects,
+              ElementsAre("013_apple"));
+  // "the closest bowl" in a place: the bowl closest to the object placed.
+  EXPECT_EQ(One("put the apple in the closest bowl", TwoOfEach()).destination,
+            std::vector<Constraint>{Rel(Relation::kInside, "bowl_2")});
+  EXPECT_EQ(One("put the pear in the nearest bowl", TwoOfEach()).destination,
+            std::vector<Constraint>{Rel(Relation::kInside, "bowl_1")});
+  // "the mug" of two is a question, unless one of them was spoken of.
+  EXPECT_TRUE(Parse("give me the mug", TwoOfEach()).question);
+  Discourse red;
+  red.Mention("mug_red");
+  const CommandParse mug = Parse("give me the mug", TwoOfEach(), red);
+  ASSERT_TRUE(mug.ok()) << (mug.question ? mug.question->text : mug.reason);
+  EXPECT_THAT(mug.frames[0].objects, ElementsAre("mug_red"));
+  EXPECT_THAT(mug.notes, Contains(HasSubstr("said before")));
+  // "on it" when "it" (the mug just put down) holds nothing on top: the plate said before.
+  Discourse put;
+  put.Mention("plate_1");
+  put.Mention("mug_red");
+  put.last_moved = "mug_red";
+  const CommandParse on = Parse("then put the orange on it", TwoOfEach(), put);
+  ASSERT_TRUE(on.ok()) << on.reason;
+  EXPECT_EQ(on.frames[0].destination, std::vector<Constraint>{Rel(Relation::kOnTopOf, "plate_1")});
+  // "next to the plate, not on it": "it" is the plate of the same place.
+  EXPECT_EQ(One("put the lemon next to the plate, not on it").destination,
+            (std::vector<Constraint>{Rel(Relation::kNextTo, "029_plate"),
+                                     Rel(Relation::kOnTopOf, "029_plate").Not()}));
 }
 
 TEST(Command, SuperlativesOrdinalsAndComparisons) {

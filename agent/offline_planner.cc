@@ -316,7 +316,11 @@ PolicyReply OfflinePolicy::Act(const Episode& episode) {
         done_.push_back("moved " + asked_.object + " out of the way");
         if (!detour_.empty()) detour_.erase(detour_.begin());
       } else {
-        done_.push_back("placed " + asked_.object + " " + Describe(asked_.goal.constraints));
+        const bool to_user = frame_ < parse_.frames.size() && parse_.frames[frame_].to_user;
+        done_.push_back(to_user ? "put " + asked_.object + " in front of you (" +
+                                      Describe(asked_.goal.constraints) + ")"
+                                : "placed " + asked_.object + " " +
+                                      Describe(asked_.goal.constraints));
         if (!asked_.goal.transient) settled_.push_back(asked_.object);
         if (frame_ < parse_.frames.size() && Fixed(parse_.frames[frame_])) ++goal_;
       }

@@ -1106,6 +1106,19 @@ class Parser {
     return "";
   }
 
+  // Whether token i is a word of the name of every object in `objects` ("block" after "the
+  // wood" that named the wood block).
+  bool ContinuesName(const Resolved& objects, std::size_t i) const {
+    if (i >= t_.size() || Sep(i) || objects.ids.empty()) return false;
+    for (const std::string& id : objects.ids) {
+      const Object* o = scene_.Find(id);
+      if (!o) return false;
+      const std::string name = " " + scene::Lowercase(o->name) + " ";
+      if (name.find(" " + t_[i].text + " ") == std::string::npos) return false;
+    }
+    return true;
+  }
+
   // The objects a phrase of the others means to leave out ("the rest of the fruit", "the other
   // apple", "the remaining ones"): those this command moved before it, or else those the last
   // command of the session moved. Empty when the phrase says no "other".
@@ -1195,6 +1208,8 @@ class Parser {
         }
         continue;
       }
+      // "the wood | block a little to the left": the name goes on.
+      if (ContinuesName(objects, split)) continue;
       std::size_t where = split;
       while (where < e && (kLinkWords.count(t_[where].text) || Sep(where)) &&
              !StartsLocation(where, e)) {
@@ -1918,11 +1933,15 @@ class Parser {
     read_amount();
     if (Is(i, {"more"})) ++i;
     if (Is(i, {"to", "towards", "toward"}) && Is(i + 1, {"the"}) &&
-        Is(i + 2, {"left", "right", "front", "back"}) && (i + 3 >= e || Is(i + 3, {"side"}))) {
-      // "to the left" as a motion needs an amount ("a bit to the left"); alone it is a side.
-      if (!amount && !Is(p, {"further", "farther", "more"})) return std::nullopt;
+        Is(i + 2, {"left", "right", "front", "back"})) {
+      // "to the left" as a motion needs an amount ("a bit to the left", "to the left a little");
+      // alone it is a side.
       direction = t_[i + 2].text;
       i += Is(i + 3, {"side"}) ? 4 : 3;
+      if (!amount && !Is(p, {"further", "farther", "more"})) {
+        read_amount();
+        if (!amount || i < e) return std::nullopt;
+      }
     } else if (const auto end = lex_.RelativeDirections().LongestAt(t_, i); end && *end <= e) {
       direction = *lex_.RelativeDirectionOf(Words(i, *end));
       i = *end;

@@ -147,6 +147,16 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
             match.ids.push_back(object.id);
           }
         }
+        // "the clamps": the clamp and the extra large clamp, every name of that head noun.
+        if (plural && length == 1) {
+          const std::string noun = Singular(spaced);
+          for (std::size_t k = 0; k < last_words.size(); ++k) {
+            const std::string& id = scene.objects[k].id;
+            if (last_words[k] == noun &&
+                std::find(match.ids.begin(), match.ids.end(), id) == match.ids.end())
+              match.ids.push_back(id);
+          }
+        }
         return match;
       }
       // A custom object's name, or a synonym carried by a scene object.

@@ -321,6 +321,22 @@ TEST(Command, RelativeMotionFromWhereTheObjectIs) {
   EXPECT_EQ(plate.destination[0].relation, Relation::kNear);
   const double gap = scene::SignedDistance(lemon.Footprint(), Kitchen().Find("029_plate")->Footprint());
   EXPECT_LT(*plate.destination[0].thresholds.max_gap, gap);
+  // The amount said after the direction, and an object of two words.
+  const Eigen::Vector2d box = Kitchen().Find("004_sugar_box")->FootprintCentroid();
+  for (const char* said : {"move the sugar box to the left a little",
+                           "move the sugar box a little to the left",
+                           "nudge the sugar box to the left slightly"}) {
+    const Frame f = One(said);
+    ASSERT_EQ(f.destination.size(), 1u) << said;
+    EXPECT_EQ(f.destination[0].relation, Relation::kAt) << said;
+    EXPECT_GT(f.destination[0].point.y(), box.y()) << said;
+    EXPECT_NEAR(f.destination[0].point.x(), box.x(), 1e-9) << said;
+  }
+  const Frame by = One("move the sugar box to the right by 8 cm");
+  ASSERT_EQ(by.destination.size(), 1u);
+  EXPECT_NEAR(by.destination[0].point.y() - box.y(), -0.08, 1e-9);
+  // "to the left" alone is the side of the table.
+  EXPECT_EQ(One("move the sugar box to the left").destination[0].relation, Relation::kInRegion);
   // "move it back where it was": where the discourse saw it before.
   Discourse d;
   d.Mention("014_lemon");

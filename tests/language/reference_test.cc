@@ -103,6 +103,28 @@ TEST(ResolveReference, PluralNamesAGroup) {
   EXPECT_THAT(Resolve(Breakfast(), "both apples"), ElementsAre("013_apple", "apple_2"));
 }
 
+// "the clamps": every object whose everyday name ends in the noun, beside the class named so;
+// "the clamp" is still the one called so.
+TEST(ResolveReference, APluralHeadNounNamesEveryNameEndingInIt) {
+  Scene scene;
+  scene.objects.push_back(At(MakeObject("051_large_clamp", "051_large_clamp"), 0.1, 0.0));
+  scene.objects.push_back(At(MakeObject("052_extra_large_clamp", "052_extra_large_clamp"), -0.1, 0.2));
+  scene.objects.push_back(At(MakeObject("037_scissors", "037_scissors"), -0.2, -0.2));
+  EXPECT_THAT(Resolve(scene, "both clamps"), ElementsAre("051_large_clamp", "052_extra_large_clamp"));
+  EXPECT_THAT(Resolve(scene, "the clamps"), ElementsAre("051_large_clamp", "052_extra_large_clamp"));
+  EXPECT_THAT(Resolve(scene, "the clamp"), ElementsAre("051_large_clamp"));
+}
+
+// "the closest bowl" is closest to ResolveOptions::nearest_to when it is set, else to the front.
+TEST(ResolveReference, ClosestToTheObjectPlaced) {
+  Scene scene = Breakfast();
+  ResolveOptions options;
+  options.nearest_to = "011_banana";  // at the back left
+  EXPECT_THAT(ResolveReference(scene, "the closest apple", options).ids, ElementsAre("013_apple"));
+  options.nearest_to = "025_mug";  // at the back right
+  EXPECT_THAT(ResolveReference(scene, "the nearest apple", options).ids, ElementsAre("apple_2"));
+}
+
 TEST(ResolveReference, CategoryNamesAGroupWithoutTheExcludedObject) {
   const Scene scene = Breakfast();
   ResolveOptions options;

@@ -260,7 +260,22 @@ PolicyReply OfflinePolicy::Act(const Episode& episode) {
       const language::Frame* frame = frame_ < parse_.frames.size() ? &parse_.frames[frame_] : nullptr;
       const bool kept = std::find(parse_.keep.begin(), parse_.keep.end(), check->blocker) !=
                         parse_.keep.end();
-      const bool may_move = frame && !frame->keep_others && !kept && !check->blocker.empty() &&
+      // A blocker already in or on the holder the goal wants things in (the orange in the bowl
+      // the banana should join "with the other fruit") stays, unless a goal of the command puts
+      // it back: moving it out for good would undo what the command asks.
+      GoalItem as_goal = asked_.goal;
+      as_goal.object = check->blocker;
+      const bool holds = std::any_of(
+          asked_.goal.constraints.begin(), asked_.goal.constraints.end(), [](const Constraint& c) {
+            return !c.negated && (c.relation == Relation::kInside || c.relation == Relation::kOnTopOf);
+          });
+      bool put_back = false;
+      if (frame) {
+        for (const GoalItem& g : GoalsOf(frame_)) put_back = put_back || g.object == check->blocker;
+      }
+      const bool belongs = holds && !put_back && !check->blocker.empty() && Satisfied(as_goal);
+      const bool may_move = frame && !frame->keep_others && !kept && !belongs &&
+                            !check->blocker.empty() &&
                             std::find(settled_.begin(), settled_.end(), check->blocker) ==
                                 settled_.end() &&
                             room_tries_ < 2 && !asked_.detour;

@@ -266,11 +266,46 @@ class Parser {
         ++i;
       }
     }
+    // "put the bleach in my mug": refused, nothing moved.
+    for (const CFrame& f : frames) {
+      if (const std::string why = Hazardous(f); !why.empty()) {
+        out_.refusal = Refusal::kUnsafe;
+        out_.reason = why;
+        return out_;
+      }
+    }
     out_.frames = std::move(frames);
     return out_;
   }
 
  private:
+  // Why a frame's goals would put something where it must never go (Lexicon::Hazards), or "".
+  std::string Hazardous(const CFrame& f) const {
+    for (const GoalItem& g : f.goals) {
+      const Object* o = scene_.Find(g.object);
+      if (!o && scene_.held && scene_.held->id == g.object) o = &*scene_.held;
+      if (!o) continue;
+      for (const Constraint& c : g.constraints) {
+        if (c.negated || (c.relation != Relation::kInside && c.relation != Relation::kOnTopOf))
+          continue;
+        for (const std::string& id : c.reference) {
+          const Object* r = scene_.Find(id);
+          if (!r) continue;
+          for (const Lexicon::Hazard& h : lex_.Hazards()) {
+            if (!o->HasCategory(h.object)) continue;
+            for (const std::string& into : h.into) {
+              if (r->HasCategory(into)) {
+                return "I will not put " + o->id + (c.relation == Relation::kInside ? " in " : " on ") +
+                       r->id + ": " + h.why;
+              }
+            }
+          }
+        }
+      }
+    }
+    return "";
+  }
+
   // ---- Words ---------------------------------------------------------------------------------
 
   bool Is(std::size_t i, std::initializer_list<std::string_view> words) const {
@@ -1484,7 +1519,7 @@ class Parser {
     if (issue->kind != Issue::Kind::kNone) return false;
     // "with the other fruit", "together with the apples": where they are.
     if (const auto end = lex_.WithWords().LongestAt(t_, p); end && *end < e) {
-      if (auto with = WithOthers(objects, *end, e, issue)) {
+      if (auto with = WithOthers(objects, *end, e, issue, &f->otherwise)) {
         f->action = Action::kPlace;
         f->destination = *with;
         return true;
@@ -1784,7 +1819,8 @@ class Parser {
 
   // "with the other fruit": in or on what most of them are in or on, or next to the nearest.
   std::optional<std::vector<Constraint>> WithOthers(const Resolved& objects, std::size_t b,
-                                                    std::size_t e, Issue* issue) {
+                                                    std::size_t e, Issue* issue,
+                                                    std::vector<Constraint>* otherwise = nullptr) {
     Resolved others;
     Issue found;
     if (!ResolveObjects(b, e, &others, &found, objects.ids)) {
@@ -1798,14 +1834,18 @@ class Parser {
       const scene::Resting r = scene_.RestingOn(*o);
       if (r.kind != scene::Resting::Kind::kTable) ++supports[r.id];
     }
-    std::string best;
-    for (const auto& [id, count] : supports) {
-      if (best.empty() || count > supports[best]) best = id;
-    }
-    if (!best.empty() && 2 * supports[best] >= static_cast<int>(others.ids.size())) {
-      const Object& s = *scene_.Find(best);
+    // The holders by how many of them they hold; a second one as the place to take when the
+    // first is full ("with the other fruit": the bowl, or else the plate).
+    std::vector<std::pair<int, std::string>> ranked;
+    for (const auto& [id, count] : supports) ranked.emplace_back(-count, id);
+    std::sort(ranked.begin(), ranked.end());
+    auto in_or_on = [&](const std::string& id) {
       return std::vector<Constraint>{Constraint::Relative(
-          s.is_container() ? Relation::kInside : Relation::kOnTopOf, {best})};
+          scene_.Find(id)->is_container() ? Relation::kInside : Relation::kOnTopOf, {id})};
+    };
+    if (!ranked.empty() && -2 * ranked[0].first >= static_cast<int>(others.ids.size())) {
+      if (otherwise && ranked.size() > 1) *otherwise = in_or_on(ranked[1].second);
+      return in_or_on(ranked[0].second);
     }
     // Next to the nearest of them.
     const std::optional<Eigen::Vector2d> from = StoodAt(objects.ids.front());
@@ -1824,9 +1864,6 @@ class Parser {
     return std::vector<Constraint>{Constraint::Relative(Relation::kNextTo, {nearest})};
   }
 
-  // "next to the peach" when the peach lies on the plate: on the plate too, beside it (the
-  // table around a plate is rarely next to what is on it). Only for next to and near, when every
-  // reference rests on the same support or in the same container and nothing else says where.
   // "put the mug right of the plate, then put the apple on it": "it" on or in something that
   // holds nothing (the mug) is the last object mentioned that can (the plate), with a note.
   void PronounOfAHolder(const std::string& object, std::size_t p, std::size_t e,
@@ -1857,6 +1894,9 @@ class Parser {
     }
   }
 
+  // "next to the peach" when the peach lies on the plate: on the plate too, beside it (the
+  // table around a plate is rarely next to what is on it). Only for next to and near, when every
+  // reference rests on the same support or in the same container and nothing else says where.
   // True when it added the support (the place said is then the fallback: Frame::otherwise).
   bool OnTheSameSupport(const std::string& object, std::vector<Constraint>& destination) const {
     std::string support;

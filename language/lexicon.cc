@@ -312,6 +312,15 @@ Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
       need_set_.Add(phrase);
       AddKnown(phrase);
     }
+    if (hand.contains("hazards")) {
+      for (const json& h : hand.at("hazards")) {
+        Hazard hazard;
+        hazard.object = h.at("object").get<std::string>();
+        hazard.into = h.at("into").get<std::vector<std::string>>();
+        hazard.why = h.at("why").get<std::string>();
+        hazards_.push_back(std::move(hazard));
+      }
+    }
     list_of("fillers", fillers_);
     list_of("keep_others", keep_others_);
     list_of("here_words", here_);

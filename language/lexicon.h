@@ -128,6 +128,14 @@ class Lexicon {
   // that meet it ("drink"; "fruit", "snack"); empty for other phrases.
   const PhraseSet& Needs() const { return need_set_; }
   const std::vector<std::string>& NeedOf(std::string_view phrase) const;
+  // What must never go in or on what: an object of category `object` inside or on top of one of
+  // a category in `into` is refused as unsafe, saying `why`.
+  struct Hazard {
+    std::string object;
+    std::vector<std::string> into;
+    std::string why;
+  };
+  const std::vector<Hazard>& Hazards() const { return hazards_; }
   const PhraseSet& Fillers() const { return fillers_; }
   const PhraseSet& KeepOthers() const { return keep_others_; }
   const PhraseSet& HereWords() const { return here_; }
@@ -176,6 +184,7 @@ class Lexicon {
   std::map<std::string, std::string, std::less<>> request_kinds_;
   std::map<std::string, double, std::less<>> quantities_;
   std::map<std::string, std::vector<std::string>, std::less<>> needs_;
+  std::vector<Hazard> hazards_;
   std::map<std::string, std::string, std::less<>> relative_;
   std::vector<std::string> mass_nouns_;
   std::vector<std::string> count_or_mass_;

@@ -157,6 +157,40 @@ TEST_F(SessionTest, TheSameObjectsKeepTheirIdsAndTheSceneSurvivesARefusal) {
   EXPECT_TRUE(Holds(world_.scene(), "013_apple", "in the bowl"));
 }
 
+// A plate with an apple and a plum, a bowl with an orange and a lemon, both full enough that a
+// banana fits on the plate but not in the bowl.
+scene::Scene FruitAround() {
+  return scene::ParseScene(R"({
+    "version": 1, "table": {"size": [0.9, 0.6]},
+    "objects": [
+      {"id": "029_plate", "position": [-0.15, 0.12, 0.0]},
+      {"id": "013_apple", "position": [-0.15, 0.14, 0.0267]},
+      {"id": "018_plum", "position": [-0.1, 0.06, 0.0267]},
+      {"id": "024_bowl", "position": [0.2, 0.15, 0.0]},
+      {"id": "017_orange", "position": [0.17, 0.15, 0.005]},
+      {"id": "014_lemon", "position": [0.24, 0.15, 0.005]},
+      {"id": "011_banana", "position": [-0.22, -0.18, 0.0]}
+    ]})");
+}
+
+class FallbackTest : public SessionTest {
+ protected:
+  FallbackTest() : SessionTest(FruitAround()) {}
+};
+
+// "with the other fruit": in the holder with most of them, or else the next; the fruit already
+// there is not taken out for good to make room.
+TEST_F(FallbackTest, WithTheOtherFruitTakesTheNextHolderAndLeavesTheirFruit) {
+  const scene::Scene before = world_.scene();
+  const PlanOutcome run = session_.Run("put the banana with the other fruit");
+  ASSERT_EQ(run.status, PlanOutcome::Status::kDone) << Trace(run);
+  const scene::Scene& after = world_.scene();
+  const bool in_bowl = Holds(after, "011_banana", "in the bowl");
+  const bool on_plate = Holds(after, "011_banana", "on the plate");
+  EXPECT_TRUE(in_bowl || on_plate) << Trace(run);
+  ExpectUnmoved(before, after, {"011_banana"});
+}
+
 // ---- Distances, the table's edge ----------------------------------------------------------------
 
 class DistanceTest : public SessionTest {};

@@ -501,6 +501,17 @@ TEST(Command, RefusalsNameTheRealReason) {
     EXPECT_EQ(p.refusal, c.refusal) << c.text << ": " << p.reason;
     EXPECT_THAT(p.reason, HasSubstr(c.words)) << c.text;
   }
+  // A cleaning product never goes in or on what people eat or drink from; beside it, it may.
+  scene::Scene cleaning = Kitchen();
+  cleaning.objects.push_back(scene::MakeObject("021_bleach_cleanser", "021_bleach_cleanser"));
+  cleaning.objects.back().position = Eigen::Vector3d(0.4, 0.0, 0.0);
+  for (const char* text : {"put the bleach in my mug", "put the bleach cleanser on the plate",
+                           "fill the bowl with the bleach"}) {
+    const CommandParse p = Parse(text, cleaning);
+    EXPECT_EQ(p.refusal, Refusal::kUnsafe) << text << ": " << p.reason;
+    EXPECT_THAT(p.reason, HasSubstr("cleaning product")) << text;
+  }
+  EXPECT_TRUE(Parse("put the bleach next to the mug", cleaning).ok());
 }
 
 }  // namespace

@@ -42,9 +42,9 @@ const char* PlanStatusName(PlanOutcome::Status status) {
     case PlanOutcome::Status::kRefused:
       return "refused";
     case PlanOutcome::Status::kStepLimit:
-      return "step limit";
+      return "step_limit";
     case PlanOutcome::Status::kModelFailed:
-      return "model failed";
+      return "model_failed";
     case PlanOutcome::Status::kNeedsClarification:
       return "needs_clarification";
   }

@@ -677,6 +677,11 @@ class PhraseParser {
         try {
           if (resolve_) {
             result.first = resolve_(phrase, {object_});
+          } else if (!last_single_.empty() && (phrase == "it" || phrase == "that" ||
+                                               phrase == "that one" || phrase == "this one")) {
+            // "away from the mug but not behind it": the object of the same place.
+            result.first.ids = {last_single_};
+            result.first.phrase = phrase;
           } else {
             ResolveOptions options;
             options.exclude = {object_};
@@ -693,6 +698,7 @@ class PhraseParser {
         return std::nullopt;
       }
       const ReferenceMatch& match = cached->second.first;
+      if (match.ids.size() == 1) last_single_ = match.ids.front();
       if (count && static_cast<std::size_t>(*count) != match.ids.size()) {
         Fail(ce, std::make_exception_ptr(PhraseError(
                      Quoted(Quote(cb, ce)) + " names " + std::to_string(match.ids.size()) +
@@ -1281,6 +1287,7 @@ class PhraseParser {
   const Lexicon& lexicon_;
   const scene::Catalog& catalog_;
   std::function<ReferenceMatch(std::string_view, const std::vector<std::string>&)> resolve_;
+  std::string last_single_;  // the last reference read that named one object ("it" after it)
   std::vector<Token> tokens_;
   std::optional<scene::Object> placed_;
   std::vector<signed char> starts_clause_;  // StartsClause, once computed

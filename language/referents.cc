@@ -658,7 +658,11 @@ std::optional<Resolved> Referents::Closest(std::string_view text, const Tokens& 
     std::size_t ref = k + 1;
     if (Is(t, k, {"closest", "nearest", "closer", "nearer"})) {
       nearest = true;
-      if (Is(t, ref, {"to"})) ++ref;
+      if (Is(t, ref, {"to"})) {
+        ++ref;
+      } else if (k == b + 1 && Is(t, b, {"the", "a", "an", "that", "this"})) {
+        continue;  // "the closest bowl": a superlative of the bowls, not what is closest to one
+      }
     } else if (Is(t, k, {"farthest", "furthest", "farther", "further"})) {
       if (Is(t, ref, {"away"})) ++ref;
       if (!Is(t, ref, {"from"})) continue;

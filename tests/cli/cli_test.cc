@@ -274,7 +274,7 @@ TEST_F(Cli, PlanModelServerDownExitsFourWithTheStepsSoFar) {
   EXPECT_EQ(d["scene"]["objects"].size(), 4u);
   const std::vector<nlohmann::json> lines = JsonLines(Path("t.jsonl"));
   ASSERT_FALSE(lines.empty());
-  EXPECT_EQ(lines.back()["status"], "model failed");
+  EXPECT_EQ(lines.back()["status"], "model_failed");
 }
 
 TEST_F(Cli, PlanBadInputIsExitTwoNamingIt) {

@@ -555,6 +555,10 @@ TEST(PhraseNegation, NotAndExceptNegateTheClause) {
   // Negated directions keep their viewpoint.
   EXPECT_THAT(Parse("not to the left of the plate, from my side").constraints,
               ElementsAre(Constraint::Relative(Relation::kLeftOf, kPlate, Frame::kUser).Not()));
+  // "it" after a reference of the same place is that reference.
+  EXPECT_THAT(Parse("next to the plate but not on it").constraints,
+              ElementsAre(Constraint::Relative(Relation::kNextTo, kPlate),
+                          Constraint::Relative(Relation::kOnTopOf, kPlate).Not()));
   // "not far from" is still near, not a negated far_from.
   EXPECT_EQ(One("not far from the bowl").relation, Relation::kNear);
   EXPECT_THROW(Parse("not anywhere"), PhraseError);

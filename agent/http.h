@@ -1,4 +1,4 @@
-// Internal: JSON over HTTP POST for the model backends, with the retry policy of DESIGN.md.
+// Internal: JSON over HTTP POST for the model backends, with the retry policy the README describes (Language models).
 // libcurl stays in http.cc. Not installed.
 //
 //   internal::HttpOptions http;  // from ModelOptions via HttpOptionsFrom(options)

@@ -42,7 +42,7 @@ class PlacementReasoner {
   virtual std::string name() const = 0;
 };
 
-// Offline: constraints::ParsePlacementPhrase.
+// Offline: language::ParsePlacementPhrase.
 class PhraseReasoner : public PlacementReasoner {
  public:
   ReasonerResult Reason(const scene::Scene& scene, const std::string& object,

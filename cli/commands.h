@@ -1,4 +1,4 @@
-// The `placewise` commands. Each returns the process exit code of ../DESIGN.md's CLI contract:
+// The `placewise` commands. Each returns the process exit code of the CLI contract (README):
 // 0 done, 1 usage, 2 bad input, 3 infeasible or refused, 4 model-server failure.
 #pragma once
 

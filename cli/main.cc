@@ -1,6 +1,6 @@
-// placewise — tabletop commands to checked robot placements. See README.md and ../DESIGN.md's
-// CLI contract: human text by default, one JSON document with --json, messages on stderr;
-// exit 0 done, 1 usage, 2 bad input, 3 infeasible or refused, 4 model-server failure.
+// placewise — tabletop commands to checked robot placements. The CLI contract (README.md): human
+// text by default, one JSON document with --json, messages on stderr; exit 0 done, 1 usage,
+// 2 bad input, 3 infeasible or refused, 4 model-server failure, 5 a question was asked.
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -183,7 +183,7 @@ int main(int argc, char** argv) {
   ImportCloudArgs import_cloud;
   CLI::App* import_cmd = scene_cmd->add_subcommand(
       "import",
-      "Make a scene file from camera-frame detections (JSON, see DESIGN.md) or a point cloud");
+      "Make a scene file from camera-frame detections (JSON, see the README's Perception section) or a point cloud");
   import_cmd->add_option("--detections", import.detections,
                          "Detections file; repeat for several frames of one table (merged)");
   import_cmd->add_option("--min-confidence", import.min_confidence,

@@ -106,7 +106,7 @@ struct ConstraintSet {
   bool operator==(const ConstraintSet&) const = default;
 };
 
-// The thresholds in force: the overrides, or the relation's defaults (../DESIGN.md's table).
+// The thresholds in force: the overrides, or the relation's defaults (docs/constraints.md's table).
 struct Limits {
   double min_gap = 0.0;
   double max_gap = 0.0;

@@ -30,8 +30,8 @@ const std::vector<std::string> kDetectionKeys = {"name", "position", "orientatio
 
 // Corners closer than this are one corner; an edge shorter than this is no edge.
 constexpr double kMinCornerDistance = 0.01;
-// A corner may be this fraction of the table's mean size off the fitted plane (the example of
-// DESIGN.md is 2.3 cm off on a 0.9 m table).
+// A corner may be this fraction of the table's mean size off the fitted plane (a hand-measured
+// example of a detections file was 2.3 cm off on a 0.9 m table).
 constexpr double kPlanarityTolerance = 0.05;
 // A rotation matrix this far from orthonormal is not a rotation.
 constexpr double kRotationTolerance = 1e-3;

@@ -3,7 +3,7 @@
 //   Scene scene = ReadSceneFile("scenes/breakfast.json");   // throws InputError on bad input
 //   std::string text = WriteScene(scene);                    // parses back to the same scene
 //
-// Format (../DESIGN.md):
+// Format (docs/scene-format.md):
 //   { "version": 1, "table": {"size": [0.9, 0.6]},
 //     "objects": [ {"id": "029_plate", "position": [0.05, 0.0, 0.0]},
 //                  {"id": "apple_2", "class": "013_apple", "position": [0.2, -0.1, 0], "yaw": 0.4},

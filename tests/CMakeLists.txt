@@ -27,7 +27,7 @@ add_subdirectory(agent)
 add_subdirectory(eval)
 add_subdirectory(cli)
 
-# STYLE.md: a small downstream project uses the installed package through find_package.
+# A small downstream project uses the installed package through find_package.
 add_test(NAME downstream.find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/downstream -P ${PROJECT_SOURCE_DIR}/tests/downstream.cmake)

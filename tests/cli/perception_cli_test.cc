@@ -1,5 +1,5 @@
 // `placewise scene import` and `--perception sim` as a user meets them: files in, files out,
-// warnings on stderr, exit codes of ../DESIGN.md's CLI contract.
+// warnings on stderr, exit codes of the CLI contract (README).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>

@@ -8,7 +8,7 @@ add_test(NAME eval.blind_suite_frozen
          COMMAND sha256sum --check --strict paraphrase.sha256
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/eval/suites)
 # Every suite validates against its scenes: objects named in goals exist, scenes parse.
-foreach(suite paper extended paraphrase dev)
+foreach(suite paper extended paraphrase dev dev2)
   add_test(NAME eval.suite_checks.${suite}
            COMMAND placewise eval check ${PROJECT_SOURCE_DIR}/eval/suites/${suite}.json)
 endforeach()

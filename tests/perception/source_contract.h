@@ -1,4 +1,4 @@
-// The test every SceneSource passes (STYLE.md 3): from a source built over a known scene, every
+// The test every SceneSource passes : from a source built over a known scene, every
 // object of the truth comes back once, of the right class, within `tolerance` of its position.
 #pragma once
 

@@ -101,6 +101,9 @@ struct ClauseResult {
   // With prohibition: the objects are where they must not be, so they move even if no other
   // clause says so ("the plum shouldn't be on the plate").
   bool must_leave = false;
+  // A bare object phrase ("the apple that's closest to the mug, put it next to the lemon"): no
+  // command alone, the topic of the clauses after it.
+  std::vector<std::string> topic;
   bool ok() const { return issue.kind == Issue::Kind::kNone && !frames.empty(); }
 };
 
@@ -177,9 +180,15 @@ class Parser {
     std::map<std::string, std::vector<Constraint>> forbidden;
     std::vector<std::string> must_leave;
     bool prohibited = false;
-    for (const Span& span : spans) {
+    for (std::size_t s = 0; s < spans.size(); ++s) {
+      const Span& span = spans[s];
       viewpoint_ = span.viewpoint;
       ClauseResult r = ParseClause(span.begin, span.end);
+      // "the lemon, put it inside the blue mug": the object first, the command about it after.
+      if (!r.topic.empty() && s + 1 < spans.size()) {
+        r.issue = {};
+        r.pointed = r.topic;
+      }
       if (r.issue.kind != Issue::Kind::kNone) {
         Report(r.issue);
         return out_;
@@ -701,6 +710,9 @@ class Parser {
         if (auto both = Coordinated(action, at, e)) return *both;
       }
       if (r.issue.kind == Issue::Kind::kNone) {
+        Resolved whole;
+        Issue ignored;
+        if (!request && ResolveObjects(at, e, &whole, &ignored)) r.topic = whole.ids;
         r.issue.kind = Issue::Kind::kRefusal;
         r.issue.refusal = Refusal::kNotUnderstood;
         r.issue.reason = "I do not understand \"" + Said(at, e) + "\"";
@@ -739,6 +751,7 @@ class Parser {
       none.issue.kind = Issue::Kind::kRefusal;
       none.issue.refusal = Refusal::kNotUnderstood;
       none.issue.reason = "what should I do with " + Names(f.objects) + "?";
+      none.topic = f.objects;
       return none;
     }
     return r;
@@ -1141,6 +1154,17 @@ class Parser {
     return "";
   }
 
+  // Whether tokens [b, e) start a relative motion: "closer to me", "further back", "a bit to the
+  // left", "10 cm to the right".
+  bool StartsMotion(std::size_t b, std::size_t e) const {
+    if (b >= e) return false;
+    if (Is(b, {"closer", "nearer", "further", "farther"}) &&
+        Is(b + 1, {"to", "from", "away", "back", "forward", "left", "right"}))
+      return true;
+    if (const auto end = lex_.QuantityPhrases().LongestAt(t_, b); end && *end < e) return true;
+    return b + 1 < e && IsNumber(t_[b].text) && UnitMetres(t_[b + 1].text, 1.0).has_value();
+  }
+
   // Whether token i is a word of the name of every object in `objects` ("block" after "the
   // wood" that named the wood block).
   bool ContinuesName(const Resolved& objects, std::size_t i) const {
@@ -1177,7 +1201,9 @@ class Parser {
     bool to_user = false;
     // Moving "the fruit" somewhere moves all of it; only a hand that holds one asks which.
     std::optional<Collectively> collectively;
-    if (action != Action::kPick && action != Action::kShow) collectively.emplace(&collective_);
+    // ("give me the fruit" asks which: a person handed something wants a piece).
+    if (action != Action::kPick && action != Action::kShow && action != Action::kGive)
+      collectively.emplace(&collective_);
     // "give me X", "hand us X", "fetch me X".
     if ((action == Action::kGive || action == Action::kPick) && Is(at, {"me", "us"})) {
       to_user = true;
@@ -1200,6 +1226,26 @@ class Parser {
     auto better = [&](const Issue& issue) {
       if (issue.Rank() > best.issue.Rank()) best.issue = issue;
     };
+    // "the lemon, put inside the blue mug": a place and no object is a place for "it".
+    if ((action == Action::kPlace || action == Action::kRelease) &&
+        Is(at, {"in", "inside", "into", "on", "onto", "next", "beside", "behind", "near"}) &&
+        (!it_.empty() || scene_.held)) {
+      Referents referents(scene_, &local_, lex_);
+      referents.set_it(it_);
+      try {
+        const Resolved it = referents.Resolve("it");
+        CFrame f;
+        Issue issue;
+        if (it.ids.size() == 1 && ReadPlace(action, it, at, e, &f, &issue)) {
+          if (f.objects.empty()) f.objects = it.ids;
+          f.said = Said(at, e);
+          FinishFrame(f);
+          best.frames = {f};
+          return best;
+        }
+      } catch (const ReferenceError&) {
+      }
+    }
     // "all the fruit on the plate except the banana": the exception is among the objects.
     if (auto excepted = ExceptObjects(action, at, e, allow_none)) return *excepted;
     // A pick takes an object, not a place: "pick up an object right to the banana" is the object
@@ -1235,10 +1281,19 @@ class Parser {
       Resolved objects;
       Issue object_issue;
       if (!ResolveObjects(at, split, &objects, &object_issue)) {
+        // "move the can closer to me" with three cans: which can, not the can closer to me.
+        if (object_issue.kind == Issue::Kind::kQuestion && action == Action::kPlace &&
+            StartsMotion(split, e)) {
+          best.issue = object_issue;
+          return best;
+        }
         // "put the yellow one on the plate": the object's issue is the clause's when the rest
         // is a place; otherwise the object phrase is longer.
         if (object_issue.kind != Issue::Kind::kUnknown &&
-            (object_issue.refusal == Refusal::kNotMovable || ReadsAsPlace(split, e))) {
+            (object_issue.refusal == Refusal::kNotMovable || ReadsAsPlace(split, e) ||
+             (object_issue.refusal == Refusal::kMissingObject &&
+              Is(split, {"under", "underneath", "below", "beneath", "above", "over", "on", "in",
+                         "into", "onto", "next", "to", "behind", "near", "beside", "by"})))) {
           better(object_issue);
         }
         continue;

@@ -220,7 +220,8 @@ const std::vector<RelationForm>& RelationForms() {
     }
     for (const char* spec :
          {"on", "onto", "on to", "upon", "on top of", "onto the top of", "on the top of",
-          "to the top of", "atop", "atop of", "up on", "up onto"}) {
+          "to the top of", "atop", "atop of", "up on", "up onto",
+          "on top", "on the top"}) {  // "on top the coffee can": a non-native form
       add(spec, Prep::kOn, M::kRequired);
     }
     // "the banana to the plate", "move it over to the bowl": onto a support, into a container,

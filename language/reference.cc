@@ -346,6 +346,14 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
     if (!tags.empty())
       description += (description.empty() ? "" : " ") + Join(tags, 0, tags.size(), ' ');
     description += (description.empty() ? "" : " ") + what;
+    // "the green one" with nothing green: a missing object, not words that fit nothing.
+    const bool colour_as_thing = !head && !generic && !words.empty() &&
+                                 lexicon.ColorNamed(words.back()) &&
+                                 lexicon.IsThingNoun(words.back());  // "the lime"
+    if ((!colors.empty() || !tags.empty()) && !colour_as_thing) {
+      throw ReferenceError(ReferenceError::Kind::kMissing, shown, scene.ids(),
+                           "there is no " + description + " on the table");
+    }
     throw unknown(": there is no " + description);
   }
   const Object* to = options.nearest_to.empty() ? nullptr : scene.Find(options.nearest_to);

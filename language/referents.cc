@@ -210,6 +210,30 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
       held.ids = {scene_.held->id};
       return held;
     }
+    // "the mug you're holding", "the apple in your hand": the held object, said by its name or
+    // a word for it.
+    for (const char* tail : {" you are holding", " you re holding", " you have", " in your hand",
+                             " in your gripper", " in the gripper", " you are carrying",
+                             " you picked up", " you just picked up"}) {
+      const std::string suffix(tail);
+      if (bare.size() <= suffix.size() ||
+          bare.compare(bare.size() - suffix.size(), suffix.size(), suffix) != 0)
+        continue;
+      const std::string head = bare.substr(0, bare.size() - suffix.size());
+      Scene alone = scene_;  // the held object as the one object, to read the head against it
+      alone.objects = {*scene_.held};
+      alone.held.reset();
+      ResolveOptions options;
+      options.lexicon = &lexicon_;
+      try {
+        if (lexicon_.GenericNoun(head) || !ResolveReference(alone, head, options).ids.empty()) {
+          Resolved held;
+          held.ids = {scene_.held->id};
+          return held;
+        }
+      } catch (const ReferenceError&) {
+      }
+    }
   }
   if (depth < kMaxDepth) {
     if (auto similar = Similar(text, t, b, e, depth)) return *similar;
@@ -266,9 +290,10 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
     for (std::size_t k = words.size(); k-- > 0;) {
       const std::string& w = words[k];
       const bool head = k + 1 == words.size();
-      // "the orange" is a fruit at the end of a phrase, a colour before a noun.
+      // "the orange", "the lime" are things at the end of a phrase, colours before a noun.
       if (kArticles.count(w) || lexicon_.SizeWord(w) ||
-          (lexicon_.ColorNamed(w) && !(head && !lexicon_.ClassesNamed(w).empty())))
+          (lexicon_.ColorNamed(w) &&
+           !(head && (!lexicon_.ClassesNamed(w).empty() || lexicon_.IsThingNoun(w)))))
         continue;
       // A word that names something on the table is not missing.
       bool on_table = false;
@@ -359,10 +384,17 @@ Resolved Referents::Base(const std::string& phrase) const {
     Resolved r;
     r.ids = match.ids;
     r.group = match.group;
-    // "the fruit" with several fruits: all of them, or one? Ask ("all the fruit" is all).
-    if (r.group && r.ids.size() > 1 && !indefinite && !collective_ && phrase.rfind("the ", 0) == 0 &&
-        lexicon_.IsCountOrMass(phrase.substr(4))) {
-      throw Ambiguous(phrase, r.ids);
+    // "the fruit" with several fruits: all of them, or one? Ask ("all the fruit" is all; moved
+    // somewhere, the collective reading, it is all of it). "The yellow fruit": a colour or a size
+    // picks out a piece, so even moved somewhere it asks.
+    if (r.group && r.ids.size() > 1 && !indefinite && phrase.rfind("the ", 0) == 0) {
+      const std::string rest = phrase.substr(4);
+      const std::string last = rest.substr(rest.rfind(' ') + 1);
+      const bool whole = lexicon_.IsCountOrMass(rest);
+      const bool modified = !whole && lexicon_.IsCountOrMass(last) &&
+                            (lexicon_.ColorNamed(rest.substr(0, rest.find(' '))) ||
+                             lexicon_.SizeWord(rest.substr(0, rest.find(' '))));
+      if ((whole && !collective_) || modified) throw Ambiguous(phrase, r.ids);
     }
     // "a fruit", "any apple", "one of the fruits": one of them.
     if (indefinite && r.ids.size() > 1 && phrase.find("some ") != 0) {

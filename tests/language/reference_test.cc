@@ -269,9 +269,11 @@ TEST(ResolveReference, OnlyMatchIsTheExcludedObject) {
 
 TEST(ResolveReference, WordsThatFitNothing) {
   const Scene scene = Breakfast();
+  // Words the resolver knows that fit nothing here: a missing object.
   const ReferenceError purple = ResolveError(scene, "the purple banana");
-  EXPECT_EQ(purple.kind(), ReferenceError::Kind::kUnknown);
-  EXPECT_THAT(purple.what(), HasSubstr("purple banana"));
+  EXPECT_EQ(purple.kind(), ReferenceError::Kind::kMissing);
+  EXPECT_THAT(purple.what(), HasSubstr("no purple banana on the table"));
+  EXPECT_EQ(ResolveError(scene, "the green one").kind(), ReferenceError::Kind::kMissing);
   const ReferenceError shiny = ResolveError(scene, "the shiny apple");
   EXPECT_EQ(shiny.kind(), ReferenceError::Kind::kUnknown);
   EXPECT_THAT(shiny.what(), HasSubstr("shiny"));

@@ -1154,6 +1154,20 @@ class Parser {
     return "";
   }
 
+  // Whether a place asks to stand on or in two different objects at once.
+  static bool TwoSupports(const std::vector<Constraint>& destination) {
+    std::string first;
+    for (const Constraint& c : destination) {
+      if (c.negated || !constraints::SetsHeight(c.relation) || c.reference.empty()) continue;
+      if (first.empty()) {
+        first = c.reference.front();
+      } else if (c.reference.front() != first) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   // Whether tokens [b, e) start a relative motion: "closer to me", "further back", "a bit to the
   // left", "10 cm to the right".
   bool StartsMotion(std::size_t b, std::size_t e) const {
@@ -1228,8 +1242,7 @@ class Parser {
     };
     // "the lemon, put inside the blue mug": a place and no object is a place for "it".
     if ((action == Action::kPlace || action == Action::kRelease) &&
-        Is(at, {"in", "inside", "into", "on", "onto", "next", "beside", "behind", "near"}) &&
-        (!it_.empty() || scene_.held)) {
+        Is(at, {"in", "inside", "into", "on", "onto", "next", "beside", "behind", "near"})) {
       Referents referents(scene_, &local_, lex_);
       referents.set_it(it_);
       try {
@@ -1312,6 +1325,9 @@ class Parser {
         if (place_issue.kind != Issue::Kind::kNone) better(place_issue);
         continue;
       }
+      // "the fruit | on the plate in the bowl" cannot be on one and in the other: "on the
+      // plate" says which fruit.
+      if (TwoSupports(f.destination) && split + 1 < e) continue;
       if (f.objects.empty()) f.objects = objects.ids;
       f.said = Said(at, e);
       f.to_user = f.to_user || to_user;
@@ -1435,6 +1451,8 @@ class Parser {
         }
       }
       if (kind && *kind == "one" && !said->empty()) referents.set_it(*said);
+      if (kind && *kind == "one" && said->empty() && it_.empty() && !place_seed_.empty())
+        referents.set_it(place_seed_);
       referents.set_collective(collective_);
       referents.set_cache(&referent_cache_);
       // "the blue one" said of the red mug's place: one of the mugs; "the right one" after
@@ -1487,6 +1505,24 @@ class Parser {
     if (p >= e) return false;
     const std::string words = Words(p, e);
     const std::string& first = objects.ids.front();
+    // "on the plate with the others": the place says where; the others are already there.
+    for (std::size_t k = p + 1; k < e; ++k) {
+      const auto end = lex_.WithWords().LongestAt(t_, k);
+      if (!end || *end >= e) continue;
+      bool others = false;
+      for (std::size_t i = *end; i < e; ++i) others = others || Is(i, {"other", "others", "rest"});
+      if (others) {
+        e = k;
+        while (e > p && Sep(e - 1)) --e;
+        break;
+      }
+    }
+    // "put the banana nearest the plate on it": "it" may be what the object's description named.
+    struct Seed {
+      std::string& slot;
+      ~Seed() { slot.clear(); }
+    } seed{place_seed_};
+    place_seed_ = objects.inner.empty() ? "" : objects.inner.back();
     // "put it down", "set the mug down": what the hand holds goes down anywhere.
     if (words == "down" || words == "down anywhere" || words == "down somewhere" ||
         words == "back down") {
@@ -1558,6 +1594,9 @@ class Parser {
         CFrame then;
         if (!ReadPlace(action, objects, rest, e, &then, issue)) return false;
         where = then.destination;
+        // "… next to each other in front of me": the user's side.
+        if (then.to_user && where.empty())
+          where = {Constraint::InRegion(Region::kFrontSide, constraints::Frame::kUser)};
       }
       f->action = Action::kPlace;
       f->destination = where;
@@ -1737,6 +1776,9 @@ class Parser {
       return std::nullopt;
     }
     if (np_begin >= np_end) return std::nullopt;
+    // "put the apple back where it was": "it" is the apple, a return (ReadPlace's back forms).
+    if (np_end == np_begin + 1 && Is(np_begin, {"it", "they", "them", "this", "that"}))
+      return std::nullopt;
     Resolved other;
     Issue found;
     if (!ResolveObjects(np_begin, np_end, &other, &found, objects.ids)) {
@@ -2544,6 +2586,7 @@ class Parser {
   // The viewpoint its sentence began with ("from where I'm standing, …"), "" for none.
   std::string viewpoint_;
   std::deque<CFrame> frames_;  // stable addresses for previous_
+  std::string place_seed_;     // what the object's description named, while its place is read
   const CFrame* previous_ = nullptr;
 };
 

@@ -315,6 +315,18 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
     candidates = head->ids;
     group = group || head->group;
     what = head->what;
+    // "the bigger clamp": a comparison among everything of that head noun (the clamp and the
+    // extra large clamp), not only the class called so.
+    if (selector != Selector::kNone && head->end == head->begin + 1) {
+      const std::string noun = Singular(words[head->begin]);
+      for (const Object& object : scene.objects) {
+        const std::string name = Lowercase(object.name);
+        const std::size_t space = name.rfind(' ');
+        if (space != std::string::npos && name.substr(space + 1) == noun &&
+            std::find(candidates.begin(), candidates.end(), object.id) == candidates.end())
+          candidates.push_back(object.id);
+      }
+    }
   } else if (generic || !colors.empty() || !tags.empty() || others) {
     candidates = scene.ids();
     what = "object";

@@ -90,6 +90,9 @@ struct Resolved {
   std::vector<std::string> ids;
   bool group = false;
   std::vector<std::string> notes;
+  // The objects the description itself names ("the banana nearest the plate": 029_plate), for a
+  // pronoun after it ("… on it").
+  std::vector<std::string> inner;
 };
 
 // What one parse has resolved already, for its Referents to share: the grammar tries the same

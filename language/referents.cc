@@ -532,7 +532,9 @@ std::optional<Resolved> Referents::Pronoun(const std::string& phrase) const {
     }
   }
   if (same.empty()) throw Unknown(scene_, phrase, ": nothing else like " + reference);
-  if (*kind == "other" && same.size() > 1) throw Ambiguous(phrase, same);
+  // "another one": any other; "the other one" of several: which?
+  if (*kind == "other" && same.size() > 1 && phrase.rfind("another", 0) != 0)
+    throw Ambiguous(phrase, same);
   r.ids = *kind == "other" ? std::vector<std::string>{same.front()} : same;
   r.group = r.ids.size() > 1;
   return r;
@@ -540,7 +542,8 @@ std::optional<Resolved> Referents::Pronoun(const std::string& phrase) const {
 
 std::vector<std::string> Referents::Heads(const std::string& head) const {
   std::string words = head;
-  for (const char* article : {"the ", "a ", "an ", "any ", "some ", "one of the "}) {
+  for (const char* article : {"the ", "a ", "an ", "any ", "some ", "one of the ", "whichever ",
+                              "whatever ", "which "}) {
     if (words.rfind(article, 0) == 0) words = words.substr(std::string(article).size());
   }
   const auto allowed = [&](std::vector<std::string> ids) {
@@ -736,6 +739,7 @@ std::optional<Resolved> Referents::Closest(std::string_view text, const Tokens& 
     std::stable_sort(ranked.begin(), ranked.end());
     Resolved r;
     r.ids = {ranked.front().second};
+    if (from) r.inner = {from->id};
     return r;
   }
   return std::nullopt;
@@ -843,6 +847,7 @@ std::optional<Resolved> Referents::Described(std::string_view text, const Tokens
     }
     if (!read) continue;
     std::vector<std::pair<double, std::string>> hits;
+    std::vector<std::pair<double, std::string>> graded;  // every candidate, by margin
     for (const std::string& id : Heads(Joined(t, b, split))) {
       bool self = false;
       for (const auto& c : relation.constraints)
@@ -857,8 +862,19 @@ std::optional<Resolved> Referents::Described(std::string_view text, const Tokens
           margin = std::min(margin, check.margin);
         }
         if (holds) hits.emplace_back(-margin, id);
+        graded.emplace_back(-margin, id);
       } catch (const scene::InputError&) {
       }
+    }
+    // Among the candidates of a question ("the one by the mug"), the one the words fit best,
+    // when none fits them strictly and one fits clearly better than the rest.
+    if (hits.empty() && !among_.empty()) {
+      std::erase_if(graded, [&](const auto& g) {
+        return std::find(among_.begin(), among_.end(), g.second) == among_.end();
+      });
+      std::stable_sort(graded.begin(), graded.end());
+      if (graded.size() == 1 || (graded.size() > 1 && graded[1].first - graded[0].first > 0.03))
+        hits.push_back(graded.front());
     }
     if (hits.empty()) {
       throw Unknown(scene_, Joined(t, b, e),
@@ -867,6 +883,21 @@ std::optional<Resolved> Referents::Described(std::string_view text, const Tokens
     std::stable_sort(hits.begin(), hits.end());
     Resolved r;
     r.ids = {hits.front().second};
+    // "everything that's on the plate", "the apples in the bowl", "all the fruit near the mug":
+    // every object the description fits.
+    const std::string last = t[split - 1].text;
+    const bool many = Is(t, b, {"all", "every", "everything", "both", "each"}) ||
+                      Is(t, split - 1, {"everything", "things", "objects", "items", "stuff"}) ||
+                      (Singular(last) != last && !lexicon_.IsMassNoun(last)) ||
+                      (collective_ && lexicon_.IsMassNoun(last));
+    if (many) {
+      r.ids.clear();
+      for (const auto& [margin, id] : hits) r.ids.push_back(id);
+      r.group = r.ids.size() > 1;
+    }
+    for (const constraints::Constraint& c : relation.constraints) {
+      r.inner.insert(r.inner.end(), c.reference.begin(), c.reference.end());
+    }
     return r;
   }
   return std::nullopt;

@@ -280,6 +280,116 @@ TEST(Command, OnesTheRestAndWhatWasSaidBefore) {
                                      Rel(Relation::kOnTopOf, "029_plate").Not()}));
 }
 
+// How people put things that the plain grammar did not read: an object said first, a place with
+// no object, the held object by name, a motion whose object is ambiguous, descriptions that name
+// objects a pronoun then means, non-native and filler words, what is missing.
+TEST(Command, ObjectsSaidFirstAndPlacesWithoutObjects) {
+  const CommandParse topic = Parse("the lemon, put it inside the bowl");
+  ASSERT_TRUE(topic.ok()) << topic.reason;
+  ASSERT_EQ(topic.frames.size(), 1u);
+  EXPECT_THAT(topic.frames[0].objects, ElementsAre("014_lemon"));
+  EXPECT_EQ(topic.frames[0].destination, std::vector<Constraint>{Rel(Relation::kInside, "024_bowl")});
+  const CommandParse bare = Parse("the lemon, put inside the bowl please");
+  ASSERT_TRUE(bare.ok()) << bare.reason;
+  EXPECT_THAT(bare.frames.back().objects, ElementsAre("014_lemon"));
+  const CommandParse described = Parse("the apple that's closest to the mug, put it next to the lemon");
+  ASSERT_TRUE(described.ok()) << described.reason;
+  EXPECT_THAT(described.frames.back().objects, ElementsAre("apple_2"));
+  EXPECT_EQ(described.frames.back().destination,
+            std::vector<Constraint>{Rel(Relation::kNextTo, "014_lemon")});
+  // "the mug you're holding".
+  scene::Scene held = Kitchen();
+  const auto mug = std::find_if(held.objects.begin(), held.objects.end(),
+                                [](const scene::Object& o) { return o.id == "025_mug"; });
+  held.held = *mug;
+  held.objects.erase(mug);
+  EXPECT_EQ(One("set the mug you're holding on the plate", held).destination,
+            std::vector<Constraint>{Rel(Relation::kOnTopOf, "029_plate")});
+  EXPECT_THAT(One("put the cup in your hand in the bowl", held).objects, ElementsAre("025_mug"));
+}
+
+TEST(Command, MotionsOfAmbiguousObjectsAskWhich) {
+  for (const char* text : {"move the mug a bit to the left", "move the mug closer to me",
+                           "move the mug 10 cm to the right"}) {
+    const CommandParse p = Parse(text, TwoOfEach());
+    ASSERT_TRUE(p.question) << text << ": " << p.reason;
+    EXPECT_THAT(p.question->candidates, UnorderedElementsAre("mug_red", "mug_blue")) << text;
+  }
+  // "give me the fruit" with several: which one; "the yellow fruit" moved somewhere too.
+  EXPECT_TRUE(Parse("give me the fruit").question);
+  EXPECT_TRUE(Parse("put the yellow fruit on the plate").question);
+}
+
+TEST(Command, DescriptionsAndWhatTheyName) {
+  // "on it": the plate the description named.
+  EXPECT_EQ(One("put the orange that's nearest the left plate on it", TwoOfEach()).destination,
+            std::vector<Constraint>{Rel(Relation::kOnTopOf, "plate_1")});
+  const CommandParse whichever =
+      Parse("take whichever fruit is closest to the left plate and put it in the left bowl",
+            TwoOfEach());
+  ASSERT_TRUE(whichever.ok()) << whichever.reason;
+  EXPECT_THAT(whichever.frames.back().objects, ElementsAre("017_orange"));
+  // Everything a description fits, when it says so.
+  scene::Scene plated = Kitchen();
+  for (scene::Object& o : plated.objects) {
+    if (o.id == "014_lemon") o.position = Eigen::Vector3d(0.0, 0.04, 0.0267);
+    if (o.id == "013_apple") o.position = Eigen::Vector3d(0.1, -0.04, 0.0267);
+  }
+  EXPECT_THAT(One("move everything that's on the plate into the bowl", plated).objects,
+              UnorderedElementsAre("014_lemon", "013_apple"));
+  EXPECT_EQ(One("put the fruit on the plate in the bowl", plated).destination,
+            std::vector<Constraint>{Rel(Relation::kInside, "024_bowl")});
+}
+
+TEST(Command, NonNativeFormsFillersAndMissingThings) {
+  EXPECT_EQ(One("put the lemon on top the plate").destination,
+            std::vector<Constraint>{Rel(Relation::kOnTopOf, "029_plate")});
+  EXPECT_EQ(One("so, like, put the lemon in the bowl").destination,
+            std::vector<Constraint>{Rel(Relation::kInside, "024_bowl")});
+  EXPECT_THAT(One("plase put the lemon in the bowl").objects, ElementsAre("014_lemon"));
+  for (const char* text : {"give me the lime", "put the napkin under the plate",
+                           "give me the green one"}) {
+    const CommandParse p = Parse(text);
+    EXPECT_EQ(p.refusal, Refusal::kMissingObject) << text << ": " << p.reason;
+  }
+  // "the pudding box and the jello box next to each other in front of me".
+  const Frame together = One("put the lemon and the banana next to each other in front of me");
+  ASSERT_EQ(together.goals.size(), 2u);
+  for (const GoalItem& g : together.goals) {
+    ASSERT_FALSE(g.constraints.empty());
+    EXPECT_EQ(g.constraints[0], Constraint::InRegion(Region::kFrontSide, constraints::Frame::kUser));
+  }
+}
+
+TEST(Command, CorrectionsAndOthersInASession) {
+  // "no wait, I meant next to the plate": the object moved last, a new place.
+  Discourse moved;
+  moved.Mention("014_lemon");
+  moved.last_moved = "014_lemon";
+  moved.last_action = Action::kPlace;
+  moved.last_destination = {Rel(Relation::kOnTopOf, "029_plate")};
+  const Frame meant = One("no wait, I meant next to the plate, not on it", Kitchen(), moved);
+  EXPECT_THAT(meant.objects, ElementsAre("014_lemon"));
+  EXPECT_EQ(meant.destination, (std::vector<Constraint>{Rel(Relation::kNextTo, "029_plate"),
+                                                        Rel(Relation::kOnTopOf, "029_plate").Not()}));
+  // "put the apple back where it was": a return of the apple.
+  Discourse back;
+  back.Mention("013_apple");
+  back.previous["013_apple"] = {Eigen::Vector2d(-0.2, 0.1), "", false};
+  EXPECT_EQ(One("actually, put the apple back where it was", Kitchen(), back).action,
+            Action::kReturn);
+  // "and another one" after an apple was given: the other apple, no question.
+  Discourse given;
+  given.Mention("013_apple");
+  given.last_moved = "013_apple";
+  given.last_action = Action::kGive;
+  given.last_to_user = true;
+  EXPECT_THAT(One("and another one", Kitchen(), given).objects, ElementsAre("apple_2"));
+  // "on the plate with the others": on the plate.
+  EXPECT_EQ(One("put the lemon on the plate with the others").destination,
+            std::vector<Constraint>{Rel(Relation::kOnTopOf, "029_plate")});
+}
+
 TEST(Command, SuperlativesOrdinalsAndComparisons) {
   EXPECT_THAT(One("put the apple closest to the plate in the bowl").objects,
               ElementsAre("013_apple"));

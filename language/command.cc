@@ -65,6 +65,8 @@ struct Span {
   bool before_previous = false;  // "but first …": done before the clause it follows
   // "from where I'm standing, put …": whose left and right the sentence's places are in.
   std::string viewpoint;
+  // After a colon: "get breakfast ready: apple and orange on the plate, …" says how.
+  bool elaborates = false;
 };
 
 // What went wrong in a clause, most specific first.
@@ -189,6 +191,22 @@ class Parser {
         r.issue = {};
         r.pointed = r.topic;
       }
+      // "sort things out: fruit on the plate, …": what the words before the colon mean, the
+      // clauses after it say.
+      if (r.issue.kind != Issue::Kind::kNone && r.issue.kind != Issue::Kind::kQuestion &&
+          s + 1 < spans.size() && spans[s + 1].elaborates) {
+        Note({"taking '" + Said(span.begin, span.end) + "' as what follows the colon"});
+        continue;
+      }
+      // "set the table: plate in the middle, mug to its right": the places said after the colon
+      // are how; the task named before it is done by them.
+      if (span.elaborates && r.ok() && !frames.empty() && !frames.back().task.empty() &&
+          std::any_of(r.frames.begin(), r.frames.end(), [](const CFrame& f) {
+            return !f.destination.empty() || f.to_user || !f.goals.empty();
+          })) {
+        Note({"taking what follows ':' as how to " + frames.back().task});
+        frames.pop_back();
+      }
       if (r.issue.kind != Issue::Kind::kNone) {
         Report(r.issue);
         return out_;
@@ -269,6 +287,25 @@ class Parser {
                              return std::find(next.objects.begin(), next.objects.end(), id) !=
                                     next.objects.end();
                            });
+      if (covered) {
+        frames.erase(frames.begin() + static_cast<std::ptrdiff_t>(i));
+      } else {
+        ++i;
+      }
+    }
+    // "tidy up the tools, put them all on the right side": the second says how to do the first;
+    // a task over named objects that a later frame places is done by that frame.
+    for (std::size_t i = 0; i + 1 < frames.size();) {
+      const CFrame& task = frames[i];
+      const bool covered =
+          !task.task.empty() && !task.objects.empty() &&
+          std::all_of(task.objects.begin(), task.objects.end(), [&](const std::string& id) {
+            return std::any_of(frames.begin() + static_cast<std::ptrdiff_t>(i) + 1, frames.end(),
+                               [&](const CFrame& later) {
+                                 return std::find(later.objects.begin(), later.objects.end(),
+                                                  id) != later.objects.end();
+                               });
+          });
       if (covered) {
         frames.erase(frames.begin() + static_cast<std::ptrdiff_t>(i));
       } else {
@@ -439,6 +476,7 @@ class Parser {
         current.before_previous = before;
         out.push_back(current);
       }
+      current.elaborates = false;
       before = false;
     };
     // A viewpoint said first, before a comma, holds for the sentence.
@@ -457,6 +495,12 @@ class Parser {
     };
     current.begin = sentence_start(0);
     for (std::size_t i = current.begin; i < t_.size();) {
+      if (Sep(i) && t_[i].text == ":" && i > current.begin && i + 1 < t_.size()) {
+        flush(i);
+        current.begin = ++i;
+        current.elaborates = true;
+        continue;
+      }
       if (t_[i].ends_sentence()) {
         flush(i);
         current.begin = sentence_start(++i);
@@ -693,7 +737,9 @@ class Parser {
   // No verb: as the clause before ("then the plum too"), or a place ("pear to the plate").
   ClauseResult Verbless(Action action, std::size_t at, std::size_t e, bool request) {
     if (action == Action::kPick || action == Action::kRelease || action == Action::kShow ||
-        action == Action::kSwap) {
+        action == Action::kSwap || action == Action::kMake || action == Action::kClear ||
+        action == Action::kArrange || action == Action::kStack || action == Action::kGather ||
+        action == Action::kFill || action == Action::kEmpty) {
       action = Action::kPlace;
     }
     // "and the spam too", "then the plum": the same as before, for another object.
@@ -2241,6 +2287,22 @@ class Parser {
         return out;
       }
     }
+    // "tidy up the tools", "clear away the cans": the verb's object.
+    if (f.objects.empty()) {
+      std::size_t from = p;
+      while (from < e && lex_.VerbAt(t_, from)) from = lex_.VerbAt(t_, from)->end;
+      while (from < e && Is(from, {"up", "away", "off", "out"})) ++from;
+      std::size_t to = e;
+      while (to > from && Sep(to - 1)) --to;
+      Resolved named;
+      Issue issue;
+      // (Not the task's own words: "make me a fruit bowl" names no fruit bowl to move.)
+      if (from > p && from < to && !tasks_.TaskIn(t_, from, to) &&
+          ResolveObjects(from, to, &named, &issue)) {
+        f.objects = named.ids;
+        Note(named.notes);
+      }
+    }
     const TaskGoals goals = tasks_.Goals(task, f.objects, f.side, scene_);
     if (!goals.refusal.empty()) return Refuse(Refusal::kInfeasible, goals.refusal);
     out.frames.push_back(f);
@@ -2529,6 +2591,17 @@ class Parser {
     }
     for (const std::string& id : f.objects) local_.Mention(id);
     if (!f.objects.empty()) it_ = f.objects.back();
+    // "the apple and the orange on the plate, and the mug next to it": "it" is one thing, the
+    // plate, not one of the several just moved.
+    if (f.objects.size() > 1) {
+      for (const Constraint& c : f.destination) {
+        if (!c.negated && c.reference.size() == 1) {
+          it_ = c.reference.front();
+          local_.Mention(it_);
+          break;
+        }
+      }
+    }
     if (f.objects.size() > 1) local_.last_group = f.objects;
     if (!f.destination.empty()) local_.last_destination = f.destination;
     frames_.push_back(f);

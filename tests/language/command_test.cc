@@ -390,6 +390,36 @@ TEST(Command, CorrectionsAndOthersInASession) {
             std::vector<Constraint>{Rel(Relation::kOnTopOf, "029_plate")});
 }
 
+// "it" after several objects moved is the one thing their place named; a colon says how to do
+// what comes before it; a task over named objects that a later clause places is that clause.
+TEST(Command, ItAfterSeveralColonsAndTasksSaidHow) {
+  const CommandParse p = Parse("the lemon and the banana on the plate, and the mug right next to it");
+  ASSERT_TRUE(p.ok()) << p.reason;
+  ASSERT_EQ(p.frames.size(), 2u);
+  EXPECT_EQ(p.frames[1].destination, std::vector<Constraint>{Rel(Relation::kNextTo, "029_plate")});
+  const CommandParse colon =
+      Parse("get breakfast ready: the banana on the plate, and the mug next to it");
+  ASSERT_TRUE(colon.ok()) << colon.reason;
+  ASSERT_EQ(colon.frames.size(), 2u);
+  EXPECT_TRUE(colon.frames[0].task.empty());
+  EXPECT_EQ(colon.frames[0].action, Action::kPlace);
+  EXPECT_THAT(colon.frames[0].objects, ElementsAre("011_banana"));
+  EXPECT_THAT(colon.notes, Contains(HasSubstr("prepare breakfast")));
+  const CommandParse sort = Parse("sort things out: the lemon in the bowl");
+  ASSERT_TRUE(sort.ok()) << sort.reason;
+  EXPECT_EQ(sort.frames.back().destination,
+            std::vector<Constraint>{Rel(Relation::kInside, "024_bowl")});
+  // "tidy up the apples": the task over the apples; "…, put them all on the right side": that.
+  EXPECT_THAT(One("tidy up the apples").objects, UnorderedElementsAre("013_apple", "apple_2"));
+  const CommandParse tidy = Parse("tidy up the apples, put them all on the right side of the table");
+  ASSERT_TRUE(tidy.ok()) << tidy.reason;
+  ASSERT_EQ(tidy.frames.size(), 1u);
+  EXPECT_EQ(tidy.frames[0].destination,
+            std::vector<Constraint>{Constraint::InRegion(Region::kRightSide)});
+  // The task's own words are no object: "make me a fruit bowl" moves fruit into the bowl.
+  EXPECT_TRUE(One("make me a fruit bowl").objects.empty());
+}
+
 TEST(Command, SuperlativesOrdinalsAndComparisons) {
   EXPECT_THAT(One("put the apple closest to the plate in the bowl").objects,
               ElementsAre("013_apple"));

@@ -1632,6 +1632,30 @@ class Parser {
     // "a bowl on each plate", "an apple in every bowl": one of its kind for each.
     if (auto each = Distributive(objects, p, e, f, issue)) return *each;
     // "together (on the left side)", "next to each other": next to one another, there.
+    // "the mugs on either side of the plate": one to its left, the other to its right.
+    if (objects.ids.size() == 2 && Is(p, {"on", "at", "to"}) && Is(p + 1, {"either", "each", "both"}) &&
+        Is(p + 2, {"side", "sides"}) && Is(p + 3, {"of"}) && p + 4 < e) {
+      Resolved middle;
+      Issue found;
+      if (ResolveObjects(p + 4, e, &middle, &found, objects.ids) && middle.ids.size() == 1) {
+        // The one standing more to the left goes left.
+        std::vector<std::string> order = objects.ids;
+        auto y = [&](const std::string& id) {
+          const std::optional<Eigen::Vector2d> at = StoodAt(id);
+          return at ? at->y() : 0.0;
+        };
+        if (y(order[1]) > y(order[0])) std::swap(order[0], order[1]);
+        f->action = Action::kPlace;
+        f->goals = {{order[0], {Constraint::Relative(Relation::kLeftOf, middle.ids)}, false, {}},
+                    {order[1], {Constraint::Relative(Relation::kRightOf, middle.ids)}, false, {}}};
+        f->objects = order;
+        return true;
+      }
+      if (found.kind != Issue::Kind::kNone && found.kind != Issue::Kind::kUnknown) {
+        *issue = found;
+        return false;
+      }
+    }
     if (const auto end = lex_.Together().LongestAt(t_, p); end && objects.ids.size() > 1) {
       std::size_t rest = *end;
       while (rest < e && (Sep(rest) || Is(rest, {"and"}))) ++rest;
@@ -2167,6 +2191,17 @@ class Parser {
       }
       if (target.ids.size() != 1 || !scene_.Find(target.ids.front())) return std::nullopt;
       const Object& reference = *scene_.Find(target.ids.front());
+      // "5 cm closer to the mug", "10 cm further from the plate": that far along the line
+      // between them.
+      if (explicit_amount && amount) {
+        Eigen::Vector2d along = reference.FootprintCentroid() - from;
+        if (along.norm() > 1e-6) {
+          along.normalize();
+          const Eigen::Vector2d to = from + (closer ? 1.0 : -1.0) * *amount * along;
+          return std::vector<Constraint>{
+              Constraint::At(to, std::max(kLeastTolerance, 0.1 * *amount))};
+        }
+      }
       const double gap = scene::SignedDistance(object->Footprint(), reference.Footprint());
       Constraint c = Constraint::Relative(closer ? Relation::kNear : Relation::kFarFrom,
                                           {reference.id});
@@ -2317,6 +2352,19 @@ class Parser {
     f.action = verb.action;
     f.said = Said(at, e);
     Action act = verb.action;
+    // "stack the cans into a tower", "pile them up in a stack": the shape is the verb's.
+    if (act == Action::kStack || act == Action::kArrange) {
+      for (std::size_t i = at + 1; i + 1 < e; ++i) {
+        if (!Is(i, {"into", "in", "as", "to", "like"})) continue;
+        std::size_t k = i + 1;
+        if (Is(k, {"a", "an", "one", "the"})) ++k;
+        if (Is(k, {"single", "neat", "nice", "tidy", "tall", "straight", "little"})) ++k;
+        if (k + 1 == e && Is(k, {"tower", "pile", "stack", "column", "heap", "row", "line"})) {
+          e = i;
+          break;
+        }
+      }
+    }
     // "clear (off) the plate", "clear the bowl": what is on or in it comes off, as emptying.
     if (act == Action::kClear) {
       std::size_t b = at;

@@ -420,6 +420,36 @@ TEST(Command, ItAfterSeveralColonsAndTasksSaidHow) {
   EXPECT_TRUE(One("make me a fruit bowl").objects.empty());
 }
 
+TEST(Command, ShapesSidesAndDistancesAlongALine) {
+  // "into a tower" is the stack's shape, not an object.
+  const Frame tower = One("stack the sugar box and the soup can into a tower");
+  EXPECT_EQ(tower.action, Action::kStack);
+  EXPECT_THAT(tower.objects, UnorderedElementsAre("004_sugar_box", "005_tomato_soup_can"));
+  // "line the apples up in front of me": arranged, on the user's side.
+  const Frame line = One("line the apples up in front of me");
+  ASSERT_EQ(line.goals.size(), 2u);
+  EXPECT_EQ(line.goals[0].constraints[0],
+            Constraint::InRegion(Region::kFrontSide, constraints::Frame::kUser));
+  // "on either side of the plate": the one more to the left goes left.
+  const Frame sides = One("put the apples on either side of the plate");
+  ASSERT_EQ(sides.goals.size(), 2u);
+  EXPECT_EQ(sides.goals[0].object, "013_apple");  // at +y, the left
+  EXPECT_EQ(sides.goals[0].constraints, std::vector<Constraint>{Rel(Relation::kLeftOf, "029_plate")});
+  EXPECT_EQ(sides.goals[1].constraints,
+            std::vector<Constraint>{Rel(Relation::kRightOf, "029_plate")});
+  // "5 cm closer to the mug": 5 cm along the line to the mug.
+  const Eigen::Vector2d lemon = Kitchen().Find("014_lemon")->FootprintCentroid();
+  const Eigen::Vector2d mug = Kitchen().Find("025_mug")->FootprintCentroid();
+  const Frame closer = One("move the lemon 5 cm closer to the mug");
+  ASSERT_EQ(closer.destination.size(), 1u);
+  EXPECT_EQ(closer.destination[0].relation, Relation::kAt);
+  EXPECT_NEAR((closer.destination[0].point - (lemon + 0.05 * (mug - lemon).normalized())).norm(),
+              0.0, 1e-9);
+  // "balance the lemon on top of the apple": a place (the solver says an apple holds nothing).
+  EXPECT_EQ(One("balance the lemon on top of the banana").destination,
+            std::vector<Constraint>{Rel(Relation::kOnTopOf, "011_banana")});
+}
+
 TEST(Command, SuperlativesOrdinalsAndComparisons) {
   EXPECT_THAT(One("put the apple closest to the plate in the bowl").objects,
               ElementsAre("013_apple"));

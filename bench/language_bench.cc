@@ -7,7 +7,9 @@
 // Both print the figure and the target. Sessions parse each command with the discourse of the
 // ones before, as `session` does.
 //
-//   build/bench/language_bench [--repeats 5] [--cli 40]
+//   build/bench/language_bench [--repeats 5] [--cli 40] [--only TEXT]
+// --only times the commands that contain TEXT, many times, and skips the command line (for a
+// profiler).
 #include <unistd.h>
 
 #include <algorithm>
@@ -48,12 +50,14 @@ struct Case {
 int main(int argc, char** argv) {
   int repeats = 5;
   int cli_runs = 40;
+  std::string only;
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::string(argv[i]) == "--repeats") repeats = std::max(1, std::atoi(argv[i + 1]));
     if (std::string(argv[i]) == "--cli") cli_runs = std::max(1, std::atoi(argv[i + 1]));
+    if (std::string(argv[i]) == "--only") only = argv[i + 1];
   }
   std::vector<eval::Suite> suites;
-  for (const char* name : {"paper", "extended", "dev", "paraphrase"}) {
+  for (const char* name : {"paper", "extended", "dev", "dev2", "paraphrase"}) {
     const std::string path = std::string(PLACEWISE_SOURCE_DIR) + "/eval/suites/" + name + ".json";
     if (!std::filesystem::exists(path)) continue;
     suites.push_back(eval::ReadSuiteFile(path));
@@ -65,17 +69,22 @@ int main(int argc, char** argv) {
   // 1. Parsing, every command, `repeats` times each; the figure per command is its fastest run
   // (the others measure the machine).
   std::vector<double> per_command;
+  std::vector<double> first_runs;  // each command's first parse: the lexicon's typo memo cold for its words
   std::vector<std::pair<double, std::string>> slowest;
   std::size_t commands = 0, questions = 0, refusals = 0;
   for (const Case& c : cases) {
     language::Discourse discourse;
     for (const std::string& command : c.scenario->commands) {
+      if (!only.empty() && (c.suite == "paraphrase" || command.find(only) == std::string::npos))
+        continue;
       double best = 1e300;
       language::CommandParse parse;
       for (int r = 0; r < repeats; ++r) {
         const auto start = Clock::now();
         parse = language::ParseCommand(command, c.scenario->scene, discourse);
-        best = std::min(best, Ms(Clock::now() - start));
+        const double ms = Ms(Clock::now() - start);
+        if (r == 0) first_runs.push_back(ms);
+        best = std::min(best, ms);
       }
       per_command.push_back(best);
       // The blind suite's sentences are not printed (DEVELOPERS.md): its times count, its words
@@ -95,11 +104,16 @@ int main(int argc, char** argv) {
               "target <= 2 ms: %s\n",
               Percentile(per_command, 0.5), Percentile(per_command, 0.9),
               Percentile(per_command, 0.99), parse_max, parse_max <= 2.0 ? "met" : "NOT met");
+  std::printf("  first parse         p50 %.3f ms  p90 %.3f ms  p99 %.3f ms  max %.3f ms   "
+              "(each command's first run, before the typo memo knows its words)\n",
+              Percentile(first_runs, 0.5), Percentile(first_runs, 0.9),
+              Percentile(first_runs, 0.99), *std::max_element(first_runs.begin(), first_runs.end()));
   std::printf("  (%zu read as questions, %zu as refusals)\n", questions, refusals);
   std::sort(slowest.rbegin(), slowest.rend());
   for (std::size_t i = 0; i < slowest.size() && i < 5; ++i)
     std::printf("    %.3f ms  %s\n", slowest[i].first, slowest[i].second.c_str());
 
+  if (!only.empty()) return 0;
   // 2. The command line: single-command scenarios, every k-th so the sample spans the suites.
   std::vector<const Case*> single;
   for (const Case& c : cases)

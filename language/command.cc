@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <deque>
+#include <exception>
 #include <limits>
 #include <map>
 #include <memory>
@@ -1522,6 +1523,26 @@ class Parser {
     return options;
   }
 
+  // The location grammar on `said` for `object`, with the command's references
+  // (PlaceOptions), remembered for the parse: the grammar tries the same places under many
+  // readings of one command. Throws what ParsePlacementPhrase throws.
+  constraints::ConstraintSet ParsePlace(const std::string& said, const std::string& object) {
+    const std::string key = said + "\x1f" + object + "\x1f" + std::to_string(generation_) +
+                            "\x1f" + it_ + "\x1f" + place_seed_ + (collective_ ? "\x1fc" : "");
+    auto hit = places_.find(key);
+    if (hit == places_.end()) {
+      PlaceMemo memo;
+      try {
+        memo.set = ParsePlacementPhrase(said, scene_, object, PlaceOptions());
+      } catch (const scene::InputError&) {
+        memo.error = std::current_exception();
+      }
+      hit = places_.emplace(key, std::move(memo)).first;
+    }
+    if (hit->second.error) std::rethrow_exception(hit->second.error);
+    return *hit->second.set;
+  }
+
   // Whether tokens [b, e) read as a place (for some object): link words, then the location
   // grammar or a form of ReadPlace.
   bool ReadsAsPlace(std::size_t b, std::size_t e) {
@@ -1531,7 +1552,7 @@ class Parser {
     const std::string words = Words(b, e);
     if (words == "there" || words == "over there" || words == "right there") return true;
     try {
-      (void)ParsePlacementPhrase(Said(b, e), scene_, "__described_object__", PlaceOptions());
+      (void)ParsePlace(Said(b, e), "__described_object__");
       return true;
     } catch (const OffTableError&) {
       return true;
@@ -1749,8 +1770,7 @@ class Parser {
     // The location grammar, for the first object (the others take the same place).
     try {
       const constraints::ConstraintSet set =
-          ParsePlacementPhrase(viewpoint_.empty() ? Said(p, e) : Said(p, e) + ", " + viewpoint_,
-                               scene_, first, PlaceOptions());
+          ParsePlace(viewpoint_.empty() ? Said(p, e) : Said(p, e) + ", " + viewpoint_, first);
       for (const std::string& id : objects.ids) {
         for (const Constraint& c : set.constraints) {
           if (std::find(c.reference.begin(), c.reference.end(), id) != c.reference.end()) {
@@ -2708,6 +2728,11 @@ class Parser {
   std::string viewpoint_;
   std::deque<CFrame> frames_;  // stable addresses for previous_
   std::string place_seed_;     // what the object's description named, while its place is read
+  struct PlaceMemo {
+    std::optional<constraints::ConstraintSet> set;
+    std::exception_ptr error;
+  };
+  std::map<std::string, PlaceMemo> places_;  // ParsePlace's answers
   const CFrame* previous_ = nullptr;
 };
 

@@ -19,6 +19,13 @@ using nlohmann::json;
 std::vector<std::string> Split(std::string_view phrase) { return Words(phrase); }
 
 std::string Lower(std::string_view text) {
+  // Already normal: lower-case letters, single spaces (what the grammar passes almost always).
+  bool plain = !text.empty() && text.front() != ' ' && text.back() != ' ';
+  for (std::size_t i = 0; plain && i < text.size(); ++i) {
+    const char c = text[i];
+    plain = (c >= 'a' && c <= 'z') || (c == ' ' && text[i + 1] != ' ');
+  }
+  if (plain) return std::string(text);
   std::string out;
   for (const std::string& w : Split(text)) out += (out.empty() ? "" : " ") + w;
   return out;
@@ -534,6 +541,18 @@ bool Lexicon::Knows(std::string_view word) const {
 }
 
 std::optional<std::string> Lexicon::Correction(std::string_view word) const {
+  {
+    std::lock_guard<std::mutex> lock(corrections_->mutex);
+    if (const auto it = corrections_->answers.find(word); it != corrections_->answers.end())
+      return it->second;
+  }
+  std::optional<std::string> answer = CorrectionAnew(word);
+  std::lock_guard<std::mutex> lock(corrections_->mutex);
+  corrections_->answers.emplace(std::string(word), answer);
+  return answer;
+}
+
+std::optional<std::string> Lexicon::CorrectionAnew(std::string_view word) const {
   if (word.size() < 2 || Knows(word)) return std::nullopt;
   if (!std::all_of(word.begin(), word.end(), [](char c) { return c >= 'a' && c <= 'z'; }))
     return std::nullopt;

@@ -12,6 +12,8 @@
 
 #include <cstddef>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -190,6 +192,13 @@ class Lexicon {
   std::vector<std::string> count_or_mass_;
   std::vector<std::string> thing_nouns_;  // sorted
   std::vector<std::string> known_;        // every word of every phrase, sorted
+  // Correction's answers, shared by copies and threads (the vocabulary never changes).
+  struct CorrectionCache {
+    std::mutex mutex;
+    std::map<std::string, std::optional<std::string>, std::less<>> answers;
+  };
+  std::shared_ptr<CorrectionCache> corrections_ = std::make_shared<CorrectionCache>();
+  std::optional<std::string> CorrectionAnew(std::string_view word) const;
   PhraseSet pointing_, need_set_, elsewhere_, with_words_, together_;
   PhraseSet politeness_, closers_, vocatives_, fillers_, keep_others_, here_, exceptions_, pronoun_set_,
       off_table_, fixtures_, particles_, not_verbs_, requests_, quantity_set_, relative_set_;

@@ -111,6 +111,17 @@ class Pattern {
     }
   }
 
+  // The words a match can start with (every word of the leading optional elements and of the
+  // first required one).
+  std::vector<std::string> FirstWords() const {
+    std::vector<std::string> out;
+    for (const Element& e : elements_) {
+      out.insert(out.end(), e.words.begin(), e.words.end());
+      if (!e.optional) break;
+    }
+    return out;
+  }
+
   // The end of the longest match starting at `pos`; a match covers at least one token.
   std::optional<std::size_t> Match(const std::vector<Token>& tokens, std::size_t pos) const {
     std::optional<std::size_t> best;
@@ -256,6 +267,23 @@ const std::vector<RelationForm>& RelationForms() {
     return out;
   }();
   return forms;
+}
+
+// The forms that can start with a word: a parse tries only those at each token.
+const std::vector<const RelationForm*>& FormsStartingWith(const std::string& word) {
+  static const std::map<std::string, std::vector<const RelationForm*>, std::less<>> index = [] {
+    std::map<std::string, std::vector<const RelationForm*>, std::less<>> out;
+    for (const RelationForm& form : RelationForms()) {
+      for (const std::string& w : form.pattern.FirstWords()) {
+        std::vector<const RelationForm*>& list = out[w];
+        if (list.empty() || list.back() != &form) list.push_back(&form);
+      }
+    }
+    return out;
+  }();
+  static const std::vector<const RelationForm*> kNone;
+  const auto it = index.find(word);
+  return it == index.end() ? kNone : it->second;
 }
 
 // Words that change nothing here: "right next to", "a bit to the left of", "directly behind".
@@ -497,15 +525,17 @@ class PhraseParser {
   }
 
   bool AnyFormAt(std::size_t s) const {
-    for (const RelationForm& form : RelationForms()) {
-      if (form.pattern.Match(tokens_, s)) return true;
+    if (s >= tokens_.size() || tokens_[s].separator) return false;
+    for (const RelationForm* form : FormsStartingWith(tokens_[s].text)) {
+      if (form->pattern.Match(tokens_, s)) return true;
     }
     return false;
   }
 
   bool LongFormAt(std::size_t s) const {
-    for (const RelationForm& form : RelationForms()) {
-      const auto end = form.pattern.Match(tokens_, s);
+    if (s >= tokens_.size() || tokens_[s].separator) return false;
+    for (const RelationForm* form : FormsStartingWith(tokens_[s].text)) {
+      const auto end = form->pattern.Match(tokens_, s);
       if (end && *end >= s + 2) return true;
     }
     return false;
@@ -1043,8 +1073,10 @@ class PhraseParser {
       std::size_t end;
     };
     std::vector<Hit> hits;
-    for (const RelationForm& form : RelationForms()) {
-      if (const auto end = form.pattern.Match(tokens_, s)) hits.push_back({&form, *end});
+    if (s < tokens_.size() && !tokens_[s].separator) {
+      for (const RelationForm* form : FormsStartingWith(tokens_[s].text)) {
+        if (const auto end = form->pattern.Match(tokens_, s)) hits.push_back({form, *end});
+      }
     }
     std::stable_sort(hits.begin(), hits.end(),
                      [](const Hit& a, const Hit& b) { return a.end > b.end; });

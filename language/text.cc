@@ -252,18 +252,28 @@ std::string Join(const Tokens& tokens) { return Join(tokens, 0, tokens.size()); 
 
 int TypoDistance(std::string_view a, std::string_view b) {
   const std::size_t n = a.size(), m = b.size();
-  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1, 0));
-  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
-  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  // One flat table (words are short: no allocation up to 32 letters each).
+  constexpr std::size_t kSmall = 33;
+  int small[kSmall * kSmall];
+  std::vector<int> large;
+  int* d = small;
+  if (n + 1 > kSmall || m + 1 > kSmall) {
+    large.assign((n + 1) * (m + 1), 0);
+    d = large.data();
+  }
+  const std::size_t w = m + 1;
+  auto at = [&](std::size_t i, std::size_t j) -> int& { return d[i * w + j]; };
+  for (std::size_t i = 0; i <= n; ++i) at(i, 0) = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) at(0, j) = static_cast<int>(j);
   for (std::size_t i = 1; i <= n; ++i) {
     for (std::size_t j = 1; j <= m; ++j) {
       const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      at(i, j) = std::min({at(i - 1, j) + 1, at(i, j - 1) + 1, at(i - 1, j - 1) + cost});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+        at(i, j) = std::min(at(i, j), at(i - 2, j - 2) + 1);
     }
   }
-  return d[n][m];
+  return at(n, m);
 }
 
 std::vector<std::string> Words(std::string_view text) {

@@ -1052,7 +1052,9 @@ class Parser {
     // "the fruit that", "the mug which is": the phrase goes on.
     if (b >= e || (e - 1 > b && Is(e - 1, {"that", "which", "who", "whose", "is", "are", "was",
                                          "the", "a", "an", "of", "to", "on", "in", "at", "with",
-                                         "from", "by", "for"})) ||
+                                         "from", "by", "for", "and", "or", "but", "then", "into",
+                                         "onto", "inside", "between", "beside", "behind", "near",
+                                         "next", "than", "as"})) ||
         (e - 1 == b && !Is(b, {"that", "this"}) && Is(b, {"which", "who", "the", "a", "an"}))) {
       issue->kind = Issue::Kind::kUnknown;
       return false;
@@ -1201,8 +1203,10 @@ class Parser {
     return "";
   }
 
-  // Whether a place asks to stand on or in two different objects at once.
-  static bool TwoSupports(const std::vector<Constraint>& destination) {
+  // Whether a place asks for what cannot be: on or in two different objects at once, or both
+  // left and right (front and behind) of the same one — a sign the words were split wrongly
+  // ("the mug to the right of the plate and the bowl to its left").
+  static bool Contradictory(const std::vector<Constraint>& destination) {
     std::string first;
     for (const Constraint& c : destination) {
       if (c.negated || !constraints::SetsHeight(c.relation) || c.reference.empty()) continue;
@@ -1210,6 +1214,20 @@ class Parser {
         first = c.reference.front();
       } else if (c.reference.front() != first) {
         return true;
+      }
+    }
+    auto opposite = [](Relation a, Relation b) {
+      return (a == Relation::kLeftOf && b == Relation::kRightOf) ||
+             (a == Relation::kInFrontOf && b == Relation::kBehind);
+    };
+    for (const Constraint& a : destination) {
+      for (const Constraint& b : destination) {
+        if (a.negated || b.negated || !opposite(a.relation, b.relation) || a.frame != b.frame)
+          continue;
+        for (const std::string& id : a.reference) {
+          if (std::find(b.reference.begin(), b.reference.end(), id) != b.reference.end())
+            return true;
+        }
       }
     }
     return false;
@@ -1374,7 +1392,7 @@ class Parser {
       }
       // "the fruit | on the plate in the bowl" cannot be on one and in the other: "on the
       // plate" says which fruit.
-      if (TwoSupports(f.destination) && split + 1 < e) continue;
+      if (Contradictory(f.destination) && split + 1 < e) continue;
       if (f.objects.empty()) f.objects = objects.ids;
       f.said = Said(at, e);
       f.to_user = f.to_user || to_user;

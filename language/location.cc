@@ -153,7 +153,8 @@ class Pattern {
   std::vector<Element> elements_;
 };
 
-enum class RefMode { kNone, kOptional, kRequired };
+// kIts: the reference is "it", said in the form ("to its left", "on its right side").
+enum class RefMode { kNone, kOptional, kRequired, kIts };
 
 struct RelationForm {
   Pattern pattern;
@@ -184,6 +185,8 @@ const std::vector<RelationForm>& RelationForms() {
       add(w + " hand? side? of", prep, M::kRequired);
       // The seed paper's non-native forms: "right to the banana", "left to the red object".
       add(w + " to", prep, M::kRequired);
+      // "to its left", "on its right-hand side": of what "it" is.
+      add(to + " its far|very? " + w + " hand? " + part + "?", prep, M::kIts);
       add(to + " the? far|very|extreme? " + w + " hand? " + part + "?", prep, M::kNone);
       for (const auto& [owner, frame] : owners) {
         add(to + " " + owner + " far|very? " + w + " hand? " + part + "? of", prep, M::kRequired,
@@ -745,6 +748,32 @@ class PhraseParser {
     return target;
   }
 
+  // "it" as a form's own reference ("to its left"): what the command means by it, or the last
+  // object this place named.
+  std::optional<Target> ResolveIt(std::size_t at) {
+    Target target;
+    target.phrase = "it";
+    try {
+      ReferenceMatch match;
+      if (resolve_) {
+        match = resolve_("it", {object_});
+      } else if (!last_single_.empty()) {
+        match.ids = {last_single_};
+      } else {
+        ResolveOptions options;
+        options.exclude = {object_};
+        options.lexicon = &lexicon_;
+        match = ResolveReference(scene_, "it", options);
+      }
+      if (match.ids.size() != 1) return std::nullopt;
+      target.ids = match.ids;
+    } catch (const ReferenceError&) {
+      Fail(at, std::current_exception());
+      return std::nullopt;
+    }
+    return target;
+  }
+
   // A noun phrase at the start that names the object being placed. The resolver alone would
   // accept "left of the fruits" for a fruit ("left" selects, "of" is an article), so the caller
   // ends the phrase before the first relation.
@@ -1102,6 +1131,9 @@ class PhraseParser {
       }
       const bool has_slot = hit.end < tokens_.size() && !IsSoftBoundary(hit.end);
       switch (form.mode) {
+        case RefMode::kIts:
+          if (const auto target = ResolveIt(hit.end)) build(&*target, hit.end);
+          break;
         case RefMode::kNone:
           if (Is(hit.end, {"of"})) break;  // "to the left" of something: the longer form reads it
           build(nullptr, hit.end);

@@ -420,6 +420,25 @@ TEST(Command, ItAfterSeveralColonsAndTasksSaidHow) {
   EXPECT_TRUE(One("make me a fruit bowl").objects.empty());
 }
 
+// A reading that asks for the impossible is a wrong split of the words: "to the right of the
+// plate and the bowl to its left" is two clauses, not a place right of both and left of one.
+TEST(Command, ContradictoryReadingsAreSplitElsewhere) {
+  const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.2, 0.8]},
+    "objects": [{"id": "029_plate", "position": [0.35, 0.2, 0.0]},
+                {"id": "025_mug", "position": [-0.35, -0.2, 0.0]},
+                {"id": "024_bowl", "position": [-0.35, 0.2, 0.0]}], "held": null})");
+  const CommandParse p =
+      Parse("put the mug to the right of the plate and the bowl to its left", scene);
+  ASSERT_TRUE(p.ok()) << p.reason;
+  ASSERT_EQ(p.frames.size(), 2u);
+  EXPECT_THAT(p.frames[0].objects, ElementsAre("025_mug"));
+  EXPECT_EQ(p.frames[0].destination, std::vector<Constraint>{Rel(Relation::kRightOf, "029_plate")});
+  EXPECT_THAT(p.frames[1].objects, ElementsAre("024_bowl"));
+  ASSERT_EQ(p.frames[1].destination.size(), 1u);
+  EXPECT_EQ(p.frames[1].destination[0].relation, Relation::kLeftOf);
+}
+
 TEST(Command, ShapesSidesAndDistancesAlongALine) {
   // "into a tower" is the stack's shape, not an object.
   const Frame tower = One("stack the sugar box and the soup can into a tower");

@@ -555,6 +555,10 @@ TEST(PhraseNegation, NotAndExceptNegateTheClause) {
   // Negated directions keep their viewpoint.
   EXPECT_THAT(Parse("not to the left of the plate, from my side").constraints,
               ElementsAre(Constraint::Relative(Relation::kLeftOf, kPlate, Frame::kUser).Not()));
+  // "on its left": "it" is the reference said before in the same place.
+  EXPECT_THAT(Parse("next to the plate, on its left").constraints,
+              ElementsAre(Constraint::Relative(Relation::kNextTo, kPlate),
+                          Constraint::Relative(Relation::kLeftOf, kPlate)));
   // "it" after a reference of the same place is that reference.
   EXPECT_THAT(Parse("next to the plate but not on it").constraints,
               ElementsAre(Constraint::Relative(Relation::kNextTo, kPlate),

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "agent/tools.h"
 #include "constraints/placement_problem.h"
 #include "scene/error.h"
 #include "scene/names.h"
@@ -47,18 +48,6 @@ std::string Position(const scene::Object& o) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "(%.2f, %.2f)", o.position.x(), o.position.y());
   return buffer;
-}
-
-std::string Where(const scene::Scene& scene, const scene::Object& object) {
-  const scene::Resting r = scene.RestingOn(object);
-  switch (r.kind) {
-    case scene::Resting::Kind::kOnTop:
-      return "on top of " + r.id;
-    case scene::Resting::Kind::kInside:
-      return "inside " + r.id;
-    default:
-      return "on the table";
-  }
 }
 
 // The table with the held object back where it was taken from: tasks see every object.
@@ -270,7 +259,7 @@ PolicyReply OfflinePolicy::Act(const Episode& episode) {
             return !c.negated && (c.relation == Relation::kInside || c.relation == Relation::kOnTopOf);
           });
       bool put_back = false;
-      if (frame) {
+      if (frame && holds) {
         for (const GoalItem& g : GoalsOf(frame_)) put_back = put_back || g.object == check->blocker;
       }
       const bool belongs = holds && !put_back && !check->blocker.empty() && Satisfied(as_goal);
@@ -394,7 +383,7 @@ PolicyReply OfflinePolicy::Act(const Episode& episode) {
       for (const std::string& id : f.objects) {
         const scene::Object* o = belief_.Find(id);
         if (o) {
-          done_.push_back("found " + id + " at " + Position(*o) + ", " + Where(belief_, *o));
+          done_.push_back("found " + id + " at " + Position(*o) + ", " + WhereItRests(belief_, *o));
         } else if (belief_.held && belief_.held->id == id) {
           done_.push_back("have " + id + " in my hand");
         }

@@ -64,23 +64,11 @@ std::string ResolveOne(const scene::Scene& scene, std::string_view input,
   return r.ids.front();
 }
 
-std::string Where(const scene::Scene& scene, const scene::Object& object) {
-  const scene::Resting r = scene.RestingOn(object);
-  switch (r.kind) {
-    case scene::Resting::Kind::kOnTop:
-      return "on top of " + r.id;
-    case scene::Resting::Kind::kInside:
-      return "inside " + r.id;
-    default:
-      return "on the table";
-  }
-}
-
 ToolResult GetObjectList(World& world) {
   const scene::Scene& scene = world.scene();
   std::vector<std::string> entries;
   for (const scene::Object& o : scene.objects) {
-    const std::string where = Where(scene, o);
+    const std::string where = WhereItRests(scene, o);
     entries.push_back(Named(o) + " at " + Position2(o.position) +
                       (where == "on the table" ? "" : " " + where));
   }
@@ -113,7 +101,7 @@ ToolResult GetObjectPose(World& world, std::string_view input) {
   std::snprintf(yaw, sizeof yaw, "%.2f", o.yaw);
   facts->object = o;
   return {Notes(notes) + Named(o) + " is at " + Position(o.position) + " m, yaw " + yaw + " rad, " +
-              Where(scene, o) + ".",
+              WhereItRests(scene, o) + ".",
           true,
           {},
           facts};
@@ -450,6 +438,18 @@ std::optional<constraints::ConstraintSet> ConstraintsFromJson(std::string_view i
     throw scene::InputError("input.object", "say which object the constraints are for");
   }
   return constraints::ParseConstraintSet(set.dump(), &scene);
+}
+
+std::string WhereItRests(const scene::Scene& scene, const scene::Object& object) {
+  const scene::Resting r = scene.RestingOn(object);
+  switch (r.kind) {
+    case scene::Resting::Kind::kOnTop:
+      return "on top of " + r.id;
+    case scene::Resting::Kind::kInside:
+      return "inside " + r.id;
+    default:
+      return "on the table";
+  }
 }
 
 int DefaultStepBudget(const scene::Scene& scene) {

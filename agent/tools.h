@@ -110,6 +110,10 @@ std::optional<constraints::ConstraintSet> ConstraintsFromJson(std::string_view i
                                                               const std::string& object,
                                                               const scene::Scene& scene);
 
+// Where an object rests, as the tools say it: "on top of 029_plate", "inside 024_bowl", "on the
+// table".
+std::string WhereItRests(const scene::Scene& scene, const scene::Object& object);
+
 // The number of steps an episode on `scene` gets by default: 15, and 3 more for every object
 // beyond 3 (a check, a pick and a place each), so that clearing a full table fits.
 int DefaultStepBudget(const scene::Scene& scene);

@@ -1524,7 +1524,8 @@ class Parser {
       // "the left bowl": one of the bowls.
       // "put the apple in the closest bowl": the bowl closest to the apple.
       if (!exclude.empty()) referents.set_nearest_to(exclude.front());
-      const Tokens words = Tokenize(phrase);
+      const Tokens words =
+          phrase.find("one") == std::string_view::npos ? Tokens{} : Tokenize(phrase);
       std::vector<std::string> antecedents = exclude;
       antecedents.push_back(LastPlace());
       for (const std::string& of : OneAntecedents(words, 0, words.size(), antecedents)) {

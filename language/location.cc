@@ -705,33 +705,11 @@ class PhraseParser {
           phrase = (k > cb ? Quote(cb, k) + " " : std::string()) + Quote(k + 1, ce);
         }
       }
-      auto cached = resolved_.find(phrase);
-      if (cached == resolved_.end()) {
-        std::pair<ReferenceMatch, std::exception_ptr> result;
-        try {
-          if (resolve_) {
-            result.first = resolve_(phrase, {object_});
-          } else if (!last_single_.empty() && (phrase == "it" || phrase == "that" ||
-                                               phrase == "that one" || phrase == "this one")) {
-            // "away from the mug but not behind it": the object of the same place.
-            result.first.ids = {last_single_};
-            result.first.phrase = phrase;
-          } else {
-            ResolveOptions options;
-            options.exclude = {object_};
-            options.lexicon = &lexicon_;
-            result.first = ResolveReference(scene_, phrase, options);
-          }
-        } catch (const ReferenceError&) {
-          result.second = std::current_exception();
-        }
-        cached = resolved_.emplace(phrase, std::move(result)).first;
-      }
-      if (cached->second.second) {
-        Fail(cb, cached->second.second);
+      const auto [match, error] = ResolvePhrase(phrase);
+      if (error) {
+        Fail(cb, error);
         return std::nullopt;
       }
-      const ReferenceMatch& match = cached->second.first;
       if (match.ids.size() == 1) last_single_ = match.ids.front();
       if (count && static_cast<std::size_t>(*count) != match.ids.size()) {
         Fail(ce, std::make_exception_ptr(PhraseError(
@@ -751,27 +729,48 @@ class PhraseParser {
   // "it" as a form's own reference ("to its left"): what the command means by it, or the last
   // object this place named.
   std::optional<Target> ResolveIt(std::size_t at) {
-    Target target;
-    target.phrase = "it";
-    try {
-      ReferenceMatch match;
-      if (resolve_) {
-        match = resolve_("it", {object_});
-      } else if (!last_single_.empty()) {
-        match.ids = {last_single_};
-      } else {
-        ResolveOptions options;
-        options.exclude = {object_};
-        options.lexicon = &lexicon_;
-        match = ResolveReference(scene_, "it", options);
-      }
-      if (match.ids.size() != 1) return std::nullopt;
-      target.ids = match.ids;
-    } catch (const ReferenceError&) {
-      Fail(at, std::current_exception());
+    const auto [match, error] = ResolvePhrase("it");
+    if (error) {
+      Fail(at, error);
       return std::nullopt;
     }
+    if (match.ids.size() != 1) return std::nullopt;
+    Target target;
+    target.phrase = "it";
+    target.ids = match.ids;
     return target;
+  }
+
+  // What a reference phrase names, or the error resolving it: the command's resolver when there
+  // is one, else "it" as the last object this place named ("away from the mug but not behind
+  // it"), else the scene's names. Remembered per phrase, but for that "it", which changes as
+  // the place is read.
+  std::pair<ReferenceMatch, std::exception_ptr> ResolvePhrase(const std::string& phrase) {
+    if (!resolve_ && !last_single_.empty() &&
+        (phrase == "it" || phrase == "that" || phrase == "that one" || phrase == "this one")) {
+      ReferenceMatch match;
+      match.ids = {last_single_};
+      match.phrase = phrase;
+      return {match, nullptr};
+    }
+    auto cached = resolved_.find(phrase);
+    if (cached == resolved_.end()) {
+      std::pair<ReferenceMatch, std::exception_ptr> result;
+      try {
+        if (resolve_) {
+          result.first = resolve_(phrase, {object_});
+        } else {
+          ResolveOptions options;
+          options.exclude = {object_};
+          options.lexicon = &lexicon_;
+          result.first = ResolveReference(scene_, phrase, options);
+        }
+      } catch (const ReferenceError&) {
+        result.second = std::current_exception();
+      }
+      cached = resolved_.emplace(phrase, std::move(result)).first;
+    }
+    return cached->second;
   }
 
   // A noun phrase at the start that names the object being placed. The resolver alone would

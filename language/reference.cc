@@ -103,17 +103,39 @@ struct HeadMatch {
 };
 
 // The longest span of words that names an id, a class or a category.
+// The last word of each object's everyday name of several words ("clamp" for the extra large
+// clamp; "" for a name of one word), in the scene's order.
+std::vector<std::string> LastNameWords(const Scene& scene) {
+  std::vector<std::string> out;
+  for (const Object& object : scene.objects) {
+    const std::string name = Lowercase(object.name);
+    const std::size_t space = name.rfind(' ');
+    out.push_back(space == std::string::npos ? "" : name.substr(space + 1));
+  }
+  return out;
+}
+
+// Adds to `ids`, once each, the objects whose name of several words ends in `noun`.
+void AddNamesEndingIn(const Scene& scene, const std::vector<std::string>& last_words,
+                      const std::string& noun, std::vector<std::string>& ids) {
+  for (std::size_t k = 0; k < last_words.size(); ++k) {
+    const std::string& id = scene.objects[k].id;
+    if (!last_words[k].empty() && last_words[k] == noun &&
+        std::find(ids.begin(), ids.end(), id) == ids.end())
+      ids.push_back(id);
+  }
+}
+
 std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::string>& words,
                                   const Lexicon& lexicon) {
   const std::size_t n = words.size();
   // The scene's names once, lower case; and the longest span that could name anything.
-  std::vector<std::string> ids, names, last_words;
+  std::vector<std::string> ids, names;
+  const std::vector<std::string> last_words = LastNameWords(scene);
   std::size_t longest = lexicon.LongestNameWords();
   for (const Object& object : scene.objects) {
     ids.push_back(Lowercase(object.id));
     names.push_back(Lowercase(object.name));
-    const std::size_t space = names.back().rfind(' ');
-    last_words.push_back(space == std::string::npos ? "" : names.back().substr(space + 1));
     longest = std::max(longest, static_cast<std::size_t>(
                                     std::count(ids.back().begin(), ids.back().end(), '_') + 1));
     longest = std::max(longest, static_cast<std::size_t>(
@@ -148,15 +170,7 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
           }
         }
         // "the clamps": the clamp and the extra large clamp, every name of that head noun.
-        if (plural && length == 1) {
-          const std::string noun = Singular(spaced);
-          for (std::size_t k = 0; k < last_words.size(); ++k) {
-            const std::string& id = scene.objects[k].id;
-            if (last_words[k] == noun &&
-                std::find(match.ids.begin(), match.ids.end(), id) == match.ids.end())
-              match.ids.push_back(id);
-          }
-        }
+        if (plural && length == 1) AddNamesEndingIn(scene, last_words, Singular(spaced), match.ids);
         return match;
       }
       // A custom object's name, or a synonym carried by a scene object.
@@ -171,9 +185,7 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
       // A head noun of everyday names: "box" for the cracker box and the sugar box, "cans".
       if (length == 1) {
         const std::string noun = Singular(spaced);
-        for (std::size_t k = 0; k < last_words.size(); ++k) {
-          if (!last_words[k].empty() && last_words[k] == noun) match.ids.push_back(scene.objects[k].id);
-        }
+        AddNamesEndingIn(scene, last_words, noun, match.ids);
         if (!match.ids.empty()) {
           match.known = true;
           match.what = spaced;
@@ -317,16 +329,8 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
     what = head->what;
     // "the bigger clamp": a comparison among everything of that head noun (the clamp and the
     // extra large clamp), not only the class called so.
-    if (selector != Selector::kNone && head->end == head->begin + 1) {
-      const std::string noun = Singular(words[head->begin]);
-      for (const Object& object : scene.objects) {
-        const std::string name = Lowercase(object.name);
-        const std::size_t space = name.rfind(' ');
-        if (space != std::string::npos && name.substr(space + 1) == noun &&
-            std::find(candidates.begin(), candidates.end(), object.id) == candidates.end())
-          candidates.push_back(object.id);
-      }
-    }
+    if (selector != Selector::kNone && head->end == head->begin + 1)
+      AddNamesEndingIn(scene, LastNameWords(scene), Singular(words[head->begin]), candidates);
   } else if (generic || !colors.empty() || !tags.empty() || others) {
     candidates = scene.ids();
     what = "object";

@@ -862,7 +862,7 @@ std::optional<Resolved> Referents::Described(std::string_view text, const Tokens
           margin = std::min(margin, check.margin);
         }
         if (holds) hits.emplace_back(-margin, id);
-        graded.emplace_back(-margin, id);
+        if (!among_.empty()) graded.emplace_back(-margin, id);
       } catch (const scene::InputError&) {
       }
     }

@@ -1104,8 +1104,9 @@ class Parser {
       std::vector<std::string> without = exclude;
       without.insert(without.end(), said.begin(), said.end());
       referents.set_exclude(without);
-      try {
-        Resolved r = referents.Resolve(text_, t_, b, e);
+      if (OrError<Resolved> outcome = referents.TryResolve(text_, t_, b, e);
+          std::holds_alternative<Resolved>(outcome)) {
+        Resolved& r = std::get<Resolved>(outcome);
         std::vector<std::string> kept = r.ids;
         std::erase_if(kept, [&](const std::string& id) {
           return std::find(said.begin(), said.end(), id) != said.end();
@@ -1116,23 +1117,25 @@ class Parser {
           *out = r;
           return true;
         }
-      } catch (const ReferenceError&) {
       }
     }
     // "the green one" after "the red apple": one of the apples.
     for (const std::string& of : OneAntecedents(t_, b, e, {it_, LastPlace()})) {
       referents.set_exclude(NotOfClass(of, exclude));
-      try {
-        *out = referents.Resolve(text_, t_, b, e);
-        if (!out->ids.empty()) return true;
-      } catch (const ReferenceError&) {
+      if (OrError<Resolved> outcome = referents.TryResolve(text_, t_, b, e);
+          std::holds_alternative<Resolved>(outcome) && !std::get<Resolved>(outcome).ids.empty()) {
+        *out = std::get<Resolved>(std::move(outcome));
+        return true;
       }
     }
     referents.set_exclude(exclude);
-    try {
-      *out = referents.Resolve(text_, t_, b, e);
+    OrError<Resolved> outcome = referents.TryResolve(text_, t_, b, e);
+    if (auto* resolved = std::get_if<Resolved>(&outcome)) {
+      *out = std::move(*resolved);
       return !out->ids.empty();
-    } catch (const ReferenceError& error) {
+    }
+    {
+      const ReferenceError& error = std::get<ReferenceError>(outcome);
       switch (error.kind()) {
         case ReferenceError::Kind::kMissing:
           issue->kind = Issue::Kind::kRefusal;
@@ -1344,6 +1347,7 @@ class Parser {
     }
     for (std::size_t split = at + 1; split < e; ++split) {
       if (Sep(split - 1) && split - 1 == at) continue;
+      if (CannotEndNounPhrase(t_[split - 1].text)) continue;
       // "the apple closest | to the plate": the comparison takes its complement.
       if (Is(split - 1, {"closest", "nearest", "farthest", "furthest", "closer", "nearer",
                          "further", "farther", "similar", "next", "same"}) &&
@@ -1487,7 +1491,9 @@ class Parser {
     options.lexicon = &lex_;
     // "next to the plate, not on it": a pronoun after a reference of the same place is that one.
     auto said = std::make_shared<std::string>();
-    options.resolve = [this, said](std::string_view phrase, const std::vector<std::string>& exclude) {
+    options.resolve = [this, said](std::string_view phrase,
+                                   const std::vector<std::string>& exclude)
+        -> OrError<ReferenceMatch> {
       auto match_of = [&](const Resolved& r) {
         Note(r.notes);
         if (r.ids.size() == 1) *said = r.ids.front();
@@ -1530,14 +1536,14 @@ class Parser {
       antecedents.push_back(LastPlace());
       for (const std::string& of : OneAntecedents(words, 0, words.size(), antecedents)) {
         referents.set_exclude(NotOfClass(of, exclude));
-        try {
-          const Resolved r = referents.Resolve(phrase);
-          if (!r.ids.empty()) return match_of(r);
-        } catch (const ReferenceError&) {
-        }
+        const OrError<Resolved> r = referents.TryResolve(phrase);
+        if (const auto* found = std::get_if<Resolved>(&r); found && !found->ids.empty())
+          return match_of(*found);
       }
       referents.set_exclude(exclude);
-      return match_of(referents.Resolve(phrase));
+      const OrError<Resolved> r = referents.TryResolve(phrase);
+      if (const auto* error = std::get_if<ReferenceError>(&r)) return *error;
+      return match_of(std::get<Resolved>(r));
     };
     return options;
   }
@@ -1547,7 +1553,7 @@ class Parser {
   // readings of one command. Throws what ParsePlacementPhrase throws.
   constraints::ConstraintSet ParsePlace(const std::string& said, const std::string& object) {
     const std::string key = said + "\x1f" + object + "\x1f" + std::to_string(generation_) +
-                            "\x1f" + it_ + "\x1f" + place_seed_ + (collective_ ? "\x1fc" : "");
+                            "\x1f" + it_ + "\x1f" + place_seed_ + (collective_ ? "\x1f" "c" : "");
     auto hit = places_.find(key);
     if (hit == places_.end()) {
       PlaceMemo memo;

@@ -756,17 +756,15 @@ class PhraseParser {
     auto cached = resolved_.find(phrase);
     if (cached == resolved_.end()) {
       std::pair<ReferenceMatch, std::exception_ptr> result;
-      try {
-        if (resolve_) {
-          result.first = resolve_(phrase, {object_});
-        } else {
-          ResolveOptions options;
-          options.exclude = {object_};
-          options.lexicon = &lexicon_;
-          result.first = ResolveReference(scene_, phrase, options);
-        }
-      } catch (const ReferenceError&) {
-        result.second = std::current_exception();
+      ResolveOptions options;
+      options.exclude = {object_};
+      options.lexicon = &lexicon_;
+      OrError<ReferenceMatch> outcome =
+          resolve_ ? resolve_(phrase, {object_}) : LookUpReference(scene_, phrase, options);
+      if (auto* match = std::get_if<ReferenceMatch>(&outcome)) {
+        result.first = std::move(*match);
+      } else {
+        result.second = std::make_exception_ptr(std::get<ReferenceError>(std::move(outcome)));
       }
       cached = resolved_.emplace(phrase, std::move(result)).first;
     }
@@ -1350,7 +1348,8 @@ class PhraseParser {
   std::string object_;
   const Lexicon& lexicon_;
   const scene::Catalog& catalog_;
-  std::function<ReferenceMatch(std::string_view, const std::vector<std::string>&)> resolve_;
+  std::function<OrError<ReferenceMatch>(std::string_view, const std::vector<std::string>&)>
+      resolve_;
   std::string last_single_;  // the last reference read that named one object ("it" after it)
   std::vector<Token> tokens_;
   std::optional<scene::Object> placed_;

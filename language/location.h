@@ -52,9 +52,10 @@ struct PhraseOptions {
   const Lexicon* lexicon = &Lexicon::Builtin();
   // How the location's noun phrases resolve: by default ResolveReference (ids, names, colours,
   // categories, selectors); the command grammar passes its own (pronouns, superlatives,
-  // ordinals, typos, the discourse). It gets the phrase and the ids it may not name, and throws
-  // ReferenceError.
-  std::function<ReferenceMatch(std::string_view phrase, const std::vector<std::string>& exclude)>
+  // ordinals, typos, the discourse). It gets the phrase and the ids it may not name, and returns
+  // the match or the ReferenceError.
+  std::function<OrError<ReferenceMatch>(std::string_view phrase,
+                                        const std::vector<std::string>& exclude)>
       resolve;
 };
 

@@ -256,8 +256,8 @@ bool IsReferenceWord(std::string_view word, const Lexicon& lexicon) {
          !lexicon.ClassesNamed(w).empty() || lexicon.CategoryNamed(w);
 }
 
-ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
-                                const ResolveOptions& options) {
+OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phrase,
+                                        const ResolveOptions& options) {
   const Lexicon& lexicon = *options.lexicon;
   std::vector<std::string> words = Words(phrase);
   const std::string shown = std::string(phrase);
@@ -266,7 +266,7 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
         ReferenceError::Kind::kUnknown, shown, scene.ids(),
         "reference '" + shown + "' is not in the scene" + detail + " (" + SceneList(scene) + ")");
   };
-  if (words.empty()) throw unknown(": no object named");
+  if (words.empty()) return unknown(": no object named");
 
   Selector selector = TrailingSelector(words);
   bool group = false;
@@ -318,7 +318,7 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
     }
   }
   if (!leftover.empty()) {
-    throw unknown(
+    return unknown(
         head ? ": no object is " + Join(leftover, 0, leftover.size(), ' ') + " " + head->what : "");
   }
   std::vector<std::string> candidates;
@@ -335,7 +335,7 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
     candidates = scene.ids();
     what = "object";
   } else {
-    throw unknown("");
+    return unknown("");
   }
   auto excluded = [&](const std::string& id) {
     return std::find(options.exclude.begin(), options.exclude.end(), id) != options.exclude.end();
@@ -357,7 +357,7 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
     filtered.push_back(id);
   }
   if (filtered.empty()) {
-    if (had_excluded_only) throw unknown(": the only " + what + " is the object being placed");
+    if (had_excluded_only) return unknown(": the only " + what + " is the object being placed");
     std::string description = Join(colors, 0, colors.size(), ' ');
     if (!tags.empty())
       description += (description.empty() ? "" : " ") + Join(tags, 0, tags.size(), ' ');
@@ -367,10 +367,10 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
                                  lexicon.ColorNamed(words.back()) &&
                                  lexicon.IsThingNoun(words.back());  // "the lime"
     if ((!colors.empty() || !tags.empty()) && !colour_as_thing) {
-      throw ReferenceError(ReferenceError::Kind::kMissing, shown, scene.ids(),
+      return ReferenceError(ReferenceError::Kind::kMissing, shown, scene.ids(),
                            "there is no " + description + " on the table");
     }
-    throw unknown(": there is no " + description);
+    return unknown(": there is no " + description);
   }
   const Object* to = options.nearest_to.empty() ? nullptr : scene.Find(options.nearest_to);
   if (nearest && to && filtered.size() > 1) {
@@ -386,7 +386,7 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
     group = false;
   }
   if (!group && filtered.size() > 1) {
-    throw ReferenceError(ReferenceError::Kind::kAmbiguous, shown, filtered,
+    return ReferenceError(ReferenceError::Kind::kAmbiguous, shown, filtered,
                          "reference '" + shown + "' is ambiguous: it could be " +
                              JoinList(filtered) + " (name one by id, or say e.g. 'the leftmost " +
                              what + "')");
@@ -396,6 +396,11 @@ ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
   match.group = group && match.ids.size() > 1;
   match.phrase = shown;
   return match;
+}
+
+ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
+                                const ResolveOptions& options) {
+  return ValueOrThrow(LookUpReference(scene, phrase, options));
 }
 
 }  // namespace placewise::language

@@ -13,6 +13,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "constraints/constraint.h"
@@ -70,6 +71,22 @@ struct ResolveOptions {
 
 ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,
                                 const ResolveOptions& options = {});
+
+// A value, or the ReferenceError that says why there is none. The grammar tries many readings of
+// a command and most of them fail: failing without a throw keeps that search cheap.
+template <typename T>
+using OrError = std::variant<T, ReferenceError>;
+
+// ResolveReference without throwing.
+OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phrase,
+                                        const ResolveOptions& options = {});
+
+// The value, or throws the error.
+template <typename T>
+T ValueOrThrow(OrError<T> outcome) {
+  if (auto* error = std::get_if<ReferenceError>(&outcome)) throw std::move(*error);
+  return std::get<T>(std::move(outcome));
+}
 
 // True when `phrase` (lower case, no articles) is a word the resolver understands as the start
 // of a noun phrase: a determiner, colour, selector, name, category or generic noun. Parsers use
@@ -133,12 +150,18 @@ class Referents {
   Resolved Resolve(std::string_view text, const Tokens& tokens, std::size_t begin,
                    std::size_t end) const;
   Resolved Resolve(std::string_view phrase) const;
+  // Resolve without throwing.
+  OrError<Resolved> TryResolve(std::string_view text, const Tokens& tokens, std::size_t begin,
+                               std::size_t end) const;
+  OrError<Resolved> TryResolve(std::string_view phrase) const;
 
  private:
-  Resolved ResolveList(std::string_view text, const Tokens& t, std::size_t b, std::size_t e,
-                       int depth) const;
-  Resolved ResolveOne(std::string_view text, const Tokens& t, std::size_t b, std::size_t e,
-                      int depth) const;
+  OrError<Resolved> ResolveList(std::string_view text, const Tokens& t, std::size_t b,
+                                std::size_t e, int depth) const;
+  OrError<Resolved> ResolveOne(std::string_view text, const Tokens& t, std::size_t b,
+                               std::size_t e, int depth) const;
+  OrError<Resolved> ResolveOneOrThrow(std::string_view text, const Tokens& t, std::size_t b,
+                                      std::size_t e, int depth) const;
   std::optional<Resolved> Pronoun(const std::string& phrase) const;
   std::optional<Resolved> Similar(std::string_view text, const Tokens& t, std::size_t b,
                                   std::size_t e, int depth) const;
@@ -148,9 +171,10 @@ class Referents {
   std::optional<Resolved> Described(std::string_view text, const Tokens& t, std::size_t b,
                                     std::size_t e) const;
   std::vector<std::string> Heads(const std::string& head) const;
-  Resolved Base(const std::string& phrase) const;
-  // ResolveReference and ParsePlacementPhrase through the cache, when there is one.
-  ReferenceMatch CachedReference(const std::string& phrase, const ResolveOptions& options) const;
+  OrError<Resolved> Base(const std::string& phrase) const;
+  // LookUpReference and ParsePlacementPhrase through the cache, when there is one.
+  OrError<ReferenceMatch> CachedReference(const std::string& phrase,
+                                          const ResolveOptions& options) const;
   std::optional<constraints::ConstraintSet> DescribedPlace(const std::string& where) const;
 
   const Scene& scene_;

@@ -120,12 +120,21 @@ Referents::Referents(const Scene& scene, const Discourse* discourse, const Lexic
     : scene_(scene), discourse_(discourse), lexicon_(lexicon) {}
 
 Resolved Referents::Resolve(std::string_view phrase) const {
-  const Tokens t = Tokenize(phrase);
-  return Resolve(phrase, t, 0, t.size());
+  return ValueOrThrow(TryResolve(phrase));
 }
 
-Resolved Referents::Resolve(std::string_view text, const Tokens& t, std::size_t begin,
+OrError<Resolved> Referents::TryResolve(std::string_view phrase) const {
+  const Tokens t = Tokenize(phrase);
+  return TryResolve(phrase, t, 0, t.size());
+}
+
+Resolved Referents::Resolve(std::string_view text, const Tokens& tokens, std::size_t begin,
                             std::size_t end) const {
+  return ValueOrThrow(TryResolve(text, tokens, begin, end));
+}
+
+OrError<Resolved> Referents::TryResolve(std::string_view text, const Tokens& t, std::size_t begin,
+                                        std::size_t end) const {
   while (begin < end && t[begin].separator) ++begin;
   while (end > begin && t[end - 1].separator) --end;
   // Words after an object that add nothing: "the plum too", "the pear as well".
@@ -145,31 +154,33 @@ Resolved Referents::Resolve(std::string_view text, const Tokens& t, std::size_t 
       }
     }
   }
-  if (begin >= end) throw Unknown(scene_, "", ": no object named");
-  Resolved r = ResolveList(text, t, begin, end, 0);
+  if (begin >= end) return Unknown(scene_, "", ": no object named");
+  OrError<Resolved> outcome = ResolveList(text, t, begin, end, 0);
+  if (std::holds_alternative<ReferenceError>(outcome)) return outcome;
+  Resolved& r = std::get<Resolved>(outcome);
   if (!among_.empty()) {
     std::erase_if(r.ids, [&](const std::string& id) {
       return std::find(among_.begin(), among_.end(), id) == among_.end();
     });
     if (r.ids.empty())
-      throw Unknown(scene_, Joined(t, begin, end), ": none of " + scene::JoinList(among_));
+      return Unknown(scene_, Joined(t, begin, end), ": none of " + scene::JoinList(among_));
   }
-  return r;
+  return outcome;
 }
 
-Resolved Referents::ResolveList(std::string_view text, const Tokens& t, std::size_t b,
-                                std::size_t e, int depth) const {
-  try {
-    return ResolveOne(text, t, b, e, depth);
-  } catch (const ReferenceError& error) {
-    if (error.kind() != ReferenceError::Kind::kUnknown) throw;
+OrError<Resolved> Referents::ResolveList(std::string_view text, const Tokens& t, std::size_t b,
+                                         std::size_t e, int depth) const {
+  OrError<Resolved> whole = ResolveOne(text, t, b, e, depth);
+  {
+    const auto* failed = std::get_if<ReferenceError>(&whole);
+    if (!failed || failed->kind() != ReferenceError::Kind::kUnknown) return whole;
     // "the apple and the orange", "the plum, the lemon and the apple", "both the pear and the
     // plum": every object the list names.
     std::vector<std::size_t> cuts;
     for (std::size_t i = b + 1; i + 1 < e; ++i) {
       if (Is(t, i, {"and", "or"}) || (t[i].separator && t[i].text == ",")) cuts.push_back(i);
     }
-    if (cuts.empty()) throw;
+    if (cuts.empty()) return whole;
     Resolved all;
     all.group = true;
     std::size_t from = b;
@@ -182,22 +193,35 @@ Resolved Referents::ResolveList(std::string_view text, const Tokens& t, std::siz
         from = cut + 1;
         continue;
       }
-      const Resolved part = ResolveOne(text, t, from, to, depth);
+      OrError<Resolved> outcome = ResolveOne(text, t, from, to, depth);
+      if (std::holds_alternative<ReferenceError>(outcome)) return outcome;
+      const Resolved& part = std::get<Resolved>(outcome);
       for (const std::string& id : part.ids) {
         if (std::find(all.ids.begin(), all.ids.end(), id) == all.ids.end()) all.ids.push_back(id);
       }
       all.notes.insert(all.notes.end(), part.notes.begin(), part.notes.end());
       from = cut + 1;
     }
-    if (all.ids.empty()) throw;
+    if (all.ids.empty()) return whole;
     return all;
   }
 }
 
-Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size_t b,
-                               std::size_t e, int depth) const {
+OrError<Resolved> Referents::ResolveOne(std::string_view text, const Tokens& t, std::size_t b,
+                                        std::size_t e, int depth) const {
+  try {
+    return ResolveOneOrThrow(text, t, b, e, depth);
+  } catch (const ReferenceError& error) {
+    return error;
+  }
+}
+
+// The forms of a phrase that are rare (pronouns without context, similarity, ordinals) throw;
+// the common failure, words that name nothing, returns its error.
+OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Tokens& t,
+                                               std::size_t b, std::size_t e, int depth) const {
   const std::string phrase = Joined(t, b, e);
-  if (phrase.empty()) throw Unknown(scene_, phrase, ": no object named");
+  if (phrase.empty()) return Unknown(scene_, phrase, ": no object named");
   if (auto pronoun = Pronoun(phrase)) return *pronoun;
   // The held object by its name ("the apple" while holding it).
   if (scene_.held) {
@@ -225,13 +249,12 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
       alone.held.reset();
       ResolveOptions options;
       options.lexicon = &lexicon_;
-      try {
-        if (lexicon_.GenericNoun(head) || !ResolveReference(alone, head, options).ids.empty()) {
-          Resolved held;
-          held.ids = {scene_.held->id};
-          return held;
-        }
-      } catch (const ReferenceError&) {
+      const OrError<ReferenceMatch> named = LookUpReference(alone, head, options);
+      const auto* match = std::get_if<ReferenceMatch>(&named);
+      if (lexicon_.GenericNoun(head) || (match && !match->ids.empty())) {
+        Resolved held;
+        held.ids = {scene_.held->id};
+        return held;
       }
     }
   }
@@ -240,12 +263,12 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
     if (auto closest = Closest(text, t, b, e, depth)) return *closest;
   }
   if (auto ordinal = Ordinal(t, b, e)) return *ordinal;
-  try {
-    return Base(phrase);
-  } catch (const ReferenceError& error) {
-    if (error.kind() != ReferenceError::Kind::kUnknown) throw;
+  OrError<Resolved> base = Base(phrase);
+  {
+    const auto* failed = std::get_if<ReferenceError>(&base);
+    if (!failed || failed->kind() != ReferenceError::Kind::kUnknown) return base;
     if (depth < kMaxDepth) {
-      if (auto described = Described(text, t, b, e)) return *described;
+      if (auto described = Described(text, t, b, e)) return *std::move(described);
     }
     // What the words name when they do not name an object of the scene: a typo of one, a thing
     // that is not on the table, or words that change nothing.
@@ -275,14 +298,13 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
       return out;
     };
     if (!notes.empty()) {
-      try {
-        Resolved r = Base(join(corrected));
+      OrError<Resolved> fixed = Base(join(corrected));
+      if (auto* r = std::get_if<Resolved>(&fixed)) {
         for (std::string& note : notes) {
-          if (r.ids.size() == 1) note += " (" + r.ids.front() + ")";
+          if (r->ids.size() == 1) note += " (" + r->ids.front() + ")";
         }
-        r.notes = notes;
-        return r;
-      } catch (const ReferenceError&) {
+        r->notes = notes;
+        return fixed;
       }
     }
     // A thing that is not on the table: the head noun (the last word that is not a function
@@ -296,14 +318,13 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
            !(head && (!lexicon_.ClassesNamed(w).empty() || lexicon_.IsThingNoun(w)))))
         continue;
       // A word that names something on the table is not missing.
-      bool on_table = false;
-      try {
-        ResolveOptions any;
-        any.lexicon = &lexicon_;
-        on_table = !ResolveReference(scene_, w, any).ids.empty();
-      } catch (const ReferenceError& e) {
-        on_table = e.kind() == ReferenceError::Kind::kAmbiguous;
-      }
+      ResolveOptions any;
+      any.lexicon = &lexicon_;
+      const OrError<ReferenceMatch> named = LookUpReference(scene_, w, any);
+      const bool on_table =
+          std::holds_alternative<ReferenceMatch>(named)
+              ? !std::get<ReferenceMatch>(named).ids.empty()
+              : std::get<ReferenceError>(named).kind() == ReferenceError::Kind::kAmbiguous;
       if (on_table) break;
       const bool catalog_class = !lexicon_.ClassesNamed(w).empty() || lexicon_.CategoryNamed(w);
       if (catalog_class || (lexicon_.IsThingNoun(w) && !lexicon_.GenericNoun(w))) {
@@ -312,7 +333,7 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
                                     !lexicon_.ClassesNamed(words[k - 1] + " " + w).empty())
                                ? words[k - 1] + " " + w
                                : w;
-        throw Missing(phrase, noun);
+        return Missing(phrase, noun);
       }
       break;
     }
@@ -327,32 +348,28 @@ Resolved Referents::ResolveOne(std::string_view text, const Tokens& t, std::size
       misspelt = misspelt || (!lexicon_.Knows(w) && lexicon_.Correction(w));
     }
     if (!dropped.empty() && !kept.empty() && !misspelt) {
-      Resolved r = Base(join(kept));
-      for (const std::string& w : dropped) r.notes.push_back("ignoring '" + w + "'");
-      r.notes.insert(r.notes.begin(), notes.begin(), notes.end());
-      return r;
+      OrError<Resolved> without = Base(join(kept));
+      if (auto* r = std::get_if<Resolved>(&without)) {
+        for (const std::string& w : dropped) r->notes.push_back("ignoring '" + w + "'");
+        r->notes.insert(r->notes.begin(), notes.begin(), notes.end());
+      }
+      return without;
     }
-    throw;
+    return base;
   }
 }
 
-ReferenceMatch Referents::CachedReference(const std::string& phrase,
-                                          const ResolveOptions& options) const {
-  if (!cache_) return ResolveReference(scene_, phrase, options);
+OrError<ReferenceMatch> Referents::CachedReference(const std::string& phrase,
+                                                   const ResolveOptions& options) const {
+  if (!cache_) return LookUpReference(scene_, phrase, options);
   std::string key = phrase;
   for (const std::string& id : options.exclude) key += "|" + id;
   if (!options.nearest_to.empty()) key += "@" + options.nearest_to;
   auto& references = cache_->data_->references;
   auto hit = references.find(key);
-  if (hit == references.end()) {
-    try {
-      hit = references.emplace(key, ResolveReference(scene_, phrase, options)).first;
-    } catch (const ReferenceError& error) {
-      hit = references.emplace(key, error).first;
-    }
-  }
-  if (const auto* error = std::get_if<ReferenceError>(&hit->second)) throw *error;
-  return std::get<ReferenceMatch>(hit->second);
+  if (hit == references.end())
+    hit = references.emplace(key, LookUpReference(scene_, phrase, options)).first;
+  return hit->second;
 }
 
 std::optional<constraints::ConstraintSet> Referents::DescribedPlace(const std::string& where) const {
@@ -371,7 +388,7 @@ std::optional<constraints::ConstraintSet> Referents::DescribedPlace(const std::s
   return hit->second;
 }
 
-Resolved Referents::Base(const std::string& phrase) const {
+OrError<Resolved> Referents::Base(const std::string& phrase) const {
   ResolveOptions options;
   options.exclude = exclude_;
   options.lexicon = &lexicon_;
@@ -379,8 +396,10 @@ Resolved Referents::Base(const std::string& phrase) const {
   const std::string first = phrase.substr(0, phrase.find(' '));
   const bool indefinite = kIndefinite.count(first) > 0 || phrase.rfind("one of ", 0) == 0 ||
                           first == "something" || first == "anything";
-  try {
-    const ReferenceMatch match = CachedReference(phrase, options);
+  const OrError<ReferenceMatch> looked = CachedReference(phrase, options);
+  std::optional<ReferenceError> failure;
+  if (const auto* found = std::get_if<ReferenceMatch>(&looked)) {
+    const ReferenceMatch& match = *found;
     Resolved r;
     r.ids = match.ids;
     r.group = match.group;
@@ -394,7 +413,7 @@ Resolved Referents::Base(const std::string& phrase) const {
       const bool modified = !whole && lexicon_.IsCountOrMass(last) &&
                             (lexicon_.ColorNamed(rest.substr(0, rest.find(' '))) ||
                              lexicon_.SizeWord(rest.substr(0, rest.find(' '))));
-      if ((whole && !collective_) || modified) throw Ambiguous(phrase, r.ids);
+      if ((whole && !collective_) || modified) failure = Ambiguous(phrase, r.ids);
     }
     // "a fruit", "any apple", "one of the fruits": one of them.
     if (indefinite && r.ids.size() > 1 && phrase.find("some ") != 0) {
@@ -408,8 +427,12 @@ Resolved Referents::Base(const std::string& phrase) const {
       r.ids.resize(plural ? 2 : 1);
       r.group = r.ids.size() > 1;
     }
-    return r;
-  } catch (const ReferenceError& error) {
+    if (!failure) return r;
+  } else {
+    failure = std::get<ReferenceError>(looked);
+  }
+  {
+    const ReferenceError& error = *failure;
     if (error.kind() == ReferenceError::Kind::kAmbiguous && indefinite &&
         !error.candidates().empty()) {
       Resolved r;
@@ -438,8 +461,8 @@ Resolved Referents::Base(const std::string& phrase) const {
         return r;
       }
     }
-    if (error.kind() == ReferenceError::Kind::kAmbiguous) throw Ambiguous(phrase, error.candidates());
-    throw;
+    if (error.kind() == ReferenceError::Kind::kAmbiguous) return Ambiguous(phrase, error.candidates());
+    return error;
   }
 }
 
@@ -567,11 +590,10 @@ std::vector<std::string> Referents::Heads(const std::string& head) const {
   options.nearest_to = nearest_to_;
   // The plural reads every object the head names ("apple" → "apples", "red one" → "red ones").
   for (const std::string& form : {words + "s", words}) {
-    try {
-      return allowed(ResolveReference(scene_, form, options).ids);
-    } catch (const ReferenceError& e) {
-      if (e.kind() == ReferenceError::Kind::kAmbiguous) return allowed(e.candidates());
-    }
+    const OrError<ReferenceMatch> named = CachedReference(form, options);
+    if (const auto* match = std::get_if<ReferenceMatch>(&named)) return allowed(match->ids);
+    const ReferenceError& e = std::get<ReferenceError>(named);
+    if (e.kind() == ReferenceError::Kind::kAmbiguous) return allowed(e.candidates());
   }
   return {};
 }
@@ -634,11 +656,9 @@ std::optional<Resolved> Referents::Similar(std::string_view text, const Tokens& 
   // when none is on the table).
   std::optional<scene::Object> reference;
   Referents inner(scene_, discourse_, lexicon_);
-  try {
-    const Resolved r = inner.ResolveOne(text, t, ref_begin, ref_end, depth + 1);
-    if (r.ids.size() == 1) reference = *Find(scene_, r.ids.front());
-  } catch (const ReferenceError&) {
-  }
+  const OrError<Resolved> named = inner.ResolveOne(text, t, ref_begin, ref_end, depth + 1);
+  if (const auto* r = std::get_if<Resolved>(&named); r && r->ids.size() == 1)
+    reference = *Find(scene_, r->ids.front());
   std::string what = Joined(t, ref_begin, ref_end);
   if (!reference) {
     std::string bare = what;
@@ -719,14 +739,10 @@ std::optional<Resolved> Referents::Closest(std::string_view text, const Tokens& 
       point = Eigen::Vector2d(-0.5 * scene_.table.size.x() - 0.5, 0.0);
     } else {
       Referents inner(scene_, discourse_, lexicon_);
-      Resolved r;
-      try {
-        r = inner.ResolveOne(text, t, ref, e, depth + 1);
-      } catch (const ReferenceError&) {
-        continue;
-      }
-      if (r.ids.size() != 1) continue;
-      from = *Find(scene_, r.ids.front());
+      const OrError<Resolved> named = inner.ResolveOne(text, t, ref, e, depth + 1);
+      const auto* r = std::get_if<Resolved>(&named);
+      if (!r || r->ids.size() != 1) continue;
+      from = *Find(scene_, r->ids.front());
     }
     std::vector<std::pair<double, std::string>> ranked;
     for (const std::string& id : Heads(head)) {
@@ -823,7 +839,13 @@ std::optional<Resolved> Referents::Ordinal(const Tokens& t, std::size_t b, std::
 
 std::optional<Resolved> Referents::Described(std::string_view text, const Tokens& t,
                                              std::size_t b, std::size_t e) const {
+  // A description is one phrase: "the mug to the right of the plate", never across a comma
+  // ("plate in the middle, mug to the right" is two).
+  for (std::size_t i = b; i < e; ++i) {
+    if (t[i].separator) return std::nullopt;
+  }
   for (std::size_t split = b + 1; split < e; ++split) {
+    if (CannotEndNounPhrase(t[split - 1].text)) continue;
     // The place starts at the split or after a few relative words ("that is", "sitting"); the
     // first start that reads wins, so "right to the banana" is a side and "right next to" skips.
     std::size_t relation_start = split;

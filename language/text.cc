@@ -103,6 +103,14 @@ bool IsNumber(std::string_view word) {
 
 bool IsUnitWord(std::string_view word) { return kUnitWords.count(word) > 0; }
 
+bool CannotEndNounPhrase(std::string_view word) {
+  static const std::set<std::string, std::less<>> words = {
+      "the",  "a",   "an",    "to",    "of",   "in",   "on",   "at",    "into", "onto", "from",
+      "with", "by",  "and",   "or",    "but",  "its",  "their", "his",  "her",  "my",   "your",
+      "our",  "then", "than", "next",  "close", "near", ",",    ":",    ";"};
+  return words.count(word) > 0;
+}
+
 std::optional<double> UnitMetres(std::string_view unit, double value) {
   static const std::map<std::string, double, std::less<>> divisors = {
       {"cm", 100.0},          {"cms", 100.0},          {"centimetre", 100.0},

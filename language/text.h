@@ -48,6 +48,10 @@ std::optional<int> NumberWord(std::string_view word);
 std::optional<double> UnitMetres(std::string_view unit, double value);
 bool IsUnitWord(std::string_view word);
 
+// Articles, prepositions, conjunctions, possessives and punctuation: words no noun phrase ends
+// in ("the bowl to" names nothing, so a parser need not try it).
+bool CannotEndNounPhrase(std::string_view word);
+
 // Edits between two words, a swap of neighbours counting as one ("bwol" → "bowl"): the optimal
 // string alignment distance.
 int TypoDistance(std::string_view a, std::string_view b);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "scene/scene.h"
@@ -239,6 +240,23 @@ TEST(ResolveReference, AmbiguousSingular) {
   EXPECT_THAT(Resolve(scene, "the apple", {"apple_2"}), ElementsAre("013_apple"));
   // A ReferenceError is an InputError.
   EXPECT_THROW((void)ResolveReference(scene, "the red object"), InputError);
+}
+
+// The non-throwing form gives the same answer and the same error as the throwing one.
+TEST(LookUpReference, ReturnsWhatResolveReferenceThrows) {
+  const Scene scene = Breakfast();
+  const OrError<ReferenceMatch> found = LookUpReference(scene, "the banana");
+  ASSERT_TRUE(std::holds_alternative<ReferenceMatch>(found));
+  EXPECT_THAT(std::get<ReferenceMatch>(found).ids, ElementsAre("011_banana"));
+  for (const std::string phrase : {"the apple", "the pineapple", "the bowl"}) {
+    const OrError<ReferenceMatch> failed = LookUpReference(scene, phrase);
+    ASSERT_TRUE(std::holds_alternative<ReferenceError>(failed)) << phrase;
+    const ReferenceError thrown = ResolveError(scene, phrase);
+    EXPECT_EQ(std::get<ReferenceError>(failed).kind(), thrown.kind()) << phrase;
+    EXPECT_STREQ(std::get<ReferenceError>(failed).what(), thrown.what()) << phrase;
+    EXPECT_EQ(std::get<ReferenceError>(failed).candidates(), thrown.candidates()) << phrase;
+  }
+  EXPECT_THROW((void)ValueOrThrow(LookUpReference(scene, "the apple")), ReferenceError);
 }
 
 TEST(ResolveReference, UnknownObject) {

@@ -63,5 +63,12 @@ TEST(Tokenize, TokensQuoteTheOriginalText) {
   EXPECT_THAT(Words("Hello, World!"), ElementsAre("hello", "world"));
 }
 
+TEST(CannotEndNounPhrase, FunctionWordsAndPunctuation) {
+  for (const char* word : {"the", "to", "of", "and", "its", ",", "next"})
+    EXPECT_TRUE(CannotEndNounPhrase(word)) << word;
+  for (const char* word : {"bowl", "one", "apples", "left", "everything", "it"})
+    EXPECT_FALSE(CannotEndNounPhrase(word)) << word;
+}
+
 }  // namespace
 }  // namespace placewise::language

@@ -592,6 +592,31 @@ class Parser {
       e = to;
       if (p >= e) return out;
     }
+    // "use the tray to carry the apple over", "using the clamp, hold the block": the instrument
+    // is the robot's choice; the clause after it says what to do.
+    if (Is(p, {"use", "using"})) {
+      for (std::size_t k = p + 2; k + 1 < e; ++k) {
+        const bool purpose = Is(k, {"to"}) || Sep(k);
+        const std::size_t at = Is(k, {"to"}) ? k + 1 : SkipOpeners(k + 1, e);
+        if (!purpose || at >= e || !lex_.VerbAt(t_, at)) continue;
+        Note({"taking '" + Said(p, k) + "' as up to me: I use my gripper"});
+        return ParseClause(at, e);
+      }
+      // "using the clamp, put …": the clause after the comma says what.
+      if (Is(p, {"using"})) {
+        bool verb = false;
+        for (std::size_t k = p + 1; k < e && !verb; ++k) {
+          const auto v = lex_.VerbAt(t_, k);
+          // Not a noun after a determiner or a side: "your left hand", "the right gripper".
+          verb = v && !Is(k, {"left"}) && !CannotEndNounPhrase(t_[k - 1].text) &&
+                 !Is(k - 1, {"left", "right"});
+        }
+        if (!verb) {
+          Note({"taking '" + Said(p, e) + "' as up to me: I use my gripper"});
+          return out;
+        }
+      }
+    }
     // "the banana and the peach are lying around", "the plum shouldn't be on the plate".
     if (auto statement = Statement(p, e)) return *statement;
     // "don't put the apple in the bowl", "never move the plate": a prohibition.
@@ -694,7 +719,16 @@ class Parser {
     }
     if (verb.action == Action::kMake) {
       if (const auto task = tasks_.TaskIn(t_, p, e)) return Task(*task, p, e);
-      return Refuse(Refusal::kNotUnderstood, "I do not know how to " + Words(p, e));
+      // "make coffee", "build a house": making things is not something it does; it makes
+      // arrangements of what is on the table.
+      std::vector<std::string> tasks;
+      for (const TaskSpec& spec : tasks_.tasks()) tasks.push_back(spec.name);
+      std::string said = Words(p, e);  // "make me a sandwich": "make you a sandwich"
+      if (Is(after, {"me", "us"}))
+        said = Words(p, after) + " you" + (after + 1 < e ? " " + Words(after + 1, e) : "");
+      return Refuse(Refusal::kUnsupportedAction,
+                    "I cannot " + said + ": I only arrange the objects on the table (I can " +
+                        scene::JoinList(tasks) + ")");
     }
     ClauseResult r = ObjectAndPlace(verb.action, after, e, true);
     if (r.ok() && (!r.frames.front().destination.empty() || r.frames.front().to_user ||
@@ -1424,6 +1458,11 @@ class Parser {
       return best;
     }
     if (!allow_none) return best;
+    // "put the tool next to the pear" with three tools: which tool goes next to the pear, not
+    // the tool that is next to it moved somewhere.
+    if (action == Action::kPlace && !to_user && !objects.inner.empty() &&
+        best.issue.kind == Issue::Kind::kQuestion)
+      return best;
     CFrame f;
     f.action = action;
     f.objects = objects.ids;
@@ -1831,6 +1870,12 @@ class Parser {
         r.question.phrase = e.phrase();
         r.question.text = "Which one do you mean by '" + e.phrase() + "': " +
                           Alternatives(e.candidates()) + "?";
+      } else if (e.kind() == ReferenceError::Kind::kNoContext) {
+        // "put the pear next to it" with nothing said before: next to what? (No candidates:
+        // the answer may name any object of the table.)
+        r.kind = Issue::Kind::kQuestion;
+        r.question.phrase = e.phrase();
+        r.question.text = "Which object do you mean by '" + e.phrase() + "'?";
       } else {
         // The reference named nothing of the scene: a missing thing ("next to the knife"), or
         // another reading of the words.
@@ -2857,7 +2902,6 @@ std::optional<std::vector<std::string>> ResolveAnswer(std::string_view answer,
                                                       const scene::Scene& scene,
                                                       const Question& question,
                                                       const CommandOptions& options) {
-  if (question.candidates.empty()) return std::nullopt;
   // The answer is read in the whole scene ("the one closer to the pear", "the one on your
   // right"), and only the candidates may be it: "the banana", "the left one", "both".
   Tokens tokens = Tokenize(answer);
@@ -2893,6 +2937,14 @@ std::optional<std::vector<std::string>> ResolveAnswer(std::string_view answer,
       words == "any one" || words == "you choose" || words == "you pick") {
     if (words.rfind("both", 0) == 0 || words.rfind("all", 0) == 0) return question.candidates;
     return std::vector<std::string>{question.candidates.front()};
+  }
+  // A question with no candidates ("which object do you mean by 'it'?"): any object named.
+  if (question.candidates.empty()) {
+    Referents referents(scene, nullptr, lexicon);
+    const OrError<Resolved> r = referents.TryResolve(answer, tokens, b, e);
+    if (const auto* found = std::get_if<Resolved>(&r); found && !found->ids.empty())
+      return found->ids;
+    return std::nullopt;
   }
   // Among the candidates alone first (the left one of them), then in the whole scene.
   scene::Scene among = scene;

@@ -200,10 +200,51 @@ TEST(Command, PronounsWithinACommandAndFromTheDiscourse) {
   same.last_destination = {Rel(Relation::kInside, "024_bowl")};
   EXPECT_EQ(One("put the lemon in the same place", Kitchen(), same).destination,
             same.last_destination);
-  // "it" with nothing said: a question with no candidates.
+  // "it" with nothing said: a question with no candidates (any object may be the answer).
   const CommandParse nothing = Parse("put it there");
   ASSERT_TRUE(nothing.question) << nothing.reason;
   EXPECT_TRUE(nothing.question->candidates.empty());
+  // The same for the place's "it": next to what?
+  for (const char* text : {"set the lemon down beside it", "put the banana on that"}) {
+    const CommandParse place = Parse(text);
+    ASSERT_TRUE(place.question) << text << ": " << place.reason;
+    EXPECT_THAT(place.question->text, HasSubstr("Which object")) << text;
+    EXPECT_TRUE(place.question->candidates.empty()) << text;
+  }
+  // Answered, the place is next to the object named.
+  Discourse answered;
+  const CommandParse asked = Parse("set the lemon down beside it");
+  ASSERT_TRUE(asked.question);
+  answered.pending = Discourse::Pending{"set the lemon down beside it", *asked.question};
+  const Frame beside = One("the sugar box", Kitchen(), answered);
+  EXPECT_THAT(beside.objects, ElementsAre("014_lemon"));
+  ASSERT_EQ(beside.destination.size(), 1u);
+  EXPECT_THAT(beside.destination.front().reference, ElementsAre("004_sugar_box"));
+}
+
+// "put the apple by the bowl" with two apples, one of them by the bowl: which apple goes by the
+// bowl, not the apple that is there moved somewhere.
+TEST(Command, AnAmbiguousObjectBeforeAPlaceIsAQuestion) {
+  const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.0, 0.7]},
+    "objects": [
+      {"id": "024_bowl", "position": [0.2, 0.2, 0.0]},
+      {"id": "013_apple", "position": [0.2, 0.06, 0.0]},
+      {"id": "apple_2", "class": "013_apple", "position": [-0.25, -0.2, 0.0]},
+      {"id": "029_plate", "position": [-0.15, 0.15, 0.0]}
+    ]})");
+  for (const char* text : {"put the apple by the bowl", "move the apple next to the bowl",
+                           "can you set the apple beside the bowl"}) {
+    const CommandParse p = Parse(text, scene);
+    ASSERT_TRUE(p.question) << text << ": " << p.reason
+                            << (p.frames.empty() ? "" : " read " + p.frames.front().said);
+    EXPECT_THAT(p.question->candidates, UnorderedElementsAre("013_apple", "apple_2")) << text;
+  }
+  // Said as a description and moved somewhere said, it is the one described.
+  const Frame f = One("move the apple next to the bowl onto the plate", scene);
+  EXPECT_THAT(f.objects, ElementsAre("013_apple"));
+  // Picked up, the description says which.
+  EXPECT_THAT(One("pick up the apple next to the bowl", scene).objects, ElementsAre("013_apple"));
 }
 
 // Two of each dish: a noun left out ("the right one"), "the rest", "the closest bowl" to the
@@ -685,6 +726,9 @@ TEST(Command, RefusalsNameTheRealReason) {
            {"cut the banana", Refusal::kUnsupportedAction, "cutting"},
            {"smash the mug", Refusal::kUnsafe, "smash"},
            {"crush the soup can", Refusal::kUnsafe, "crush"},
+           {"make us some tea", Refusal::kUnsupportedAction, "make you some tea"},
+           {"could you build a tower out of lego", Refusal::kUnsupportedAction, "only arrange"},
+           {"use the bowl to make soup", Refusal::kUnsupportedAction, "make soup"},
            {"what is the meaning of life", Refusal::kNotUnderstood, "understand"}}) {
     const CommandParse p = Parse(c.text);
     EXPECT_EQ(p.refusal, c.refusal) << c.text << ": " << p.reason;
@@ -701,6 +745,19 @@ TEST(Command, RefusalsNameTheRealReason) {
     EXPECT_THAT(p.reason, HasSubstr("cleaning product")) << text;
   }
   EXPECT_TRUE(Parse("put the bleach next to the mug", cleaning).ok());
+}
+
+// The instrument is the robot's choice: "use X to …" and "using X, …" do what follows.
+TEST(Command, AnInstrumentSaidIsLeftToTheRobot) {
+  for (const char* text : {"use the plate to carry the banana over to the bowl",
+                           "using your gripper, put the banana in the bowl"}) {
+    const CommandParse p = Parse(text);
+    ASSERT_TRUE(p.ok()) << text << ": " << p.reason;
+    ASSERT_EQ(p.frames.size(), 1u) << text;
+    EXPECT_THAT(p.frames.front().objects, ElementsAre("011_banana")) << text;
+    EXPECT_THAT(p.frames.front().destination.front().reference, ElementsAre("024_bowl")) << text;
+    EXPECT_THAT(p.notes, Contains(HasSubstr("up to me"))) << text;
+  }
 }
 
 }  // namespace

@@ -719,6 +719,7 @@ class Parser {
     }
     if (verb.action == Action::kMake) {
       if (const auto task = tasks_.TaskIn(t_, p, e)) return Task(*task, p, e);
+      if (auto room = MakeRoom(after, e)) return *room;
       // "make coffee", "build a house": making things is not something it does; it makes
       // arrangements of what is on the table.
       std::vector<std::string> tasks;
@@ -741,6 +742,96 @@ class Parser {
     // The verb serves two halves: "put the pear on the plate and the plum in the bowl".
     if (auto both = Coordinated(verb.action, after, e)) return *both;
     return r;
+  }
+
+  // "make some room in the middle", "clear a space on the left for the bowl": what stands there
+  // goes elsewhere (but what the room is for). Nothing when the words are not about room.
+  std::optional<ClauseResult> MakeRoom(std::size_t at, std::size_t e) {
+    while (Is(at, {"some", "a", "little", "bit", "more", "enough", "me", "us"})) ++at;
+    if (!Is(at, {"room", "space"})) return std::nullopt;
+    ++at;
+    // "for the bowl": the object the room is for stays out of it; its place is said after.
+    std::vector<std::string> keep;
+    std::size_t place_end = e;
+    for (std::size_t k = at; k + 1 < e; ++k) {
+      if (!Is(k, {"for"})) continue;
+      Resolved what;
+      Issue ignored;
+      if (ResolveObjects(k + 1, e, &what, &ignored)) {
+        keep = what.ids;
+        place_end = k;
+        break;
+      }
+    }
+    while (place_end > at && Sep(place_end - 1)) --place_end;
+    ClauseResult out;
+    if (at >= place_end) {
+      out.issue.kind = Issue::Kind::kQuestion;
+      out.issue.question.text = "Where should I make room? Say a place, e.g. 'in the middle'.";
+      return out;
+    }
+    std::vector<Constraint> region;
+    try {
+      region = ParsePlace(Said(at, place_end), "__room__").constraints;
+    } catch (const scene::InputError&) {
+      return std::nullopt;
+    }
+    if (region.empty() || std::any_of(region.begin(), region.end(), [](const Constraint& c) {
+          return c.negated || (c.relation == Relation::kInRegion && c.region == Region::kAnywhere);
+        }))
+      return std::nullopt;
+    std::vector<Constraint> away;
+    for (const Constraint& c : region) away.push_back(c.Not());
+    for (const Object& o : scene_.objects) {
+      if (std::find(keep.begin(), keep.end(), o.id) != keep.end()) continue;
+      bool reference = false;  // "room next to the plate": not the plate
+      for (const Constraint& c : region)
+        reference = reference ||
+                    std::find(c.reference.begin(), c.reference.end(), o.id) != c.reference.end();
+      if (reference) continue;
+      bool there = true;
+      try {
+        for (const auto& check :
+             constraints::CheckInScene(scene_, constraints::ConstraintSet::For(o.id, region)))
+          there = there && check.holds;
+      } catch (const scene::InputError&) {
+        there = false;
+      }
+      if (!there) continue;
+      CFrame f;
+      f.action = Action::kPlace;
+      f.objects = {o.id};
+      f.destination = away;
+      f.said = Said(at, e);
+      FinishFrame(f);
+      out.frames.push_back(f);
+    }
+    // Nothing stands there: the room is there already, as every object's goal says.
+    if (out.frames.empty()) {
+      Note({"there is room " + Said(at, place_end) + " already"});
+      for (const Object& o : scene_.objects) {
+        if (std::find(keep.begin(), keep.end(), o.id) != keep.end()) continue;
+        CFrame f;
+        f.action = Action::kPlace;
+        f.objects = {o.id};
+        f.destination = away;
+        f.said = Said(at, e);
+        FinishFrame(f);
+        out.frames.push_back(f);
+        break;  // one says it: the goals are judged on the scene, not on the frames
+      }
+    }
+    // "room in the middle for the plate": then the plate goes there.
+    if (!keep.empty()) {
+      CFrame f;
+      f.action = Action::kPlace;
+      f.objects = keep;
+      f.destination = region;
+      f.said = Said(at, e);
+      FinishFrame(f);
+      out.frames.push_back(f);
+    }
+    return out;
   }
 
   // A verb (or none) serving both halves: "the pear on the plate and the plum in the bowl". When

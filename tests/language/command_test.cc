@@ -21,6 +21,7 @@ using constraints::Relation;
 using ::testing::Contains;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::UnorderedElementsAre;
 
 // A kitchen table, robot's view (+y left, −x front): a plate in the middle, a bowl back left, a
@@ -745,6 +746,38 @@ TEST(Command, RefusalsNameTheRealReason) {
     EXPECT_THAT(p.reason, HasSubstr("cleaning product")) << text;
   }
   EXPECT_TRUE(Parse("put the bleach next to the mug", cleaning).ok());
+}
+
+// "make some room in the middle": what stands there goes elsewhere, but what the room is for.
+TEST(Command, MakingRoomMovesWhatStandsThere) {
+  const CommandParse p = Parse("could you make a little room in the centre of the table");
+  ASSERT_TRUE(p.ok()) << p.reason;
+  std::vector<std::string> moved;
+  for (const Frame& f : p.frames) {
+    ASSERT_EQ(f.objects.size(), 1u);
+    moved.push_back(f.objects.front());
+    ASSERT_EQ(f.destination.size(), 1u);
+    EXPECT_TRUE(f.destination.front().negated);
+    EXPECT_EQ(f.destination.front().region, Region::kCenter);
+  }
+  EXPECT_THAT(moved, Contains("029_plate"));  // the plate stands in the middle
+  EXPECT_THAT(moved, Not(Contains("011_banana")));  // the banana stands at the front left
+  // "for the mug": the mug goes there, after what stands there goes.
+  const CommandParse for_mug = Parse("make space in the middle for the mug");
+  ASSERT_TRUE(for_mug.ok()) << for_mug.reason;
+  ASSERT_GE(for_mug.frames.size(), 2u);
+  EXPECT_THAT(for_mug.frames.front().objects, ElementsAre("029_plate"));
+  EXPECT_THAT(for_mug.frames.back().objects, ElementsAre("025_mug"));
+  EXPECT_FALSE(for_mug.frames.back().destination.front().negated);
+  // For what stands there already: it stays.
+  const CommandParse for_plate = Parse("make space in the middle for the plate");
+  ASSERT_TRUE(for_plate.ok()) << for_plate.reason;
+  for (const Frame& f : for_plate.frames) {
+    if (f.objects == std::vector<std::string>{"029_plate"})
+      EXPECT_FALSE(f.destination.front().negated);
+  }
+  // Room said nowhere: where?
+  EXPECT_TRUE(Parse("make some room").question);
 }
 
 // The instrument is the robot's choice: "use X to …" and "using X, …" do what follows.

@@ -1711,6 +1711,8 @@ class Parser {
       return true;
     } catch (const OffTableError&) {
       return true;
+    } catch (const NotAContainerError&) {
+      return true;
     } catch (const scene::InputError&) {
       return false;
     }
@@ -1952,6 +1954,10 @@ class Parser {
     } catch (const OffTableError& e) {
       issue->kind = Issue::Kind::kRefusal;
       issue->refusal = Refusal::kOffTable;
+      issue->reason = e.message();
+    } catch (const NotAContainerError& e) {
+      issue->kind = Issue::Kind::kRefusal;
+      issue->refusal = Refusal::kInfeasible;
       issue->reason = e.message();
     } catch (const ReferenceError& e) {
       Issue r;

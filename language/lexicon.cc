@@ -227,6 +227,8 @@ Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
     std::stable_sort(multiword_verbs_.begin(), multiword_verbs_.end(),
                      [](const auto& a, const auto& b) { return a.size() > b.size(); });
     for (const json& noun : wordnet.at("nouns")) thing_nouns_.push_back(noun.get<std::string>());
+    for (const auto& [noun, others] : wordnet.at("noun_synonyms").items())
+      noun_synonyms_[noun] = others.get<std::vector<std::string>>();
     std::sort(thing_nouns_.begin(), thing_nouns_.end());
 
     // Names of the catalog's classes, with the lexicon's synonyms.
@@ -529,6 +531,18 @@ std::optional<std::string> Lexicon::RelativeDirectionOf(std::string_view phrase)
   const auto it = relative_.find(Lower(phrase));
   if (it == relative_.end()) return std::nullopt;
   return it->second;
+}
+
+const std::vector<std::string>& Lexicon::NounSynonyms(std::string_view noun) const {
+  static const std::vector<std::string> kNone;
+  const auto it = noun_synonyms_.find(noun);
+  return it == noun_synonyms_.end() ? kNone : it->second;
+}
+
+bool Lexicon::IsGrammarWord(std::string_view word) const {
+  const std::string w(word);
+  return std::binary_search(known_.begin(), known_.end(), w) ||
+         std::binary_search(known_.begin(), known_.end(), Singular(w));
 }
 
 bool Lexicon::Knows(std::string_view word) const {

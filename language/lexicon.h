@@ -104,6 +104,8 @@ class Lexicon {
   // A noun that names a thing one could have on a table (WordNet's artifacts and foods), in the
   // singular or the plural: "knife", "forks".
   bool IsThingNoun(std::string_view word) const;
+  // WordNet's other nouns of one word for the same thing ("cube" → "block"); empty if none.
+  const std::vector<std::string>& NounSynonyms(std::string_view noun) const;
   // "object", "thing", "stuff": "one", "many" or "all"; nothing for other words.
   std::optional<std::string> GenericNoun(std::string_view word) const;
   // "biggest" → "largest", "tiny" → "smallest"; "tallest", "shortest".
@@ -160,6 +162,8 @@ class Lexicon {
   // Whether a word means anything to the lexicon (a verb, a name, a function word of the
   // grammar, a thing noun): words that are none of these are typos or extras.
   bool Knows(std::string_view word) const;
+  // A word of the lexicon's own phrases (verbs, places, fillers, names), not only of WordNet.
+  bool IsGrammarWord(std::string_view word) const;
   // The known word a word it does not know most likely misspells ("mvoe" → "move", "nxet" →
   // "next", "giv" → "give"): one edit for words of up to 5 letters (a swap only for 2), two
   // beyond, and only when no other word is as near.
@@ -192,6 +196,7 @@ class Lexicon {
   std::vector<std::string> count_or_mass_;
   std::vector<std::string> thing_nouns_;  // sorted
   std::vector<std::string> known_;        // every word of every phrase, sorted
+  std::map<std::string, std::vector<std::string>, std::less<>> noun_synonyms_;
   // Correction's answers, shared by copies and threads (the vocabulary never changes).
   struct CorrectionCache {
     std::mutex mutex;

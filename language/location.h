@@ -48,6 +48,12 @@ class OffTableError : public PhraseError {
   explicit OffTableError(const std::string& message) : PhraseError(message) {}
 };
 
+// "inside" or "into" something that holds nothing inside: "into the tuna can".
+class NotAContainerError : public PhraseError {
+ public:
+  explicit NotAContainerError(const std::string& message) : PhraseError(message) {}
+};
+
 struct PhraseOptions {
   const Lexicon* lexicon = &Lexicon::Builtin();
   // How the location's noun phrases resolve: by default ResolveReference (ids, names, colours,

@@ -241,6 +241,12 @@ std::vector<Item> LowerForm(const Clause& clause, const LoweringContext& context
                           ": a person is not a place on the table — try \"in front of me\"");
       } else if (target->ids.size() == 1) {
         const scene::Object& object = *OnTable(context, target->ids.front());
+        // "in the plate", "into the plate" are on it; "inside" it asks for a container.
+        const std::string word = said.substr(0, said.find(' '));
+        if (!clause.negated && !object.is_container() && (word == "inside" || word == "Inside")) {
+          throw NotAContainerError(object.id + " is not a container: nothing goes " + word +
+                                   " it (it can go on top of it, or next to it)");
+        }
         add(RelationItem(SupportOrContainer(clause.prep, object), target->ids, Frame::kRobot,
                          false));
       } else if (clause.negated && clause.prep != Prep::kMiddle) {

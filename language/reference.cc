@@ -102,15 +102,51 @@ struct HeadMatch {
   std::string what;    // "bowl", "fruit": for messages
 };
 
+}  // namespace
+
+// The id's words, lower case, '_' and '-' as spaces.
+std::string IdWords(const Object& object) {
+  std::string words = Lowercase(object.id);
+  for (char& c : words) {
+    if (c == '_' || c == '-' || c == '.') c = ' ';
+  }
+  return words;
+}
+
+// A custom id with a colour or a size word in it.
+bool IdSaysAttributes(const Object& object, const Lexicon& lexicon) {
+  for (const std::string& w : Words(IdWords(object))) {
+    if (lexicon.ColorNamed(w) || lexicon.SizeWord(w)) return true;
+  }
+  return false;
+}
+
+std::string EverydayName(const Object& object, const Lexicon& lexicon) {
+  if (!object.is_custom()) return Lowercase(object.name);
+  std::string out;
+  for (const std::string& w : Words(IdWords(object))) {
+    const bool number = std::all_of(w.begin(), w.end(), [](unsigned char c) {
+      return std::isdigit(c);
+    });
+    if (number || w.size() == 1 || lexicon.ColorNamed(w) || lexicon.SizeWord(w)) continue;
+    out += (out.empty() ? "" : " ") + w;
+  }
+  return out.empty() ? Lowercase(object.id) : out;
+}
+
+namespace {
+
 // The longest span of words that names an id, a class or a category.
 // The last word of each object's everyday name of several words ("clamp" for the extra large
 // clamp; "" for a name of one word), in the scene's order.
-std::vector<std::string> LastNameWords(const Scene& scene) {
+std::vector<std::string> LastNameWords(const Scene& scene, const Lexicon& lexicon) {
   std::vector<std::string> out;
   for (const Object& object : scene.objects) {
-    const std::string name = Lowercase(object.name);
+    const std::string name = EverydayName(object, lexicon);
     const std::size_t space = name.rfind(' ');
-    out.push_back(space == std::string::npos ? "" : name.substr(space + 1));
+    // A custom object's name of one word is its head noun too ("cube" for red_cube).
+    out.push_back(space == std::string::npos ? (object.is_custom() ? name : "")
+                                             : name.substr(space + 1));
   }
   return out;
 }
@@ -126,16 +162,33 @@ void AddNamesEndingIn(const Scene& scene, const std::vector<std::string>& last_w
   }
 }
 
+// Adds the custom objects whose head noun is another word for `noun` ("block" for red_cube).
+void AddCustomNamedLike(const Scene& scene, const std::vector<std::string>& last_words,
+                        const std::string& noun, const Lexicon& lexicon,
+                        std::vector<std::string>& ids) {
+  for (std::size_t k = 0; k < last_words.size(); ++k) {
+    const Object& object = scene.objects[k];
+    if (!object.is_custom() || last_words[k].empty()) continue;
+    const std::vector<std::string>& others = lexicon.NounSynonyms(last_words[k]);
+    if (std::find(others.begin(), others.end(), noun) != others.end() &&
+        std::find(ids.begin(), ids.end(), object.id) == ids.end())
+      ids.push_back(object.id);
+  }
+}
+
 std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::string>& words,
                                   const Lexicon& lexicon) {
   const std::size_t n = words.size();
   // The scene's names once, lower case; and the longest span that could name anything.
   std::vector<std::string> ids, names;
-  const std::vector<std::string> last_words = LastNameWords(scene);
+  const std::vector<std::string> last_words = LastNameWords(scene, lexicon);
   std::size_t longest = lexicon.LongestNameWords();
   for (const Object& object : scene.objects) {
-    ids.push_back(Lowercase(object.id));
-    names.push_back(Lowercase(object.name));
+    // A custom id that says a colour or a size ("red_cube") is read as those words, so that
+    // "the red cube" is every red cube; ResolveReference falls back to the id itself.
+    ids.push_back(object.is_custom() && IdSaysAttributes(object, lexicon) ? std::string()
+                                                                           : Lowercase(object.id));
+    names.push_back(EverydayName(object, lexicon));
     longest = std::max(longest, static_cast<std::size_t>(
                                     std::count(ids.back().begin(), ids.back().end(), '_') + 1));
     longest = std::max(longest, static_cast<std::size_t>(
@@ -171,6 +224,9 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
         }
         // "the clamps": the clamp and the extra large clamp, every name of that head noun.
         if (plural && length == 1) AddNamesEndingIn(scene, last_words, Singular(spaced), match.ids);
+        // "the block" with no wood block but a custom cube: the cube.
+        if (match.ids.empty() && length == 1)
+          AddCustomNamedLike(scene, last_words, Singular(spaced), lexicon, match.ids);
         return match;
       }
       // A custom object's name, or a synonym carried by a scene object.
@@ -186,6 +242,7 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
       if (length == 1) {
         const std::string noun = Singular(spaced);
         AddNamesEndingIn(scene, last_words, noun, match.ids);
+        if (match.ids.empty()) AddCustomNamedLike(scene, last_words, noun, lexicon, match.ids);
         if (!match.ids.empty()) {
           match.known = true;
           match.what = spaced;
@@ -304,6 +361,13 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
     } else if (SelectorWord(w) != Selector::kNone) {
       selector = SelectorWord(w);
       nearest = w == "closest" || w == "nearest";
+    } else if (const auto size = lexicon.SizeWord(w)) {
+      // "the big red cube": the biggest of the red cubes.
+      selector = *size == "largest"    ? Selector::kLargest
+                 : *size == "smallest" ? Selector::kSmallest
+                 : *size == "tallest"  ? Selector::kTallest
+                                       : Selector::kNone;
+      if (selector == Selector::kNone) leftover.push_back(w);
     } else {
       bool is_tag = false;
       for (const Object& object : scene.objects) {
@@ -330,7 +394,8 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
     // "the bigger clamp": a comparison among everything of that head noun (the clamp and the
     // extra large clamp), not only the class called so.
     if (selector != Selector::kNone && head->end == head->begin + 1)
-      AddNamesEndingIn(scene, LastNameWords(scene), Singular(words[head->begin]), candidates);
+      AddNamesEndingIn(scene, LastNameWords(scene, lexicon), Singular(words[head->begin]),
+                       candidates);
   } else if (generic || !colors.empty() || !tags.empty() || others) {
     candidates = scene.ids();
     what = "object";
@@ -357,6 +422,19 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
     filtered.push_back(id);
   }
   if (filtered.empty()) {
+    // "the red cube" for red_cube when the scene gives it another colour: its id said so.
+    std::string said;
+    for (const std::string& w : words) {
+      if (!kArticles.count(w)) said += (said.empty() ? "" : " ") + w;
+    }
+    for (const Object& object : scene.objects) {
+      if (object.is_custom() && IdWords(object) == said && !excluded(object.id)) {
+        ReferenceMatch match;
+        match.ids = {object.id};
+        match.phrase = shown;
+        return match;
+      }
+    }
     if (had_excluded_only) return unknown(": the only " + what + " is the object being placed");
     std::string description = Join(colors, 0, colors.size(), ' ');
     if (!tags.empty())

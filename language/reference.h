@@ -88,6 +88,11 @@ T ValueOrThrow(OrError<T> outcome) {
   return std::get<T>(std::move(outcome));
 }
 
+// What people call an object: its catalog name ("banana", "extra large clamp"), or for a custom
+// object the words of its id without what the scene says otherwise (colour, size) or numbers:
+// "red_cube" → "cube", "small_red_cube" → "cube", "box_2" → "box", "tray" → "tray".
+std::string EverydayName(const scene::Object& object, const Lexicon& lexicon = Lexicon::Builtin());
+
 // True when `phrase` (lower case, no articles) is a word the resolver understands as the start
 // of a noun phrase: a determiner, colour, selector, name, category or generic noun. Parsers use
 // it to tell reference text from other words.

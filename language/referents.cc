@@ -89,8 +89,8 @@ double Gap(const Object& a, const Object& b) {
 // The name a misspelt word most likely is: one edit for words of up to 5 letters, two beyond,
 // and only when no other name is as near.
 std::optional<std::string> NearestWord(const std::string& word,
-                                       const std::vector<std::string>& names) {
-  const int allowed = word.size() <= 5 ? 1 : 2;
+                                       const std::vector<std::string>& names, int most = 2) {
+  const int allowed = std::min(most, word.size() <= 5 ? 1 : 2);
   std::optional<std::string> best;
   int best_distance = allowed + 1;
   bool tie = false;
@@ -278,7 +278,8 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
     }
     std::vector<std::string> names;
     for (const Object& o : scene_.objects) {
-      for (const std::string& w : Words(scene::Lowercase(o.name))) names.push_back(w);
+      for (const std::string& w : Words(EverydayName(o, lexicon_))) names.push_back(w);
+      if (!o.color.empty()) names.push_back(o.color);  // "bleu" → "blue"
       for (const std::string& synonym : lexicon_.SynonymsOf(o.class_id)) {
         for (const std::string& w : Words(synonym)) names.push_back(w);
       }
@@ -286,8 +287,15 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
     std::vector<std::string> corrected = words;
     std::vector<std::string> notes;
     for (std::string& w : corrected) {
-      if (lexicon_.Knows(w) || w.size() < 4) continue;
-      if (const auto nearest = NearestWord(w, names)) {
+      if (w.size() < 4) continue;
+      // A word of English that names nothing here is a typo only when one edit away from a
+      // name of the scene and not itself a thing the catalog or the grammar knows ("bowel" →
+      // "bowl", "bleu" → "blue"; "knife" stays a knife).
+      const bool known = lexicon_.Knows(w);
+      if (known && (!lexicon_.ClassesNamed(w).empty() || lexicon_.CategoryNamed(w) ||
+                    lexicon_.ColorNamed(w) || lexicon_.IsGrammarWord(w)))
+        continue;
+      if (const auto nearest = NearestWord(w, names, known ? 1 : 2)) {
         notes.push_back("taking '" + w + "' as '" + *nearest + "'");
         w = *nearest;
       }

@@ -2,7 +2,8 @@
 // writes the part of placewise's lexicon that comes from it, as JSON:
 //   {"verbs": {"put": {"action": "place", "sense": "put.v.01"}, ...},
 //    "verb_forms": {"threw": "throw", ...},
-//    "nouns": ["knife", ...]}
+//    "nouns": ["knife", ...],
+//    "noun_synonyms": {"block": ["cube"], "cube": ["block"], ...}}
 // The seeds are the "wordnet" section of language/data/lexicon.json: verb senses (a synset by its
 // offset in WordNet 3.0's data.verb) with the action their lemmas take, how deep to follow their
 // troponyms, which lexicographer files to keep and which lemmas to leave out (also "exclude" for
@@ -74,13 +75,19 @@ void CollectVerbs(long offset, int depth, const VerbSeed& seed, std::set<long>& 
   free_synset(synset);
 }
 
-void CollectNouns(long offset, std::set<long>& visited, std::set<std::string>& out) {
+// Nouns of one word that share a synset with another ("block, cube"), for what people call a
+// custom object named by its id.
+using Synonyms = std::map<std::string, std::set<std::string>>;
+
+void CollectNouns(long offset, std::set<long>& visited, std::set<std::string>& out,
+                  Synonyms& synonyms) {
   if (!visited.insert(offset).second) return;
   SynsetPtr synset = read_synset(NOUN, offset, const_cast<char*>(""));
   if (!synset) {
     std::cerr << "wordnet_lexicon: no noun synset at offset " << offset << "\n";
     std::exit(1);
   }
+  std::vector<std::string> single;
   for (int i = 0; i < synset->wcount; ++i) {
     const std::string lemma = Lemma(synset->words[i]);
     // Proper names and abbreviations carry capitals or digits in WordNet; table things do not.
@@ -90,10 +97,16 @@ void CollectNouns(long offset, std::set<long>& visited, std::set<std::string>& o
         plain = false;
     }
     if (plain && std::count(lemma.begin(), lemma.end(), ' ') <= 1) out.insert(lemma);
+    if (plain && lemma.find(' ') == std::string::npos) single.push_back(lemma);
+  }
+  for (const std::string& a : single) {
+    for (const std::string& b : single) {
+      if (a != b) synonyms[a].insert(b);
+    }
   }
   for (int p = 0; p < synset->ptrcount; ++p) {
     if (synset->ptrtyp[p] == HYPOPTR && synset->ppos[p] == NOUN)
-      CollectNouns(synset->ptroff[p], visited, out);
+      CollectNouns(synset->ptroff[p], visited, out, synonyms);
   }
   free_synset(synset);
 }
@@ -156,12 +169,15 @@ int main(int argc, char** argv) {
   }
   std::set<std::string> nouns;
   std::set<long> visited;
-  for (const json& s : seeds.at("nouns")) CollectNouns(s.at("offset").get<long>(), visited, nouns);
+  Synonyms synonyms;
+  for (const json& s : seeds.at("nouns"))
+    CollectNouns(s.at("offset").get<long>(), visited, nouns, synonyms);
   json out;
   out["source"] = "WordNet 3.0 via libwordnet, seeds from language/data/lexicon.json";
   out["verbs"] = verbs;
   out["verb_forms"] = VerbForms(verbs);
   out["nouns"] = nouns;
+  out["noun_synonyms"] = synonyms;
   std::ofstream file(argv[2]);
   file << out.dump() << "\n";
   std::cerr << "wordnet_lexicon: " << verbs.size() << " verbs, " << nouns.size() << " nouns\n";

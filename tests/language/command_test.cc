@@ -728,6 +728,8 @@ TEST(Command, RefusalsNameTheRealReason) {
            {"smash the mug", Refusal::kUnsafe, "smash"},
            {"crush the soup can", Refusal::kUnsafe, "crush"},
            {"make us some tea", Refusal::kUnsupportedAction, "make you some tea"},
+           {"put the lemon inside the sugar box", Refusal::kInfeasible, "not a container"},
+           {"place the banana inside the plate", Refusal::kInfeasible, "not a container"},
            {"could you build a tower out of lego", Refusal::kUnsupportedAction, "only arrange"},
            {"use the bowl to make soup", Refusal::kUnsupportedAction, "make soup"},
            {"what is the meaning of life", Refusal::kNotUnderstood, "understand"}}) {
@@ -749,6 +751,16 @@ TEST(Command, RefusalsNameTheRealReason) {
 }
 
 // "make some room in the middle": what stands there goes elsewhere, but what the room is for.
+// A word of English that names nothing on the table, one edit from a name or a colour there,
+// is a typo of it; a thing that is simply missing stays missing.
+TEST(Command, KnownWordsOneEditFromANameAreTypos) {
+  const Frame f = One("put the lemon in the bowel");
+  EXPECT_THAT(f.destination.front().reference, ElementsAre("024_bowl"));
+  EXPECT_EQ(Parse("hand me the knife").refusal, Refusal::kMissingObject);
+  // "in" a plate and "into" it is on it; "inside" wants a container.
+  EXPECT_EQ(One("put the lemon into the plate").destination.front().relation, Relation::kOnTopOf);
+}
+
 TEST(Command, MakingRoomMovesWhatStandsThere) {
   const CommandParse p = Parse("could you make a little room in the centre of the table");
   ASSERT_TRUE(p.ok()) << p.reason;

@@ -259,6 +259,34 @@ TEST(LookUpReference, ReturnsWhatResolveReferenceThrows) {
   EXPECT_THROW((void)ValueOrThrow(LookUpReference(scene, "the apple")), ReferenceError);
 }
 
+// Custom objects are called by the words of their ids: "cube" for red_cube, with the colour and
+// size the scene gives them, and WordNet's other words for the same thing ("block").
+TEST(ResolveReference, CustomObjectsByTheWordsOfTheirIds) {
+  Scene scene;
+  auto cube = [](const std::string& id, double side, const std::string& colour, double x) {
+    Object o = MakeCustomObject(id, Shape::Box(side, side, side));
+    o.color = colour;
+    o.position = Eigen::Vector3d(x, 0.0, 0.0);
+    return o;
+  };
+  scene.objects.push_back(cube("red_cube", 0.05, "red", 0.0));
+  scene.objects.push_back(cube("small_red_cube", 0.035, "red", 0.1));
+  scene.objects.push_back(cube("cube_3", 0.05, "green", -0.1));
+  EXPECT_EQ(EverydayName(scene.objects[0]), "cube");
+  EXPECT_EQ(EverydayName(scene.objects[2]), "cube");
+  EXPECT_EQ(ResolveError(scene, "the cube").candidates(), scene.ids());
+  EXPECT_THAT(ResolveError(scene, "the red cube").candidates(),
+              ElementsAre("red_cube", "small_red_cube"));
+  EXPECT_THAT(Resolve(scene, "the big red cube"), ElementsAre("red_cube"));
+  EXPECT_THAT(Resolve(scene, "the small red cube"), ElementsAre("small_red_cube"));
+  EXPECT_THAT(Resolve(scene, "the green block"), ElementsAre("cube_3"));
+  EXPECT_THAT(Resolve(scene, "cube_3"), ElementsAre("cube_3"));
+  // An id that says a colour the scene does not give still names its object.
+  scene.objects[2].color = "";
+  scene.objects[2].id = "blue_cube";
+  EXPECT_THAT(Resolve(scene, "the blue cube"), ElementsAre("blue_cube"));
+}
+
 TEST(ResolveReference, UnknownObject) {
   const Scene scene = Breakfast();
   const ReferenceError e = ResolveError(scene, "the pineapple");

@@ -492,8 +492,17 @@ class PhraseParser {
     return pos;
   }
 
+  // "anywhere but on the plate": "but" after "anywhere" is an exception, not a join.
+  bool ExceptionBut(std::size_t p) const {
+    if (!Is(p, {"but"})) return false;
+    std::size_t before = p;
+    while (before > 0 && tokens_[before - 1].separator) --before;
+    return before > 0 && Is(before - 1, {"anywhere", "everywhere", "somewhere", "wherever"});
+  }
+
   std::size_t SkipFillers(std::size_t p, bool* down = nullptr) const {
     while (p < tokens_.size()) {
+      if (ExceptionBut(p)) break;
       // "it has to go on ...", "put it back on the plate".
       const bool skipped =
           tokens_[p].separator || In(p, kJoinWords) ||
@@ -1264,6 +1273,10 @@ class PhraseParser {
       q = p + 1;
     } else if (const auto end = lexicon_.Exceptions().LongestAt(tokens_, p)) {
       q = *end;
+      exception = true;
+      if (Is(q, {"on", "in", "inside", "at"}) && !AnyFormAt(q)) ++q;
+    } else if (ExceptionBut(p)) {
+      q = p + 1;
       exception = true;
       if (Is(q, {"on", "in", "inside", "at"}) && !AnyFormAt(q)) ++q;
     } else {

@@ -552,6 +552,13 @@ TEST(PhraseNegation, NotAndExceptNegateTheClause) {
                           Constraint::Relative(Relation::kNextTo, kPlate).Not()));
   EXPECT_THAT(Parse("somewhere other than the bowl").constraints,
               ElementsAre(Constraint::Relative(Relation::kInside, kBowl).Not()));
+  // "but" after "anywhere" is an exception, not "and".
+  for (const char* text : {"anywhere but on the plate", "anywhere, but on the plate",
+                           "anywhere but the plate"}) {
+    EXPECT_THAT(Parse(text).constraints,
+                ElementsAre(Constraint::Relative(Relation::kOnTopOf, kPlate).Not()))
+        << text;
+  }
   // Negated directions keep their viewpoint.
   EXPECT_THAT(Parse("not to the left of the plate, from my side").constraints,
               ElementsAre(Constraint::Relative(Relation::kLeftOf, kPlate, Frame::kUser).Not()));

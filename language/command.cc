@@ -278,6 +278,16 @@ class Parser {
       out_.reason = "I do not understand \"" + text_ + "\"";
       return out_;
     }
+    // "take the orange out of the bowl" said last: out of it and set down, not held on.
+    if (CFrame& last = frames.back(); last.action == Action::kPick && !last.source.empty()) {
+      if (const Object* box = scene_.Find(last.source)) {
+        last.action = Action::kPlace;
+        last.destination = {Constraint::Relative(
+            box->is_container() ? Relation::kInside : Relation::kOnTopOf, {box->id}).Not()};
+        last.goals.clear();
+        FinishFrame(last);
+      }
+    }
     // "grab the lemon and the orange and put them on the plate": the place moves each of them
     // in turn; a pick of several first would need several hands.
     for (std::size_t i = 0; i + 1 < frames.size();) {
@@ -413,6 +423,12 @@ class Parser {
                                                           !StartsLocation(p, e)) {
         p = *end;
         moved = true;
+        continue;
+      }
+      // "hey buddy, …", "robot, …": who is addressed, before a comma.
+      if (const auto end = lex_.Vocatives().LongestAt(t_, p); end && *end < e && Sep(*end)) {
+        p = *end;
+        moved = true;
       }
     }
     return p;
@@ -436,6 +452,14 @@ class Parser {
       if (const auto start = lex_.Vocatives().LongestEndingAt(t_, b, e);
           start && *start > b && Sep(*start - 1)) {
         e = *start;
+        moved = true;
+        continue;
+      }
+      // "pick up the scissors carefully": how, which changes nothing here.
+      if (e - 1 > b && !Sep(e - 1) && t_[e - 1].text.size() > 3 &&
+          t_[e - 1].text.compare(t_[e - 1].text.size() - 2, 2, "ly") == 0 &&
+          lex_.Fillers().LongestEndingAt(t_, b, e)) {
+        --e;
         moved = true;
       }
     }
@@ -1487,7 +1511,15 @@ class Parser {
       if (!bare_one_ && split == at + 2 && Is(at, {"the"}) && Is(at + 1, {"one", "ones"})) continue;
       Resolved objects;
       Issue object_issue;
-      if (!ResolveObjects(at, split, &objects, &object_issue)) {
+      bool resolved = ResolveObjects(at, split, &objects, &object_issue);
+      // "take the apple off the plate" with three apples: the one on the plate.
+      if (!resolved && object_issue.kind == Issue::Kind::kQuestion) {
+        if (auto narrowed = OnTheSource(object_issue.question.candidates, split, e)) {
+          objects = *narrowed;
+          resolved = true;
+        }
+      }
+      if (!resolved) {
         // "move the can closer to me" with three cans: which can, not the can closer to me.
         if (object_issue.kind == Issue::Kind::kQuestion && action == Action::kPlace &&
             StartsMotion(split, e)) {
@@ -2102,6 +2134,40 @@ class Parser {
       std::size_t rest = k;
       while (rest < e && (Sep(rest) || Is(rest, {"and"}))) ++rest;
       return std::pair{box, rest};
+    }
+    return std::nullopt;
+  }
+
+  // Of `candidates`, the one standing on or in what the words at `p` take it from ("off the
+  // plate", "out of the bowl", "from the tray"); nothing unless exactly one does.
+  std::optional<Resolved> OnTheSource(const std::vector<std::string>& candidates, std::size_t p,
+                                      std::size_t e) {
+    std::size_t b = p;
+    if (Is(b, {"out"}) && Is(b + 1, {"of", "from"})) {
+      b += 2;
+    } else if (Is(b, {"off"})) {
+      b += Is(b + 1, {"of", "from"}) ? 2 : 1;
+    } else if (Is(b, {"from"})) {
+      b += Is(b + 1, {"inside", "in", "on", "off", "out", "within"}) ? 2 : 1;
+    } else {
+      return std::nullopt;
+    }
+    for (std::size_t k = e; k > b; --k) {
+      if (k < e && !(StartsLocation(k, e) || Is(k, {"and", "onto", "into"}) || Sep(k))) continue;
+      Resolved from;
+      Issue ignored;
+      if (!ResolveObjects(b, k, &from, &ignored, candidates) || from.ids.size() != 1) continue;
+      std::vector<std::string> on;
+      for (const std::string& id : candidates) {
+        const Object* o = scene_.Find(id);
+        if (!o) continue;
+        const scene::Resting r = scene_.RestingOn(*o);
+        if (r.kind != scene::Resting::Kind::kTable && r.id == from.ids.front()) on.push_back(id);
+      }
+      if (on.size() != 1) return std::nullopt;
+      Resolved r;
+      r.ids = on;
+      return r;
     }
     return std::nullopt;
   }

@@ -688,6 +688,45 @@ TEST(Command, UnknownWordsThatChangeNothingAreSkippedWithANote) {
   EXPECT_THAT(p.notes, ::testing::Contains(HasSubstr("ignoring 'shiny'")));
 }
 
+// Who is addressed and how it is done change nothing: "hey pal, …", "… slowly", "chop chop".
+TEST(Command, VocativesMannersAndHurriesChangeNothing) {
+  for (const char* text : {"hey pal, pop the lemon in the bowl", "pop the lemon in the bowl slowly",
+                           "pop the lemon in the bowl, chop chop",
+                           "lemon in the bowl, on the double"}) {
+    const CommandParse p = Parse(text);
+    ASSERT_TRUE(p.ok()) << text << ": " << p.reason;
+    ASSERT_EQ(p.frames.size(), 1u) << text;
+    EXPECT_THAT(p.frames[0].objects, ElementsAre("014_lemon")) << text;
+    EXPECT_THAT(p.frames[0].destination.front().reference, ElementsAre("024_bowl")) << text;
+  }
+}
+
+// "take the apple off the plate": the apple on the plate, of several; said last, it is set down
+// off the plate rather than held.
+TEST(Command, TakenOffASourceIsTheOneThereAndIsSetDown) {
+  const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.0, 0.7]},
+    "objects": [
+      {"id": "029_plate", "position": [0.0, 0.0, 0.0]},
+      {"id": "apple_1", "class": "013_apple", "position": [0.0, 0.02, 0.0267]},
+      {"id": "apple_2", "class": "013_apple", "position": [0.2, -0.2, 0.0]},
+      {"id": "024_bowl", "position": [-0.25, 0.2, 0.0]}
+    ]})");
+  const Frame off = One("could you take the apple off the plate", scene);
+  EXPECT_EQ(off.action, Action::kPlace);
+  EXPECT_THAT(off.objects, ElementsAre("apple_1"));
+  ASSERT_EQ(off.destination.size(), 1u);
+  EXPECT_TRUE(off.destination.front().negated);
+  EXPECT_EQ(off.destination.front().relation, Relation::kOnTopOf);
+  // Taken off and then placed: the place said.
+  const CommandParse then = Parse("take the apple off the plate and put it in the bowl", scene);
+  ASSERT_TRUE(then.ok()) << then.reason;
+  EXPECT_THAT(then.frames.back().objects, ElementsAre("apple_1"));
+  EXPECT_EQ(then.frames.back().destination.front().relation, Relation::kInside);
+  // Without a source it stays a question.
+  EXPECT_TRUE(Parse("take the apple", scene).question);
+}
+
 TEST(Command, AmbiguityIsAQuestionWithTheCandidates) {
   const CommandParse yellow = Parse("put the yellow one on the plate");
   ASSERT_TRUE(yellow.question);

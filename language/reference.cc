@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <set>
@@ -295,7 +296,17 @@ std::vector<std::string> ApplySelector(const Scene& scene, const std::vector<std
   const auto best =
       std::max_element(ids.begin(), ids.end(),
                        [&](const std::string& a, const std::string& b) { return key(a) < key(b); });
-  return {*best};
+  // A tie is no answer: "the smaller clamp" of two alike (sizes within 5 %, places within 5 mm)
+  // is either, so every one of them is returned and the caller asks.
+  const bool size = selector == Selector::kLargest || selector == Selector::kSmallest ||
+                    selector == Selector::kTallest;
+  const double top = key(*best);
+  const double tolerance = size ? 0.05 * std::abs(top) : 0.005;
+  std::vector<std::string> tied;
+  for (const std::string& id : ids) {
+    if (top - key(id) <= tolerance) tied.push_back(id);
+  }
+  return tied;
 }
 
 std::string SceneList(const Scene& scene) {

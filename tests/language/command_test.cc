@@ -246,6 +246,11 @@ TEST(Command, AnAmbiguousObjectBeforeAPlaceIsAQuestion) {
   EXPECT_THAT(f.objects, ElementsAre("013_apple"));
   // Picked up, the description says which.
   EXPECT_THAT(One("pick up the apple next to the bowl", scene).objects, ElementsAre("013_apple"));
+  // A description that only says where it is not fits both apples alike: which?
+  const CommandParse neither = Parse("hand me the apple that isn't in the bowl", scene);
+  ASSERT_TRUE(neither.question) << neither.reason;
+  EXPECT_THAT(neither.question->candidates, UnorderedElementsAre("013_apple", "apple_2"));
+  EXPECT_TRUE(Parse("hand me an apple that isn't in the bowl", scene).ok());
 }
 
 // Two of each dish: a noun left out ("the right one"), "the rest", "the closest bowl" to the

@@ -287,6 +287,20 @@ TEST(ResolveReference, CustomObjectsByTheWordsOfTheirIds) {
   EXPECT_THAT(Resolve(scene, "the blue cube"), ElementsAre("blue_cube"));
 }
 
+// A superlative with a tie is no answer: which of the two alike?
+TEST(ResolveReference, ASuperlativeWithATieIsAmbiguous) {
+  Scene scene;
+  scene.objects.push_back(At(MakeObject("clamp_a", "051_large_clamp"), -0.2, 0.15));
+  scene.objects.push_back(At(MakeObject("clamp_b", "051_large_clamp"), 0.1, -0.15));
+  scene.objects.push_back(At(MakeObject("052_extra_large_clamp", "052_extra_large_clamp"), 0.2,
+                             0.2));
+  const ReferenceError e = ResolveError(scene, "the smaller clamp");
+  EXPECT_EQ(e.kind(), ReferenceError::Kind::kAmbiguous);
+  EXPECT_THAT(e.candidates(), ElementsAre("clamp_a", "clamp_b"));
+  EXPECT_THAT(Resolve(scene, "the biggest clamp"), ElementsAre("052_extra_large_clamp"));
+  EXPECT_THAT(Resolve(scene, "the leftmost clamp"), ElementsAre("052_extra_large_clamp"));
+}
+
 TEST(ResolveReference, UnknownObject) {
   const Scene scene = Breakfast();
   const ReferenceError e = ResolveError(scene, "the pineapple");

@@ -641,6 +641,22 @@ class Parser {
         }
       }
     }
+    // "do the same with the peach", "same for the plum", "repeat that for the lemon": what was
+    // done last, for another object.
+    {
+      std::size_t k = p;
+      if (Is(k, {"do", "repeat"})) ++k;
+      if (Is(k, {"the"})) ++k;
+      const bool same = Is(k, {"same"}) || (Is(p, {"repeat"}) && Is(k, {"that", "it", "this"}));
+      if (same) {
+        ++k;
+        if (Is(k, {"thing", "again"})) ++k;
+        if (Is(k, {"with", "for", "to"}) && k + 1 < e &&
+            (previous_ || local_.last_action)) {
+          return Verbless(previous_ ? previous_->action : *local_.last_action, k + 1, e, false);
+        }
+      }
+    }
     // "the banana and the peach are lying around", "the plum shouldn't be on the plate".
     if (auto statement = Statement(p, e)) return *statement;
     // "don't put the apple in the bowl", "never move the plate": a prohibition.
@@ -1331,17 +1347,18 @@ class Parser {
     std::vector<std::string> out;
     if (!one) return out;
     for (const std::string& id : antecedents) {
-      const Object* o = id.empty() ? nullptr : scene_.Find(id);
+      const Object* o = id.empty() ? nullptr : Find(scene_, id);  // the held one too
       if (!o) continue;
       const auto n = std::count_if(scene_.objects.begin(), scene_.objects.end(),
-                                   [&](const Object& x) { return x.class_id == o->class_id; });
+                                   [&](const Object& x) { return x.class_id == o->class_id; }) +
+                     (scene_.held && scene_.held->class_id == o->class_id ? 1 : 0);
       if (n > 1 && std::find(out.begin(), out.end(), id) == out.end()) out.push_back(id);
     }
     return out;
   }
   // `exclude` and every object not of `of`'s class.
   std::vector<std::string> NotOfClass(const std::string& of, std::vector<std::string> exclude) const {
-    const Object* o = scene_.Find(of);
+    const Object* o = Find(scene_, of);
     for (const Object& x : scene_.objects) {
       if (!o || x.class_id != o->class_id) exclude.push_back(x.id);
     }

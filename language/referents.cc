@@ -236,9 +236,10 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
     }
     // "the mug you're holding", "the apple in your hand": the held object, said by its name or
     // a word for it.
-    for (const char* tail : {" you are holding", " you re holding", " you have", " in your hand",
-                             " in your gripper", " in the gripper", " you are carrying",
-                             " you picked up", " you just picked up"}) {
+    for (const char* tail : {" you are holding", " you re holding", " you have got in your hand",
+                             " you have in your hand", " you have got", " you have",
+                             " in your hand", " in your gripper", " in the gripper",
+                             " you are carrying", " you picked up", " you just picked up"}) {
       const std::string suffix(tail);
       if (bare.size() <= suffix.size() ||
           bare.compare(bare.size() - suffix.size(), suffix.size(), suffix) != 0)
@@ -251,7 +252,9 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
       options.lexicon = &lexicon_;
       const OrError<ReferenceMatch> named = LookUpReference(alone, head, options);
       const auto* match = std::get_if<ReferenceMatch>(&named);
-      if (lexicon_.GenericNoun(head) || (match && !match->ids.empty())) {
+      // "what you're holding", "whatever you have in your hand": the held object, whatever it is.
+      if (lexicon_.GenericNoun(head) || head == "what" || head == "whatever" ||
+          (match && !match->ids.empty())) {
         Resolved held;
         held.ids = {scene_.held->id};
         return held;

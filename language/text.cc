@@ -31,6 +31,7 @@ const std::map<std::string, std::vector<std::string>, std::less<>> kContractions
     {"wasn't", {"was", "not"}},    {"mustn't", {"must", "not"}},  {"haven't", {"have", "not"}},
     {"i'd", {"i", "would"}},       {"i'll", {"i", "will"}},       {"i'm", {"i", "am"}},
     {"i've", {"i", "have"}},       {"im", {"i", "am"}},           {"you'd", {"you", "would"}},
+    {"you've", {"you", "have"}},   {"we've", {"we", "have"}},     {"they've", {"they", "have"}},
     {"you'll", {"you", "will"}},   {"you're", {"you", "are"}},    {"we'd", {"we", "would"}},
     {"we'll", {"we", "will"}},     {"we're", {"we", "are"}},      {"let's", {"let", "us"}},
     {"lets", {"let", "us"}},       {"it's", {"it", "is"}},        {"that's", {"that", "is"}},

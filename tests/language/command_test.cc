@@ -732,6 +732,40 @@ TEST(Command, TakenOffASourceIsTheOneThereAndIsSetDown) {
   EXPECT_TRUE(Parse("take the apple", scene).question);
 }
 
+// The held object in the words and in the discourse: "what you've got in your hand", "the red
+// one" after the blue mug was picked up, "do the same with the peach".
+TEST(Command, TheHeldObjectAndWhatWasDoneLast) {
+  scene::Scene holding = Kitchen();
+  scene::Object mug_blue = scene::MakeObject("mug_blue", "025_mug");
+  mug_blue.color = "blue";
+  holding.held = mug_blue;
+  holding.objects.erase(std::find_if(holding.objects.begin(), holding.objects.end(),
+                                     [](const scene::Object& o) { return o.id == "025_mug"; }));
+  scene::Object mug_red = scene::MakeObject("mug_red", "025_mug");
+  mug_red.color = "red";
+  mug_red.position = Eigen::Vector3d(0.3, -0.22, 0.0);
+  holding.objects.push_back(mug_red);
+  for (const char* text : {"give me what you've got in your hand", "hand me whatever you're holding"}) {
+    const Frame f = One(text, holding);
+    EXPECT_THAT(f.objects, ElementsAre("mug_blue")) << text;
+    EXPECT_TRUE(f.to_user) << text;
+  }
+  Discourse picked;
+  picked.Mention("mug_blue");
+  const Frame beside = One("put it next to the red one", holding, picked);
+  EXPECT_THAT(beside.destination.front().reference, ElementsAre("mug_red"));
+  // "do the same with": the last action and place, for another object.
+  Discourse done;
+  done.last_action = Action::kPlace;
+  done.last_destination = {Rel(Relation::kInside, "024_bowl")};
+  for (const char* text : {"now do the same with the lemon", "same for the lemon",
+                           "repeat that for the lemon"}) {
+    const Frame f = One(text, Kitchen(), done);
+    EXPECT_THAT(f.objects, ElementsAre("014_lemon")) << text;
+    EXPECT_EQ(f.destination, done.last_destination) << text;
+  }
+}
+
 TEST(Command, AmbiguityIsAQuestionWithTheCandidates) {
   const CommandParse yellow = Parse("put the yellow one on the plate");
   ASSERT_TRUE(yellow.question);

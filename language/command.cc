@@ -408,8 +408,11 @@ class Parser {
       moved = false;
       if (Sep(p) || Is(p, {"and", "then", "first", "firstly", "also", "to", "start", "by", "but",
                            "so", "now", "please", "just", "oh", "ok", "okay", "next"})) {
-        // "to the left", "next to": not openers when a location starts there.
-        if ((Is(p, {"to"}) || Is(p, {"next"})) && StartsLocation(p, e)) return p;
+        // "to the left", "next to": not openers when a location starts there ("please to put"
+        // is an opener: a verb follows).
+        if ((Is(p, {"to"}) || Is(p, {"next"})) && StartsLocation(p, e) &&
+            !(Is(p, {"to"}) && lex_.VerbAt(t_, p + 1)))
+          return p;
         ++p;
         moved = true;
         continue;
@@ -1536,6 +1539,11 @@ class Parser {
           resolved = true;
         }
       }
+      // "take everything off the pudding box": everything that is on it.
+      if (resolved && objects.ids.size() > 1 &&
+          (Is(at, {"everything", "all"}) || (Is(at, {"all"}) && Is(split - 1, {"things", "objects"})))) {
+        if (auto narrowed = OnTheSource(objects.ids, split, e, true)) objects = *narrowed;
+      }
       if (!resolved) {
         // "move the can closer to me" with three cans: which can, not the can closer to me.
         if (object_issue.kind == Issue::Kind::kQuestion && action == Action::kPlace &&
@@ -1647,6 +1655,17 @@ class Parser {
         for (const CFrame& f : r.frames)
           found = found || std::find(f.objects.begin(), f.objects.end(), id) != f.objects.end();
         all_among = all_among && found;
+      }
+      // "a piece of fruit, anything but the banana": one of the others.
+      if (r.frames.size() == 1 && Is(at, {"a", "an", "any", "some", "one"})) {
+        Resolved other;
+        Issue unused;
+        if (ResolveObjects(at, before, &other, &unused, excluded.ids) && !other.ids.empty()) {
+          CFrame& f = r.frames.front();
+          f.objects = {other.ids.front()};
+          RebuildGoals(f);
+          return r;
+        }
       }
       if (!all_among) continue;
       for (CFrame& f : r.frames) {
@@ -2157,8 +2176,9 @@ class Parser {
 
   // Of `candidates`, the one standing on or in what the words at `p` take it from ("off the
   // plate", "out of the bowl", "from the tray"); nothing unless exactly one does.
+  // With `all`: every one of them there ("everything off the tray"), when any is.
   std::optional<Resolved> OnTheSource(const std::vector<std::string>& candidates, std::size_t p,
-                                      std::size_t e) {
+                                      std::size_t e, bool all = false) {
     std::size_t b = p;
     if (Is(b, {"out"}) && Is(b + 1, {"of", "from"})) {
       b += 2;
@@ -2173,7 +2193,9 @@ class Parser {
       if (k < e && !(StartsLocation(k, e) || Is(k, {"and", "onto", "into"}) || Sep(k))) continue;
       Resolved from;
       Issue ignored;
-      if (!ResolveObjects(b, k, &from, &ignored, candidates) || from.ids.size() != 1) continue;
+      if (!ResolveObjects(b, k, &from, &ignored, all ? std::vector<std::string>{} : candidates) ||
+          from.ids.size() != 1)
+        continue;
       std::vector<std::string> on;
       for (const std::string& id : candidates) {
         const Object* o = scene_.Find(id);
@@ -2181,9 +2203,10 @@ class Parser {
         const scene::Resting r = scene_.RestingOn(*o);
         if (r.kind != scene::Resting::Kind::kTable && r.id == from.ids.front()) on.push_back(id);
       }
-      if (on.size() != 1) return std::nullopt;
+      if (on.empty() || (!all && on.size() != 1)) return std::nullopt;
       Resolved r;
       r.ids = on;
+      r.group = on.size() > 1;
       return r;
     }
     return std::nullopt;

@@ -329,6 +329,14 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
   const Lexicon& lexicon = *options.lexicon;
   std::vector<std::string> words = Words(phrase);
   const std::string shown = std::string(phrase);
+  // "the orange-coloured fruit", "the blue coloured one": the colour.
+  for (std::size_t i = 1; i < words.size();) {
+    if ((words[i] == "coloured" || words[i] == "colored") && lexicon.ColorNamed(words[i - 1])) {
+      words.erase(words.begin() + static_cast<std::ptrdiff_t>(i));
+    } else {
+      ++i;
+    }
+  }
   auto unknown = [&](const std::string& detail) {
     return ReferenceError(
         ReferenceError::Kind::kUnknown, shown, scene.ids(),

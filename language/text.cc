@@ -205,7 +205,10 @@ Tokens Tokenize(std::string_view original) {
         parts.emplace_back(start, dash);
         start = dash + 1;
       }
-      if (all_directions) {
+      // "orange-coloured", "blue-colored": a colour and the word for it.
+      const std::string last = lower.substr(parts.back().first);
+      const bool coloured = parts.size() == 2 && (last == "coloured" || last == "colored");
+      if (all_directions || coloured) {
         for (const auto& [pb, pe] : parts) push(b + pb, b + pe, false);
         return;
       }

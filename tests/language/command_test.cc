@@ -766,6 +766,35 @@ TEST(Command, TheHeldObjectAndWhatWasDoneLast) {
   }
 }
 
+// More of how people say it: "further away from me", "please to put", "let's have", "the
+// orange-coloured fruit", "anything but the banana", "everything off the box".
+TEST(Command, MoreEverydayForms) {
+  const Frame away = One("push the lemon a little further away from me");
+  ASSERT_EQ(away.destination.size(), 1u);
+  EXPECT_EQ(away.destination.front().relation, Relation::kAt);
+  EXPECT_LT(away.destination.front().point.x(), -0.3);  // the lemon stood at x = -0.3
+  EXPECT_THAT(One("please to put lemon on plate").objects, ElementsAre("014_lemon"));
+  const Frame have = One("let's have the lemon in the bowl");
+  EXPECT_THAT(have.objects, ElementsAre("014_lemon"));
+  EXPECT_THAT(have.destination.front().reference, ElementsAre("024_bowl"));
+  const CommandParse yellow = Parse("hand me the yellow-coloured fruit");
+  ASSERT_TRUE(yellow.question) << yellow.reason;
+  EXPECT_THAT(yellow.question->candidates, UnorderedElementsAre("011_banana", "014_lemon"));
+  const CommandParse but = Parse("give me a piece of fruit, anything but the banana");
+  ASSERT_TRUE(but.ok()) << but.reason;
+  EXPECT_THAT(but.frames.front().objects, Not(Contains("011_banana")));
+  const scene::Scene stacked = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.0, 0.7]},
+    "objects": [
+      {"id": "008_pudding_box", "position": [0.2, -0.2, 0.0]},
+      {"id": "009_gelatin_box", "position": [0.2, -0.2, 0.0385]},
+      {"id": "029_plate", "position": [-0.1, 0.1, 0.0]}
+    ]})");
+  const Frame off = One("take everything off the pudding box", stacked);
+  EXPECT_THAT(off.objects, ElementsAre("009_gelatin_box"));
+  EXPECT_TRUE(off.destination.front().negated);
+}
+
 TEST(Command, AmbiguityIsAQuestionWithTheCandidates) {
   const CommandParse yellow = Parse("put the yellow one on the plate");
   ASSERT_TRUE(yellow.question);

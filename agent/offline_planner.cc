@@ -167,6 +167,19 @@ bool OfflinePolicy::Loosen(const GoalItem& goal) {
   return false;
 }
 
+bool OfflinePolicy::Full(const GoalItem& goal) {
+  if (frame_ >= parse_.frames.size()) return false;
+  language::Frame& frame = parse_.frames[frame_];
+  if (frame.action != language::Action::kFill || frame.container.empty()) return false;
+  const bool some_in = std::any_of(frame.goals.begin(), frame.goals.end(), [&](const GoalItem& g) {
+    return Key(g) != Key(goal) && Satisfied(g);
+  });
+  if (!some_in) return false;
+  std::erase_if(frame.goals, [&](const GoalItem& g) { return Key(g) == Key(goal); });
+  parse_.notes.push_back(frame.container + " is full: " + goal.object + " did not fit");
+  return true;
+}
+
 std::string OfflinePolicy::NotesText() const {
   if (parse_.notes.empty()) return "";
   std::string out;
@@ -244,6 +257,8 @@ PolicyReply OfflinePolicy::Act(const Episode& episode) {
       // No room where it was said: the looser place the words also mean ("next to the peach"
       // on the table when the plate the peach lies on is full).
       if (!asked_.detour && !asked_.goal.otherwise.empty() && Loosen(asked_.goal)) break;
+      // "fill the bowl with fruit": filled as far as it goes, the rest stays out.
+      if (!asked_.detour && Full(asked_.goal)) break;
       if (check->verdict == PlacementCheck::Verdict::kNever)
         return RefuseEmptyHanded(check->reason, check->code);
       const language::Frame* frame = frame_ < parse_.frames.size() ? &parse_.frames[frame_] : nullptr;

@@ -58,6 +58,8 @@ class OfflinePolicy : public ReActPolicy {
   // Replaces `goal` among the current frame's goals by its looser place (GoalItem::otherwise);
   // false when it is not one of them.
   bool Loosen(const language::GoalItem& goal);
+  // A fill whose container has no room for `goal` after some went in: drops it, with a note.
+  bool Full(const language::GoalItem& goal);
   std::string Summary() const;
   std::string NotesText() const;
 

@@ -2882,8 +2882,19 @@ class Parser {
     f.goals.push_back({a->id,
                        {Constraint::At(pa, 0.08).Not(), Constraint::At(pb, 0.12).Not()},
                        true, {}});
-    f.goals.push_back({b->id, {Constraint::At(pa, kReturnTolerance)}, false, {}});
-    f.goals.push_back({a->id, {Constraint::At(pb, kReturnTolerance)}, false, {}});
+    // Where one stood on or in something (the plum on the plate), the other goes on or in it
+    // there: the support stays where it is.
+    auto where_it_stood = [&](const Object& o, const Eigen::Vector2d& p) {
+      const scene::Resting r = scene_.RestingOn(o);
+      const Object* holder = r.kind == scene::Resting::Kind::kTable ? nullptr : scene_.Find(r.id);
+      if (!holder) return std::vector<Constraint>{Constraint::At(p, kReturnTolerance)};
+      return std::vector<Constraint>{
+          Constraint::Relative(holder->is_container() ? Relation::kInside : Relation::kOnTopOf,
+                               {holder->id}),
+          Constraint::At(p, 0.08)};
+    };
+    f.goals.push_back({b->id, where_it_stood(*a, pa), false, {}});
+    f.goals.push_back({a->id, where_it_stood(*b, pb), false, {}});
     out.frames.push_back(f);
     return out;
   }

@@ -829,7 +829,9 @@ class PhraseParser {
       for (const char* spec :
            {"as you see it|them|things", "the way you see it", "as the robot sees it",
             "from where you are|stand|sit|standing|sitting", "from where you are standing|sitting",
-            "for you", "from your end", "as you look at it", "the way you look at it"}) {
+            "for you", "from your end", "as you look at it", "the way you look at it",
+            "as? seen|viewed from where you are? sitting|standing|sit|stand",
+            "as? seen|viewed from your side|end|position", "as? seen by you"}) {
         v.emplace_back(Pattern(spec), Frame::kRobot);
       }
       for (const char* spec :
@@ -838,7 +840,11 @@ class PhraseParser {
             "from where i am standing|sitting", "from where we are|stand|sit|standing|sitting",
             "from where we are standing|sitting", "from my end", "on my end", "as i look at it",
             "looking from my side", "the way i look at it", "as i face it", "facing me",
-            "for me", "from here", "from over here"}) {
+            "for me", "from here", "from over here",
+            "as? seen|viewed from where i am? sitting|standing|seated|sit|stand",
+            "as? seen|viewed from where i am", "as? seen|viewed from here|me",
+            "as? seen|viewed from my side|end|seat|position|chair", "as? seen by me",
+            "from my seat|chair|position"}) {
         v.emplace_back(Pattern(spec), Frame::kUser);
       }
       return v;

@@ -180,6 +180,35 @@ TEST(OfflineReferences, IndefiniteCategoryMovesOneMember) {
   EXPECT_EQ(inside, 1) << Trace(run.outcome);
 }
 
+// "fill the mug with fruit" with more fruit than the mug holds: filled as far as it goes,
+// the rest stays out with a note, and the run is done.
+TEST(OfflineTasks, AFillGoesAsFarAsTheContainerHolds) {
+  const PlanRun run =
+      Plan(Build({{"025_mug", 0.0, 0.0}, {"018_plum", -0.3, 0.2}, {"013_apple", -0.3, -0.2},
+                  {"017_orange", 0.3, 0.2}, {"014_lemon", 0.3, -0.2}}),
+           "fill the mug with fruit");
+  ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
+  int inside = 0;
+  for (const char* fruit : {"018_plum", "013_apple", "017_orange", "014_lemon"})
+    inside += Holds(run.outcome.scene, fruit, "in 025_mug");
+  EXPECT_GE(inside, 1) << Trace(run.outcome);
+  EXPECT_LT(inside, 4) << Trace(run.outcome);
+  EXPECT_THAT(run.outcome.final_answer, HasSubstr("is full")) << Trace(run.outcome);
+}
+
+// A swap keeps the support: the peach goes on the plate the plum stood on.
+TEST(OfflineTasks, ASwapOnAPlateKeepsThePlate) {
+  scene::Scene scene = Build({{"029_plate", 0.05, -0.08}, {"015_peach", -0.2, 0.15}});
+  scene::Object plum = scene::MakeObject("018_plum", "018_plum");
+  plum.position = Eigen::Vector3d(0.05, -0.08, scene.Find("029_plate")->height());
+  scene.objects.push_back(plum);
+  ASSERT_TRUE(Holds(scene, "018_plum", "on 029_plate"));
+  const PlanRun run = Plan(scene, "swap the plum and the peach");
+  ASSERT_EQ(run.outcome.status, PlanOutcome::Status::kDone) << Trace(run.outcome);
+  EXPECT_TRUE(Holds(run.outcome.scene, "015_peach", "on 029_plate")) << Trace(run.outcome);
+  ExpectOnlyMoved(run, {"018_plum", "015_peach"});
+}
+
 TEST(OfflineReferences, AmbiguousSingularAsksWhichListingTheCandidates) {
   // One hand: "the fruit" to pick up is one of them, and which one is a question.
   const PlanRun run = Plan(Shipped("breakfast.json"), "pick up the fruit");

@@ -825,6 +825,15 @@ class Parser {
       return std::nullopt;
     std::vector<Constraint> away;
     for (const Constraint& c : region) away.push_back(c.Not());
+    auto move = [&](std::vector<std::string> ids, const std::vector<Constraint>& to) {
+      CFrame f;
+      f.action = Action::kPlace;
+      f.objects = std::move(ids);
+      f.destination = to;
+      f.said = Said(at, e);
+      FinishFrame(f);
+      out.frames.push_back(f);
+    };
     for (const Object& o : scene_.objects) {
       if (std::find(keep.begin(), keep.end(), o.id) != keep.end()) continue;
       bool reference = false;  // "room next to the plate": not the plate
@@ -840,40 +849,19 @@ class Parser {
       } catch (const scene::InputError&) {
         there = false;
       }
-      if (!there) continue;
-      CFrame f;
-      f.action = Action::kPlace;
-      f.objects = {o.id};
-      f.destination = away;
-      f.said = Said(at, e);
-      FinishFrame(f);
-      out.frames.push_back(f);
+      if (there) move({o.id}, away);
     }
     // Nothing stands there: the room is there already, as every object's goal says.
     if (out.frames.empty()) {
       Note({"there is room " + Said(at, place_end) + " already"});
       for (const Object& o : scene_.objects) {
         if (std::find(keep.begin(), keep.end(), o.id) != keep.end()) continue;
-        CFrame f;
-        f.action = Action::kPlace;
-        f.objects = {o.id};
-        f.destination = away;
-        f.said = Said(at, e);
-        FinishFrame(f);
-        out.frames.push_back(f);
+        move({o.id}, away);
         break;  // one says it: the goals are judged on the scene, not on the frames
       }
     }
     // "room in the middle for the plate": then the plate goes there.
-    if (!keep.empty()) {
-      CFrame f;
-      f.action = Action::kPlace;
-      f.objects = keep;
-      f.destination = region;
-      f.said = Said(at, e);
-      FinishFrame(f);
-      out.frames.push_back(f);
-    }
+    if (!keep.empty()) move(keep, region);
     return out;
   }
 
@@ -2131,17 +2119,9 @@ class Parser {
   // must be on or in it.
   std::optional<std::pair<std::string, std::size_t>> Source(const Resolved& objects, std::size_t p,
                                                             std::size_t e, Issue* issue) {
-    std::size_t b = p;
-    if (Is(b, {"out"}) && Is(b + 1, {"of", "from"})) {
-      b += 2;
-    } else if (Is(b, {"off"})) {
-      b += Is(b + 1, {"of", "from"}) ? 2 : 1;
-    } else if (Is(b, {"from"})) {
-      b += Is(b + 1, {"inside", "in", "on", "off", "out", "within"}) ? 2 : 1;
-      if (Is(b, {"of"})) ++b;
-    } else {
-      return std::nullopt;
-    }
+    const std::optional<std::size_t> start = AfterSourceWords(p);
+    if (!start) return std::nullopt;
+    const std::size_t b = *start;
     // The container's phrase ends where a place starts ("from the bowl to the plate").
     for (std::size_t k = e; k > b; --k) {
       if (k < e && !(StartsLocation(k, e) || Is(k, {"and", "onto", "into"}) || Sep(k))) continue;
@@ -2174,21 +2154,25 @@ class Parser {
     return std::nullopt;
   }
 
+  // Where the source's reference starts after "out of", "off (of)", "from (inside) (of)" at `p`;
+  // nothing when no such words are there.
+  std::optional<std::size_t> AfterSourceWords(std::size_t p) const {
+    if (Is(p, {"out"}) && Is(p + 1, {"of", "from"})) return p + 2;
+    if (Is(p, {"off"})) return p + (Is(p + 1, {"of", "from"}) ? 2 : 1);
+    if (!Is(p, {"from"})) return std::nullopt;
+    std::size_t b = p + (Is(p + 1, {"inside", "in", "on", "off", "out", "within"}) ? 2 : 1);
+    if (Is(b, {"of"})) ++b;
+    return b;
+  }
+
   // Of `candidates`, the one standing on or in what the words at `p` take it from ("off the
   // plate", "out of the bowl", "from the tray"); nothing unless exactly one does.
   // With `all`: every one of them there ("everything off the tray"), when any is.
   std::optional<Resolved> OnTheSource(const std::vector<std::string>& candidates, std::size_t p,
                                       std::size_t e, bool all = false) {
-    std::size_t b = p;
-    if (Is(b, {"out"}) && Is(b + 1, {"of", "from"})) {
-      b += 2;
-    } else if (Is(b, {"off"})) {
-      b += Is(b + 1, {"of", "from"}) ? 2 : 1;
-    } else if (Is(b, {"from"})) {
-      b += Is(b + 1, {"inside", "in", "on", "off", "out", "within"}) ? 2 : 1;
-    } else {
-      return std::nullopt;
-    }
+    const std::optional<std::size_t> start = AfterSourceWords(p);
+    if (!start) return std::nullopt;
+    const std::size_t b = *start;
     for (std::size_t k = e; k > b; --k) {
       if (k < e && !(StartsLocation(k, e) || Is(k, {"and", "onto", "into"}) || Sep(k))) continue;
       Resolved from;

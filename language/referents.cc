@@ -916,27 +916,6 @@ std::optional<Resolved> Referents::Described(std::string_view text, const Tokens
     std::stable_sort(hits.begin(), hits.end());
     Resolved r;
     r.ids = {hits.front().second};
-    // "the apple that isn't on the plate" with two such apples: which? (Unless one fits clearly
-    // better, or any will do: "an apple that …".)
-    // What only says where an object is not fits every such object alike.
-    const bool any = Is(t, b, {"a", "an", "any", "some", "whichever", "one"});
-    const bool negative =
-        std::all_of(relation.constraints.begin(), relation.constraints.end(),
-                    [](const constraints::Constraint& c) { return c.negated; });
-    const double alike = negative ? std::numeric_limits<double>::infinity() : 0.03;
-    if (!any && hits.size() > 1 && hits[1].first - hits[0].first < alike) {
-      std::vector<std::string> tied;
-      for (const auto& [margin, id] : hits) {
-        if (margin - hits[0].first < alike) tied.push_back(id);
-      }
-      const std::string last_word = t[split - 1].text;
-      const bool plural_or_all =
-          Is(t, b, {"all", "every", "everything", "both", "each"}) ||
-          Is(t, split - 1, {"everything", "things", "objects", "items", "stuff"}) ||
-          (Singular(last_word) != last_word && !lexicon_.IsMassNoun(last_word)) ||
-          (collective_ && lexicon_.IsMassNoun(last_word));
-      if (!plural_or_all) throw Ambiguous(Joined(t, b, e), tied);
-    }
     // "everything that's on the plate", "the apples in the bowl", "all the fruit near the mug":
     // every object the description fits.
     const std::string last = t[split - 1].text;
@@ -944,6 +923,21 @@ std::optional<Resolved> Referents::Described(std::string_view text, const Tokens
                       Is(t, split - 1, {"everything", "things", "objects", "items", "stuff"}) ||
                       (Singular(last) != last && !lexicon_.IsMassNoun(last)) ||
                       (collective_ && lexicon_.IsMassNoun(last));
+    // "the apple that isn't on the plate" with two such apples: which? (Unless one fits clearly
+    // better, or any will do: "an apple that …".) What only says where an object is not fits
+    // every such object alike.
+    const bool any = Is(t, b, {"a", "an", "any", "some", "whichever", "one"});
+    const bool negative =
+        std::all_of(relation.constraints.begin(), relation.constraints.end(),
+                    [](const constraints::Constraint& c) { return c.negated; });
+    const double alike = negative ? std::numeric_limits<double>::infinity() : 0.03;
+    if (!many && !any && hits.size() > 1 && hits[1].first - hits[0].first < alike) {
+      std::vector<std::string> tied;
+      for (const auto& [margin, id] : hits) {
+        if (margin - hits[0].first < alike) tied.push_back(id);
+      }
+      throw Ambiguous(Joined(t, b, e), tied);
+    }
     if (many) {
       r.ids.clear();
       for (const auto& [margin, id] : hits) r.ids.push_back(id);

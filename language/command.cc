@@ -176,6 +176,7 @@ class Parser {
     }
     t_ = Tokenize(text_);
     TakeOutKeepOthers();
+    TakeOutTagQuestions();
     std::vector<Span> spans = Clauses();
     std::vector<CFrame> frames;
     // What must not happen: places an object must not go ("don't put the apple in the bowl"),
@@ -186,6 +187,11 @@ class Parser {
     for (std::size_t s = 0; s < spans.size(); ++s) {
       const Span& span = spans[s];
       viewpoint_ = span.viewpoint;
+      // "what a mess!", "how lovely.": an exclamation says how the user feels, not what to do.
+      if (s + 1 < spans.size() && Exclamation(span.begin, span.end)) {
+        Note({"ignoring '" + Said(span.begin, span.end) + "'"});
+        continue;
+      }
       ClauseResult r = ParseClause(span.begin, span.end);
       // "the lemon, put it inside the blue mug": the object first, the command about it after.
       if (!r.topic.empty() && s + 1 < spans.size()) {
@@ -279,7 +285,15 @@ class Parser {
       return out_;
     }
     // "take the orange out of the bowl" said last: out of it and set down, not held on.
-    if (CFrame& last = frames.back(); last.action == Action::kPick && !last.source.empty()) {
+    // ("pick the can up off the block", "lift the apple off the plate": into the hand, as said.)
+    auto holds_up = [](const std::string& verb) {
+      for (const std::string& w : language::Words(verb)) {
+        if (w == "pick" || w == "lift" || w == "grab" || w == "hold" || w == "raise") return true;
+      }
+      return false;
+    };
+    if (CFrame& last = frames.back();
+        last.action == Action::kPick && !last.source.empty() && !holds_up(last.verb)) {
       if (const Object* box = scene_.Find(last.source)) {
         last.action = Action::kPlace;
         last.destination = {Constraint::Relative(
@@ -400,6 +414,51 @@ class Parser {
       }
       ++i;
     }
+  }
+
+  // ", right?", ", capisce?": a question tag after a comma, ending the sentence: one or two words
+  // of the tag list, or one word the lexicon does not know. Taken out, with a note for the
+  // unknown word.
+  void TakeOutTagQuestions() {
+    for (std::size_t i = 0; i + 2 < t_.size(); ++i) {
+      if (!Sep(i) || t_[i].text != ",") continue;
+      std::size_t end = i + 1;
+      while (end < t_.size() && !Sep(end) && end - i <= 2) ++end;
+      if (end >= t_.size() || t_[end].text != "?" || end == i + 1) continue;
+      const bool tag = lex_.TagQuestions().LongestAt(t_, i + 1) == end;
+      const bool unknown = end == i + 2 && !lex_.Knows(t_[i + 1].text) &&
+                           !language::IsNumber(t_[i + 1].text) && !NamesSceneWord(t_[i + 1].text);
+      if (!tag && !unknown) continue;
+      if (unknown) Note({"ignoring '" + t_[i + 1].text + "'"});
+      t_.erase(t_.begin() + static_cast<std::ptrdiff_t>(i),
+               t_.begin() + static_cast<std::ptrdiff_t>(end));
+    }
+  }
+
+  // "what a mess", "what a lovely day", "how nice", "wow", "ugh": a sentence that exclaims.
+  bool Exclamation(std::size_t b, std::size_t e) const {
+    while (b < e && Sep(b)) ++b;
+    while (e > b && Sep(e - 1)) --e;
+    if (b >= e) return false;
+    if (Is(b, {"what"}) && Is(b + 1, {"a", "an"})) return true;
+    if (Is(b, {"how"}) && b + 2 >= e && !Is(b + 1, {"about", "far", "much", "many"})) return true;
+    static const WordSet interjections = {"wow", "ugh", "yikes", "oops", "whoa", "jeez", "gosh",
+                                          "hmm", "huh", "phew", "ouch", "yay", "damn", "blimey"};
+    for (std::size_t i = b; i < e; ++i) {
+      if (!Sep(i) && !interjections.count(t_[i].text) && !Is(i, {"oh", "no", "my", "god"}))
+        return false;
+    }
+    return true;
+  }
+
+  // A word of an object's id or name in the scene ("toolbox", "jar").
+  bool NamesSceneWord(const std::string& word) const {
+    for (const scene::Object& o : scene_.objects) {
+      for (const std::string& w : language::Words(o.id + " " + o.name)) {
+        if (w == word) return true;
+      }
+    }
+    return false;
   }
 
   // Openers: politeness, fillers, joining words at the start of a clause.
@@ -775,6 +834,9 @@ class Parser {
                         scene::JoinList(tasks) + ")");
     }
     ClauseResult r = ObjectAndPlace(verb.action, after, e, true);
+    for (CFrame& f : r.frames) {
+      if (f.verb.empty()) f.verb = verb.lemma;
+    }
     if (r.ok() && (!r.frames.front().destination.empty() || r.frames.front().to_user ||
                    verb.action == Action::kPick || verb.action == Action::kRelease)) {
       return r;
@@ -1276,7 +1338,14 @@ class Parser {
       }
     }
     // "the green one" after "the red apple": one of the apples.
-    for (const std::string& of : OneAntecedents(t_, b, e, {it_, LastPlace()})) {
+    // (The object of the clause before comes first: "the green apple on the plate, then the red
+    // one in the mug" — parallel roles.)
+    std::vector<std::string> antecedents;
+    if (previous_ && !previous_->objects.empty()) antecedents.push_back(previous_->objects.back());
+    if (!previous_ && !local_.last_moved.empty()) antecedents.push_back(local_.last_moved);
+    antecedents.push_back(it_);
+    antecedents.push_back(LastPlace());
+    for (const std::string& of : OneAntecedents(t_, b, e, antecedents)) {
       referents.set_exclude(NotOfClass(of, exclude));
       if (OrError<Resolved> outcome = referents.TryResolve(text_, t_, b, e);
           std::holds_alternative<Resolved>(outcome) && !std::get<Resolved>(outcome).ids.empty()) {
@@ -1448,6 +1517,12 @@ class Parser {
       to_user = true;
       ++at;
       if (action == Action::kPick) action = Action::kGive;  // "get me the apple"
+    } else if (action == Action::kGive && Is(at, {"to", "over"})) {
+      // "give to me the pear", "pass over to me the salt": the recipient said first.
+      if (const auto end = lex_.HereWords().LongestAt(t_, at); end && *end < e && !Sep(*end)) {
+        to_user = true;
+        at = *end;
+      }
     }
     if (at >= e) {
       if (action == Action::kRelease) {
@@ -1517,6 +1592,10 @@ class Parser {
         continue;
       // "the one in the middle", "the ones on the left": "the one" wants what follows.
       if (!bare_one_ && split == at + 2 && Is(at, {"the"}) && Is(at + 1, {"one", "ones"})) continue;
+      // "the red | one in the mug": "one" ends the noun phrase, unless it counts ("one cm").
+      if (Is(split, {"one", "ones"}) &&
+          !(split + 1 < e && !Is(split + 1, {"in"}) && UnitMetres(t_[split + 1].text, 1.0)))
+        continue;
       Resolved objects;
       Issue object_issue;
       bool resolved = ResolveObjects(at, split, &objects, &object_issue);
@@ -1762,6 +1841,10 @@ class Parser {
     if (lex_.HereWords().LongestAt(t_, b)) return true;
     const std::string words = Words(b, e);
     if (words == "there" || words == "over there" || words == "right there") return true;
+    // "back (where it was)", "down", "where it was": places ReadPlace reads itself.
+    if (words == "back" || words.rfind("back ", 0) == 0 || words == "down" ||
+        words.rfind("where it", 0) == 0 || words.rfind("where they", 0) == 0)
+      return true;
     try {
       (void)ParsePlace(Said(b, e), "__described_object__");
       return true;
@@ -1803,6 +1886,26 @@ class Parser {
       ~Seed() { slot.clear(); }
     } seed{place_seed_};
     place_seed_ = objects.inner.empty() ? "" : objects.inner.back();
+    // "off the edge of the table", "over the edge": no place on the table.
+    {
+      std::size_t q = p;
+      if (Is(q, {"down"})) ++q;
+      if (action != Action::kPick && action != Action::kGive && Is(q, {"off", "over"}) &&
+          (Is(q + 1, {"the"}) || Is(q + 1, {"of"}))) {
+        std::size_t r = q + 1;
+        if (Is(r, {"of"})) ++r;
+        if (Is(r, {"the"})) ++r;
+        const bool edge = Is(r, {"edge", "side", "end"});
+        if (edge) ++r;
+        if (edge && Is(r, {"of"})) r += Is(r + 1, {"the", "this", "our"}) ? 2 : 1;
+        if ((edge && r >= e) || (Is(r, {"table", "tabletop", "desk"}) && r + 1 >= e)) {
+          issue->kind = Issue::Kind::kRefusal;
+          issue->refusal = Refusal::kOffTable;
+          issue->reason = "'" + Said(q, e) + "' is off the table: I can only put things on it";
+          return false;
+        }
+      }
+    }
     // "put it down", "set the mug down": what the hand holds goes down anywhere.
     if (words == "down" || words == "down anywhere" || words == "down somewhere" ||
         words == "back down") {

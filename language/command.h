@@ -70,6 +70,7 @@ struct Frame {
   std::vector<GoalItem> goals;
   bool keep_others = false;  // "don't touch anything else": no make-room moves
   std::string said;          // the words of the clause
+  std::string verb;          // the verb's lemma ("pick up", "put"); "" when none was said
 };
 
 struct CommandParse {

@@ -229,6 +229,8 @@ Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
     for (const json& noun : wordnet.at("nouns")) thing_nouns_.push_back(noun.get<std::string>());
     for (const auto& [noun, others] : wordnet.at("noun_synonyms").items())
       noun_synonyms_[noun] = others.get<std::vector<std::string>>();
+    for (const auto& [compound, head] : wordnet.at("compound_heads").items())
+      compound_heads_[compound] = head.get<std::string>();
     std::sort(thing_nouns_.begin(), thing_nouns_.end());
 
     // Names of the catalog's classes, with the lexicon's synonyms.
@@ -310,6 +312,7 @@ Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
     };
     list_of("politeness", politeness_);
     list_of("closers", closers_);
+    list_of("tag_questions", tag_questions_);
     list_of("vocatives", vocatives_);
     list_of("pointing", pointing_);
     list_of("elsewhere", elsewhere_);
@@ -537,6 +540,12 @@ const std::vector<std::string>& Lexicon::NounSynonyms(std::string_view noun) con
   static const std::vector<std::string> kNone;
   const auto it = noun_synonyms_.find(noun);
   return it == noun_synonyms_.end() ? kNone : it->second;
+}
+
+std::optional<std::string> Lexicon::CompoundHead(std::string_view noun) const {
+  const auto it = compound_heads_.find(noun);
+  if (it == compound_heads_.end()) return std::nullopt;
+  return it->second;
 }
 
 bool Lexicon::IsGrammarWord(std::string_view word) const {

@@ -106,6 +106,9 @@ class Lexicon {
   bool IsThingNoun(std::string_view word) const;
   // WordNet's other nouns of one word for the same thing ("cube" → "block"); empty if none.
   const std::vector<std::string>& NounSynonyms(std::string_view noun) const;
+  // The noun a closed compound is a kind of, from WordNet ("toolbox" → "box"); none for
+  // "pineapple", which is no apple.
+  std::optional<std::string> CompoundHead(std::string_view noun) const;
   // "object", "thing", "stuff": "one", "many" or "all"; nothing for other words.
   std::optional<std::string> GenericNoun(std::string_view word) const;
   // "biggest" → "largest", "tiny" → "smallest"; "tallest", "shortest".
@@ -118,6 +121,8 @@ class Lexicon {
   // Phrase sets.
   const PhraseSet& Politeness() const { return politeness_; }
   const PhraseSet& Closers() const { return closers_; }
+  // ", right?", ", ok?": a question tag after a comma at the end of a sentence.
+  const PhraseSet& TagQuestions() const { return tag_questions_; }
   // Who is addressed ("robot", "buddy"), after a comma at the end: ", robot".
   const PhraseSet& Vocatives() const { return vocatives_; }
   // "see the plum?", "there's a mug": a sentence that points at something, no command.
@@ -197,6 +202,7 @@ class Lexicon {
   std::vector<std::string> thing_nouns_;  // sorted
   std::vector<std::string> known_;        // every word of every phrase, sorted
   std::map<std::string, std::vector<std::string>, std::less<>> noun_synonyms_;
+  std::map<std::string, std::string, std::less<>> compound_heads_;
   // Correction's answers, shared by copies and threads (the vocabulary never changes).
   struct CorrectionCache {
     std::mutex mutex;
@@ -205,7 +211,7 @@ class Lexicon {
   std::shared_ptr<CorrectionCache> corrections_ = std::make_shared<CorrectionCache>();
   std::optional<std::string> CorrectionAnew(std::string_view word) const;
   PhraseSet pointing_, need_set_, elsewhere_, with_words_, together_;
-  PhraseSet politeness_, closers_, vocatives_, fillers_, keep_others_, here_, exceptions_, pronoun_set_,
+  PhraseSet politeness_, closers_, tag_questions_, vocatives_, fillers_, keep_others_, here_, exceptions_, pronoun_set_,
       off_table_, fixtures_, particles_, not_verbs_, requests_, quantity_set_, relative_set_;
 };
 

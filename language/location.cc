@@ -510,7 +510,9 @@ class PhraseParser {
           (Is(p, {"back"}) && !Is(p + 1, {"of"}) && AnyFormAt(p + 1));
       if (skipped) {
         ++p;
-      } else if (In(p, kFillerWords)) {
+      } else if (In(p, kFillerWords) &&
+                 // "the red can next to the pitcher": a can, unless someone is asked.
+                 !(Is(p, {"can"}) && !Is(p + 1, {"you", "i", "we", "someone", "somebody"}))) {
         if (down && Is(p, {"down"})) *down = true;
         ++p;
       } else {

@@ -163,6 +163,19 @@ void AddNamesEndingIn(const Scene& scene, const std::vector<std::string>& last_w
   }
 }
 
+// Adds the custom objects whose name is a compound headed by `noun` ("box" for toolbox).
+void AddCompoundsHeadedBy(const Scene& scene, const std::vector<std::string>& last_words,
+                          const std::string& noun, const Lexicon& lexicon,
+                          std::vector<std::string>& ids) {
+  for (std::size_t k = 0; k < last_words.size(); ++k) {
+    const Object& object = scene.objects[k];
+    if (!object.is_custom() || last_words[k].empty()) continue;
+    if (lexicon.CompoundHead(last_words[k]) == noun &&
+        std::find(ids.begin(), ids.end(), object.id) == ids.end())
+      ids.push_back(object.id);
+  }
+}
+
 // Adds the custom objects whose head noun is another word for `noun` ("block" for red_cube).
 void AddCustomNamedLike(const Scene& scene, const std::vector<std::string>& last_words,
                         const std::string& noun, const Lexicon& lexicon,
@@ -175,6 +188,7 @@ void AddCustomNamedLike(const Scene& scene, const std::vector<std::string>& last
         std::find(ids.begin(), ids.end(), object.id) == ids.end())
       ids.push_back(object.id);
   }
+  AddCompoundsHeadedBy(scene, last_words, noun, lexicon, ids);
 }
 
 std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::string>& words,
@@ -243,7 +257,11 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
       if (length == 1) {
         const std::string noun = Singular(spaced);
         AddNamesEndingIn(scene, last_words, noun, match.ids);
-        if (match.ids.empty()) AddCustomNamedLike(scene, last_words, noun, lexicon, match.ids);
+        if (match.ids.empty()) {
+          AddCustomNamedLike(scene, last_words, noun, lexicon, match.ids);
+        } else {
+          AddCompoundsHeadedBy(scene, last_words, noun, lexicon, match.ids);
+        }
         if (!match.ids.empty()) {
           match.known = true;
           match.what = spaced;

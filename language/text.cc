@@ -39,20 +39,40 @@ const std::map<std::string, std::vector<std::string>, std::less<>> kContractions
     {"here's", {"here", "is"}},    {"who's", {"who", "is"}},      {"how's", {"how", "is"}},
     {"gonna", {"going", "to"}},    {"wanna", {"want", "to"}},     {"gotta", {"got", "to"}},
     {"gimme", {"give", "me"}},     {"lemme", {"let", "me"}},      {"y'all", {"you"}},
+    // Text-speak: "can u put", "ur left", "thx".
+    {"u", {"you"}},                {"ur", {"your"}},              {"thx", {"thanks"}},
+    {"ty", {"thank", "you"}},      {"nexto", {"next", "to"}},     {"nextto", {"next", "to"}},
+    {"ontop", {"on", "top"}},      {"infront", {"in", "front"}},
 };
+
+// "pleeease", "sooo": a letter said three or more times is one letter (English spells none
+// three times).
+std::string Unstretched(const std::string& word) {
+  std::string out;
+  for (std::size_t i = 0; i < word.size(); ++i) {
+    std::size_t run = 1;
+    while (i + run < word.size() && word[i + run] == word[i]) ++run;
+    const bool letter = std::isalpha(static_cast<unsigned char>(word[i])) != 0;
+    out.append(letter && run >= 3 ? 1 : run, word[i]);
+    i += run - 1;
+  }
+  return out;
+}
 
 struct Normalized {
   std::string text;
   std::vector<std::size_t> offset;  // original byte of each byte of `text`, and one past the end
+  std::vector<bool> dash;           // the byte was an en or em dash
 };
 
 // Typographic apostrophes and quotes become ASCII ones, dashes become commas, no-break spaces
 // spaces.
 Normalized Normalize(std::string_view text) {
   Normalized out;
-  auto put = [&](char c, std::size_t original) {
+  auto put = [&](char c, std::size_t original, bool dash = false) {
     out.text.push_back(c);
     out.offset.push_back(original);
+    out.dash.push_back(dash);
   };
   for (std::size_t i = 0; i < text.size();) {
     const auto c = static_cast<unsigned char>(text[i]);
@@ -64,7 +84,7 @@ Normalized Normalize(std::string_view text) {
       if (d == 0x93 || d == 0x94) replacement = ',';
       if (d == 0xA6) replacement = '.';  // an ellipsis
       if (replacement != 0) {
-        put(replacement, i);
+        put(replacement, i, d == 0x93 || d == 0x94);
         i += 3;
         continue;
       }
@@ -175,6 +195,10 @@ Tokens Tokenize(std::string_view original) {
     std::string lower;
     for (std::size_t i = b; i < e; ++i)
       lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(s[i]))));
+    if (std::string plain = Unstretched(lower); plain != lower) {
+      push_text(std::move(plain), b, e, false);
+      return;
+    }
     if (const auto it = kContractions.find(lower); it != kContractions.end()) {
       for (const std::string& word : it->second) push_text(word, b, e, false);
       return;
@@ -219,7 +243,13 @@ Tokens Tokenize(std::string_view original) {
   std::size_t i = 0;
   while (i < s.size()) {
     const auto c = static_cast<unsigned char>(s[i]);
-    if (IsWordChar(c)) {
+    if ((c == '-' || (c == ',' && norm.dash[i])) && i > 0 && s[i - 1] == ' ' &&
+        i + 1 < s.size() && s[i + 1] == ' ') {
+      // "tidy up the tools - the scissors go by the drill": a dash between spaces introduces
+      // what the words before it mean, as a colon does.
+      push_text(":", i, i + 1, true);
+      ++i;
+    } else if (IsWordChar(c)) {
       std::size_t j = i;
       while (j < s.size()) {
         const auto d = static_cast<unsigned char>(s[j]);

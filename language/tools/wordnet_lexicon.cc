@@ -3,7 +3,8 @@
 //   {"verbs": {"put": {"action": "place", "sense": "put.v.01"}, ...},
 //    "verb_forms": {"threw": "throw", ...},
 //    "nouns": ["knife", ...],
-//    "noun_synonyms": {"block": ["cube"], "cube": ["block"], ...}}
+//    "noun_synonyms": {"block": ["cube"], "cube": ["block"], ...},
+//    "compound_heads": {"toolbox": "box", "teacup": "cup", ...}}
 // The seeds are the "wordnet" section of language/data/lexicon.json: verb senses (a synset by its
 // offset in WordNet 3.0's data.verb) with the action their lemmas take, how deep to follow their
 // troponyms, which lexicographer files to keep and which lemmas to leave out (also "exclude" for
@@ -78,9 +79,12 @@ void CollectVerbs(long offset, int depth, const VerbSeed& seed, std::set<long>& 
 // Nouns of one word that share a synset with another ("block, cube"), for what people call a
 // custom object named by its id.
 using Synonyms = std::map<std::string, std::set<std::string>>;
+// Closed compounds whose last part is a noun they are a kind of ("toolbox" → "box": a toolbox is a
+// chest, a chest a box), so that "the box" names a custom object called toolbox.
+using CompoundHeads = std::map<std::string, std::string>;
 
 void CollectNouns(long offset, std::set<long>& visited, std::set<std::string>& out,
-                  Synonyms& synonyms) {
+                  Synonyms& synonyms, CompoundHeads& heads, std::vector<std::string>& ancestors) {
   if (!visited.insert(offset).second) return;
   SynsetPtr synset = read_synset(NOUN, offset, const_cast<char*>(""));
   if (!synset) {
@@ -103,11 +107,20 @@ void CollectNouns(long offset, std::set<long>& visited, std::set<std::string>& o
     for (const std::string& b : single) {
       if (a != b) synonyms[a].insert(b);
     }
+    for (const std::string& h : ancestors) {
+      const bool suffix = h.size() >= 3 && a.size() >= h.size() + 3 &&
+                          a.compare(a.size() - h.size(), h.size(), h) == 0;
+      if (suffix && h.size() > heads[a].size()) heads[a] = h;
+    }
+    if (heads.count(a) && heads[a].empty()) heads.erase(a);
   }
+  const std::size_t depth = ancestors.size();
+  ancestors.insert(ancestors.end(), single.begin(), single.end());
   for (int p = 0; p < synset->ptrcount; ++p) {
     if (synset->ptrtyp[p] == HYPOPTR && synset->ppos[p] == NOUN)
-      CollectNouns(synset->ptroff[p], visited, out, synonyms);
+      CollectNouns(synset->ptroff[p], visited, out, synonyms, heads, ancestors);
   }
+  ancestors.resize(depth);
   free_synset(synset);
 }
 
@@ -170,14 +183,18 @@ int main(int argc, char** argv) {
   std::set<std::string> nouns;
   std::set<long> visited;
   Synonyms synonyms;
-  for (const json& s : seeds.at("nouns"))
-    CollectNouns(s.at("offset").get<long>(), visited, nouns, synonyms);
+  CompoundHeads heads;
+  for (const json& s : seeds.at("nouns")) {
+    std::vector<std::string> ancestors;
+    CollectNouns(s.at("offset").get<long>(), visited, nouns, synonyms, heads, ancestors);
+  }
   json out;
   out["source"] = "WordNet 3.0 via libwordnet, seeds from language/data/lexicon.json";
   out["verbs"] = verbs;
   out["verb_forms"] = VerbForms(verbs);
   out["nouns"] = nouns;
   out["noun_synonyms"] = synonyms;
+  out["compound_heads"] = heads;
   std::ofstream file(argv[2]);
   file << out.dump() << "\n";
   std::cerr << "wordnet_lexicon: " << verbs.size() << " verbs, " << nouns.size() << " nouns\n";

@@ -37,14 +37,20 @@ TEST(Tokenize, ContractionsAreSpeltOut) {
 }
 
 TEST(Tokenize, TypographyNumbersAndUnits) {
-  EXPECT_THAT(Texts(Tokenize("10cm left \u2014 of the \u201cplate\u201d")),
+  EXPECT_THAT(Texts(Tokenize("10cm left\u2014of the \u201cplate\u201d")),
               ElementsAre("10", "cm", "left", ",", "of", "the", "plate"));
+  // A dash between spaces introduces what the words before it mean, as a colon does.
+  EXPECT_THAT(Texts(Tokenize("tidy up \u2014 the mug")), ElementsAre("tidy", "up", ":", "the", "mug"));
+  EXPECT_THAT(Texts(Tokenize("tidy up - the mug")), ElementsAre("tidy", "up", ":", "the", "mug"));
   EXPECT_THAT(Texts(Tokenize("0.5m or 2,5 cm")), ElementsAre("0.5", "m", "or", "2.5", "cm"));
   EXPECT_THAT(Texts(Tokenize("the front-left corner")),
               ElementsAre("the", "front", "left", "corner"));
   EXPECT_THAT(Texts(Tokenize("cheez-it box")), ElementsAre("cheez-it", "box"));
   EXPECT_THAT(Texts(Tokenize("10 cm. then")), ElementsAre("10", "cm", "then"));
   EXPECT_THAT(Texts(Tokenize("apple & pear")), ElementsAre("apple", "and", "pear"));
+  // Text-speak and stretched words.
+  EXPECT_THAT(Texts(Tokenize("can u put it nexto ur mug pleeease")),
+              ElementsAre("can", "you", "put", "it", "next", "to", "your", "mug", "please"));
   EXPECT_TRUE(IsNumber("0.25"));
   EXPECT_FALSE(IsNumber("0.2.5"));
   EXPECT_EQ(NumberWord("twenty-five"), 25);

@@ -177,6 +177,7 @@ class Parser {
     t_ = Tokenize(text_);
     TakeOutKeepOthers();
     TakeOutTagQuestions();
+    TakeOutRepairs();
     std::vector<Span> spans = Clauses();
     std::vector<CFrame> frames;
     // What must not happen: places an object must not go ("don't put the apple in the bowl"),
@@ -437,18 +438,62 @@ class Parser {
 
   // "what a mess", "what a lovely day", "how nice", "wow", "ugh": a sentence that exclaims.
   bool Exclamation(std::size_t b, std::size_t e) const {
-    while (b < e && Sep(b)) ++b;
-    while (e > b && Sep(e - 1)) --e;
-    if (b >= e) return false;
-    if (Is(b, {"what"}) && Is(b + 1, {"a", "an"})) return true;
-    if (Is(b, {"how"}) && b + 2 >= e && !Is(b + 1, {"about", "far", "much", "many"})) return true;
     static const WordSet interjections = {"wow", "ugh", "yikes", "oops", "whoa", "jeez", "gosh",
-                                          "hmm", "huh", "phew", "ouch", "yay", "damn", "blimey"};
-    for (std::size_t i = b; i < e; ++i) {
-      if (!Sep(i) && !interjections.count(t_[i].text) && !Is(i, {"oh", "no", "my", "god"}))
-        return false;
+                                          "hmm", "huh", "phew", "ouch", "yay", "damn", "blimey",
+                                          "oh", "no", "my", "god", "man", "boy", "dear"};
+    while (b < e && (Sep(b) || interjections.count(t_[b].text))) ++b;
+    while (e > b && Sep(e - 1)) --e;
+    if (b >= e) return true;  // "oh no!", "wow."
+    if (Is(b, {"what"}) && Is(b + 1, {"a", "an"})) return true;
+    return Is(b, {"how"}) && b + 2 >= e && !Is(b + 1, {"about", "far", "much", "many"});
+  }
+
+  // "move the thingamajig, the marker I mean, next to the scissors", "the plum, I mean the
+  // peach, on the plate", "the cup, or rather the mug, …": the words said again replace the noun
+  // phrase before the comma (from its determiner).
+  void TakeOutRepairs() {
+    static const WordSet kDeterminers = {"the", "a", "an", "that", "this", "my", "your", "those",
+                                         "these", "some"};
+    for (std::size_t c = 1; c + 1 < t_.size(); ++c) {
+      if (!Sep(c) || t_[c].text != ",") continue;
+      std::size_t from = c + 1, to = c + 1, said_end = 0;
+      if (Is(c + 1, {"i"}) && Is(c + 2, {"mean", "meant"})) {
+        from = to = c + 3;  // ", I mean the peach,"
+        while (to < t_.size() && !Sep(to)) ++to;
+        said_end = to;
+      } else if (Is(c + 1, {"or"}) && Is(c + 2, {"rather"})) {
+        from = to = c + 3;
+        while (to < t_.size() && !Sep(to)) ++to;
+        said_end = to;
+      } else {
+        while (to < t_.size() && !Sep(to) && !(Is(to, {"i"}) && Is(to + 1, {"mean", "meant"}))) ++to;
+        if (!(Is(to, {"i"}) && Is(to + 1, {"mean", "meant"}))) continue;
+        said_end = to + 2;  // ", the marker I mean,"
+      }
+      if (from >= to || !kDeterminers.count(t_[from].text)) continue;
+      std::size_t wrong = c;
+      while (wrong > 0 && !Sep(wrong - 1) && !kDeterminers.count(t_[wrong - 1].text)) --wrong;
+      if (wrong == 0 || Sep(wrong - 1)) continue;
+      --wrong;  // the determiner
+      Note({"taking '" + Said(from, to) + "' for '" + Said(wrong, c) + "'"});
+      std::size_t end = said_end;
+      if (end < t_.size() && Sep(end) && t_[end].text == ",") ++end;
+      Tokens corrected(t_.begin() + static_cast<std::ptrdiff_t>(from),
+                       t_.begin() + static_cast<std::ptrdiff_t>(to));
+      t_.erase(t_.begin() + static_cast<std::ptrdiff_t>(wrong),
+               t_.begin() + static_cast<std::ptrdiff_t>(end));
+      t_.insert(t_.begin() + static_cast<std::ptrdiff_t>(wrong), corrected.begin(), corrected.end());
+      c = wrong;
     }
-    return true;
+  }
+
+  // Whether a noun phrase goes on with a description after its head ("the fruit in the bowl",
+  // "the mug that is on the plate").
+  bool Described(std::size_t b, std::size_t e) const {
+    for (std::size_t i = b + 1; i < e; ++i) {
+      if (StartsLocation(i, e) || Is(i, {"that", "which", "from"})) return true;
+    }
+    return false;
   }
 
   // A word of an object's id or name in the scene ("toolbox", "jar").
@@ -1048,20 +1093,23 @@ class Parser {
   // The clause without the part that says which object is not meant: "not that one, the
   // orange" → "the orange"; "the lemon, not the banana" → "the lemon".
   std::pair<std::size_t, std::size_t> WithoutCorrection(std::size_t p, std::size_t e) {
+    // (Objects, though which of several is not said: "not the red one".)
+    auto names_objects = [&](std::size_t b, std::size_t end) {
+      Resolved wrong;
+      Issue issue;
+      return ResolveObjects(b, end, &wrong, &issue) ||
+             (issue.kind == Issue::Kind::kQuestion && !issue.question.candidates.empty());
+    };
     if (Is(p, {"not"})) {
       for (std::size_t c = p + 1; c < e; ++c) {
-        if (!(Sep(c) && t_[c].text == ",")) continue;
-        Resolved wrong;
-        Issue ignored;
-        if (c > p + 1 && ResolveObjects(p + 1, c, &wrong, &ignored)) return {c + 1, e};
+        if (!(Sep(c) && (t_[c].text == "," || t_[c].text == ":"))) continue;
+        if (c > p + 1 && names_objects(p + 1, c)) return {c + 1, e};
         break;
       }
     }
     for (std::size_t c = e; c-- > p + 1;) {
       if (!(Sep(c) && t_[c].text == ",") || !Is(c + 1, {"not"}) || c + 2 >= e) continue;
-      Resolved wrong;
-      Issue ignored;
-      if (ResolveObjects(c + 2, e, &wrong, &ignored) && !ReadsAsPlace(c + 1, e)) return {p, c};
+      if (names_objects(c + 2, e) && !ReadsAsPlace(c + 1, e)) return {p, c};
     }
     return {p, e};
   }
@@ -1298,6 +1346,37 @@ class Parser {
     }
     // "the two mugs", "two of the apples", "three apples": a number of them.
     if (auto counted = Counted(b, e, out, issue, exclude)) return *counted;
+    // "the apple that isn't red", "the mug which is not blue": those of another colour.
+    if (e >= b + 5 && Is(e - 4, {"that", "which"}) && Is(e - 3, {"is", "are"}) &&
+        Is(e - 2, {"not"})) {
+      if (const auto colour = lex_.ColorNamed(t_[e - 1].text)) {
+        Resolved head;
+        Issue head_issue;
+        std::vector<std::string> candidates;
+        if (ResolveObjects(b, e - 4, &head, &head_issue, exclude)) {
+          candidates = head.ids;
+        } else if (head_issue.kind == Issue::Kind::kQuestion) {
+          candidates = head_issue.question.candidates;
+        }
+        std::erase_if(candidates, [&](const std::string& id) {
+          const Object* o = Find(scene_, id);
+          return !o || o->color == *colour;
+        });
+        if (candidates.size() == 1 || (!candidates.empty() && head.group)) {
+          out->ids = candidates;
+          out->group = candidates.size() > 1;
+          return true;
+        }
+        if (candidates.size() > 1) {
+          issue->kind = Issue::Kind::kQuestion;
+          issue->question.phrase = Said(b, e);
+          issue->question.candidates = candidates;
+          issue->question.text = "Which one do you mean by '" + Said(b, e) + "': " +
+                                 Alternatives(candidates) + "?";
+          return false;
+        }
+      }
+    }
     // "something to eat", "a drink": one thing that meets the need.
     if (const std::vector<std::string>& kinds = lex_.NeedOf(bare); !kinds.empty()) {
       std::vector<std::string> ids = Meeting(kinds);
@@ -1574,6 +1653,12 @@ class Parser {
         f.said = Said(at, e);
         Note(whole.notes);
         best.frames = {f};
+        return best;
+      }
+      // "pick up the fruit in the bowl" with two there: which of those two.
+      if (issue.kind == Issue::Kind::kQuestion && !issue.question.candidates.empty() &&
+          Described(at, e)) {
+        best.issue = issue;
         return best;
       }
     }

@@ -420,7 +420,13 @@ OrError<Resolved> Referents::Base(const std::string& phrase) const {
     if (r.group && r.ids.size() > 1 && !indefinite && phrase.rfind("the ", 0) == 0) {
       const std::string rest = phrase.substr(4);
       const std::string last = rest.substr(rest.rfind(' ') + 1);
-      const bool whole = lexicon_.IsCountOrMass(rest);
+      // ("the fruit in the bowl": the noun before its description.)
+      std::string noun = rest;
+      for (const char* word : {" in ", " on ", " inside ", " at ", " by ", " near ", " next ",
+                               " beside ", " behind ", " from ", " that ", " which ", " to "}) {
+        if (const std::size_t at = noun.find(word); at != std::string::npos) noun.resize(at);
+      }
+      const bool whole = lexicon_.IsCountOrMass(rest) || lexicon_.IsCountOrMass(noun);
       const bool modified = !whole && lexicon_.IsCountOrMass(last) &&
                             (lexicon_.ColorNamed(rest.substr(0, rest.find(' '))) ||
                              lexicon_.SizeWord(rest.substr(0, rest.find(' '))));
@@ -930,7 +936,14 @@ std::optional<Resolved> Referents::Described(std::string_view text, const Tokens
     const bool negative =
         std::all_of(relation.constraints.begin(), relation.constraints.end(),
                     [](const constraints::Constraint& c) { return c.negated; });
-    const double alike = negative ? std::numeric_limits<double>::infinity() : 0.03;
+    // Being in or on something holds or not: what is in the bowl is in it alike.
+    const bool contained =
+        std::all_of(relation.constraints.begin(), relation.constraints.end(),
+                    [](const constraints::Constraint& c) {
+                      return c.relation == constraints::Relation::kInside ||
+                             c.relation == constraints::Relation::kOnTopOf;
+                    });
+    const double alike = negative || contained ? std::numeric_limits<double>::infinity() : 0.03;
     if (!many && !any && hits.size() > 1 && hits[1].first - hits[0].first < alike) {
       std::vector<std::string> tied;
       for (const auto& [margin, id] : hits) {

@@ -912,5 +912,122 @@ TEST(Command, AnInstrumentSaidIsLeftToTheRobot) {
   }
 }
 
+// Chatty speech around a command: text-speak, stretched words, addressing the robot, "while
+// you're at it", exclamations, question tags and "any one is fine" change nothing.
+TEST(Command, ChattyWordsAroundACommandChangeNothing) {
+  for (const char* text :
+       {"robot can u put the banana in the bowl pleeease", "yo robot, put the banana in the bowl",
+        "oh and while you're at it, could you pop the banana in the bowl? cheers",
+        "ugh, what a mess. anyway, put the banana in the bowl",
+        "put the banana in the bowl, capisce?", "put the banana in the bowl, ok?",
+        "hurry, banana in the bowl!", "you put the banana in the bowl"}) {
+    const Frame f = One(text);
+    EXPECT_THAT(f.objects, ElementsAre("011_banana")) << text;
+    ASSERT_FALSE(f.destination.empty()) << text;
+    EXPECT_THAT(f.destination.front().reference, ElementsAre("024_bowl")) << text;
+  }
+  // The unknown tag is noted; a tag that is a side is not a tag.
+  EXPECT_THAT(Parse("put the banana in the bowl, capisce?").notes,
+              Contains(HasSubstr("ignoring 'capisce'")));
+  EXPECT_EQ(One("put the lemon a bit to the right").destination.size(), 1u);
+  // "any one is fine": one of them, no question.
+  const CommandParse any = Parse("hand me an apple, any one is fine");
+  ASSERT_TRUE(any.ok()) << any.reason;
+  EXPECT_EQ(any.frames.front().objects.size(), 1u);
+  EXPECT_TRUE(Parse("pass me an apple, doesn't matter which").ok());
+  // The recipient said first.
+  EXPECT_TRUE(One("please give to me the lemon").to_user);
+}
+
+// Repairs and corrections: "X, Y I mean", "X, I mean Y", "…, not the red one".
+TEST(Command, RepairsReplaceTheNounPhraseBefore) {
+  for (const char* text : {"move the whatsit, the lemon I mean, next to the mug",
+                           "move the banana, I mean the lemon, next to the mug",
+                           "move the banana, or rather the lemon, next to the mug"}) {
+    const CommandParse p = Parse(text);
+    ASSERT_TRUE(p.ok()) << text << ": " << p.reason;
+    EXPECT_THAT(p.frames.front().objects, ElementsAre("014_lemon")) << text;
+    EXPECT_THAT(p.notes, Contains(HasSubstr("taking 'the lemon'"))) << text;
+  }
+  const CommandParse p = Parse("put the red mug next to the pear, not the blue one", TwoOfEach());
+  ASSERT_TRUE(p.ok()) << p.reason;
+  EXPECT_THAT(p.frames.front().objects, ElementsAre("mug_red"));
+}
+
+// "the apple that isn't red": the one of another colour; "the red one" after a clause about
+// an apple is the red apple; "the red can" is a can.
+TEST(Command, ColoursSaidAgainstAndAfterANoun) {
+  const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.0, 0.7]},
+    "objects": [
+      {"id": "apple_red", "class": "013_apple", "color": "red", "position": [0.2, 0.2, 0.0]},
+      {"id": "apple_green", "class": "013_apple", "color": "green", "position": [0.2, -0.2, 0.0]},
+      {"id": "029_plate", "position": [-0.2, 0.0, 0.0]},
+      {"id": "mug_red", "class": "025_mug", "color": "red", "position": [0.0, 0.25, 0.0]},
+      {"id": "001_chips_can", "position": [-0.3, 0.25, 0.0]},
+      {"id": "005_tomato_soup_can", "position": [-0.3, -0.25, 0.0]},
+      {"id": "003_cracker_box", "position": [0.35, 0.0, 0.0]}]})");
+  EXPECT_THAT(One("the apple that isn't red, put it on the plate", scene).objects,
+              ElementsAre("apple_green"));
+  const CommandParse two = Parse("put the green apple on the plate, then the red one in the mug", scene);
+  ASSERT_TRUE(two.ok()) << two.reason;
+  ASSERT_EQ(two.frames.size(), 2u);
+  EXPECT_THAT(two.frames[1].objects, ElementsAre("apple_red"));
+  const CommandParse can = Parse("put the red can next to the plate", scene);
+  ASSERT_TRUE(can.question) << can.reason;
+  EXPECT_THAT(can.question->candidates,
+              UnorderedElementsAre("001_chips_can", "005_tomato_soup_can"));
+}
+
+// "pick up the fruit in the bowl" with two there asks between those two; "pick the apple up off
+// the plate" keeps it in the hand.
+TEST(Command, WhatIsInAContainerIsInItAlike) {
+  const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.0, 0.7]},
+    "objects": [
+      {"id": "024_bowl", "position": [0.0, 0.0, 0.0]},
+      {"id": "017_orange", "position": [0.02, 0.01, 0.005]},
+      {"id": "018_plum", "position": [-0.04, -0.03, 0.005]},
+      {"id": "029_plate", "position": [0.25, 0.2, 0.0]},
+      {"id": "013_apple", "position": [0.25, 0.2, 0.0267]},
+      {"id": "011_banana", "position": [-0.3, 0.2, 0.0]}]})");
+  const CommandParse p = Parse("pick up the fruit in the bowl", scene);
+  ASSERT_TRUE(p.question) << p.reason;
+  EXPECT_THAT(p.question->candidates, UnorderedElementsAre("017_orange", "018_plum"));
+  const Frame held = One("pick the apple up off the plate", scene);
+  EXPECT_EQ(held.action, Action::kPick);
+  const Frame off = One("take the apple off the plate", scene);
+  EXPECT_EQ(off.action, Action::kPlace);
+  ASSERT_FALSE(off.destination.empty());
+  EXPECT_TRUE(off.destination.front().negated);
+}
+
+// A task named, then how after a dash; places off the table; "put it back" with nothing said;
+// a distance to the robot's side; closed compounds named by their head.
+TEST(Command, DashesEdgesBackAndCompounds) {
+  const CommandParse tidy = Parse("tidy up - the lemon and the banana go by the mug");
+  ASSERT_TRUE(tidy.ok()) << tidy.reason;
+  for (const Frame& f : tidy.frames) EXPECT_TRUE(f.task.empty()) << f.said;
+  const CommandParse edge = Parse("set the lemon down off the edge of the table");
+  EXPECT_EQ(edge.refusal, Refusal::kOffTable) << edge.reason;
+  const CommandParse back = Parse("put it back");
+  ASSERT_TRUE(back.question) << back.reason;
+  EXPECT_TRUE(back.question->candidates.empty());
+  const Frame moved = One("move the lemon 20 cm to your right");
+  ASSERT_EQ(moved.destination.size(), 1u);
+  EXPECT_EQ(moved.destination.front().relation, Relation::kAt);
+  EXPECT_NEAR(moved.destination.front().point.y(), -0.05 - 0.2, 0.02);
+  const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.0, 0.7]},
+    "objects": [
+      {"id": "toolbox", "class": "custom", "shape": {"box": [0.2, 0.12, 0.08]}, "color": "blue",
+       "position": [0.2, 0.0, 0.0]},
+      {"id": "040_large_marker", "position": [-0.2, 0.1, 0.0]}]})");
+  const Frame box = One("put the marker on the box", scene);
+  EXPECT_THAT(box.destination.front().reference, ElementsAre("toolbox"));
+  const CommandParse drill = Parse("drill a hole in the table");
+  EXPECT_EQ(drill.refusal, Refusal::kUnsafe) << drill.reason;
+}
+
 }  // namespace
 }  // namespace placewise::language

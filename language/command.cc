@@ -178,6 +178,10 @@ class Parser {
     TakeOutKeepOthers();
     TakeOutTagQuestions();
     TakeOutRepairs();
+    // "well away from", "well clear of": as far as "away from".
+    for (std::size_t i = 0; i + 1 < t_.size(); ++i) {
+      if (Is(i, {"well"}) && Is(i + 1, {"away", "clear", "back", "apart"})) t_.erase(t_.begin() + i);
+    }
     std::vector<Span> spans = Clauses();
     std::vector<CFrame> frames;
     // What must not happen: places an object must not go ("don't put the apple in the bowl"),
@@ -723,6 +727,11 @@ class Parser {
       e = to;
       if (p >= e) return out;
     }
+    // "keep the pitcher (well) away from the soup can": a place it is to have.
+    if (Is(p, {"keep"})) {
+      ClauseResult kept = ObjectAndPlace(Action::kPlace, p + 1, e, false);
+      if (kept.ok() && !kept.frames.front().destination.empty()) return kept;
+    }
     // "use the tray to carry the apple over", "using the clamp, hold the block": the instrument
     // is the robot's choice; the clause after it says what to do.
     if (Is(p, {"use", "using"})) {
@@ -867,6 +876,7 @@ class Parser {
     if (verb.action == Action::kMake) {
       if (const auto task = tasks_.TaskIn(t_, p, e)) return Task(*task, p, e);
       if (auto room = MakeRoom(after, e)) return *room;
+      if (auto made = MadeOf(after, e)) return *made;
       // "make coffee", "build a house": making things is not something it does; it makes
       // arrangements of what is on the table.
       std::vector<std::string> tasks;
@@ -892,6 +902,40 @@ class Parser {
     // The verb serves two halves: "put the pear on the plate and the plum in the bowl".
     if (auto both = Coordinated(verb.action, after, e)) return *both;
     return r;
+  }
+
+  // "make a bowl of oranges", "make me a plate of apples": the objects named go in (or on) the
+  // dish named. Nothing when the words are not "a <dish> of <objects>".
+  std::optional<ClauseResult> MadeOf(std::size_t at, std::size_t e) {
+    if (Is(at, {"me", "us"})) ++at;
+    if (!Is(at, {"a", "an"})) return std::nullopt;
+    std::size_t of = at + 2;
+    while (of < e && !Is(of, {"of"}) && !Sep(of)) ++of;
+    if (of + 1 >= e || !Is(of, {"of"})) return std::nullopt;
+    Resolved dish, objects;
+    Issue dish_issue, object_issue;
+    if (!ResolveObjects(at + 1, of, &dish, &dish_issue) || dish.ids.size() != 1) return std::nullopt;
+    const Object* box = scene_.Find(dish.ids.front());
+    if (!box || (!box->is_container() && !box->is_support())) return std::nullopt;
+    const std::size_t what = of + 1;
+    ClauseResult out;
+    std::optional<Collectively> collectively;
+    collectively.emplace(&collective_);  // "a bowl of fruit": all of it
+    if (!ResolveObjects(what, e, &objects, &object_issue, {box->id})) {
+      if (object_issue.kind == Issue::Kind::kUnknown) return std::nullopt;
+      out.issue = object_issue;
+      return out;
+    }
+    CFrame f;
+    f.action = Action::kPlace;
+    f.objects = objects.ids;
+    f.destination = {Constraint::Relative(
+        box->is_container() ? Relation::kInside : Relation::kOnTopOf, {box->id})};
+    f.said = Said(at, e);
+    Note(objects.notes);
+    FinishFrame(f);
+    out.frames = {f};
+    return out;
   }
 
   // "make some room in the middle", "clear a space on the left for the bowl": what stands there

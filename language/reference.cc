@@ -300,10 +300,12 @@ std::vector<std::string> ApplySelector(const Scene& scene, const std::vector<std
         return -c.x();
       case Selector::kBackmost:
         return c.x();
+      // Big and small as people see them: how much of it there is (footprint × height), so a
+      // tuna can is a smaller can than a soup can though wider.
       case Selector::kLargest:
-        return scene::Area(object.model->footprint);
+        return scene::Area(object.model->footprint) * object.height();
       case Selector::kSmallest:
-        return -scene::Area(object.model->footprint);
+        return -scene::Area(object.model->footprint) * object.height();
       case Selector::kTallest:
         return object.height();
       case Selector::kNone:

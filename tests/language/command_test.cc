@@ -1029,5 +1029,25 @@ TEST(Command, DashesEdgesBackAndCompounds) {
   EXPECT_EQ(drill.refusal, Refusal::kUnsafe) << drill.reason;
 }
 
+// "make a bowl of apples" fills the dish named with what is named; "keep X well away from Y" is
+// a place; "the smallest can" is the one with the least of it (footprint × height).
+TEST(Command, DishesOfThingsKeepingAwayAndSizes) {
+  const Frame made = One("make a bowl of apples");
+  EXPECT_THAT(made.objects, UnorderedElementsAre("013_apple", "apple_2"));
+  EXPECT_EQ(made.destination.front().relation, Relation::kInside);
+  EXPECT_THAT(made.destination.front().reference, ElementsAre("024_bowl"));
+  EXPECT_EQ(Parse("make a bowl of knives").refusal, Refusal::kMissingObject);
+  const Frame kept = One("keep the lemon well away from the mug");
+  EXPECT_EQ(kept.destination.front().relation, Relation::kFarFrom);
+  const scene::Scene cans = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.0, 0.7]},
+    "objects": [
+      {"id": "005_tomato_soup_can", "position": [0.2, 0.2, 0.0]},
+      {"id": "007_tuna_fish_can", "position": [0.2, -0.2, 0.0]},
+      {"id": "010_potted_meat_can", "position": [-0.2, 0.0, 0.0]}]})");
+  EXPECT_THAT(One("pick up the smallest can", cans).objects, ElementsAre("007_tuna_fish_can"));
+  EXPECT_THAT(One("pick up the biggest can", cans).objects, ElementsAre("010_potted_meat_can"));
+}
+
 }  // namespace
 }  // namespace placewise::language

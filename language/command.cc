@@ -2034,6 +2034,17 @@ class Parser {
           return false;
         }
       }
+      // "under the table": not on its top either.
+      if (Is(q, {"under", "underneath", "below", "beneath"})) {
+        std::size_t r = q + 1;
+        if (Is(r, {"the", "this", "our", "your", "my"})) ++r;
+        if (Is(r, {"table", "tabletop", "desk"}) && r + 1 >= e) {
+          issue->kind = Issue::Kind::kRefusal;
+          issue->refusal = Refusal::kOffTable;
+          issue->reason = "'" + Said(q, e) + "' is off the table: I can only put things on it";
+          return false;
+        }
+      }
     }
     // "put it down", "set the mug down": what the hand holds goes down anywhere.
     if (words == "down" || words == "down anywhere" || words == "down somewhere" ||

@@ -237,8 +237,9 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
             match.ids.push_back(object.id);
           }
         }
-        // "the clamps": the clamp and the extra large clamp, every name of that head noun.
-        if (plural && length == 1) AddNamesEndingIn(scene, last_words, Singular(spaced), match.ids);
+        // "the clamps": the clamp and the extra large clamp, every name of that head noun; "the
+        // clamp" with both there is either.
+        if (length == 1) AddNamesEndingIn(scene, last_words, Singular(spaced), match.ids);
         // "the block" with no wood block but a custom cube: the cube.
         if (match.ids.empty() && length == 1)
           AddCustomNamedLike(scene, last_words, Singular(spaced), lexicon, match.ids);

@@ -317,6 +317,10 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
         r->notes = notes;
         return fixed;
       }
+      // "the aple" with two apples: which apple.
+      if (const auto* error = std::get_if<ReferenceError>(&fixed);
+          error && error->kind() == ReferenceError::Kind::kAmbiguous)
+        return fixed;
     }
     // A thing that is not on the table: the head noun (the last word that is not a function
     // word) is a class of the catalog or a WordNet thing.
@@ -339,9 +343,11 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
       if (on_table) break;
       const bool catalog_class = !lexicon_.ClassesNamed(w).empty() || lexicon_.CategoryNamed(w);
       if (catalog_class || (lexicon_.IsThingNoun(w) && !lexicon_.GenericNoun(w))) {
+        // ("the peanut butter", "the red knife": the noun said with its modifier.)
         std::string noun = k > 0 && !kArticles.count(words[k - 1]) &&
                                    (lexicon_.ColorNamed(words[k - 1]) ||
-                                    !lexicon_.ClassesNamed(words[k - 1] + " " + w).empty())
+                                    !lexicon_.ClassesNamed(words[k - 1] + " " + w).empty() ||
+                                    lexicon_.IsThingNoun(words[k - 1]))
                                ? words[k - 1] + " " + w
                                : w;
         return Missing(phrase, noun);

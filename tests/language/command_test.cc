@@ -1025,6 +1025,14 @@ TEST(Command, DashesEdgesBackAndCompounds) {
       {"id": "040_large_marker", "position": [-0.2, 0.1, 0.0]}]})");
   const Frame box = One("put the marker on the box", scene);
   EXPECT_THAT(box.destination.front().reference, ElementsAre("toolbox"));
+  EXPECT_EQ(Parse("put the lemon under the table").refusal, Refusal::kOffTable);
+  const CommandParse butter = Parse("hand me the peanut butter");
+  EXPECT_EQ(butter.refusal, Refusal::kMissingObject);
+  EXPECT_THAT(butter.reason, HasSubstr("peanut butter"));
+  // A typo of a name several objects answer to: which of them.
+  const CommandParse typo = Parse("could you grab the aple");
+  ASSERT_TRUE(typo.question) << typo.reason;
+  EXPECT_THAT(typo.question->candidates, UnorderedElementsAre("013_apple", "apple_2"));
   const CommandParse drill = Parse("drill a hole in the table");
   EXPECT_EQ(drill.refusal, Refusal::kUnsafe) << drill.reason;
 }

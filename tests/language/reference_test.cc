@@ -113,7 +113,9 @@ TEST(ResolveReference, APluralHeadNounNamesEveryNameEndingInIt) {
   scene.objects.push_back(At(MakeObject("037_scissors", "037_scissors"), -0.2, -0.2));
   EXPECT_THAT(Resolve(scene, "both clamps"), ElementsAre("051_large_clamp", "052_extra_large_clamp"));
   EXPECT_THAT(Resolve(scene, "the clamps"), ElementsAre("051_large_clamp", "052_extra_large_clamp"));
-  EXPECT_THAT(Resolve(scene, "the clamp"), ElementsAre("051_large_clamp"));
+  // "the clamp" with a clamp and an extra large clamp: either is a clamp, so which?
+  EXPECT_THROW(Resolve(scene, "the clamp"), ReferenceError);
+  EXPECT_THAT(Resolve(scene, "the extra large clamp"), ElementsAre("052_extra_large_clamp"));
 }
 
 // "the closest bowl" is closest to ResolveOptions::nearest_to when it is set, else to the front.

@@ -1,6 +1,6 @@
 // The language issue's two targets, side by side in one process:
 //  1. parsing: ParseCommand over every command of the shipped suites (paper, extended, dev, dev2,
-//     blind2 and the blind paraphrase suite), each on its own scene — per command, target ≤ 2 ms;
+//     paraphrase and blind2 to blind4), each on its own scene — per command, target ≤ 2 ms;
 //  2. the command line as a user runs it: `placewise plan --arm none --json` on a sample of the
 //     same commands, process wall time (start, scene, parse, the ReAct loop, every solve, exit)
 //     — p50 target ≤ 500 ms.
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--only") only = argv[i + 1];
   }
   std::vector<eval::Suite> suites;
-  for (const char* name : {"paper", "extended", "dev", "dev2", "blind2", "paraphrase"}) {
+  for (const char* name : {"paper", "extended", "dev", "dev2", "blind2", "blind3", "blind4", "paraphrase"}) {
     const std::string path = std::string(PLACEWISE_SOURCE_DIR) + "/eval/suites/" + name + ".json";
     if (!std::filesystem::exists(path)) continue;
     suites.push_back(eval::ReadSuiteFile(path));

@@ -178,6 +178,13 @@ class Parser {
     TakeOutKeepOthers();
     TakeOutTagQuestions();
     TakeOutRepairs();
+    // "the can that's furthest to my right": the can furthest to my right.
+    for (std::size_t i = 1; i + 2 < t_.size(); ++i) {
+      if (Is(i, {"that", "which"}) && Is(i + 1, {"is", "are"}) &&
+          Is(i + 2, {"furthest", "farthest", "closest", "nearest", "leftmost", "rightmost",
+                     "biggest", "largest", "smallest", "tallest", "shortest"}))
+        t_.erase(t_.begin() + static_cast<std::ptrdiff_t>(i), t_.begin() + static_cast<std::ptrdiff_t>(i + 2));
+    }
     // "well away from", "well clear of": as far as "away from".
     for (std::size_t i = 0; i + 1 < t_.size(); ++i) {
       if (Is(i, {"well"}) && Is(i + 1, {"away", "clear", "back", "apart"})) t_.erase(t_.begin() + i);
@@ -1934,6 +1941,24 @@ class Parser {
         if (const auto* found = std::get_if<Resolved>(&r); found && !found->ids.empty())
           return match_of(*found);
       }
+      // "move the apple to the other plate": not the one it stands on.
+      if (!kind && (" " + std::string(phrase) + " ").find(" other ") != std::string::npos) {
+        std::vector<std::string> without = exclude;
+        for (const std::string& id : exclude) {
+          const Object* o = scene_.Find(id);
+          if (!o) continue;
+          const scene::Resting rest = scene_.RestingOn(*o);
+          if (rest.kind != scene::Resting::Kind::kTable) without.push_back(rest.id);
+        }
+        std::string plain(phrase);
+        if (const std::size_t at = (" " + plain + " ").find(" other "); at != std::string::npos)
+          plain.erase(at, 6);
+        referents.set_exclude(without);
+        const OrError<Resolved> r = referents.TryResolve(plain);
+        if (const auto* found = std::get_if<Resolved>(&r);
+            found && found->ids.size() == 1 && without.size() > exclude.size())
+          return match_of(*found);
+      }
       referents.set_exclude(exclude);
       const OrError<Resolved> r = referents.TryResolve(phrase);
       if (const auto* error = std::get_if<ReferenceError>(&r)) return *error;
@@ -2371,8 +2396,20 @@ class Parser {
       Resolved from;
       Issue found;
       if (!ResolveObjects(b, k, &from, &found, objects.ids)) {
-        if (k == e && found.kind == Issue::Kind::kRefusal) *issue = found;
-        continue;
+        // "off the plate" with two plates: the one it stands on.
+        if (found.kind == Issue::Kind::kQuestion && objects.ids.size() == 1) {
+          if (const Object* o = scene_.Find(objects.ids.front())) {
+            const scene::Resting r = scene_.RestingOn(*o);
+            const auto& c = found.question.candidates;
+            if (r.kind != scene::Resting::Kind::kTable &&
+                std::find(c.begin(), c.end(), r.id) != c.end())
+              from.ids = {r.id};
+          }
+        }
+        if (from.ids.empty()) {
+          if (k == e && found.kind == Issue::Kind::kRefusal) *issue = found;
+          continue;
+        }
       }
       if (from.ids.size() != 1) continue;
       const std::string& box = from.ids.front();
@@ -2898,6 +2935,33 @@ class Parser {
           f.action = Action::kEmpty;
           at = b;
         }
+      } else if (!one.ids.empty() &&
+                 std::all_of(one.ids.begin(), one.ids.end(), [&](const std::string& id) {
+                   const Object* o = Find(scene_, id);
+                   return o && (o->is_container() || o->is_support());
+                 })) {
+        // "clear both plates": each of them, and nothing goes from one onto another.
+        for (const std::string& id : one.ids) {
+          const Object& box = *Find(scene_, id);
+          CFrame each = f;
+          each.action = Action::kEmpty;
+          each.container = id;
+          for (const Object& o : scene_.objects) {
+            const scene::Resting r = scene_.RestingOn(o);
+            if (r.kind == scene::Resting::Kind::kTable || r.id != id) continue;
+            each.objects.push_back(o.id);
+            std::vector<Constraint> goal;
+            for (const std::string& other : one.ids) {
+              const Object& cleared = *Find(scene_, other);
+              goal.push_back(Constraint::Relative(
+                  cleared.is_container() ? Relation::kInside : Relation::kOnTopOf, {other}).Not());
+            }
+            goal.push_back(Constraint::Relative(Relation::kNear, {box.id}));
+            each.goals.push_back({o.id, goal, false, {}});
+          }
+          out.frames.push_back(each);
+        }
+        return out;
       }
     }
     if (act == Action::kEmpty || act == Action::kFill) {

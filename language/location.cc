@@ -197,7 +197,8 @@ const std::vector<RelationForm>& RelationForms() {
     const std::string at = "in|at|to|on|toward|towards";
     add("in front of", Prep::kFront, M::kRequired);
     add(at + " the front " + part + "? of", Prep::kFront, M::kRequired);
-    add(at + " the near side|end|edge of", Prep::kFront, M::kRequired);
+    // The near and the far end are the speaker's: the near end is the user's side.
+    add(at + " the near side|end|edge of", Prep::kFront, M::kRequired, Frame::kUser);
     add("in front", Prep::kFront, M::kNone);
     add(at + " the front " + part + "?", Prep::kFront, M::kNone);
     for (const auto& [owner, frame] : owners) {
@@ -208,14 +209,17 @@ const std::vector<RelationForm>& RelationForms() {
     add("beyond", Prep::kBack, M::kRequired);
     add("in back of", Prep::kBack, M::kRequired);
     add(at + " the back|rear " + part + "? of", Prep::kBack, M::kRequired);
-    add(at + " the far side|end|edge of", Prep::kBack, M::kRequired);
+    add(at + " the far side|end|edge of", Prep::kBack, M::kRequired, Frame::kUser);
     add("in back", Prep::kBack, M::kNone);
     add(at + " the back|rear " + part + "?", Prep::kBack, M::kNone);
-    add(at + " the far side|end|edge", Prep::kBack, M::kNone);
+    add(at + " the far side|end|edge", Prep::kBack, M::kNone, Frame::kUser);
+    add(at + " the near side|end|edge", Prep::kFront, M::kNone, Frame::kUser);
 
     for (const char* spec :
          {"next to", "beside", "besides", "by", "alongside", "alongside of", "adjacent to",
-          "by|at|to|on the side of", "against", "up against", "side by side with"}) {
+          "by|at|to|on the side of", "at|by|on side of", "against", "up against",
+          "side by side with", "touching", "in contact with", "so it touches",
+          "so that it touches"}) {
       add(spec, Prep::kNextTo, M::kRequired);
     }
     for (const char* spec :

@@ -199,6 +199,12 @@ Tokens Tokenize(std::string_view original) {
       push_text(std::move(plain), b, e, false);
       return;
     }
+    // "the left-hand plate", "your right-hand side": left and right.
+    if (lower == "left-hand" || lower == "lefthand" || lower == "right-hand" ||
+        lower == "righthand") {
+      push_text(lower.rfind("left", 0) == 0 ? "left" : "right", b, e, false);
+      return;
+    }
     if (const auto it = kContractions.find(lower); it != kContractions.end()) {
       for (const std::string& word : it->second) push_text(word, b, e, false);
       return;

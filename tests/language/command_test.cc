@@ -1057,5 +1057,47 @@ TEST(Command, DishesOfThingsKeepingAwayAndSizes) {
   EXPECT_THAT(One("pick up the biggest can", cans).objects, ElementsAre("010_potted_meat_can"));
 }
 
+// Two plates, fruit on each: "the other plate", "off the plate" (the one it is on), "clear both
+// plates" (nothing goes from one onto the other), "your left-hand plate", "the far end".
+TEST(Command, TwoPlatesTheOtherTheSourceAndBoth) {
+  const scene::Scene scene = scene::ParseScene(R"({
+    "version": 1, "table": {"size": [1.2, 0.8]},
+    "objects": [
+      {"id": "plate_a", "class": "029_plate", "position": [0.0, 0.25, 0.0]},
+      {"id": "plate_b", "class": "029_plate", "position": [0.0, -0.25, 0.0]},
+      {"id": "013_apple", "position": [0.0, 0.25, 0.0267]},
+      {"id": "014_lemon", "position": [0.0, -0.25, 0.0267]},
+      {"id": "001_chips_can", "position": [-0.3, 0.3, 0.0]},
+      {"id": "005_tomato_soup_can", "position": [-0.3, -0.3, 0.0]}]})");
+  const Frame other = One("move the apple to the other plate", scene);
+  EXPECT_THAT(other.destination.front().reference, ElementsAre("plate_b"));
+  const Frame off = One("take the lemon off the plate", scene);
+  EXPECT_THAT(off.destination.front().reference, ElementsAre("plate_b"));
+  EXPECT_TRUE(off.destination.front().negated);
+  const CommandParse both = Parse("clear both plates", scene);
+  ASSERT_TRUE(both.ok()) << both.reason;
+  ASSERT_EQ(both.frames.size(), 2u);
+  for (const Frame& f : both.frames) {
+    for (const GoalItem& g : f.goals) {
+      int off_plates = 0;
+      for (const Constraint& c : g.constraints) off_plates += c.negated ? 1 : 0;
+      EXPECT_EQ(off_plates, 2) << g.object;  // off both plates, not moved onto the other
+    }
+  }
+  // The robot's left is +y: plate_a.
+  EXPECT_THAT(One("put the soup can on your left-hand plate", scene).destination.front().reference,
+              ElementsAre("plate_a"));
+  // The user's right is the robot's left: the chips can.
+  EXPECT_THAT(One("pick up the can that's furthest to my right", scene).objects,
+              ElementsAre("001_chips_can"));
+  const Frame far = One("put the lemon at the far end of the table", scene);
+  EXPECT_EQ(far.destination.front().frame, constraints::Frame::kUser);
+  EXPECT_EQ(One("put the lemon at side of the chips can", scene).destination.front().relation,
+            Relation::kNextTo);
+  const Frame touching = One("put the lemon next to the soup can, but not touching the chips can", scene);
+  ASSERT_EQ(touching.destination.size(), 2u);
+  EXPECT_TRUE(touching.destination.back().negated);
+}
+
 }  // namespace
 }  // namespace placewise::language

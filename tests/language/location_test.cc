@@ -124,9 +124,11 @@ INSTANTIATE_TEST_SUITE_P(
         FormCase{"behind the plate", Constraint::Relative(Relation::kBehind, kPlate)},
         FormCase{"in back of the plate", Constraint::Relative(Relation::kBehind, kPlate)},
         FormCase{"at the back of the plate", Constraint::Relative(Relation::kBehind, kPlate)},
-        FormCase{"on the far side of the plate", Constraint::Relative(Relation::kBehind, kPlate)},
+        // The near and far sides are the speaker's, the user's.
+        FormCase{"on the far side of the plate",
+                 Constraint::Relative(Relation::kBehind, kPlate, Frame::kUser)},
         FormCase{"on the near side of the plate",
-                 Constraint::Relative(Relation::kInFrontOf, kPlate)}),
+                 Constraint::Relative(Relation::kInFrontOf, kPlate, Frame::kUser)}),
     [](const auto& info) { return TestName(info.param.text, info.index); });
 
 INSTANTIATE_TEST_SUITE_P(

@@ -40,6 +40,7 @@ add_subdirectory(perception)
 add_subdirectory(arm)
 add_subdirectory(agent)
 add_subdirectory(eval)
+add_subdirectory(facade)
 add_subdirectory(cli)
 
 if(PLACEWISE_BUILD_TESTS OR PLACEWISE_BUILD_BENCH)

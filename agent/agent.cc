@@ -1,9 +1,9 @@
-#include "agent/agent.h"
+#include <placewise/agent/agent.h>
 
 #include <chrono>
 
-#include "agent/react_parser.h"
-#include "scene/names.h"
+#include <placewise/agent/react_parser.h>
+#include <placewise/scene/names.h>
 
 namespace placewise::agent {
 namespace {

@@ -1,4 +1,4 @@
-#include "agent/arm_executor.h"
+#include <placewise/agent/arm_executor.h>
 
 namespace placewise::agent {
 namespace {

@@ -1,4 +1,4 @@
-#include "agent/executor.h"
+#include <placewise/agent/executor.h>
 
 #include <algorithm>
 

@@ -15,7 +15,7 @@
 #include <string_view>
 #include <vector>
 
-#include "agent/language_model.h"
+#include <placewise/agent/language_model.h>
 
 namespace placewise::agent::internal {
 

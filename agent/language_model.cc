@@ -1,13 +1,13 @@
-#include "agent/language_model.h"
+#include <placewise/agent/language_model.h>
 
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "agent/ollama_model.h"
-#include "agent/openai_model.h"
-#include "agent/recorded_model.h"
+#include <placewise/agent/ollama_model.h>
+#include <placewise/agent/openai_model.h>
+#include <placewise/agent/recorded_model.h>
 
 namespace placewise::agent {
 namespace {

@@ -1,13 +1,13 @@
-#include "agent/offline_planner.h"
+#include <placewise/agent/offline_planner.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "agent/tools.h"
-#include "constraints/placement_problem.h"
-#include "scene/error.h"
-#include "scene/names.h"
+#include <placewise/agent/tools.h>
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 
 namespace placewise::agent {
 namespace {

@@ -1,4 +1,4 @@
-#include "agent/ollama_model.h"
+#include <placewise/agent/ollama_model.h>
 
 #include <algorithm>
 #include <cctype>

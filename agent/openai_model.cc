@@ -1,4 +1,4 @@
-#include "agent/openai_model.h"
+#include <placewise/agent/openai_model.h>
 
 #include <cstdint>
 #include <cstdlib>

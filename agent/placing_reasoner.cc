@@ -1,12 +1,12 @@
-#include "agent/placing_reasoner.h"
+#include <placewise/agent/placing_reasoner.h>
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "language/location.h"
-#include "scene/error.h"
+#include <placewise/language/location.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 #include "scene/json_util.h"
-#include "scene/names.h"
 
 namespace placewise::agent {
 namespace {

@@ -1,12 +1,12 @@
-#include "agent/prompts.h"
+#include <placewise/agent/prompts.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string_view>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 #include "scene/json_util.h"
-#include "scene/scene_io.h"
 
 namespace placewise::agent {
 

@@ -59,7 +59,7 @@
 //
 // No regex (std::regex recurses per character and can overflow the stack on long replies), no
 // <cctype> (undefined for negative chars); everything is linear in the reply's length.
-#include "agent/react_parser.h"
+#include <placewise/agent/react_parser.h>
 
 #include <cstddef>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "agent/recorded_model.h"
+#include <placewise/agent/recorded_model.h>
 
 #include <cstdint>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "agent/session.h"
+#include <placewise/agent/session.h>
 
 #include <algorithm>
 

@@ -1,14 +1,14 @@
-#include "agent/tools.h"
+#include <placewise/agent/tools.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "agent/react_parser.h"
-#include "constraints/placement_problem.h"
-#include "language/reference.h"
-#include "language/text.h"
-#include "scene/names.h"
+#include <placewise/agent/react_parser.h>
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/language/reference.h>
+#include <placewise/language/text.h>
+#include <placewise/scene/names.h>
 
 namespace placewise::agent {
 namespace {

@@ -1,8 +1,8 @@
-#include "agent/transcript.h"
+#include <placewise/agent/transcript.h>
 
 #include <nlohmann/json.hpp>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 
 namespace placewise::agent {
 namespace {

@@ -1,4 +1,4 @@
-#include "arm/collision.h"
+#include <placewise/arm/collision.h>
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>

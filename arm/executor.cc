@@ -1,12 +1,12 @@
-#include "arm/executor.h"
+#include <placewise/arm/executor.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
 
-#include "arm/collision.h"
-#include "scene/polygon.h"
+#include <placewise/arm/collision.h>
+#include <placewise/scene/polygon.h>
 
 namespace placewise::arm {
 namespace {

@@ -1,9 +1,9 @@
-#include "arm/grasps.h"
+#include <placewise/arm/grasps.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "scene/catalog.h"
+#include <placewise/scene/catalog.h>
 
 namespace placewise::arm {
 namespace {

@@ -1,4 +1,4 @@
-#include "arm/kinematics.h"
+#include <placewise/arm/kinematics.h>
 
 #include <algorithm>
 #include <cmath>

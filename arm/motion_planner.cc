@@ -1,4 +1,4 @@
-#include "arm/motion_planner.h"
+#include <placewise/arm/motion_planner.h>
 
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>

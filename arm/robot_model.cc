@@ -1,4 +1,4 @@
-#include "arm/robot_model.h"
+#include <placewise/arm/robot_model.h>
 
 #include <console_bridge/console.h>
 #include <urdf_model/model.h>
@@ -24,8 +24,8 @@
 #include <string_view>
 #include <utility>
 
-#include "scene/error.h"
-#include "scene/shape.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/shape.h>
 
 namespace placewise::arm {
 

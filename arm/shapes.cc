@@ -1,4 +1,4 @@
-#include "arm/shapes.h"
+#include <placewise/arm/shapes.h>
 
 #include <utility>
 

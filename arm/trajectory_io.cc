@@ -1,8 +1,8 @@
-#include "arm/trajectory_io.h"
+#include <placewise/arm/trajectory_io.h>
 
 #include <nlohmann/json.hpp>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 
 namespace placewise::arm {
 

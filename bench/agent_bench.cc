@@ -17,13 +17,13 @@
 #include <string>
 #include <vector>
 
-#include "agent/agent.h"
-#include "agent/executor.h"
-#include "agent/offline_planner.h"
-#include "agent/placing_reasoner.h"
-#include "agent/prompts.h"
-#include "agent/recorded_model.h"
-#include "scene/scene_io.h"
+#include <placewise/agent/agent.h>
+#include <placewise/agent/executor.h>
+#include <placewise/agent/offline_planner.h>
+#include <placewise/agent/placing_reasoner.h>
+#include <placewise/agent/prompts.h>
+#include <placewise/agent/recorded_model.h>
+#include <placewise/scene/scene_io.h>
 #include "tests/support/stats.h"
 
 namespace {

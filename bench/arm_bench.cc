@@ -17,11 +17,11 @@
 #include <string>
 #include <vector>
 
-#include "arm/executor.h"
-#include "arm/grasps.h"
-#include "constraints/constraint.h"
-#include "scene/scene_io.h"
-#include "solver/placement_solver.h"
+#include <placewise/arm/executor.h>
+#include <placewise/arm/grasps.h>
+#include <placewise/constraints/constraint.h>
+#include <placewise/scene/scene_io.h>
+#include <placewise/solver/placement_solver.h>
 #include "tests/support/random_scenes.h"
 #include "tests/support/stats.h"
 

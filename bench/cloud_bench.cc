@@ -11,9 +11,9 @@
 #include <cstring>
 #include <vector>
 
-#include "perception/cloud.h"
-#include "perception/rgbd.h"
-#include "scene/scene_io.h"
+#include <placewise/perception/cloud.h>
+#include <placewise/perception/rgbd.h>
+#include <placewise/scene/scene_io.h>
 #include "tests/support/stats.h"
 
 int main(int argc, char** argv) {

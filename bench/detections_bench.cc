@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "perception/detections.h"
-#include "perception/simulated_detector.h"
-#include "scene/catalog.h"
-#include "scene/scene.h"
+#include <placewise/perception/detections.h>
+#include <placewise/perception/simulated_detector.h>
+#include <placewise/scene/catalog.h>
+#include <placewise/scene/scene.h>
 #include "tests/support/stats.h"
 
 using placewise::testing::Percentile;

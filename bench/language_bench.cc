@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "eval/scenario.h"
-#include "language/command.h"
-#include "scene/scene_io.h"
+#include <placewise/eval/scenario.h>
+#include <placewise/language/command.h>
+#include <placewise/scene/scene_io.h>
 #include "tests/support/stats.h"
 
 namespace {

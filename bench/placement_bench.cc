@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "constraints/placement_problem.h"
-#include "scene/polygon.h"
-#include "solver/placement_solver.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/scene/polygon.h>
+#include <placewise/solver/placement_solver.h>
 #include "tests/support/random_scenes.h"
 #include "tests/support/stats.h"
 

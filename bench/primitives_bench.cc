@@ -4,11 +4,11 @@
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 
-#include "language/location.h"
-#include "constraints/placement_problem.h"
-#include "scene/scene_io.h"
-#include "scene/shape.h"
-#include "solver/placement_solver.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/language/location.h>
+#include <placewise/scene/scene_io.h>
+#include <placewise/scene/shape.h>
+#include <placewise/solver/placement_solver.h>
 #include "tests/support/random_scenes.h"
 
 namespace {

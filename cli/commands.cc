@@ -8,21 +8,21 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "arm/trajectory_io.h"
+#include <placewise/arm/trajectory_io.h>
+#include <placewise/constraints/constraint.h>
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/language/command.h>
+#include <placewise/language/lexicon.h>
+#include <placewise/language/location.h>
+#include <placewise/language/reference.h>
+#include <placewise/render/render.h>
+#include <placewise/scene/catalog.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/scene_io.h>
+#include <placewise/solver/placement_solver.h>
 #include "cli/common.h"
-#include "constraints/constraint.h"
-#include "language/command.h"
-#include "language/lexicon.h"
-#include "language/location.h"
-#include "constraints/placement_problem.h"
-#include "render/render.h"
-#include "scene/catalog.h"
-#include "scene/error.h"
 #include "scene/json_util.h"
-#include "scene/names.h"
-#include "language/reference.h"
-#include "scene/scene_io.h"
-#include "solver/placement_solver.h"
 
 namespace placewise::cli {
 namespace {

@@ -5,11 +5,11 @@
 #include <cstdlib>
 #include <iostream>
 
-#include "arm/trajectory_io.h"
-#include "language/location.h"
-#include "scene/error.h"
-#include "language/reference.h"
-#include "scene/scene_io.h"
+#include <placewise/arm/trajectory_io.h>
+#include <placewise/language/location.h>
+#include <placewise/language/reference.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::cli {
 

@@ -6,13 +6,13 @@
 #include <string>
 #include <vector>
 
-#include "agent/agent.h"
-#include "agent/prompts.h"
-#include "arm/executor.h"
-#include "arm/robot_model.h"
+#include <placewise/agent/agent.h>
+#include <placewise/agent/prompts.h>
+#include <placewise/arm/executor.h>
+#include <placewise/arm/robot_model.h>
+#include <placewise/perception/simulated_detector.h>
+#include <placewise/scene/scene.h>
 #include "cli/commands.h"
-#include "perception/simulated_detector.h"
-#include "scene/scene.h"
 
 namespace placewise::cli {
 

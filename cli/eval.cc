@@ -9,15 +9,15 @@
 #include <set>
 #include <thread>
 
-#include "agent/prompts.h"
+#include <placewise/agent/prompts.h>
+#include <placewise/eval/runner.h>
+#include <placewise/eval/scenario.h>
+#include <placewise/eval/spatial.h>
+#include <placewise/perception/simulated_detector.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "eval/runner.h"
-#include "eval/scenario.h"
-#include "eval/spatial.h"
-#include "perception/simulated_detector.h"
-#include "scene/error.h"
-#include "scene/scene_io.h"
 
 namespace placewise::cli {
 namespace {

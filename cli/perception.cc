@@ -4,12 +4,12 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include <placewise/perception/detections.h>
+#include <placewise/perception/simulated_detector.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "perception/detections.h"
-#include "perception/simulated_detector.h"
-#include "scene/error.h"
-#include "scene/scene_io.h"
 
 namespace placewise::cli {
 namespace {

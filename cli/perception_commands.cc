@@ -4,13 +4,13 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include <placewise/perception/camera.h>
+#include <placewise/perception/cloud.h>
+#include <placewise/perception/rgbd.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/scene_io.h>
 #include "cli/common.h"
-#include "perception/camera.h"
-#include "perception/cloud.h"
-#include "perception/rgbd.h"
-#include "scene/error.h"
-#include "scene/names.h"
-#include "scene/scene_io.h"
 
 namespace placewise::cli {
 

@@ -6,8 +6,8 @@
 #include <memory>
 #include <string>
 
+#include <placewise/perception/scene_source.h>
 #include "cli/commands.h"
-#include "perception/scene_source.h"
 
 namespace placewise::cli {
 

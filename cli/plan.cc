@@ -15,22 +15,22 @@
 #include <string>
 #include <vector>
 
-#include "agent/agent.h"
-#include "agent/arm_executor.h"
-#include "agent/executor.h"
-#include "agent/language_model.h"
-#include "agent/offline_planner.h"
-#include "agent/placing_reasoner.h"
-#include "agent/prompts.h"
-#include "agent/session.h"
-#include "agent/transcript.h"
-#include "arm/trajectory_io.h"
+#include <placewise/agent/agent.h>
+#include <placewise/agent/arm_executor.h>
+#include <placewise/agent/executor.h>
+#include <placewise/agent/language_model.h>
+#include <placewise/agent/offline_planner.h>
+#include <placewise/agent/placing_reasoner.h>
+#include <placewise/agent/prompts.h>
+#include <placewise/agent/session.h>
+#include <placewise/agent/transcript.h>
+#include <placewise/arm/trajectory_io.h>
+#include <placewise/render/render.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/scene_io.h>
 #include "cli/commands.h"
 #include "cli/common.h"
-#include "render/render.h"
-#include "scene/error.h"
-#include "scene/names.h"
-#include "scene/scene_io.h"
 
 namespace placewise::cli {
 namespace {

@@ -14,16 +14,21 @@ function(placewise_embed)
   target_sources(${ARG_TARGET} PRIVATE "${output}")
 endfunction()
 
-# placewise_module(<folder> SOURCES ... DEPENDS ... PRIVATE_DEPENDS ...)
-# One folder = one library `placewise_<folder>`, alias `placewise::<folder>`.
+# placewise_module(<folder> SOURCES ... HEADERS ... DEPENDS ... PRIVATE_DEPENDS ...)
+# One folder = one library `placewise_<folder>`, alias `placewise::<folder>`. Its public headers
+# (HEADERS, names of files in include/placewise/<folder>/) are included as
+# <placewise/<folder>/<file>.h>, in the project as in a user's code; headers private to the
+# module stay beside its sources ("scene/json_util.h").
 function(placewise_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  list(TRANSFORM ARG_HEADERS PREPEND "${PROJECT_SOURCE_DIR}/include/placewise/${name}/")
   add_library(placewise_${name} ${ARG_SOURCES} ${ARG_HEADERS})
   add_library(placewise::${name} ALIAS placewise_${name})
   set_target_properties(placewise_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
   target_include_directories(placewise_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/placewise>)
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_features(placewise_${name} PUBLIC cxx_std_20)
   target_compile_options(placewise_${name} PRIVATE ${PLACEWISE_WARNINGS})
   target_link_libraries(placewise_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})

@@ -1,13 +1,13 @@
-#include "constraints/constraint.h"
+#include <placewise/constraints/constraint.h>
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
 #include <numbers>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 #include "scene/json_util.h"
-#include "scene/names.h"
 
 namespace placewise::constraints {
 namespace {

@@ -1,12 +1,12 @@
-#include "constraints/placement_problem.h"
+#include <placewise/constraints/placement_problem.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "scene/error.h"
-#include "scene/names.h"
-#include "scene/shape.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/shape.h>
 
 namespace placewise::constraints {
 namespace {

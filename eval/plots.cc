@@ -1,12 +1,12 @@
-#include "eval/plots.h"
+#include <placewise/eval/plots.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "render/png.h"
-#include "scene/error.h"
+#include <placewise/render/png.h>
+#include <placewise/scene/error.h>
 
 namespace placewise::eval {
 namespace {

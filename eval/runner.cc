@@ -1,4 +1,4 @@
-#include "eval/runner.h"
+#include <placewise/eval/runner.h>
 
 #include <algorithm>
 #include <atomic>
@@ -12,12 +12,12 @@
 #include <sstream>
 #include <thread>
 
-#include "agent/transcript.h"
-#include "eval/plots.h"
-#include "render/render.h"
-#include "scene/error.h"
+#include <placewise/agent/transcript.h>
+#include <placewise/eval/plots.h>
+#include <placewise/render/render.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 #include "scene/json_util.h"
-#include "scene/scene_io.h"
 
 namespace placewise::eval {
 namespace {

@@ -1,4 +1,4 @@
-#include "eval/scenario.h"
+#include <placewise/eval/scenario.h>
 
 #include <algorithm>
 #include <cctype>
@@ -6,11 +6,11 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "constraints/placement_problem.h"
-#include "scene/error.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/scene_io.h>
 #include "scene/json_util.h"
-#include "scene/names.h"
-#include "scene/scene_io.h"
 
 namespace placewise::eval {
 namespace {

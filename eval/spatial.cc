@@ -1,4 +1,4 @@
-#include "eval/spatial.h"
+#include <placewise/eval/spatial.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,10 +12,10 @@
 #include <set>
 #include <sstream>
 
-#include "constraints/placement_problem.h"
-#include "eval/plots.h"
-#include "scene/error.h"
-#include "solver/placement_solver.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/eval/plots.h>
+#include <placewise/scene/error.h>
+#include <placewise/solver/placement_solver.h>
 
 namespace placewise::eval {
 namespace {

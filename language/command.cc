@@ -1,4 +1,4 @@
-#include "language/command.h"
+#include <placewise/language/command.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,11 +10,11 @@
 #include <memory>
 #include <set>
 
-#include "constraints/placement_problem.h"
-#include "language/location.h"
-#include "language/reference.h"
-#include "scene/names.h"
-#include "scene/polygon.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/language/location.h>
+#include <placewise/language/reference.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/polygon.h>
 
 // How a command is read.
 //

@@ -1,10 +1,10 @@
-#include "language/lexicon.h"
+#include <placewise/language/lexicon.h>
 
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include "scene/error.h"
-#include "scene/names.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 
 namespace placewise::language {
 

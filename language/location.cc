@@ -1,4 +1,4 @@
-#include "language/location.h"
+#include <placewise/language/location.h>
 #include "language/location_ast.h"
 
 #include <algorithm>
@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "language/text.h"
-#include "scene/names.h"
+#include <placewise/language/text.h>
+#include <placewise/scene/names.h>
 
 // How the grammar reads a phrase.
 //

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "constraints/constraint.h"
-#include "scene/scene.h"
+#include <placewise/constraints/constraint.h>
+#include <placewise/scene/scene.h>
 
 namespace placewise::language::internal {
 

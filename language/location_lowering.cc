@@ -2,9 +2,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "language/location.h"
+#include <placewise/language/location.h>
+#include <placewise/scene/names.h>
 #include "language/location_ast.h"
-#include "scene/names.h"
 
 namespace placewise::language::internal {
 namespace {

@@ -1,4 +1,4 @@
-#include "language/reference.h"
+#include <placewise/language/reference.h>
 
 #include <algorithm>
 #include <cctype>
@@ -7,8 +7,8 @@
 #include <map>
 #include <set>
 
-#include "language/text.h"
-#include "scene/names.h"
+#include <placewise/language/text.h>
+#include <placewise/scene/names.h>
 
 namespace placewise::language {
 namespace {

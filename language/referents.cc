@@ -7,11 +7,11 @@
 #include <set>
 #include <variant>
 
-#include "constraints/placement_problem.h"
-#include "language/location.h"
-#include "language/reference.h"
-#include "scene/names.h"
-#include "scene/polygon.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/language/location.h>
+#include <placewise/language/reference.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/polygon.h>
 
 namespace placewise::language {
 

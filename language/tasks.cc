@@ -1,13 +1,13 @@
-#include "language/tasks.h"
+#include <placewise/language/tasks.h>
 
 #include <algorithm>
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "constraints/placement_problem.h"
-#include "scene/error.h"
-#include "scene/names.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 
 namespace placewise::language {
 

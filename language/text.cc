@@ -1,4 +1,4 @@
-#include "language/text.h"
+#include <placewise/language/text.h>
 
 #include <algorithm>
 #include <cctype>

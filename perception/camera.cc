@@ -1,5 +1,5 @@
 // The OpenCV translation unit of the camera model.
-#include "perception/camera.h"
+#include <placewise/perception/camera.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 #include "scene/json_util.h"
-#include "scene/scene_io.h"
 
 namespace placewise::perception {
 namespace {

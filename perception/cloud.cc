@@ -1,7 +1,7 @@
 // The PCL translation unit of perception/: cloud files, the voxel grid, the table plane and the
 // clusters. Hulls come from scene::ConvexHull2 (CGAL), so no CGAL here.
-#include "perception/cloud.h"
-#include "perception/settle.h"
+#include <placewise/perception/cloud.h>
+#include <placewise/perception/settle.h>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PCLPointCloud2.h>
@@ -26,11 +26,11 @@
 #include <numbers>
 #include <optional>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/polygon.h>
+#include <placewise/scene/shape.h>
 #include "scene/json_util.h"
-#include "scene/names.h"
-#include "scene/polygon.h"
-#include "scene/shape.h"
 
 namespace placewise::perception {
 namespace {

@@ -1,4 +1,4 @@
-#include "perception/detections.h"
+#include <placewise/perception/detections.h>
 
 #include <Eigen/SVD>
 #include <algorithm>
@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "scene/catalog.h"
-#include "scene/error.h"
+#include <placewise/scene/catalog.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/scene_io.h>
 #include "scene/json_util.h"
-#include "scene/names.h"
-#include "scene/scene_io.h"
 
 namespace placewise::perception {
 namespace {

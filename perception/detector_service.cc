@@ -1,4 +1,4 @@
-#include "perception/detector_service.h"
+#include <placewise/perception/detector_service.h>
 
 #include <curl/curl.h>
 
@@ -7,7 +7,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 #include "scene/json_util.h"
 
 namespace placewise::perception {

@@ -1,5 +1,5 @@
 // Ray-cast RGB-D rendering of a scene's primitives; OpenCV only for the image files.
-#include "perception/rgbd.h"
+#include <placewise/perception/rgbd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,9 +10,9 @@
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
-#include "render/png.h"
-#include "scene/catalog.h"
-#include "scene/error.h"
+#include <placewise/render/png.h>
+#include <placewise/scene/catalog.h>
+#include <placewise/scene/error.h>
 
 namespace placewise::perception {
 namespace {

@@ -1,6 +1,6 @@
-#include "perception/scene_file_source.h"
+#include <placewise/perception/scene_file_source.h>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 
 namespace placewise::perception {
 

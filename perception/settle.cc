@@ -1,12 +1,12 @@
-#include "perception/settle.h"
+#include <placewise/perception/settle.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "scene/error.h"
-#include "scene/names.h"
-#include "scene/polygon.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/polygon.h>
 
 namespace placewise::perception {
 namespace {

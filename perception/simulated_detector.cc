@@ -1,12 +1,12 @@
-#include "perception/simulated_detector.h"
+#include <placewise/perception/simulated_detector.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 
-#include "scene/catalog.h"
-#include "scene/error.h"
+#include <placewise/scene/catalog.h>
+#include <placewise/scene/error.h>
 #include "scene/json_util.h"
 
 namespace placewise::perception {

@@ -1,4 +1,4 @@
-#include "render/png.h"
+#include <placewise/render/png.h>
 
 #include <png.h>
 
@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 
 namespace placewise::render {
 namespace {

@@ -1,4 +1,4 @@
-#include "render/render.h"
+#include <placewise/render/render.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "render/png.h"
-#include "scene/catalog.h"
-#include "scene/error.h"
-#include "scene/polygon.h"
+#include <placewise/render/png.h>
+#include <placewise/scene/catalog.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/polygon.h>
 
 namespace placewise::render {
 namespace {

@@ -1,11 +1,11 @@
-#include "scene/catalog.h"
+#include <placewise/scene/catalog.h>
 
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "scene/error.h"
-#include "scene/names.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 
 namespace placewise::scene {
 

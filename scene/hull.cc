@@ -4,7 +4,7 @@
 
 #include <iterator>
 
-#include "scene/shape.h"
+#include <placewise/scene/shape.h>
 
 namespace placewise::scene {
 

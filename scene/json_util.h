@@ -10,8 +10,8 @@
 #include <string_view>
 #include <vector>
 
-#include "scene/error.h"
-#include "scene/names.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 
 namespace placewise::scene {
 

@@ -1,4 +1,4 @@
-#include "scene/names.h"
+#include <placewise/scene/names.h>
 
 #include <algorithm>
 #include <cctype>

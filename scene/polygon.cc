@@ -1,4 +1,4 @@
-#include "scene/polygon.h"
+#include <placewise/scene/polygon.h>
 
 #include <numbers>
 

@@ -1,11 +1,11 @@
-#include "scene/scene.h"
+#include <placewise/scene/scene.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
-#include "scene/error.h"
-#include "scene/names.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 
 namespace placewise::scene {
 

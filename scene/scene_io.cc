@@ -1,4 +1,4 @@
-#include "scene/scene_io.h"
+#include <placewise/scene/scene_io.h>
 
 #include <cmath>
 #include <filesystem>
@@ -8,9 +8,9 @@
 #include <set>
 #include <sstream>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 #include "scene/json_util.h"
-#include "scene/names.h"
 
 namespace placewise::scene {
 namespace {

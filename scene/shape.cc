@@ -1,5 +1,5 @@
 // The PCL translation unit of scene/: shape clouds and mesh files.
-#include "scene/shape.h"
+#include <placewise/scene/shape.h>
 
 #include <pcl/PolygonMesh.h>
 #include <pcl/common/common.h>
@@ -16,8 +16,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "scene/error.h"
-#include "scene/names.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 
 namespace placewise::scene {
 namespace {

@@ -1,4 +1,4 @@
-#include "solver/placement_solver.h"
+#include <placewise/solver/placement_solver.h>
 
 #include <ceres/tiny_solver.h>
 #include <ceres/tiny_solver_autodiff_function.h>
@@ -10,7 +10,7 @@
 #include <numbers>
 #include <queue>
 
-#include "scene/names.h"
+#include <placewise/scene/names.h>
 
 namespace placewise::solver {
 namespace {

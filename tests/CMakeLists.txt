@@ -25,6 +25,7 @@ add_subdirectory(perception)
 add_subdirectory(arm)
 add_subdirectory(agent)
 add_subdirectory(eval)
+add_subdirectory(facade)
 add_subdirectory(cli)
 
 # A small downstream project uses the installed package through find_package.

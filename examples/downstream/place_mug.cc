@@ -1,9 +1,9 @@
 // Places a mug to the left of a plate with the library, the way a researcher's own code would.
 #include <cstdio>
 
-#include "language/location.h"
-#include "scene/scene_io.h"
-#include "solver/placement_solver.h"
+#include <placewise/language/location.h>
+#include <placewise/scene/scene_io.h>
+#include <placewise/solver/placement_solver.h>
 
 int main() {
   using namespace placewise;

@@ -1,11 +1,11 @@
 // Runs the offline planner on a small scene with the library: "make a bowl of fruits".
 #include <cstdio>
 
-#include "agent/agent.h"
-#include "agent/executor.h"
-#include "agent/offline_planner.h"
-#include "agent/placing_reasoner.h"
-#include "scene/scene_io.h"
+#include <placewise/agent/agent.h>
+#include <placewise/agent/executor.h>
+#include <placewise/agent/offline_planner.h>
+#include <placewise/agent/placing_reasoner.h>
+#include <placewise/scene/scene_io.h>
 
 int main() {
   using namespace placewise;

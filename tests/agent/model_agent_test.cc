@@ -12,21 +12,21 @@
 #include <utility>
 #include <vector>
 
-#include "agent/agent.h"
-#include "agent/executor.h"
-#include "agent/language_model.h"
-#include "agent/ollama_model.h"
-#include "agent/openai_model.h"
-#include "agent/placing_reasoner.h"
-#include "agent/prompts.h"
-#include "agent/react_parser.h"
-#include "agent/recorded_model.h"
-#include "agent/tools.h"
-#include "constraints/constraint.h"
-#include "constraints/placement_problem.h"
-#include "scene/error.h"
-#include "scene/scene.h"
-#include "scene/scene_io.h"
+#include <placewise/agent/agent.h>
+#include <placewise/agent/executor.h>
+#include <placewise/agent/language_model.h>
+#include <placewise/agent/ollama_model.h>
+#include <placewise/agent/openai_model.h>
+#include <placewise/agent/placing_reasoner.h>
+#include <placewise/agent/prompts.h>
+#include <placewise/agent/react_parser.h>
+#include <placewise/agent/recorded_model.h>
+#include <placewise/agent/tools.h>
+#include <placewise/constraints/constraint.h>
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene.h>
+#include <placewise/scene/scene_io.h>
 #include "tests/agent/fake_model_server.h"
 
 namespace placewise::agent {

@@ -16,11 +16,11 @@
 #include <utility>
 #include <vector>
 
+#include <placewise/agent/language_model.h>
+#include <placewise/agent/ollama_model.h>
+#include <placewise/agent/openai_model.h>
+#include <placewise/agent/recorded_model.h>
 #include "agent/http.h"
-#include "agent/language_model.h"
-#include "agent/ollama_model.h"
-#include "agent/openai_model.h"
-#include "agent/recorded_model.h"
 #include "tests/agent/fake_model_server.h"
 
 namespace placewise::agent {

@@ -1,7 +1,7 @@
 // The offline planner on every command form it claims to understand. Each case runs the whole
 // ReAct loop (policy → parser → tools → solver → executor) and judges the final scene with the
 // constraint predicates, never with the planner's own words.
-#include "agent/offline_planner.h"
+#include <placewise/agent/offline_planner.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "agent/agent.h"
-#include "agent/executor.h"
-#include "agent/placing_reasoner.h"
-#include "agent/react_parser.h"
-#include "agent/tools.h"
-#include "language/location.h"
-#include "constraints/placement_problem.h"
-#include "scene/scene_io.h"
+#include <placewise/agent/agent.h>
+#include <placewise/agent/executor.h>
+#include <placewise/agent/placing_reasoner.h>
+#include <placewise/agent/react_parser.h>
+#include <placewise/agent/tools.h>
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/language/location.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::agent {
 namespace {

@@ -1,4 +1,4 @@
-#include "agent/react_parser.h"
+#include <placewise/agent/react_parser.h>
 
 #include <gtest/gtest.h>
 

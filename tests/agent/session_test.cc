@@ -3,7 +3,7 @@
 // a stated distance lands within its band and is reported; a place past the table's edge is
 // refused with its reason; check_placement's three verdicts; the step budget grows with the
 // table and never ends with an object in the hand. Every verdict comes from the final scene.
-#include "agent/session.h"
+#include <placewise/agent/session.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,14 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "agent/agent.h"
-#include "agent/executor.h"
-#include "agent/offline_planner.h"
-#include "agent/placing_reasoner.h"
-#include "agent/tools.h"
-#include "constraints/placement_problem.h"
-#include "language/location.h"
-#include "scene/scene_io.h"
+#include <placewise/agent/agent.h>
+#include <placewise/agent/executor.h>
+#include <placewise/agent/offline_planner.h>
+#include <placewise/agent/placing_reasoner.h>
+#include <placewise/agent/tools.h>
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/language/location.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::agent {
 namespace {

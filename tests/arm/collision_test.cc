@@ -1,4 +1,4 @@
-#include "arm/collision.h"
+#include <placewise/arm/collision.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Grasps and the arm executor: picks and places planned with OMPL against the scene (FCL),
 // checked here with the executor's own collision query on every sample of every motion, and
 // through the agent's tools as Observations.
-#include "arm/executor.h"
+#include <placewise/arm/executor.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,17 +9,17 @@
 #include <cmath>
 #include <string>
 
-#include "agent/agent.h"
-#include "agent/arm_executor.h"
-#include "agent/offline_planner.h"
-#include "agent/placing_reasoner.h"
-#include "agent/tools.h"
-#include "arm/grasps.h"
-#include "arm/trajectory_io.h"
-#include "language/location.h"
-#include "constraints/placement_problem.h"
-#include "scene/scene_io.h"
-#include "solver/placement_solver.h"
+#include <placewise/agent/agent.h>
+#include <placewise/agent/arm_executor.h>
+#include <placewise/agent/offline_planner.h>
+#include <placewise/agent/placing_reasoner.h>
+#include <placewise/agent/tools.h>
+#include <placewise/arm/grasps.h>
+#include <placewise/arm/trajectory_io.h>
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/language/location.h>
+#include <placewise/scene/scene_io.h>
+#include <placewise/solver/placement_solver.h>
 
 namespace placewise::arm {
 namespace {

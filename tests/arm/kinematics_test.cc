@@ -1,4 +1,4 @@
-#include "arm/kinematics.h"
+#include <placewise/arm/kinematics.h>
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "arm/robot_model.h"
+#include <placewise/arm/robot_model.h>
 
 namespace placewise::arm {
 namespace {

@@ -1,4 +1,4 @@
-#include "arm/motion_planner.h"
+#include <placewise/arm/motion_planner.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

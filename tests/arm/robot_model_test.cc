@@ -1,4 +1,4 @@
-#include "arm/robot_model.h"
+#include <placewise/arm/robot_model.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 
 namespace placewise::arm {
 namespace {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "scene/scene_io.h"
+#include <placewise/scene/scene_io.h>
 #include "tests/cli/cli_fixture.h"
 
 namespace {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "perception/detections.h"
-#include "perception/simulated_detector.h"
-#include "scene/scene_io.h"
+#include <placewise/perception/detections.h>
+#include <placewise/perception/simulated_detector.h>
+#include <placewise/scene/scene_io.h>
 #include "tests/cli/cli_fixture.h"
 
 namespace {

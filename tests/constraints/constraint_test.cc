@@ -1,12 +1,12 @@
-#include "constraints/constraint.h"
+#include <placewise/constraints/constraint.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <numbers>
 
-#include "scene/error.h"
-#include "scene/scene_io.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::constraints {
 namespace {

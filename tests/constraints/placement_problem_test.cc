@@ -1,12 +1,12 @@
 // The hard rules (on the table, clearance, support), the height a support or container gives,
 // obstacles by height band, and the requests that no pose can satisfy.
-#include "constraints/placement_problem.h"
+#include <placewise/constraints/placement_problem.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "scene/error.h"
-#include "scene/scene_io.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::constraints {
 namespace {

@@ -1,7 +1,7 @@
 // Each relation's predicate on positive and negative cases computed by hand, and the agreement
 // of predicate and cost: zero cost where the predicate holds with margin, gradients equal to
 // numerical ones.
-#include "constraints/relations.h"
+#include <placewise/constraints/relations.h>
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
@@ -10,8 +10,8 @@
 #include <numbers>
 #include <random>
 
-#include "constraints/placement_problem.h"
-#include "scene/scene_io.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::constraints {
 namespace {

@@ -4,11 +4,11 @@
 
 #include <vector>
 
-#include "agent/agent.h"
-#include "agent/executor.h"
-#include "agent/offline_planner.h"
-#include "agent/placing_reasoner.h"
-#include "eval/scenario.h"
+#include <placewise/agent/agent.h>
+#include <placewise/agent/executor.h>
+#include <placewise/agent/offline_planner.h>
+#include <placewise/agent/placing_reasoner.h>
+#include <placewise/eval/scenario.h>
 
 namespace placewise::eval::testing {
 

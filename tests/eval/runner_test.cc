@@ -1,6 +1,6 @@
 // The runner: each run judged and recorded; reports in their formats; shards merge into the
 // same table as one run; seeds do not depend on sharding; the true final scene under noise.
-#include "eval/runner.h"
+#include <placewise/eval/runner.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 #include "tests/eval/plan_offline.h"
 
 namespace placewise::eval {

@@ -1,13 +1,13 @@
 // Suite files are validated at load with errors that name the scenario and the field; goals are
 // judged on hand-made final scenes.
-#include "eval/scenario.h"
+#include <placewise/eval/scenario.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 
 namespace placewise::eval {
 namespace {

@@ -1,6 +1,6 @@
 // Per-term accuracy: at σ = 0 every placement of ours satisfies its predicate without collision,
 // the naive placer is judged by the same predicates, and a biased detector shows up as a bias.
-#include "eval/spatial.h"
+#include <placewise/eval/spatial.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 #include "tests/eval/plan_offline.h"
 
 namespace placewise::eval {

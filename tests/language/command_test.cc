@@ -1,7 +1,7 @@
 // The command grammar on every form the issue lists, judged by the frames it reads: the action,
 // the objects (ids of the scene), the destination in the constraint language, the question or the
 // refusal with its reason. The sentences are written here, as people talk; no suite's.
-#include "language/command.h"
+#include <placewise/language/command.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "constraints/placement_problem.h"
-#include "scene/scene_io.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::language {
 namespace {

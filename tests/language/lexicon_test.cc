@@ -1,13 +1,13 @@
 // The vocabulary: names of the catalog's classes and categories, colours, verbs from WordNet and
 // the hand list, their inflections, the phrase sets the grammars match.
-#include "language/lexicon.h"
+#include <placewise/language/lexicon.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 
 namespace placewise::language {
 namespace {

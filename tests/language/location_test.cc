@@ -1,4 +1,4 @@
-#include "language/location.h"
+#include <placewise/language/location.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "constraints/constraint.h"
-#include "language/reference.h"
-#include "scene/scene_io.h"
+#include <placewise/constraints/constraint.h>
+#include <placewise/language/reference.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::constraints {
 

@@ -1,4 +1,4 @@
-#include "language/reference.h"
+#include <placewise/language/reference.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <variant>
 #include <vector>
 
-#include "scene/scene.h"
+#include <placewise/scene/scene.h>
 
 namespace placewise::language {
 namespace {

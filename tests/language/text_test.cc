@@ -1,6 +1,6 @@
 // The one tokenizer: case, punctuation, curly quotes, dashes, contractions, numbers and units,
 // sentence ends, and the byte ranges that let messages quote what was written.
-#include "language/text.h"
+#include <placewise/language/text.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

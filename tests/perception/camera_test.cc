@@ -1,4 +1,4 @@
-#include "perception/camera.h"
+#include <placewise/perception/camera.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <fstream>
 #include <limits>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 
 namespace placewise::perception {
 namespace {

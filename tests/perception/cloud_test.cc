@@ -1,4 +1,4 @@
-#include "perception/cloud.h"
+#include <placewise/perception/cloud.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 #include <limits>
 #include <random>
 
-#include "perception/rgbd.h"
-#include "scene/error.h"
-#include "scene/scene_io.h"
+#include <placewise/perception/rgbd.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 #include "tests/perception/source_contract.h"
 #include "tests/support/random_scenes.h"
 

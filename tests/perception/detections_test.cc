@@ -1,4 +1,4 @@
-#include "perception/detections.h"
+#include <placewise/perception/detections.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "scene/error.h"
-#include "scene/scene_io.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 #include "tests/perception/source_contract.h"
 
 namespace placewise::perception {

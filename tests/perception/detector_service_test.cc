@@ -1,6 +1,6 @@
 // The detector-service client against a loopback fake server: a good answer, an error status, a
 // server that hangs past the timeout, a malformed body, a port nobody listens on.
-#include "perception/detector_service.h"
+#include <placewise/perception/detector_service.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,9 +11,9 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 
-#include "perception/simulated_detector.h"
-#include "scene/error.h"
-#include "scene/scene_io.h"
+#include <placewise/perception/simulated_detector.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 #include "tests/agent/fake_model_server.h"
 #include "tests/perception/source_contract.h"
 

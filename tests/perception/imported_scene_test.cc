@@ -4,8 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "scene/error.h"
-#include "scene/scene_io.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::scene {
 namespace {

@@ -1,4 +1,4 @@
-#include "perception/rgbd.h"
+#include <placewise/perception/rgbd.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "scene/error.h"
-#include "scene/scene_io.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::perception {
 namespace {

@@ -1,4 +1,4 @@
-#include "perception/scene_file_source.h"
+#include <placewise/perception/scene_file_source.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 #include "tests/perception/source_contract.h"
 
 namespace placewise::perception {

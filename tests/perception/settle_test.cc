@@ -1,12 +1,12 @@
-#include "perception/settle.h"
+#include <placewise/perception/settle.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "constraints/constraint.h"
-#include "scene/error.h"
-#include "scene/scene_io.h"
-#include "solver/placement_solver.h"
+#include <placewise/constraints/constraint.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
+#include <placewise/solver/placement_solver.h>
 
 namespace placewise::perception {
 namespace {

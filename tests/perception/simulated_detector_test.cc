@@ -1,4 +1,4 @@
-#include "perception/simulated_detector.h"
+#include <placewise/perception/simulated_detector.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 #include <numbers>
 #include <set>
 
-#include "scene/error.h"
-#include "scene/scene_io.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 #include "tests/perception/source_contract.h"
 
 namespace placewise::perception {

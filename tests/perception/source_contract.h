@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "perception/scene_source.h"
+#include <placewise/perception/scene_source.h>
 
 namespace placewise::perception::testing {
 

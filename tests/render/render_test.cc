@@ -1,4 +1,4 @@
-#include "render/render.h"
+#include <placewise/render/render.h>
 
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "scene/catalog.h"
-#include "scene/error.h"
-#include "scene/scene.h"
-#include "scene/scene_io.h"
+#include <placewise/scene/catalog.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::render {
 namespace {

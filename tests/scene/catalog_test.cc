@@ -1,4 +1,4 @@
-#include "scene/catalog.h"
+#include <placewise/scene/catalog.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string>
 
-#include "scene/error.h"
+#include <placewise/scene/error.h>
 
 namespace placewise::scene {
 namespace {

@@ -1,4 +1,4 @@
-#include "scene/polygon.h"
+#include <placewise/scene/polygon.h>
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <numbers>
 #include <random>
 
-#include "scene/shape.h"
+#include <placewise/scene/shape.h>
 
 namespace placewise::scene {
 namespace {

@@ -1,4 +1,4 @@
-#include "scene/scene_io.h"
+#include <placewise/scene/scene_io.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,8 +13,8 @@
 #include <numbers>
 #include <string>
 
-#include "scene/error.h"
-#include "scene/scene.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene.h>
 
 namespace placewise::scene {
 namespace {

@@ -1,4 +1,4 @@
-#include "scene/shape.h"
+#include <placewise/scene/shape.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,10 +11,10 @@
 #include <thread>
 #include <vector>
 
-#include "scene/catalog.h"
-#include "scene/error.h"
-#include "scene/scene.h"
-#include "scene/scene_io.h"
+#include <placewise/scene/catalog.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene.h>
+#include <placewise/scene/scene_io.h>
 
 namespace placewise::scene {
 namespace {

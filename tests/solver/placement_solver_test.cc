@@ -1,4 +1,4 @@
-#include "solver/placement_solver.h"
+#include <placewise/solver/placement_solver.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 #include <cstring>
 #include <numbers>
 
-#include "scene/error.h"
-#include "scene/scene_io.h"
+#include <placewise/scene/error.h>
+#include <placewise/scene/scene_io.h>
 #include "tests/solver/solver_test_util.h"
 
 namespace placewise::solver {

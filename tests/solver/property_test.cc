@@ -6,9 +6,9 @@
 #include <numbers>
 #include <random>
 
-#include "constraints/placement_problem.h"
-#include "scene/scene_io.h"
-#include "solver/placement_solver.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/scene/scene_io.h>
+#include <placewise/solver/placement_solver.h>
 #include "tests/solver/solver_test_util.h"
 #include "tests/support/random_scenes.h"
 

@@ -6,10 +6,10 @@
 
 #include <string>
 
-#include "constraints/placement_problem.h"
-#include "scene/polygon.h"
-#include "scene/scene.h"
-#include "solver/placement_solver.h"
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/scene/polygon.h>
+#include <placewise/scene/scene.h>
+#include <placewise/solver/placement_solver.h>
 
 namespace placewise::testing {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "scene/catalog.h"
-#include "scene/polygon.h"
+#include <placewise/scene/catalog.h>
+#include <placewise/scene/polygon.h>
 
 namespace placewise::testing {
 

@@ -7,9 +7,9 @@
 #include <random>
 #include <string>
 
-#include "constraints/constraint.h"
-#include "scene/polygon.h"
-#include "scene/scene.h"
+#include <placewise/constraints/constraint.h>
+#include <placewise/scene/polygon.h>
+#include <placewise/scene/scene.h>
 
 namespace placewise::testing {
 

@@ -1,0 +1,128 @@
+// The arm executor: carries out picks and places in a kinematic simulation of the robot at the
+// table. Every motion is planned and checked — inverse kinematics for the grasp and the release
+// pose, OMPL in joint space against the scene's collision geometry (FCL), straight tool lines
+// for approach, lift, lowering and retreat, time-parameterised within the joint limits — and the
+// scene changes as the arm moves: the held object follows the gripper and lands where it is
+// released.
+//
+//   MotionExecutor arm(RobotModel::Panda(), {});
+//   MotionOutcome out = arm.Pick(scene, "011_banana");      // scene.held is the banana
+//   out = arm.Place(scene, {0.1, 0.2, 0.0}, 0.3);           // the banana is back on the table
+//   if (!out.ok()) out.reason;  // "011_banana is out of reach", "no collision-free path ..."
+//   arm.trajectory();           // every motion, for --trajectory
+#pragma once
+
+#include <Eigen/Geometry>
+#include <functional>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <placewise/arm/grasps.h>
+#include <placewise/arm/kinematics.h>
+#include <placewise/arm/motion_planner.h>
+#include <placewise/arm/robot_model.h>
+#include <placewise/scene/scene.h>
+
+namespace placewise::arm {
+
+struct ExecutorOptions {
+  // OMPL: planner, time budget per motion, seed. Joint-space moves are checked every 0.2 % of
+  // the joint space's diagonal (about 0.026 rad for the Panda) against shapes grown by
+  // `transit_padding`, so nothing between two checks can touch (see motion_planner.h).
+  PlannerOptions planner = [] {
+    PlannerOptions p;
+    p.resolution = 0.002;
+    return p;
+  }();
+  double transit_padding = 0.01;  // m; straight tool lines (1 cm steps) use none
+  IkOptions ik;
+  GraspOptions grasps;
+  double approach_distance = 0.10;  // pre-grasp / pre-place offset along the approach (m)
+  double lift_height = 0.10;        // lift after grasping, raise before lowering (m)
+  double table_thickness = 0.04;
+  // Fault injection for evaluation, seeded: the chance that a grasped object slips out while it
+  // is lifted (it falls back where it was).
+  double grasp_slip_probability = 0.0;
+  unsigned fault_seed = 1;
+  int max_grasps = 16;  // grasp candidates tried per pick
+};
+
+struct [[nodiscard]] MotionOutcome {
+  enum class Status { kDone, kUnreachable, kNoPath, kFailed };
+  Status status = Status::kDone;
+  std::string reason;
+  double planning_ms = 0.0;  // OMPL and IK time of this pick or place
+
+  bool ok() const { return status == Status::kDone; }
+};
+
+// One motion the arm made, time-parameterised.
+struct Motion {
+  std::string label;  // "pick 011_banana: approach"
+  Trajectory trajectory;
+};
+
+class MotionExecutor {
+ public:
+  MotionExecutor(RobotModel robot, ExecutorOptions options);
+
+  // Picks object `id` of the scene (on the table or a support, nothing on it: the caller
+  // checks). On success the object is scene.held.
+  MotionOutcome Pick(scene::Scene& scene, const std::string& id);
+  // Puts the held object down with its origin at `position` and the given yaw.
+  MotionOutcome Place(scene::Scene& scene, const Eigen::Vector3d& position, double yaw);
+  // Whether object `id` could be picked where it stands: a grasp with a collision-free arm
+  // configuration at it and at its pre-grasp (no path is planned).
+  bool CanPick(const scene::Scene& scene, const std::string& id) const;
+  // Whether the held object could be released at that pose: a grasp-compatible tool pose with a
+  // collision-free IK solution there and above it (no path is planned). For the solver's accept.
+  bool CanPlace(const scene::Scene& scene, const Eigen::Vector3d& position, double yaw) const;
+
+  // What configuration `q` touches in `scene` with the executor's current hand (what it
+  // holds, how wide it is open): "" when nothing, else "panda_link5 would touch 003_cracker_box".
+  std::string Collision(const scene::Scene& scene, const Eigen::VectorXd& q) const;
+
+  const RobotModel& robot() const { return robot_; }
+  const Eigen::VectorXd& configuration() const { return q_; }
+  double opening() const { return opening_; }
+  const std::vector<Motion>& trajectory() const { return motions_; }
+  // The grasp holding the object, in the object frame (set while something is held).
+  const std::optional<Grasp>& held_grasp() const { return grasp_; }
+
+  struct Plan;
+  struct Release {
+    std::vector<Eigen::VectorXd> lower;    // from above the release down to it
+    std::vector<Eigen::VectorXd> retreat;  // from the release back along the approach
+    scene::Scene after;                    // the scene once the object stands there
+    bool reachable = false;
+  };
+
+ private:
+  std::optional<Release> PlanRelease(
+      const scene::Scene& scene, Plan& carry, const Eigen::Vector3d& position, double turn,
+      const std::function<void(int, const std::string&)>& failed) const;
+  JointPath Transit(Plan& plan, const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
+  Eigen::Vector3d Shoulder() const;
+  void Limit(std::vector<Grasp>& grasps, const Eigen::Isometry3d& object_pose) const;
+  Plan LiftWorld(const scene::Scene& scene, const scene::Object& object) const;
+  Plan CarryWorld(const scene::Scene& scene) const;
+
+  RobotModel robot_;
+  ExecutorOptions options_;
+  IkSolver ik_;
+  // Makes the grasp match what the scene says is held: an object held from the start (a scene
+  // file's "held", or after a session's :undo) is taken to be held by its first grasp.
+  void Adopt(const scene::Scene& scene) const;
+
+  Eigen::VectorXd q_;
+  // How the hand holds the object: a cache of Adopt, hence mutable.
+  mutable double opening_;
+  mutable std::optional<Grasp> grasp_;
+  mutable std::string held_id_;
+  std::vector<Motion> motions_;
+  std::mt19937 faults_;
+};
+
+}  // namespace placewise::arm

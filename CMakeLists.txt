@@ -11,6 +11,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+option(BUILD_SHARED_LIBS "Build the placewise libraries shared (OFF: static)" ON)
 option(PLACEWISE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PLACEWISE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
@@ -20,6 +21,8 @@ set(PLACEWISE_WARNINGS -Wall -Wextra -Wpedantic)
 add_link_options(LINKER:--as-needed)
 
 include(GNUInstallDirs)
+# An installed prefix can move: the binary finds the libraries beside it, by relative paths.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN")
 include(cmake/placewise_helpers.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -56,9 +59,10 @@ if(PLACEWISE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+# The package: one export set per component (placewise_<component>Targets.cmake); the
+# configuration finds only what the requested components need (cmake/placewiseConfig.cmake.in).
 include(CMakePackageConfigHelpers)
-install(EXPORT placewiseTargets NAMESPACE placewise:: FILE placewiseTargets.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/placewise)
+set(PLACEWISE_SHARED ${BUILD_SHARED_LIBS})
 configure_package_config_file(cmake/placewiseConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/placewiseConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/placewise)

@@ -12,8 +12,11 @@ placewise_module(arm
   HEADERS collision.h executor.h grasps.h kinematics.h motion_planner.h robot_model.h shapes.h
           trajectory_io.h
   DEPENDS placewise::scene Eigen3::Eigen
-  PRIVATE_DEPENDS nlohmann_json::nlohmann_json ${urdfdom_LIBRARIES} ${orocos_kdl_LIBRARIES} fcl
-                  ${OMPL_LIBRARIES})
+  # OMPL first: KDL's shared library carries its own copies of Eigen's templates, built
+  # differently, and the first library loaded provides them to every other one; OMPL's own must
+  # be the ones its planners use (BIT*'s informed sampler crashed on KDL's).
+  PRIVATE_DEPENDS nlohmann_json::nlohmann_json ${OMPL_LIBRARIES} fcl ${urdfdom_LIBRARIES}
+                  ${orocos_kdl_LIBRARIES})
 target_include_directories(placewise_arm SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS}
                            ${orocos_kdl_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 placewise_embed(TARGET placewise_arm NAMESPACE placewise::arm SYMBOL kPandaUrdf

@@ -24,7 +24,8 @@ function(placewise_module name)
   list(TRANSFORM ARG_HEADERS PREPEND "${PROJECT_SOURCE_DIR}/include/placewise/${name}/")
   add_library(placewise_${name} ${ARG_SOURCES} ${ARG_HEADERS})
   add_library(placewise::${name} ALIAS placewise_${name})
-  set_target_properties(placewise_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(placewise_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON
+                        VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
   target_include_directories(placewise_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
@@ -32,8 +33,17 @@ function(placewise_module name)
   target_compile_features(placewise_${name} PUBLIC cxx_std_20)
   target_compile_options(placewise_${name} PRIVATE ${PLACEWISE_WARNINGS})
   target_link_libraries(placewise_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
-  install(TARGETS placewise_${name} EXPORT placewiseTargets
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(FILES ${ARG_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/placewise/${name})
+  placewise_install_component(${name})
+endfunction()
+
+# The library placewise_<name> as the package's component <name>: its own export set, so that
+# find_package(placewise COMPONENTS <name>) loads it and what it links, nothing else.
+function(placewise_install_component name)
+  install(TARGETS placewise_${name} EXPORT placewise_${name}Targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT placewise_${name}Targets NAMESPACE placewise::
+          FILE placewise_${name}Targets.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/placewise)
 endfunction()

@@ -1,27 +1,53 @@
-# Installs placewise from BUILD_DIR into a temporary prefix, then configures, builds and runs
-# examples/downstream against it with find_package(placewise).
-set(prefix "${WORK_DIR}/install")
+# Installs placewise from BUILD_DIR into a temporary prefix, moves the prefix to another folder,
+# then configures, builds and runs against the moved prefix with find_package(placewise):
+# examples/downstream (every component) and examples/solver_only (a CXX-only project that asks
+# for the solver component alone). The installed CMake files must not name the folders the
+# package was built or first installed in.
+set(first "${WORK_DIR}/install")
+set(prefix "${WORK_DIR}/moved/prefix")
 file(REMOVE_RECURSE "${WORK_DIR}")
-execute_process(COMMAND "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}"
+execute_process(COMMAND "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${first}"
                 RESULT_VARIABLE status OUTPUT_QUIET)
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "install failed")
 endif()
-execute_process(COMMAND "${CMAKE_COMMAND}" -S "${SOURCE_DIR}/examples/downstream" -B "${WORK_DIR}/build"
-                        -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}"
-                RESULT_VARIABLE status)
+file(MAKE_DIRECTORY "${WORK_DIR}/moved")
+file(RENAME "${first}" "${prefix}")
+file(GLOB_RECURSE exported "${prefix}/*.cmake")
+foreach(file IN LISTS exported)
+  file(READ "${file}" text)
+  foreach(folder IN ITEMS "${first}" "${BUILD_DIR}" "${SOURCE_DIR}")
+    string(FIND "${text}" "${folder}" at)
+    if(NOT at EQUAL -1)
+      message(FATAL_ERROR "${file} names ${folder}: the install cannot move")
+    endif()
+  endforeach()
+endforeach()
+
+function(build_and_run project)
+  execute_process(COMMAND "${CMAKE_COMMAND}" -S "${SOURCE_DIR}/examples/${project}"
+                          -B "${WORK_DIR}/${project}" -DCMAKE_BUILD_TYPE=Release
+                          "-DCMAKE_PREFIX_PATH=${prefix}"
+                  RESULT_VARIABLE status)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "configuring examples/${project} failed")
+  endif()
+  execute_process(COMMAND "${CMAKE_COMMAND}" --build "${WORK_DIR}/${project}" RESULT_VARIABLE status)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "building examples/${project} failed")
+  endif()
+  foreach(program IN LISTS ARGN)
+    execute_process(COMMAND "${WORK_DIR}/${project}/${program}" RESULT_VARIABLE status OUTPUT_QUIET)
+    if(NOT status EQUAL 0)
+      message(FATAL_ERROR "examples/${project}: ${program} failed")
+    endif()
+  endforeach()
+endfunction()
+
+build_and_run(solver_only solve)
+build_and_run(downstream place_mug plan_bowl)
+# The installed command runs from the moved prefix too.
+execute_process(COMMAND "${prefix}/bin/placewise" --version RESULT_VARIABLE status OUTPUT_QUIET)
 if(NOT status EQUAL 0)
-  message(FATAL_ERROR "configuring the downstream project failed")
-endif()
-execute_process(COMMAND "${CMAKE_COMMAND}" --build "${WORK_DIR}/build" RESULT_VARIABLE status)
-if(NOT status EQUAL 0)
-  message(FATAL_ERROR "building the downstream project failed")
-endif()
-execute_process(COMMAND "${WORK_DIR}/build/place_mug" RESULT_VARIABLE status)
-if(NOT status EQUAL 0)
-  message(FATAL_ERROR "the downstream program failed")
-endif()
-execute_process(COMMAND "${WORK_DIR}/build/plan_bowl" RESULT_VARIABLE status OUTPUT_QUIET)
-if(NOT status EQUAL 0)
-  message(FATAL_ERROR "the downstream planning program failed")
+  message(FATAL_ERROR "the installed placewise does not run from the moved prefix")
 endif()

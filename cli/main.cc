@@ -102,14 +102,15 @@ int main(int argc, char** argv) {
   auto add_arm = [](CLI::App* command, ArmChoice* arm) {
     command
         ->add_option("--arm", arm->arm,
-                     "panda (default): plan every motion with OMPL and FCL; none: move "
-                     "objects without a robot")
+                     std::string("panda: plan every motion with OMPL and FCL; none: move objects "
+                                 "without a robot (default: ") +
+                         arm->arm + ")")
         ->check(CLI::IsMember({"panda", "none"}));
     command->add_option("--robot", arm->robot, "URDF of another arm (with --arm panda)");
     command
         ->add_option("--base", arm->base,
-                     "Where the arm's base stands: X Y YAW in the table frame (default: the "
-                     "middle of the -x edge, just off the table, facing +x)")
+                     "Where the arm's base stands: X Y YAW in the table frame (default: on "
+                     "the table top at the middle of the -x edge, 5 cm in from it, facing +x)")
         ->expected(3)
         ->delimiter(',');
     command->add_option("--planner", arm->planner, "rrtconnect (default), prmstar or bitstar")

@@ -18,7 +18,7 @@
 // yaw; Gauss–Newton), since a camera sees only the near side of round objects. Objects on a
 // support rest at its model top.
 //
-// Table frame from the plane (DESIGN.md's frame as a camera on the robot's side sees it): z = the
+// Table frame from the plane (the table frame of docs/scene-format.md, as a camera on the robot's side sees it): z = the
 // plane's normal, towards the sensor; x = along the longer side of the smallest rectangle around
 // the plane's points (their hull), pointing away from the sensor (the sensor is on the −x side);
 // y = z × x; origin = the rectangle's centre; table size = its sides. With a known

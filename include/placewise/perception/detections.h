@@ -1,5 +1,5 @@
 // Camera-frame detections — what a pose estimator such as YOLOX + GDR-Net reports — turned into a
-// table-frame scene (../DESIGN.md, "Camera-frame detections").
+// table-frame scene (docs/detections.md).
 //
 //   DetectionFrame frame = ReadDetectionsFile("D.json");         // strict: throws InputError
 //   ImportedScene imported = SceneFromDetections({&frame, 1});   // table frame, settled
@@ -83,7 +83,7 @@ DetectionFrame ReadDetectionsFile(const std::string& path);
 // The JSON of ParseDetections (quaternions as [x, y, z, w]); parses back to the same frame.
 std::string WriteDetections(const DetectionFrame& frame);
 
-// The table frame of ../DESIGN.md from four corners. Throws scene::InputError ("table_corners")
+// The table frame of docs/detections.md from four corners. Throws scene::InputError ("table_corners")
 // for corners that do not form a quadrilateral: duplicate, collinear, not in one plane (a corner
 // farther than 5 % of the table's mean size from the fitted plane), self-intersecting or mirrored
 // (left and right swapped), or a plane through the camera.

@@ -4,7 +4,7 @@
 //   std::unique_ptr<SceneSource> source = ...;          // DetectionSource, CloudSource, ...
 //   ImportedScene imported = source->Load();             // throws scene::InputError
 //   for (const std::string& w : imported.warnings) std::cerr << "warning: " << w << "\n";
-//   Scene scene = std::move(imported.scene);              // table frame, see DESIGN.md
+//   Scene scene = std::move(imported.scene);              // table frame, docs/scene-format.md
 //
 // Real detections are imperfect: a source keeps an object that overlaps a neighbour or floats a
 // little above the table, snaps it onto what is beneath and says so in `warnings`.

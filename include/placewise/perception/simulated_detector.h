@@ -1,5 +1,5 @@
 // A simulated pose estimator: from a ground-truth scene, the camera-frame detections a real one
-// would report (../DESIGN.md's JSON), with Gaussian pose noise, missed objects and false
+// would report (docs/detections.md), with Gaussian pose noise, missed objects and false
 // positives, all drawn from one seeded generator (the same seed gives the same detections).
 // The evaluation uses it to show that placement variance comes from pose noise.
 //

@@ -10,6 +10,7 @@ packages=(
   libcurl4-openssl-dev libcpp-httplib-dev libreadline-dev
   liburdfdom-dev liborocos-kdl-dev libfcl-dev libompl-dev
   wordnet-dev wordnet-base
+  python3-dev pybind11-dev python3-numpy
 )
 
 missing=()

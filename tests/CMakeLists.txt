@@ -33,3 +33,16 @@ add_test(NAME downstream.find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/downstream -P ${PROJECT_SOURCE_DIR}/tests/downstream.cmake)
 set_tests_properties(downstream.find_package PROPERTIES TIMEOUT 600)
+
+# The Python module's tests (unittest, Debian's python3), one CTest test per method.
+if(PLACEWISE_BUILD_PYTHON)
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_placewise.py python_tests REGEX "^    def test_")
+  foreach(line IN LISTS python_tests)
+    string(REGEX REPLACE "^    def (test_[a-z0-9_]+).*" "\\1" method "${line}")
+    add_test(NAME python.${method}
+             COMMAND ${PLACEWISE_PYTHON_EXECUTABLE} -m unittest test_placewise.PlacewiseTest.${method}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${method} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PLACEWISE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

@@ -63,6 +63,15 @@ if(PLACEWISE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+# The shipped data, found by an installed `placewise` relative to its prefix
+# (<prefix>/share/placewise/scenes/fruits.json answers --scene scenes/fruits.json).
+install(DIRECTORY scenes prompts DESTINATION ${CMAKE_INSTALL_DATADIR}/placewise)
+install(DIRECTORY eval/suites DESTINATION ${CMAKE_INSTALL_DATADIR}/placewise/eval
+        FILES_MATCHING PATTERN "*.json" PATTERN "*.sha256")
+install(DIRECTORY arm/robots DESTINATION ${CMAKE_INSTALL_DATADIR}/placewise)
+install(FILES scene/data/catalog.json scene/data/ycb_models.json
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/placewise/data)
+
 # The package: one export set per component (placewise_<component>Targets.cmake); the
 # configuration finds only what the requested components need (cmake/placewiseConfig.cmake.in).
 include(CMakePackageConfigHelpers)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include <placewise/arm/trajectory_io.h>
@@ -64,7 +65,19 @@ int Guard(bool json, const std::function<int()>& command) {
   }
 }
 
-scene::Scene ReadScene(const std::string& path, const ModelArgs& models) {
+std::string ShippedPath(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  if (path.empty() || fs::exists(path, error) || fs::path(path).is_absolute()) return path;
+  // The command's own prefix: <prefix>/bin/placewise → <prefix>/share/placewise/<path>.
+  const fs::path self = fs::read_symlink("/proc/self/exe", error);
+  if (error) return path;
+  const fs::path shipped = self.parent_path().parent_path() / "share" / "placewise" / path;
+  return fs::exists(shipped, error) ? shipped.string() : path;
+}
+
+scene::Scene ReadScene(const std::string& given, const ModelArgs& models) {
+  const std::string path = ShippedPath(given);
   scene::SceneReadOptions options;
   std::string dir = models.dir;
   if (dir.empty()) {

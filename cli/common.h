@@ -29,6 +29,10 @@ int Fail(bool json, int exit_code, const std::string& code, const std::string& m
 int Guard(bool json, const std::function<int()>& command);
 
 // Reads a scene file, with real model meshes when asked (--models or $PLACEWISE_MODELS).
+// `path` as given when it exists; else, when relative, the file of that name shipped with an
+// installed placewise (<prefix>/share/placewise/<path>: "scenes/fruits.json",
+// "eval/suites/paper.json"), when there is one.
+std::string ShippedPath(const std::string& path);
 scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
 
 // The scene as the chosen perception sees it (--perception sim: through the simulated detector),

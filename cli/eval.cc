@@ -95,7 +95,7 @@ void Report(const eval::Summary& summary, const std::vector<eval::RunRecord>& re
 
 int RunEvalRun(const EvalRunArgs& args) {
   return Guard(args.json, [&]() -> int {
-    const eval::Suite suite = eval::ReadSuiteFile(args.suite);
+    const eval::Suite suite = eval::ReadSuiteFile(ShippedPath(args.suite));
     const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
     eval::RunOptions options;
     options.repeat = args.repeat;
@@ -140,7 +140,7 @@ int RunEvalMerge(const EvalMergeArgs& args) {
 
 int RunEvalCheck(const EvalCheckArgs& args) {
   return Guard(args.json, [&]() -> int {
-    const eval::Suite suite = eval::ReadSuiteFile(args.suite);
+    const eval::Suite suite = eval::ReadSuiteFile(ShippedPath(args.suite));
     std::map<std::string, int> categories, expects, tags, reasons;
     std::set<std::string> scenes;
     int commands = 0, sessions = 0;
@@ -186,7 +186,7 @@ int RunEvalCheck(const EvalCheckArgs& args) {
 
 int RunEvalSpatial(const EvalSpatialArgs& args) {
   return Guard(args.json, [&]() -> int {
-    const eval::Suite suite = eval::ReadSuiteFile(args.suite);
+    const eval::Suite suite = eval::ReadSuiteFile(ShippedPath(args.suite));
     const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
     PerceptionArgs perception;
     perception.mode = args.noise > 0.0 || args.yaw_noise > 0.0 ? "sim" : "none";

@@ -45,4 +45,10 @@ if(PLACEWISE_BUILD_PYTHON)
     set_tests_properties(python.${method} PROPERTIES ENVIRONMENT
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PLACEWISE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # The Python example runs as the README says, from the build tree.
+  add_test(NAME python.example_quickstart
+           COMMAND ${PLACEWISE_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/quickstart.py
+                   ${PROJECT_BINARY_DIR})
+  set_tests_properties(python.example_quickstart PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
 endif()

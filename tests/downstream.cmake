@@ -45,9 +45,28 @@ function(build_and_run project)
 endfunction()
 
 build_and_run(solver_only solve)
-build_and_run(downstream place_mug plan_bowl)
+build_and_run(downstream place_mug plan_bowl facade)
 # The installed command runs from the moved prefix too.
 execute_process(COMMAND "${prefix}/bin/placewise" --version RESULT_VARIABLE status OUTPUT_QUIET)
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "the installed placewise does not run from the moved prefix")
 endif()
+# ... and finds the shipped scenes and suites in the prefix, from any folder.
+file(MAKE_DIRECTORY "${WORK_DIR}/elsewhere")
+execute_process(COMMAND "${prefix}/bin/placewise" plan --scene scenes/fruits.json --arm none
+                        "put the banana in the bowl"
+                WORKING_DIRECTORY "${WORK_DIR}/elsewhere" RESULT_VARIABLE status OUTPUT_QUIET)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "the installed placewise does not find scenes/fruits.json in its prefix")
+endif()
+execute_process(COMMAND "${prefix}/bin/placewise" eval check eval/suites/paper.json
+                WORKING_DIRECTORY "${WORK_DIR}/elsewhere" RESULT_VARIABLE status OUTPUT_QUIET)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "the installed placewise does not find eval/suites/paper.json in its prefix")
+endif()
+foreach(file IN ITEMS prompts/planner.txt robots/panda.urdf data/catalog.json
+                      eval/suites/blind4.sha256)
+  if(NOT EXISTS "${prefix}/share/placewise/${file}")
+    message(FATAL_ERROR "share/placewise/${file} is not installed")
+  endif()
+endforeach()

@@ -43,3 +43,9 @@ target_compile_options(language_bench PRIVATE ${PLACEWISE_WARNINGS})
 target_compile_definitions(language_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>"
                                                   PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(language_bench placewise)
+
+add_executable(startup_bench startup_bench.cc)
+target_compile_options(startup_bench PRIVATE ${PLACEWISE_WARNINGS})
+target_compile_definitions(startup_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>"
+                                                 PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(startup_bench placewise)

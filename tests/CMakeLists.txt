@@ -31,6 +31,7 @@ add_subdirectory(cli)
 # A small downstream project uses the installed package through find_package.
 add_test(NAME downstream.find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DPYTHON=${PLACEWISE_PYTHON_EXECUTABLE} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/downstream -P ${PROJECT_SOURCE_DIR}/tests/downstream.cmake)
 set_tests_properties(downstream.find_package PROPERTIES TIMEOUT 600)
 

@@ -70,3 +70,13 @@ foreach(file IN ITEMS prompts/planner.txt robots/panda.urdf data/catalog.json
     message(FATAL_ERROR "share/placewise/${file} is not installed")
   endif()
 endforeach()
+# The Python module installed in the prefix imports and works from there.
+if(PYTHON)
+  execute_process(
+    COMMAND "${CMAKE_COMMAND}" -E env "PYTHONPATH=${prefix}/${LIBDIR}/python3/dist-packages"
+            "${PYTHON}" -c "import placewise; s = placewise.Scene.load('${prefix}/share/placewise/scenes/fruits.json'); assert placewise.place(s, '025_mug', 'to the left of the plate').ok"
+    WORKING_DIRECTORY "${WORK_DIR}/elsewhere" RESULT_VARIABLE status)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "the installed Python module does not import from the moved prefix")
+  endif()
+endif()

@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
   ImportCloudArgs import_cloud;
   CLI::App* import_cmd = scene_cmd->add_subcommand(
       "import",
-      "Make a scene file from camera-frame detections (JSON, see the README's Perception section) or a point cloud");
+      "Make a scene file from camera-frame detections (JSON, docs/detections.md) or a point cloud");
   import_cmd->add_option("--detections", import.detections,
                          "Detections file; repeat for several frames of one table (merged)");
   import_cmd->add_option("--min-confidence", import.min_confidence,

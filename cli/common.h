@@ -60,5 +60,7 @@ std::vector<agent::PlanOutcome> PlanCommands(const ModelChoice& choice, const Ar
                                              const agent::AgentOptions& options);
 // "offline", or the model spec `--llm` (or $PLACEWISE_LLM) names.
 std::string PlannerName(const ModelChoice& choice);
+// What places for a choice, as a transcript names it ("phrase grammar", "model ollama:llama3").
+std::string PlacerName(const ModelChoice& choice);
 
 }  // namespace placewise::cli

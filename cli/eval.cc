@@ -111,6 +111,7 @@ int RunEvalRun(const EvalRunArgs& args) {
     options.seed = args.seed;
     options.perceive = PerceiveFor(args.perception);
     options.planner_name = PlannerName(args.choice);
+    options.placer_name = PlacerName(args.choice);
     options.out_dir = args.out;
     options.renders = !args.no_renders;
     Progress progress("eval " + suite.name);

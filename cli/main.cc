@@ -99,7 +99,8 @@ int main(int argc, char** argv) {
   };
 
   // What carries out picks and places; shared by plan and session.
-  auto add_arm = [](CLI::App* command, ArmChoice* arm) {
+  // (`trajectory`: the command writes one trajectory; eval runs many and writes none.)
+  auto add_arm = [](CLI::App* command, ArmChoice* arm, bool trajectory = true) {
     command
         ->add_option("--arm", arm->arm,
                      std::string("panda: plan every motion with OMPL and FCL; none: move objects "
@@ -122,8 +123,10 @@ int main(int argc, char** argv) {
                      "Fault injection: the chance that a lifted object slips out (0-1)")
         ->check(CLI::Range(0.0, 1.0));
     command->add_option("--seed", arm->seed, "Seed of the motion planner and the faults");
-    command->add_option("--trajectory", arm->trajectory,
-                        "Write every motion as JSON (joint names, times, positions)");
+    if (trajectory) {
+      command->add_option("--trajectory", arm->trajectory,
+                          "Write every motion as JSON (joint names, times, positions)");
+    }
   };
 
   PlanArgs plan;
@@ -211,7 +214,7 @@ int main(int argc, char** argv) {
   eval_run_cmd->add_flag("--no-renders", eval_run.no_renders, "Skip the before/after pictures");
   eval_run_cmd->add_flag("--json", eval_run.json, "One JSON document on stdout");
   add_choice(eval_run_cmd, &eval_run.choice);
-  add_arm(eval_run_cmd, &eval_run.arm);
+  add_arm(eval_run_cmd, &eval_run.arm, false);
   add_perception(eval_run_cmd, &eval_run.perception, false);
 
   EvalCheckArgs eval_check;
@@ -242,7 +245,7 @@ int main(int argc, char** argv) {
                                "Folder for spatial.{md,csv,json} and one scatter PNG per term");
   eval_spatial_cmd->add_flag("--json", eval_spatial.json, "One JSON document on stdout");
   add_choice(eval_spatial_cmd, &eval_spatial.choice);
-  add_arm(eval_spatial_cmd, &eval_spatial.arm);
+  add_arm(eval_spatial_cmd, &eval_spatial.arm, false);
 
   CatalogArgs catalog;
   CLI::App* catalog_cmd = app.add_subcommand(

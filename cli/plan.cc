@@ -268,6 +268,11 @@ std::vector<agent::PlanOutcome> PlanCommands(const ModelChoice& choice, const Ar
 
 std::string PlannerName(const ModelChoice& choice) { return SpecOrDefault(choice.llm); }
 
+std::string PlacerName(const ModelChoice& choice) {
+  const std::string spec = choice.placer_llm.empty() ? SpecOrDefault(choice.llm) : choice.placer_llm;
+  return spec == "offline" ? "phrase grammar" : "model " + spec;
+}
+
 int RunPlan(const PlanArgs& args) {
   return Guard(args.json, [&]() -> int {
     if (args.command.find_first_not_of(" \t\n") == std::string::npos) {

@@ -96,7 +96,7 @@ RunRecord RunOne(const Suite& suite, const Scenario& scenario, int repeat, const
   agent::AgentOptions agent_options;
   if (scenario.max_steps > 0) agent_options.max_steps = scenario.max_steps;
   agent_options.on_step = [&](const agent::Step& step) { transcript.Step(step); };
-  transcript.Start(scenario.CommandText(), options.planner_name, "");
+  transcript.Start(scenario.CommandText(), options.planner_name, options.placer_name);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<agent::PlanOutcome> outcomes = planner(scenario, perceived, agent_options);
   r.wall_ms =
@@ -220,8 +220,9 @@ std::vector<RunRecord> RunSuite(const Suite& suite, const Planner& planner,
                                 const RunOptions& options) {
   options.Validate();
   if (!options.out_dir.empty()) {
-    for (const char* sub : {"records", "transcripts", "renders"})
+    for (const char* sub : {"records", "transcripts"})
       fs::create_directories(fs::path(options.out_dir) / sub);
+    if (options.renders) fs::create_directories(fs::path(options.out_dir) / "renders");
   }
   struct Job {
     const Scenario* scenario;

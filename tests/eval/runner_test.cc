@@ -79,6 +79,7 @@ TEST_F(Runner, JudgesEveryRunAndWritesRecordsTranscriptsAndRenders) {
   RunOptions options;
   options.out_dir = Dir("run");
   options.planner_name = "offline";
+  options.placer_name = "phrase grammar";
   int calls = 0;
   options.progress = [&](int done, int total, const RunRecord&) {
     ++calls;
@@ -109,6 +110,7 @@ TEST_F(Runner, JudgesEveryRunAndWritesRecordsTranscriptsAndRenders) {
   for (std::string line; std::getline(transcript, line);) lines.push_back(json::parse(line));
   ASSERT_GE(lines.size(), 3u);
   EXPECT_EQ(lines.front()["type"], "start");
+  EXPECT_EQ(lines.front()["placer"], "phrase grammar");
   EXPECT_EQ(lines.back()["type"], "end");
   // Records read back as they were written.
   const RunRecord back = ParseRecord(RecordJson(*by_id["wrong"]));
@@ -161,6 +163,7 @@ TEST_F(Runner, ShardsMergeIntoTheSameTableAsOneRun) {
   whole.out_dir = Dir("whole");
   whole.renders = false;
   const Summary one = Summarize(RunSuite(SmallSuite(), PlanOffline, whole));
+  EXPECT_FALSE(fs::exists(fs::path(whole.out_dir) / "renders"));  // no renders: no folder
   std::vector<std::string> dirs;
   for (int i = 1; i <= 3; ++i) {
     RunOptions shard = whole;

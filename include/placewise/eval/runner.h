@@ -69,6 +69,7 @@ struct RunOptions {
   std::uint64_t seed = 1;  // with the scenario id and the repeat, the seed of each run
   Perceive perceive;
   std::string planner_name;  // recorded
+  std::string placer_name;   // recorded in the transcripts' start lines
   std::string out_dir;       // "" writes nothing
   bool renders = true;
   // After every run, from the thread that ran it (calls are serialised).

@@ -79,16 +79,27 @@ struct Planner {
     } else {
       throw scene::InputError("arm", "'" + options.arm + "' is no arm: use \"none\" or \"panda\"");
     }
-    planner_model = agent::MakeLanguageModel(options.llm, options.model);
+    planner_model = Model(options.llm, options.model, "llm");
     agent::LanguageModel* placer = planner_model.get();
     if (!options.placer_llm.empty() && options.placer_llm != options.llm) {
-      placer_model = agent::MakeLanguageModel(options.placer_llm, options.model);
+      placer_model = Model(options.placer_llm, options.model, "placer_llm");
       placer = placer_model.get();
     }
     if (placer) {
       reasoner = std::make_unique<agent::ModelReasoner>(*placer, prompts.placer, prompts.schema);
     } else {
       reasoner = std::make_unique<agent::PhraseReasoner>();
+    }
+  }
+
+  // A model spec that names no backend is bad input of that option.
+  static std::unique_ptr<agent::LanguageModel> Model(const std::string& spec,
+                                                     const agent::ModelOptions& options,
+                                                     const char* field) {
+    try {
+      return agent::MakeLanguageModel(spec, options);
+    } catch (const std::invalid_argument& e) {
+      throw scene::InputError(field, e.what());
     }
   }
 
@@ -204,7 +215,8 @@ PlanResult Plan(const scene::Scene& scene, const std::string& command,
 std::vector<PlanResult> PlanSession(const scene::Scene& scene,
                                     const std::vector<std::string>& commands,
                                     const PlanOptions& options) {
-  try {
+  std::vector<PlanResult> out;
+  const PlanResult failed = Guarded<PlanResult>([&] {
     if (commands.empty()) throw scene::InputError("command", "no command given");
     for (const std::string& c : commands) {
       if (c.find_first_not_of(" \t\n") == std::string::npos)
@@ -212,23 +224,12 @@ std::vector<PlanResult> PlanSession(const scene::Scene& scene,
     }
     agent::AgentOptions agent_options;
     agent_options.max_steps = options.max_steps;
-    std::vector<PlanResult> out;
     for (agent::PlanOutcome& o : RunCommands(scene, commands, options, agent_options))
       out.push_back(ResultOf(std::move(o)));
-    return out;
-  } catch (const scene::InputError& e) {
-    PlanResult r;
-    r.status = Status::kInvalidInput;
-    r.field = e.field();
-    r.message = e.what();
-    return {r};
-  } catch (const std::invalid_argument& e) {
-    PlanResult r;
-    r.status = Status::kInvalidInput;
-    r.field = "llm";
-    r.message = e.what();
-    return {r};
-  }
+    return PlanResult{};
+  });
+  if (failed.status == Status::kInvalidInput) return {failed};
+  return out;
 }
 
 HoldsResult Holds(const scene::Scene& scene, const constraints::ConstraintSet& constraints) {

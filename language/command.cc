@@ -707,7 +707,7 @@ class Parser {
     ClauseResult out;
     if (p >= e) return out;  // "thank you", "okay": nothing to do
     // "thank you so much for that", "thanks, that's great": thanks, whatever follows.
-    if (Is(p, {"thank", "thanks", "thx", "cheers"})) return out;
+    if (Is(p, {"thank", "thanks", "cheers"})) return out;  // ("thx" is read as "thanks")
     // "see the plum?", "there's a mug": pointing at something.
     if (const auto end = lex_.Pointing().LongestAt(t_, p); end && *end < e) {
       Resolved objects;
@@ -1942,17 +1942,14 @@ class Parser {
           return match_of(*found);
       }
       // "move the apple to the other plate": not the one it stands on.
-      if (!kind && (" " + std::string(phrase) + " ").find(" other ") != std::string::npos) {
+      if (const std::size_t other = (" " + std::string(phrase) + " ").find(" other ");
+          !kind && other != std::string::npos) {
         std::vector<std::string> without = exclude;
         for (const std::string& id : exclude) {
-          const Object* o = scene_.Find(id);
-          if (!o) continue;
-          const scene::Resting rest = scene_.RestingOn(*o);
-          if (rest.kind != scene::Resting::Kind::kTable) without.push_back(rest.id);
+          if (std::string support = SupportOf(id); !support.empty()) without.push_back(support);
         }
         std::string plain(phrase);
-        if (const std::size_t at = (" " + plain + " ").find(" other "); at != std::string::npos)
-          plain.erase(at, 6);
+        plain.erase(other, 6);  // "other "
         referents.set_exclude(without);
         const OrError<Resolved> r = referents.TryResolve(plain);
         if (const auto* found = std::get_if<Resolved>(&r);
@@ -2398,13 +2395,10 @@ class Parser {
       if (!ResolveObjects(b, k, &from, &found, objects.ids)) {
         // "off the plate" with two plates: the one it stands on.
         if (found.kind == Issue::Kind::kQuestion && objects.ids.size() == 1) {
-          if (const Object* o = scene_.Find(objects.ids.front())) {
-            const scene::Resting r = scene_.RestingOn(*o);
-            const auto& c = found.question.candidates;
-            if (r.kind != scene::Resting::Kind::kTable &&
-                std::find(c.begin(), c.end(), r.id) != c.end())
-              from.ids = {r.id};
-          }
+          const std::string support = SupportOf(objects.ids.front());
+          const auto& c = found.question.candidates;
+          if (!support.empty() && std::find(c.begin(), c.end(), support) != c.end())
+            from.ids = {support};
         }
         if (from.ids.empty()) {
           if (k == e && found.kind == Issue::Kind::kRefusal) *issue = found;
@@ -2432,6 +2426,14 @@ class Parser {
       return std::pair{box, rest};
     }
     return std::nullopt;
+  }
+
+  // What an object of the scene stands on or in; "" on the table (or not in the scene).
+  std::string SupportOf(const std::string& id) const {
+    const Object* o = scene_.Find(id);
+    if (!o) return "";
+    const scene::Resting r = scene_.RestingOn(*o);
+    return r.kind == scene::Resting::Kind::kTable ? "" : r.id;
   }
 
   // Where the source's reference starts after "out of", "off (of)", "from (inside) (of)" at `p`;

@@ -24,11 +24,16 @@ namespace {
 // placewise.InputError, set when the module is made.
 PyObject* g_input_error = nullptr;
 
-[[noreturn]] void Raise(const std::string& message, const std::string& field) {
+// Sets placewise.InputError(message) with .message and .field as the pending Python error.
+void SetInputError(const std::string& message, const std::string& field) {
   py::object error = py::reinterpret_borrow<py::object>(g_input_error)(message);
   error.attr("field") = field;
   error.attr("message") = message;
   PyErr_SetObject(g_input_error, error.ptr());
+}
+
+[[noreturn]] void Raise(const std::string& message, const std::string& field) {
+  SetInputError(message, field);
   throw py::error_already_set();
 }
 
@@ -85,11 +90,7 @@ constraints::ConstraintSet ConstraintsOf(const py::handle& given, const scene::S
     one["constraints"] = list;
     d = one;
   }
-  try {
-    return constraints::ParseConstraintSet(JsonDumps(d), &scene);
-  } catch (const scene::InputError& e) {
-    Raise(e.what(), e.field());
-  }
+  return constraints::ParseConstraintSet(JsonDumps(d), &scene);
 }
 
 struct PyPlace {
@@ -132,6 +133,14 @@ PYBIND11_MODULE(placewise, m) {
                                 PyExc_ValueError, nullptr));
   g_input_error = input_error.ptr();
   m.attr("InputError") = input_error;
+  // The library's bad-input errors, wherever they come from, as placewise.InputError.
+  py::register_exception_translator([](std::exception_ptr thrown) {
+    try {
+      if (thrown) std::rethrow_exception(thrown);
+    } catch (const scene::InputError& e) {
+      SetInputError(e.what(), e.field());
+    }
+  });
 
   py::class_<scene::Scene>(m, "Scene", "A table and the objects on it (docs/scene-format.md).")
       .def_static(
@@ -150,11 +159,7 @@ PYBIND11_MODULE(placewise, m) {
       .def("to_dict", [](const scene::Scene& s) { return JsonLoads(scene::WriteScene(s)); },
            "The scene as a dict of the scene format.")
       .def("save", [](const scene::Scene& s, const std::string& path) {
-        try {
-          scene::WriteSceneFile(s, path);
-        } catch (const scene::InputError& e) {
-          Raise(e.what(), e.field());
-        }
+        scene::WriteSceneFile(s, path);
       }, py::arg("path"), "Writes the scene file.")
       .def_property_readonly("ids", [](const scene::Scene& s) { return s.ids(); },
                              "The objects' ids, in the file's order.")
@@ -340,17 +345,13 @@ PYBIND11_MODULE(placewise, m) {
         py::list list;
         list.append(scenario);
         suite["scenarios"] = list;
-        try {
-          const eval::Suite parsed = eval::ParseSuite(JsonDumps(suite), "goals");
-          eval::PlanEnding ending;
-          const eval::GoalCheck c = eval::CheckGoal(parsed.scenarios.front(), final_scene, ending);
-          py::dict out;
-          out["met"] = c.met;
-          out["failures"] = c.failures;
-          return out;
-        } catch (const scene::InputError& e) {
-          Raise(e.what(), e.field());
-        }
+        const eval::Suite parsed = eval::ParseSuite(JsonDumps(suite), "goals");
+        eval::PlanEnding ending;
+        const eval::GoalCheck c = eval::CheckGoal(parsed.scenarios.front(), final_scene, ending);
+        py::dict out;
+        out["met"] = c.met;
+        out["failures"] = c.failures;
+        return out;
       },
       py::arg("scene"), py::arg("goals"), py::arg("start") = py::none(),
       "Judges a final scene by goal terms (docs/suites.md), for scoring one's own simulator's "
@@ -405,13 +406,9 @@ PYBIND11_MODULE(placewise, m) {
   m.def(
       "render",
       [](const scene::Scene& scene, const std::string& path, const std::string& title) {
-        try {
-          render::RenderOptions options;
-          options.title = title;
-          render::WritePng(render::RenderScene(scene, std::nullopt, options), path);
-        } catch (const scene::InputError& e) {
-          Raise(e.what(), e.field());
-        }
+        render::RenderOptions options;
+        options.title = title;
+        render::WritePng(render::RenderScene(scene, std::nullopt, options), path);
       },
       py::arg("scene"), py::arg("path"), py::arg("title") = "",
       "Draws the scene top-down to a PNG file.");

@@ -25,7 +25,7 @@ target_include_directories(detections_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(detections_bench PRIVATE ${PLACEWISE_WARNINGS})
 
 add_executable(cloud_bench cloud_bench.cc)
-target_link_libraries(cloud_bench PRIVATE placewise::perception placewise_testing)
+target_link_libraries(cloud_bench PRIVATE placewise::perception_cloud placewise_testing)
 target_compile_options(cloud_bench PRIVATE ${PLACEWISE_WARNINGS})
 target_compile_definitions(cloud_bench PRIVATE PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -47,5 +47,6 @@ add_dependencies(language_bench placewise)
 add_executable(startup_bench startup_bench.cc)
 target_compile_options(startup_bench PRIVATE ${PLACEWISE_WARNINGS})
 target_compile_definitions(startup_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE:placewise>"
-                                                 PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                           PLACEWISE_CLOUD_PLUGIN="$<TARGET_FILE:placewise_cli_cloud>"
+                           PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(startup_bench placewise)

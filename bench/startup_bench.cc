@@ -1,8 +1,10 @@
 // Start-up of the command line, as a user pays it: process wall time of `placewise --help`,
 // `placewise place` and `placewise plan --arm none` (p50 and p90 over N runs each, output
 // discarded), the shared libraries the binary loads (and how many are VTK's), and the library
-// issue's target (place and plan p50 <= 80 ms) beside the figure it started from (0.24 s for
-// every command, 135 libraries, 29 of them VTK's).
+// issue's target (place and plan p50 <= 80 ms). Side by side, the same commands with the
+// point-cloud plug-in preloaded (LD_PRELOAD): the binary as it was, loading PCL and VTK for
+// every command. The figure the issue started from was 0.24 s for every command, 135 libraries,
+// 29 of them VTK's.
 //
 //   build/bench/startup_bench [--runs 15]
 #include <algorithm>
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
     std::string command;
     bool target;
   };
+  const std::string plugin = PLACEWISE_CLOUD_PLUGIN;
   const std::vector<Case> cases = {
       {"placewise --help", binary + " --help", false},
       {"placewise place", binary + " place --scene " + scene +
@@ -67,17 +70,30 @@ int main(int argc, char** argv) {
   const int vtk = CountLines("ldd " + binary + " | grep -i vtk");
   std::printf("startup_bench: %s, %d runs each; %d shared libraries (%d of them VTK's)\n",
               binary.c_str(), runs, libraries, vtk);
+  const int eager = CountLines("LD_PRELOAD=" + plugin + " ldd " + binary + " | grep '=>'");
   bool met = true;
+  std::printf("  %-28s %-28s %s\n", "", "as built (plug-in on demand)",
+              "plug-in preloaded (as before)");
   for (const Case& c : cases) {
-    std::vector<double> ms;
+    std::vector<double> lazy;
+    std::vector<double> preloaded;
+    const std::string with_plugin = "LD_PRELOAD=" + plugin + " " + c.command;
     RunMs(c.command);  // warm the page cache
-    for (int i = 0; i < runs; ++i) ms.push_back(RunMs(c.command));
-    const double p50 = Percentile(ms, 0.5);
+    RunMs(with_plugin);
+    // Interleaved, so that a busy moment of the machine weighs on both columns alike.
+    for (int i = 0; i < runs; ++i) {
+      lazy.push_back(RunMs(c.command));
+      preloaded.push_back(RunMs(with_plugin));
+    }
+    const double p50 = Percentile(lazy, 0.5);
     if (c.target) met = met && p50 <= 80.0;
-    std::printf("  %-28s p50 %6.1f ms  p90 %6.1f ms%s\n", c.name, p50, Percentile(ms, 0.9),
-                c.target ? (p50 <= 80.0 ? "   target p50 <= 80 ms: met" : "   target p50 <= 80 ms: NOT met")
+    std::printf("  %-28s p50 %6.1f  p90 %6.1f ms     p50 %6.1f  p90 %6.1f ms%s\n", c.name, p50,
+                Percentile(lazy, 0.9), Percentile(preloaded, 0.5), Percentile(preloaded, 0.9),
+                c.target ? (p50 <= 80.0 ? "   target p50 <= 80 ms: met"
+                                        : "   target p50 <= 80 ms: NOT met")
                          : "");
   }
+  std::printf("  libraries loaded: %d as built, %d with the plug-in preloaded\n", libraries, eager);
   std::printf("  before the library issue: about 240 ms for every command, 135 libraries, 29 VTK's\n");
   std::printf("  target (place and plan --arm none p50 <= 80 ms): %s\n", met ? "met" : "NOT met");
   return 0;

@@ -1,4 +1,5 @@
-// What the commands share: error reporting under the exit-code contract, reading scenes.
+// What the commands share: perception, the robot, planning (and, through cli/support.h, error
+// reporting and reading scenes).
 #pragma once
 
 #include <functional>
@@ -13,27 +14,9 @@
 #include <placewise/perception/simulated_detector.h>
 #include <placewise/scene/scene.h>
 #include "cli/commands.h"
+#include "cli/support.h"
 
 namespace placewise::cli {
-
-// A number for JSON output; infinities (no obstacle at all) become null.
-nlohmann::ordered_json Number(double value);
-std::string Fixed(double value, int digits = 3);
-
-// Prints an error on stderr and, for --json, as {"error": {...}} on stdout, with `details`
-// merged at the top level. Returns `exit_code`.
-int Fail(bool json, int exit_code, const std::string& code, const std::string& message,
-         const std::string& field = "", nlohmann::ordered_json details = nullptr);
-
-// Runs a command, turning bad input of every kind into exit code 2 with a message naming it.
-int Guard(bool json, const std::function<int()>& command);
-
-// Reads a scene file, with real model meshes when asked (--models or $PLACEWISE_MODELS).
-// `path` as given when it exists; else, when relative, the file of that name shipped with an
-// installed placewise (<prefix>/share/placewise/<path>: "scenes/fruits.json",
-// "eval/suites/paper.json"), when there is one.
-std::string ShippedPath(const std::string& path);
-scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
 
 // The scene as the chosen perception sees it (--perception sim: through the simulated detector),
 // its warnings on stderr; `truth` itself with --perception none. In cli/perception.cc.

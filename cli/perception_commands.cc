@@ -1,20 +1,70 @@
 #include "cli/perception_commands.h"
 
-#include <filesystem>
-#include <iostream>
-#include <nlohmann/json.hpp>
+#include <dlfcn.h>
 
-#include <placewise/perception/camera.h>
-#include <placewise/perception/cloud.h>
-#include <placewise/perception/rgbd.h>
-#include <placewise/scene/error.h>
-#include <placewise/scene/names.h>
-#include <placewise/scene/scene_io.h>
-#include "cli/common.h"
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "cli/support.h"
+
+#ifndef PLACEWISE_PLUGIN_RELDIR
+#define PLACEWISE_PLUGIN_RELDIR "../lib/placewise"
+#endif
 
 namespace placewise::cli {
+namespace {
 
-using nlohmann::ordered_json;
+// The plug-in, loaded once per process: $PLACEWISE_PLUGIN_DIR, else beside the binary (the build
+// tree), else <prefix>/lib/placewise (an install, wherever the prefix has moved).
+void* CloudPlugin() {
+  static void* handle = [] {
+    namespace fs = std::filesystem;
+    constexpr const char* kFile = "libplacewise_cli_cloud.so";
+    std::vector<fs::path> candidates;
+    if (const char* dir = std::getenv("PLACEWISE_PLUGIN_DIR"); dir && *dir) {
+      candidates.push_back(fs::path(dir) / kFile);
+    } else {
+      std::error_code error;
+      const fs::path self = fs::read_symlink("/proc/self/exe", error);
+      if (!error) {
+        candidates.push_back(self.parent_path() / kFile);
+        candidates.push_back(self.parent_path() / PLACEWISE_PLUGIN_RELDIR / kFile);
+      }
+    }
+    std::string tried;
+    for (const fs::path& path : candidates) {
+      std::error_code error;
+      if (!fs::exists(path, error)) {
+        tried += (tried.empty() ? "" : ", ") + path.lexically_normal().string();
+        continue;
+      }
+      if (void* loaded = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL)) return loaded;
+      throw std::runtime_error("cannot load the point-cloud plug-in " + path.string() + ": " +
+                               dlerror());
+    }
+    throw std::runtime_error(
+        "the point-cloud commands need the plug-in libplacewise_cli_cloud.so, not found (looked "
+        "for " + tried + "); reinstall placewise or set PLACEWISE_PLUGIN_DIR to its folder");
+  }();
+  return handle;
+}
+
+template <typename Args>
+int RunInPlugin(const char* symbol, const Args& args) {
+  return Guard(args.json, [&]() -> int {
+    using Entry = int (*)(const Args*);
+    void* address = dlsym(CloudPlugin(), symbol);
+    if (!address) {
+      throw std::runtime_error(std::string("the point-cloud plug-in lacks ") + symbol +
+                               " (it belongs to another version of placewise)");
+    }
+    return reinterpret_cast<Entry>(address)(&args);
+  });
+}
+
+}  // namespace
 
 CLI::App* AddRenderRgbdCommand(CLI::App& scene_command, RenderRgbdArgs& args) {
   CLI::App* command = scene_command.add_subcommand(
@@ -53,84 +103,12 @@ CLI::Option* AddImportCloudOptions(CLI::App& import_command, ImportCloudArgs& ar
   return cloud;
 }
 
-std::unique_ptr<perception::SceneSource> MakeCloudSource(const ImportCloudArgs& args) {
-  perception::CloudOptions options;
-  options.voxel_leaf = args.voxel;
-  options.plane_distance = args.plane_distance;
-  options.min_score = args.min_score;
-  if (!args.camera.empty()) {
-    options.cloud_to_table = perception::ReadBopCamera(args.camera).camera_to_table;
-  }
-  options.Validate();
-  return std::make_unique<perception::CloudSource>(args.cloud, options);
-}
-
 int RunRenderRgbd(const RenderRgbdArgs& args) {
-  return Guard(args.json, [&]() -> int {
-    const scene::Scene scene = ReadScene(args.scene, args.models);
-    perception::Camera camera = perception::DefaultCamera(scene.table, args.width, args.height);
-    if (!args.camera.empty()) camera = perception::ReadBopCamera(args.camera);
-    const perception::RgbdImage image = perception::RenderRgbd(scene, camera);
-    perception::WriteRgbd(image, camera, args.output);
-    const perception::PointCloud cloud =
-        perception::CloudOf(image, camera, perception::CloudFrame::kCamera);
-    const std::string cloud_path = (std::filesystem::path(args.output) / "cloud.pcd").string();
-    perception::WritePointCloud(cloud, cloud_path);
-    const Eigen::Vector3d position = camera.camera_to_table.translation();
-    if (args.json) {
-      ordered_json out;
-      out["output"] = args.output;
-      out["width"] = camera.width;
-      out["height"] = camera.height;
-      out["camera_position"] = {position.x(), position.y(), position.z()};
-      out["points"] = cloud.size();
-      out["files"] = {"rgb.png", "depth.png", "scene_camera.json", "cloud.pcd"};
-      std::cout << out.dump(2) << "\n";
-    } else {
-      std::cout << "Wrote " << args.output << "/rgb.png, depth.png, scene_camera.json and "
-                << "cloud.pcd (" << cloud.size() << " points): " << camera.width << " x "
-                << camera.height << " from (" << Fixed(position.x()) << ", " << Fixed(position.y())
-                << ", " << Fixed(position.z()) << ")\n";
-    }
-    return kDone;
-  });
+  return RunInPlugin("placewise_cli_render_rgbd", args);
 }
 
 int RunSceneImportCloud(const ImportCloudArgs& args) {
-  return Guard(args.json, [&]() -> int {
-    const std::unique_ptr<perception::SceneSource> source = MakeCloudSource(args);
-    const perception::ImportedScene imported = source->Load();
-    for (const std::string& warning : imported.warnings) {
-      std::cerr << "warning: " << warning << "\n";
-    }
-    scene::WriteSceneFile(imported.scene, args.output);
-    const scene::Scene& scene = imported.scene;
-    if (args.json) {
-      ordered_json out;
-      out["source"] = source->Describe();
-      out["output"] = args.output;
-      out["table"] = {scene.table.size.x(), scene.table.size.y()};
-      ordered_json objects = ordered_json::array();
-      for (const scene::Object& object : scene.objects) {
-        objects.push_back(
-            {{"id", object.id},
-             {"class", object.class_id},
-             {"position", {object.position.x(), object.position.y(), object.position.z()}},
-             {"yaw", object.yaw}});
-      }
-      out["objects"] = objects;
-      out["warnings"] = imported.warnings;
-      std::cout << out.dump(2) << "\n";
-    } else {
-      std::cout << "Imported " << scene.objects.size() << " object"
-                << (scene.objects.size() == 1 ? "" : "s") << " on a "
-                << Fixed(scene.table.size.x(), 2) << " x " << Fixed(scene.table.size.y(), 2)
-                << " m table from " << source->Describe() << " into " << args.output;
-      if (!scene.objects.empty()) std::cout << ": " << scene::JoinList(scene.ids());
-      std::cout << "\n";
-    }
-    return kDone;
-  });
+  return RunInPlugin("placewise_cli_import_cloud", args);
 }
 
 }  // namespace placewise::cli

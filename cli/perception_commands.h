@@ -1,12 +1,11 @@
 // The perception commands of `placewise scene`: render-rgbd (a synthetic RGB-D view of a scene)
-// and import --cloud (a point cloud to a scene file).
+// and import --cloud (a point cloud to a scene file). Their options are the binary's; their work
+// is done by the point-cloud plug-in (cli/cloud_plugin.cc), loaded when one of them runs.
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <memory>
 #include <string>
 
-#include <placewise/perception/scene_source.h>
 #include "cli/commands.h"
 
 namespace placewise::cli {
@@ -37,9 +36,8 @@ CLI::App* AddRenderRgbdCommand(CLI::App& scene_command, RenderRgbdArgs& args);
 // caller to make it required or exclusive with the other sources.
 CLI::Option* AddImportCloudOptions(CLI::App& import_command, ImportCloudArgs& args);
 
-// The source `scene import --cloud` reads.
-std::unique_ptr<perception::SceneSource> MakeCloudSource(const ImportCloudArgs& args);
-
+// Load the plug-in (once) and run the command in it; a plug-in that is missing or cannot be
+// loaded is an error naming where it was looked for (exit 2).
 int RunRenderRgbd(const RenderRgbdArgs& args);
 int RunSceneImportCloud(const ImportCloudArgs& args);
 

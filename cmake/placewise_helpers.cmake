@@ -14,14 +14,18 @@ function(placewise_embed)
   target_sources(${ARG_TARGET} PRIVATE "${output}")
 endfunction()
 
-# placewise_module(<folder> SOURCES ... HEADERS ... DEPENDS ... PRIVATE_DEPENDS ...)
+# placewise_module(<name> [FOLDER <folder>] SOURCES ... HEADERS ... DEPENDS ... PRIVATE_DEPENDS ...)
 # One folder = one library `placewise_<folder>`, alias `placewise::<folder>`. Its public headers
 # (HEADERS, names of files in include/placewise/<folder>/) are included as
 # <placewise/<folder>/<file>.h>, in the project as in a user's code; headers private to the
-# module stay beside its sources ("scene/json_util.h").
+# module stay beside its sources ("scene/json_util.h"). FOLDER names the folder when a folder's
+# heavy part is a library of its own (perception_cloud: perception's PCL and OpenCV code).
 function(placewise_module name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;HEADERS;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
-  list(TRANSFORM ARG_HEADERS PREPEND "${PROJECT_SOURCE_DIR}/include/placewise/${name}/")
+  cmake_parse_arguments(ARG "" "FOLDER" "SOURCES;HEADERS;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  if(NOT ARG_FOLDER)
+    set(ARG_FOLDER ${name})
+  endif()
+  list(TRANSFORM ARG_HEADERS PREPEND "${PROJECT_SOURCE_DIR}/include/placewise/${ARG_FOLDER}/")
   add_library(placewise_${name} ${ARG_SOURCES} ${ARG_HEADERS})
   add_library(placewise::${name} ALIAS placewise_${name})
   set_target_properties(placewise_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON
@@ -33,7 +37,7 @@ function(placewise_module name)
   target_compile_features(placewise_${name} PUBLIC cxx_std_20)
   target_compile_options(placewise_${name} PRIVATE ${PLACEWISE_WARNINGS})
   target_link_libraries(placewise_${name} PUBLIC ${ARG_DEPENDS} PRIVATE ${ARG_PRIVATE_DEPENDS})
-  install(FILES ${ARG_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/placewise/${name})
+  install(FILES ${ARG_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/placewise/${ARG_FOLDER})
   placewise_install_component(${name})
 endfunction()
 

@@ -1,28 +1,21 @@
-// The PCL translation unit of scene/: shape clouds and mesh files.
+// Shape clouds: primitives sampled on a grid, meshes sampled over their triangles.
 #include <placewise/scene/shape.h>
 
-#include <pcl/PolygonMesh.h>
-#include <pcl/common/common.h>
-#include <pcl/conversions.h>
-#include <pcl/filters/voxel_grid.h>
-#include <pcl/io/obj_io.h>
-#include <pcl/io/ply_io.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-
-#include <filesystem>
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <numbers>
 #include <sstream>
 
 #include <placewise/scene/error.h>
-#include <placewise/scene/names.h>
+#include <placewise/scene/mesh_io.h>
 
 namespace placewise::scene {
 namespace {
 
-using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Cloud = std::vector<Eigen::Vector3f>;
 
 // Points around a footprint outline: the hull of the plate's disc (radius 0.13 m) stays within
 // 1.2 mm of the circle, and polygon distances stay fast.
@@ -33,8 +26,7 @@ constexpr double kSpacing = 0.01;
 constexpr float kMeshVoxel = 0.004f;
 
 void Add(Cloud& cloud, double x, double y, double z) {
-  cloud.push_back(
-      pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)));
+  cloud.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
 }
 
 int Steps(double length) { return std::max(1, static_cast<int>(std::ceil(length / kSpacing))); }
@@ -111,86 +103,70 @@ void SampleEllipsoid(const Eigen::Vector3d& size, Cloud& cloud) {
 }
 
 // Area-weighted deterministic samples over the mesh's triangles, plus every vertex.
-void SampleMeshFaces(const Cloud& vertices, const pcl::PolygonMesh& mesh, Cloud& cloud) {
-  cloud += vertices;
-  for (const pcl::Vertices& face : mesh.polygons) {
-    if (face.vertices.size() < 3) continue;
-    const Eigen::Vector3f a = vertices[face.vertices[0]].getVector3fMap();
-    for (std::size_t t = 1; t + 1 < face.vertices.size(); ++t) {
-      const Eigen::Vector3f b = vertices[face.vertices[t]].getVector3fMap();
-      const Eigen::Vector3f c = vertices[face.vertices[t + 1]].getVector3fMap();
-      const double area = 0.5 * (b - a).cross(c - a).norm();
-      const int n = std::min(50, static_cast<int>(std::ceil(std::sqrt(area) / kSpacing)));
-      for (int i = 1; i < n; ++i) {
-        for (int j = 1; i + j < n; ++j) {
-          const float u = static_cast<float>(i) / n;
-          const float v = static_cast<float>(j) / n;
-          const Eigen::Vector3f p = a + u * (b - a) + v * (c - a);
-          cloud.push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-        }
+Cloud SampleMeshFaces(const Mesh& mesh) {
+  Cloud cloud = mesh.vertices;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3f& a = mesh.vertices[t[0]];
+    const Eigen::Vector3f& b = mesh.vertices[t[1]];
+    const Eigen::Vector3f& c = mesh.vertices[t[2]];
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    const int n = std::min(50, static_cast<int>(std::ceil(std::sqrt(area) / kSpacing)));
+    for (int i = 1; i < n; ++i) {
+      for (int j = 1; i + j < n; ++j) {
+        const float u = static_cast<float>(i) / n;
+        const float v = static_cast<float>(j) / n;
+        cloud.push_back(a + u * (b - a) + v * (c - a));
       }
     }
   }
+  return cloud;
+}
+
+// One point per occupied voxel of side `leaf`: the centroid of the points in it, in the order of
+// the voxels' indices (so the result does not depend on the input's order).
+Cloud VoxelCentroids(const Cloud& cloud, float leaf) {
+  using Key = std::array<long long, 3>;
+  std::vector<std::pair<Key, std::size_t>> keyed;
+  keyed.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& p = cloud[i];
+    keyed.push_back({Key{static_cast<long long>(std::floor(p.x() / leaf)),
+                         static_cast<long long>(std::floor(p.y() / leaf)),
+                         static_cast<long long>(std::floor(p.z() / leaf))},
+                     i});
+  }
+  std::sort(keyed.begin(), keyed.end());
+  Cloud out;
+  for (std::size_t i = 0; i < keyed.size();) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::size_t j = i;
+    for (; j < keyed.size() && keyed[j].first == keyed[i].first; ++j) {
+      sum += cloud[keyed[j].second].cast<double>();
+    }
+    out.push_back((sum / static_cast<double>(j - i)).cast<float>());
+    i = j;
+  }
+  return out;
 }
 
 Cloud LoadMesh(const Shape& shape) {
-  const std::string& path = shape.mesh_path;
-  if (!std::filesystem::exists(path)) {
-    throw InputError("shape.mesh", "mesh file '" + path + "' does not exist");
-  }
-  const std::string extension = Lowercase(std::filesystem::path(path).extension().string());
-  pcl::PolygonMesh mesh;
-  int status = -1;
-  if (extension == ".ply") {
-    status = pcl::io::loadPLYFile(path, mesh);
-  } else if (extension == ".obj") {
-    status = pcl::io::loadOBJFile(path, mesh);
-  } else {
-    throw InputError("shape.mesh", "mesh file '" + path + "' is neither .ply nor .obj");
-  }
-  Cloud vertices;
-  if (status >= 0) pcl::fromPCLPointCloud2(mesh.cloud, vertices);
-  if (status < 0 || vertices.empty()) {
-    throw InputError("shape.mesh", "cannot read a mesh with vertices from '" + path + "'");
-  }
-  // The readers do not check faces against the vertex count.
-  for (std::size_t f = 0; f < mesh.polygons.size(); ++f) {
-    for (const auto index : mesh.polygons[f].vertices) {
-      if (static_cast<long long>(index) < 0 ||
-          static_cast<long long>(index) >= static_cast<long long>(vertices.size())) {
-        throw InputError("shape.mesh", "mesh '" + path + "': face " + std::to_string(f) +
-                                           " uses vertex " + std::to_string(index) + " of " +
-                                           std::to_string(vertices.size()));
-      }
-    }
-  }
-  for (const auto& p : vertices) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      throw InputError("shape.mesh",
-                       "mesh '" + path + "' has a vertex that is not a finite number");
-    }
-  }
-  Cloud cloud;
-  SampleMeshFaces(vertices, mesh, cloud);
-  for (auto& p : cloud) p.getVector3fMap() *= static_cast<float>(shape.mesh_scale);
+  const Mesh mesh = ReadMeshFile(shape.mesh_path);
+  const float scale = static_cast<float>(shape.mesh_scale);
+  Cloud cloud = SampleMeshFaces(mesh);
+  for (Eigen::Vector3f& p : cloud) p *= scale;
   // Object frame: origin at the bottom centre of the bounding box.
-  Eigen::Vector4f min;
-  Eigen::Vector4f max;
-  pcl::getMinMax3D(cloud, min, max);
+  Eigen::Vector3f min = cloud.front();
+  Eigen::Vector3f max = cloud.front();
+  for (const Eigen::Vector3f& p : cloud) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
   const Eigen::Vector3f origin(0.5f * (min.x() + max.x()), 0.5f * (min.y() + max.y()), min.z());
-  for (auto& p : cloud) p.getVector3fMap() -= origin;
+  for (Eigen::Vector3f& p : cloud) p -= origin;
   if (cloud.size() > 4000) {
-    pcl::VoxelGrid<pcl::PointXYZ> grid;
-    grid.setInputCloud(cloud.makeShared());
-    grid.setLeafSize(kMeshVoxel, kMeshVoxel, kMeshVoxel);
-    Cloud thinned;
-    grid.filter(thinned);
+    Cloud thinned = VoxelCentroids(cloud, kMeshVoxel);
     // Voxel centroids pull the outline inwards; keep the original vertices, which define the hull.
-    Cloud vertices_in_frame = vertices;
-    for (auto& p : vertices_in_frame) {
-      p.getVector3fMap() = p.getVector3fMap() * static_cast<float>(shape.mesh_scale) - origin;
-    }
-    thinned += vertices_in_frame;
+    for (const Eigen::Vector3f& v : mesh.vertices) thinned.push_back(v * scale - origin);
     cloud.swap(thinned);
   }
   return cloud;
@@ -281,7 +257,7 @@ Eigen::Matrix3Xd SampleSurface(const Shape& shape) {
   }
   Eigen::Matrix3Xd out(3, static_cast<Eigen::Index>(cloud.size()));
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    out.col(static_cast<Eigen::Index>(i)) = cloud[i].getVector3fMap().cast<double>();
+    out.col(static_cast<Eigen::Index>(i)) = cloud[i].cast<double>();
   }
   return out;
 }

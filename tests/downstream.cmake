@@ -64,6 +64,29 @@ execute_process(COMMAND "${prefix}/bin/placewise" eval check eval/suites/paper.j
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "the installed placewise does not find eval/suites/paper.json in its prefix")
 endif()
+# The point-cloud commands load their plug-in from the moved prefix: a synthetic view of a
+# shipped scene, imported back.
+execute_process(COMMAND "${prefix}/bin/placewise" scene render-rgbd scenes/fruits.json -o view
+                        --width 160 --height 120
+                WORKING_DIRECTORY "${WORK_DIR}/elsewhere" RESULT_VARIABLE status)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "the installed placewise does not load its point-cloud plug-in")
+endif()
+execute_process(COMMAND "${prefix}/bin/placewise" scene import --cloud view/cloud.pcd
+                        --camera view/scene_camera.json -o imported.json
+                WORKING_DIRECTORY "${WORK_DIR}/elsewhere" RESULT_VARIABLE status)
+if(NOT status EQUAL 0 OR NOT EXISTS "${WORK_DIR}/elsewhere/imported.json")
+  message(FATAL_ERROR "the installed placewise does not import a cloud through its plug-in")
+endif()
+# ... while the binary itself links no PCL (nor VTK): other commands never load them.
+file(GET_RUNTIME_DEPENDENCIES EXECUTABLES "${prefix}/bin/placewise"
+     RESOLVED_DEPENDENCIES_VAR linked UNRESOLVED_DEPENDENCIES_VAR unresolved
+     DIRECTORIES "${prefix}/${LIBDIR}")
+foreach(library IN LISTS linked)
+  if(library MATCHES "libpcl_|libvtk")
+    message(FATAL_ERROR "the installed placewise links ${library}: every command would load it")
+  endif()
+endforeach()
 foreach(file IN ITEMS prompts/planner.txt robots/panda.urdf data/catalog.json
                       eval/suites/blind4.sha256)
   if(NOT EXISTS "${prefix}/share/placewise/${file}")

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -107,6 +108,41 @@ TEST_F(PerceptionCli, BadCloudsAreBadInput) {
       {"scene", "import", "--cloud", Path("garbled.pcd"), "--voxel", "-1", "-o", Path("s.json")});
   EXPECT_EQ(bad_voxel.exit_code, 2);
   EXPECT_THAT(bad_voxel.err, HasSubstr("voxel_leaf"));
+}
+
+// The point-cloud commands run in a plug-in the binary loads for them alone: without it they
+// fail naming where they looked, and every other command works as before.
+TEST_F(PerceptionCli, AMissingPluginIsBadInputNamingWhereItLooked) {
+  fs::create_directories(Path("no_plugin_here"));
+  ::setenv("PLACEWISE_PLUGIN_DIR", Path("no_plugin_here").c_str(), 1);
+  const RunResult render = Exec({"scene", "render-rgbd", PLACEWISE_SOURCE_DIR "/scenes/fruits.json",
+                                 "-o", Path("view"), "--json"});
+  const RunResult import =
+      Exec({"scene", "import", "--cloud", Path("c.pcd"), "-o", Path("s.json")});
+  const RunResult place = Exec({"place", "--scene", PLACEWISE_SOURCE_DIR "/scenes/fruits.json",
+                                "--object", "025_mug", "--where", "left of the plate"});
+  ::unsetenv("PLACEWISE_PLUGIN_DIR");
+  EXPECT_EQ(render.exit_code, 2);
+  const nlohmann::json error = nlohmann::json::parse(render.out);
+  EXPECT_THAT(error["error"]["message"].get<std::string>(),
+              HasSubstr("libplacewise_cli_cloud.so"));
+  EXPECT_THAT(render.err, HasSubstr("no_plugin_here"));
+  EXPECT_EQ(import.exit_code, 2);
+  EXPECT_THAT(import.err, HasSubstr("PLACEWISE_PLUGIN_DIR"));
+  EXPECT_EQ(place.exit_code, 0) << place.err;
+}
+
+// A file in the plug-in's place that is no plug-in: the loader's message, not a crash.
+TEST_F(PerceptionCli, ABrokenPluginIsBadInputWithTheLoadersMessage) {
+  fs::create_directories(Path("broken"));
+  Write("broken/libplacewise_cli_cloud.so", "not a shared object");
+  ::setenv("PLACEWISE_PLUGIN_DIR", Path("broken").c_str(), 1);
+  const RunResult render = Exec({"scene", "render-rgbd", PLACEWISE_SOURCE_DIR "/scenes/fruits.json",
+                                 "-o", Path("view")});
+  ::unsetenv("PLACEWISE_PLUGIN_DIR");
+  EXPECT_EQ(render.exit_code, 2);
+  EXPECT_THAT(render.err, HasSubstr("cannot load the point-cloud plug-in"));
+  EXPECT_FALSE(fs::exists(Path("view/rgb.png")));
 }
 
 }  // namespace

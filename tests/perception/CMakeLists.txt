@@ -16,4 +16,4 @@ placewise_test(perception_service_tests
 # The camera model, the synthetic RGB-D renderer and point clouds → scenes.
 placewise_test(perception_cloud_tests
   SOURCES camera_test.cc rgbd_test.cc cloud_test.cc
-  LIBS placewise::perception placewise_testing opencv_core opencv_imgcodecs)
+  LIBS placewise::perception_cloud placewise_testing opencv_core opencv_imgcodecs)

@@ -6,7 +6,7 @@
 //   Polygon2 footprint = model->footprint;                       // object frame, CCW
 //
 // The object frame has its origin at the centre of the bottom of the bounding box in the resting
-// pose, z up. Clouds are sampled with PCL and hulled with CGAL; only Eigen crosses this header.
+// pose, z up. Footprints are hulled with CGAL; only Eigen crosses this header.
 #pragma once
 
 #include <Eigen/Core>
@@ -55,8 +55,8 @@ struct ShapeModel {
   bool half_turn_symmetric = false;
 };
 
-// Samples the shape's surface into a cloud (object frame). Meshes are read with PCL's PLY / OBJ
-// readers; a file that is missing or unreadable throws InputError naming the path.
+// Samples the shape's surface into a cloud (object frame). Meshes are read by ReadMeshFile
+// (mesh_io.h); a file that is missing or unreadable throws InputError naming the path.
 Eigen::Matrix3Xd SampleSurface(const Shape& shape);
 
 // The shape's model, computed once per distinct shape and shared afterwards (thread-safe).

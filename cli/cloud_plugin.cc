@@ -1,0 +1,116 @@
+// The point-cloud plug-in of the command line (libplacewise_cli_cloud.so): `scene render-rgbd`
+// and `scene import --cloud`, with PCL, VTK and OpenCV's calib3d behind them. The binary loads it
+// only for these commands (cli/perception_commands.cc), so that every other command starts
+// without the 60-odd shared libraries they bring.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include <placewise/perception/camera.h>
+#include <placewise/perception/cloud.h>
+#include <placewise/perception/rgbd.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
+#include <placewise/scene/scene_io.h>
+#include "cli/perception_commands.h"
+#include "cli/support.h"
+
+namespace placewise::cli {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+std::unique_ptr<perception::SceneSource> MakeCloudSource(const ImportCloudArgs& args) {
+  perception::CloudOptions options;
+  options.voxel_leaf = args.voxel;
+  options.plane_distance = args.plane_distance;
+  options.min_score = args.min_score;
+  if (!args.camera.empty()) {
+    options.cloud_to_table = perception::ReadBopCamera(args.camera).camera_to_table;
+  }
+  options.Validate();
+  return std::make_unique<perception::CloudSource>(args.cloud, options);
+}
+
+}  // namespace
+
+int RenderRgbd(const RenderRgbdArgs& args) {
+  return Guard(args.json, [&]() -> int {
+    const scene::Scene scene = ReadScene(args.scene, args.models);
+    perception::Camera camera = perception::DefaultCamera(scene.table, args.width, args.height);
+    if (!args.camera.empty()) camera = perception::ReadBopCamera(args.camera);
+    const perception::RgbdImage image = perception::RenderRgbd(scene, camera);
+    perception::WriteRgbd(image, camera, args.output);
+    const perception::PointCloud cloud =
+        perception::CloudOf(image, camera, perception::CloudFrame::kCamera);
+    const std::string cloud_path = (std::filesystem::path(args.output) / "cloud.pcd").string();
+    perception::WritePointCloud(cloud, cloud_path);
+    const Eigen::Vector3d position = camera.camera_to_table.translation();
+    if (args.json) {
+      ordered_json out;
+      out["output"] = args.output;
+      out["width"] = camera.width;
+      out["height"] = camera.height;
+      out["camera_position"] = {position.x(), position.y(), position.z()};
+      out["points"] = cloud.size();
+      out["files"] = {"rgb.png", "depth.png", "scene_camera.json", "cloud.pcd"};
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << "Wrote " << args.output << "/rgb.png, depth.png, scene_camera.json and "
+                << "cloud.pcd (" << cloud.size() << " points): " << camera.width << " x "
+                << camera.height << " from (" << Fixed(position.x()) << ", " << Fixed(position.y())
+                << ", " << Fixed(position.z()) << ")\n";
+    }
+    return kDone;
+  });
+}
+
+int ImportCloud(const ImportCloudArgs& args) {
+  return Guard(args.json, [&]() -> int {
+    const std::unique_ptr<perception::SceneSource> source = MakeCloudSource(args);
+    const perception::ImportedScene imported = source->Load();
+    for (const std::string& warning : imported.warnings) {
+      std::cerr << "warning: " << warning << "\n";
+    }
+    scene::WriteSceneFile(imported.scene, args.output);
+    const scene::Scene& scene = imported.scene;
+    if (args.json) {
+      ordered_json out;
+      out["source"] = source->Describe();
+      out["output"] = args.output;
+      out["table"] = {scene.table.size.x(), scene.table.size.y()};
+      ordered_json objects = ordered_json::array();
+      for (const scene::Object& object : scene.objects) {
+        objects.push_back(
+            {{"id", object.id},
+             {"class", object.class_id},
+             {"position", {object.position.x(), object.position.y(), object.position.z()}},
+             {"yaw", object.yaw}});
+      }
+      out["objects"] = objects;
+      out["warnings"] = imported.warnings;
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << "Imported " << scene.objects.size() << " object"
+                << (scene.objects.size() == 1 ? "" : "s") << " on a "
+                << Fixed(scene.table.size.x(), 2) << " x " << Fixed(scene.table.size.y(), 2)
+                << " m table from " << source->Describe() << " into " << args.output;
+      if (!scene.objects.empty()) std::cout << ": " << scene::JoinList(scene.ids());
+      std::cout << "\n";
+    }
+    return kDone;
+  });
+}
+
+}  // namespace placewise::cli
+
+// The entry points the binary looks up; each runs under Guard, like every command.
+extern "C" int placewise_cli_render_rgbd(const placewise::cli::RenderRgbdArgs* args) {
+  return placewise::cli::RenderRgbd(*args);
+}
+
+extern "C" int placewise_cli_import_cloud(const placewise::cli::ImportCloudArgs* args) {
+  return placewise::cli::ImportCloud(*args);
+}

@@ -1,0 +1,33 @@
+// What every command shares, the point-cloud plug-in too: error reporting under the exit-code
+// contract, numbers for output, reading scenes (a static library linked into both).
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include <placewise/scene/scene.h>
+#include "cli/commands.h"
+
+namespace placewise::cli {
+
+// A number for JSON output; infinities (no obstacle at all) become null.
+nlohmann::ordered_json Number(double value);
+std::string Fixed(double value, int digits = 3);
+
+// Prints an error on stderr and, for --json, as {"error": {...}} on stdout, with `details`
+// merged at the top level. Returns `exit_code`.
+int Fail(bool json, int exit_code, const std::string& code, const std::string& message,
+         const std::string& field = "", nlohmann::ordered_json details = nullptr);
+
+// Runs a command, turning bad input of every kind into exit code 2 with a message naming it.
+int Guard(bool json, const std::function<int()>& command);
+
+// Reads a scene file, with real model meshes when asked (--models or $PLACEWISE_MODELS).
+// `path` as given when it exists; else, when relative, the file of that name shipped with an
+// installed placewise (<prefix>/share/placewise/<path>: "scenes/fruits.json",
+// "eval/suites/paper.json"), when there is one.
+std::string ShippedPath(const std::string& path);
+scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
+
+}  // namespace placewise::cli

@@ -35,6 +35,26 @@ add_test(NAME downstream.find_package
                  -DWORK_DIR=${PROJECT_BINARY_DIR}/downstream -P ${PROJECT_SOURCE_DIR}/tests/downstream.cmake)
 set_tests_properties(downstream.find_package PROPERTIES TIMEOUT 600)
 
+# The guides in docs/ run as they are written: every sh (and python) block, its output checked.
+set(guide_python ${PLACEWISE_PYTHON_EXECUTABLE})
+if(NOT guide_python)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  set(guide_python ${Python3_EXECUTABLE})
+endif()
+foreach(guide IN ITEMS sessions evaluation)
+  add_test(NAME docs.${guide}
+           COMMAND ${guide_python} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_guide.py
+                   ${PROJECT_SOURCE_DIR}/docs/${guide}.md --bin-dir $<TARGET_FILE_DIR:placewise>
+                   --source-dir ${PROJECT_SOURCE_DIR} --python-path ${PROJECT_BINARY_DIR}/python)
+  set_tests_properties(docs.${guide} PROPERTIES TIMEOUT 600)
+endforeach()
+if(PLACEWISE_BUILD_PYTHON)
+  add_test(NAME docs.python
+           COMMAND ${PLACEWISE_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_guide.py
+                   ${PROJECT_SOURCE_DIR}/docs/python.md --bin-dir $<TARGET_FILE_DIR:placewise>
+                   --source-dir ${PROJECT_SOURCE_DIR} --python-path ${PROJECT_BINARY_DIR}/python)
+endif()
+
 # The Python module's tests (unittest, Debian's python3), one CTest test per method.
 if(PLACEWISE_BUILD_PYTHON)
   file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_placewise.py python_tests REGEX "^    def test_")

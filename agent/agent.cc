@@ -83,7 +83,7 @@ PolicyReply ModelPolicy::Next(const Episode& episode) {
   request.stop = {"\nObservation"};
   request.max_tokens = 400;
   const ChatResult result = model_.Complete(request);
-  return {result.text, result.latency_ms, result.prompt_tokens, result.completion_tokens};
+  return {result.text, result.latency_ms, result.prompt_tokens, result.completion_tokens, ""};
 }
 
 PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& policy,

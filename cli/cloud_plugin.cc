@@ -71,35 +71,8 @@ int ImportCloud(const ImportCloudArgs& args) {
   return Guard(args.json, [&]() -> int {
     const std::unique_ptr<perception::SceneSource> source = MakeCloudSource(args);
     const perception::ImportedScene imported = source->Load();
-    for (const std::string& warning : imported.warnings) {
-      std::cerr << "warning: " << warning << "\n";
-    }
     scene::WriteSceneFile(imported.scene, args.output);
-    const scene::Scene& scene = imported.scene;
-    if (args.json) {
-      ordered_json out;
-      out["source"] = source->Describe();
-      out["output"] = args.output;
-      out["table"] = {scene.table.size.x(), scene.table.size.y()};
-      ordered_json objects = ordered_json::array();
-      for (const scene::Object& object : scene.objects) {
-        objects.push_back(
-            {{"id", object.id},
-             {"class", object.class_id},
-             {"position", {object.position.x(), object.position.y(), object.position.z()}},
-             {"yaw", object.yaw}});
-      }
-      out["objects"] = objects;
-      out["warnings"] = imported.warnings;
-      std::cout << out.dump(2) << "\n";
-    } else {
-      std::cout << "Imported " << scene.objects.size() << " object"
-                << (scene.objects.size() == 1 ? "" : "s") << " on a "
-                << Fixed(scene.table.size.x(), 2) << " x " << Fixed(scene.table.size.y(), 2)
-                << " m table from " << source->Describe() << " into " << args.output;
-      if (!scene.objects.empty()) std::cout << ": " << scene::JoinList(scene.ids());
-      std::cout << "\n";
-    }
+    ReportImport(args.json, source->Describe(), args.output, imported.scene, imported.warnings);
     return kDone;
   });
 }

@@ -62,26 +62,8 @@ int RunSceneImport(const SceneImportArgs& args) {
                   "give what to import: --detections D.json or --cloud C.pcd");
     const std::unique_ptr<perception::SceneSource> source = ImportSource(args);
     const perception::ImportedScene imported = source->Load();
-    PrintWarnings(imported.warnings);
     scene::WriteSceneFile(imported.scene, args.output);
-    if (args.json) {
-      nlohmann::ordered_json out;
-      out["scene"] = args.output;
-      out["source"] = source->Describe();
-      out["objects"] = imported.scene.ids();
-      out["table"] = {imported.scene.table.size.x(), imported.scene.table.size.y()};
-      out["warnings"] = imported.warnings;
-      std::cout << out.dump(2) << "\n";
-    } else {
-      const std::size_t n = imported.scene.objects.size();
-      std::cout << "wrote " << args.output << ": " << n << " object" << (n == 1 ? "" : "s")
-                << " on a " << Fixed(imported.scene.table.size.x(), 2) << " x "
-                << Fixed(imported.scene.table.size.y(), 2) << " m table from "
-                << source->Describe();
-      if (!imported.warnings.empty())
-        std::cout << " (" << imported.warnings.size() << " warnings on stderr)";
-      std::cout << "\n";
-    }
+    ReportImport(args.json, source->Describe(), args.output, imported.scene, imported.warnings);
     return kDone;
   });
 }

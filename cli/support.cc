@@ -9,6 +9,7 @@
 #include <placewise/language/location.h>
 #include <placewise/language/reference.h>
 #include <placewise/scene/error.h>
+#include <placewise/scene/names.h>
 #include <placewise/scene/scene_io.h>
 
 namespace placewise::cli {
@@ -97,6 +98,39 @@ scene::Scene ReadScene(const std::string& given, const ModelArgs& models) {
     options.meshes = meshes;
   }
   return scene::ReadSceneFile(path, options);
+}
+
+void ReportImport(bool json, const std::string& source, const std::string& output,
+                  const scene::Scene& scene, const std::vector<std::string>& warnings) {
+  for (const std::string& warning : warnings) std::cerr << "placewise: warning: " << warning << "\n";
+  if (json) {
+    ordered_json out;
+    out["source"] = source;
+    out["output"] = output;
+    out["table"] = {scene.table.size.x(), scene.table.size.y()};
+    ordered_json objects = ordered_json::array();
+    for (const scene::Object& object : scene.objects) {
+      objects.push_back(
+          {{"id", object.id},
+           {"class", object.class_id},
+           {"position", {object.position.x(), object.position.y(), object.position.z()}},
+           {"yaw", object.yaw}});
+    }
+    out["objects"] = objects;
+    out["warnings"] = warnings;
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  const std::size_t n = scene.objects.size();
+  std::cout << "Imported " << n << " object" << (n == 1 ? "" : "s") << " on a "
+            << Fixed(scene.table.size.x(), 2) << " x " << Fixed(scene.table.size.y(), 2)
+            << " m table from " << source << " into " << output;
+  if (n > 0) std::cout << ": " << scene::JoinList(scene.ids());
+  if (!warnings.empty()) {
+    std::cout << " (" << warnings.size() << " warning" << (warnings.size() == 1 ? "" : "s")
+              << " on stderr)";
+  }
+  std::cout << "\n";
 }
 
 }  // namespace placewise::cli

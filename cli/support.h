@@ -5,6 +5,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include <placewise/scene/scene.h>
 #include "cli/commands.h"
@@ -29,5 +30,11 @@ int Guard(bool json, const std::function<int()>& command);
 // "eval/suites/paper.json"), when there is one.
 std::string ShippedPath(const std::string& path);
 scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
+
+// What `scene import` reports, whatever the source: its warnings on stderr, then one line (or
+// with --json one document: source, output, table, objects with id, class, position and yaw,
+// warnings) on stdout.
+void ReportImport(bool json, const std::string& source, const std::string& output,
+                  const scene::Scene& scene, const std::vector<std::string>& warnings);
 
 }  // namespace placewise::cli

@@ -45,6 +45,12 @@ TEST_F(PerceptionCli, RenderRgbdThenImportCloudRecoversTheScene) {
   ASSERT_EQ(import.exit_code, 0) << import.err;
   const nlohmann::json imported = nlohmann::json::parse(import.out);
   EXPECT_TRUE(imported["warnings"].empty()) << imported["warnings"].dump();
+  // The same document as `scene import --detections` prints (perception_cli_test.cc).
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : imported.items()) keys.push_back(key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"objects", "output", "source", "table", "warnings"}));
+  EXPECT_EQ(imported["output"], Path("imported.json"));
+  EXPECT_EQ(imported["objects"][0]["position"].size(), 3u);
   // The file is a strict scene file: it reads back with every geometric check.
   const placewise::scene::Scene truth = placewise::scene::ReadSceneFile(scene_path);
   const placewise::scene::Scene got = placewise::scene::ReadSceneFile(Path("imported.json"));

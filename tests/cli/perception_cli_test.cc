@@ -82,6 +82,15 @@ TEST_F(PerceptionCli, ImportedOverlapsWarnAndStillPlace) {
   const nlohmann::json d = run.json();
   EXPECT_EQ(d["objects"].size(), 3u);
   ASSERT_EQ(d["warnings"].size(), 1u);
+  // The document every source of `scene import` prints (the cloud's in cloud_cli_test.cc).
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : d.items()) keys.push_back(key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"objects", "output", "source", "table", "warnings"}));
+  EXPECT_EQ(d["output"], Path("s.json"));
+  EXPECT_THAT(d["source"].get<std::string>(), HasSubstr("d.json"));
+  EXPECT_EQ(d["objects"][1]["class"], "013_apple");
+  EXPECT_NEAR(d["objects"][1]["position"][0].get<double>(), 0.3, 0.01);
+  EXPECT_TRUE(d["objects"][1].contains("yaw"));
   const RunResult place = Exec({"place", "--scene", Path("s.json"), "--object", "025_mug",
                                 "--where", "to the left of the plate", "--json"});
   EXPECT_EQ(place.exit_code, 0) << place.err;

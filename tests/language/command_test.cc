@@ -633,7 +633,9 @@ TEST(Command, SwapsAndActionsOverNamedObjects) {
     ASSERT_FALSE(g.constraints.empty());
     EXPECT_EQ(g.constraints[0].relation, Relation::kInRegion);
     EXPECT_EQ(g.constraints[0].region, gather.goals[0].constraints[0].region);
-    if (g.object != anchor) EXPECT_EQ(g.constraints.back(), Rel(Relation::kNextTo, anchor));
+    if (g.object != anchor) {
+      EXPECT_EQ(g.constraints.back(), Rel(Relation::kNextTo, anchor));
+    }
   }
   const Frame clear = One("clear the table");
   EXPECT_EQ(clear.task, "clear the table");
@@ -892,8 +894,9 @@ TEST(Command, MakingRoomMovesWhatStandsThere) {
   const CommandParse for_plate = Parse("make space in the middle for the plate");
   ASSERT_TRUE(for_plate.ok()) << for_plate.reason;
   for (const Frame& f : for_plate.frames) {
-    if (f.objects == std::vector<std::string>{"029_plate"})
+    if (f.objects == std::vector<std::string>{"029_plate"}) {
       EXPECT_FALSE(f.destination.front().negated);
+    }
   }
   // Room said nowhere: where?
   EXPECT_TRUE(Parse("make some room").question);

@@ -198,7 +198,11 @@ TEST(ResolveReference, OrangeObjectWithoutAnOrange) {
 TEST(ResolveReference, TheOtherObjects) {
   const Scene scene = Breakfast();
   const ReferenceMatch match =
-      ResolveReference(scene, "the other objects", ResolveOptions{.exclude = {"011_banana"}});
+      ResolveReference(scene, "the other objects", [] {
+        ResolveOptions options;
+        options.exclude = {"011_banana"};
+        return options;
+      }());
   EXPECT_THAT(match.ids, ElementsAre("029_plate", "013_apple", "apple_2", "017_orange", "025_mug"));
   EXPECT_TRUE(match.group);
   EXPECT_THAT(Resolve(scene, "the others", {"011_banana", "025_mug"}),

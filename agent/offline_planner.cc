@@ -156,6 +156,43 @@ bool OfflinePolicy::Satisfied(const GoalItem& goal) const {
   }
 }
 
+namespace {
+
+// What the scene says holds by less than this may not hold on the table: with a centimetre of
+// detector noise on each of two objects, a relation reads up to 3 cm better than it is. A
+// direction or a distance that holds by less is placed anyway (where the solver puts it, with
+// room to spare), because the user asked for it. Supports, containers and points are not: an apple in a
+// small bowl lies near its rim however well it was placed, and `at` is a tolerance already.
+constexpr double kConfidentMargin = 0.03;
+
+bool NeedsRoomToSpare(const constraints::Constraint& c) {
+  if (!c.required || c.negated) return false;
+  switch (c.relation) {
+    case constraints::Relation::kOnTopOf:
+    case constraints::Relation::kInside:
+    case constraints::Relation::kAt:
+      return false;
+    default:
+      return true;
+  }
+}
+
+}  // namespace
+
+bool OfflinePolicy::Done(const GoalItem& goal) const {
+  if (!Satisfied(goal)) return false;
+  if (std::find(settled_.begin(), settled_.end(), goal.object) != settled_.end()) return true;
+  try {
+    for (const constraints::ConstraintCheck& check : constraints::CheckInScene(
+             belief_, constraints::ConstraintSet::For(goal.object, goal.constraints))) {
+      if (NeedsRoomToSpare(check.constraint) && check.margin < kConfidentMargin) return false;
+    }
+  } catch (const scene::InputError&) {
+    return false;
+  }
+  return true;
+}
+
 bool OfflinePolicy::Loosen(const GoalItem& goal) {
   if (frame_ >= parse_.frames.size()) return false;
   for (GoalItem& g : parse_.frames[frame_].goals) {
@@ -449,11 +486,11 @@ PolicyReply OfflinePolicy::Act(const Episode& episode) {
     const std::vector<GoalItem> goals = GoalsOf(frame_);
     const GoalItem* next = nullptr;
     if (Fixed(f)) {
-      while (goal_ < goals.size() && !goals[goal_].transient && Satisfied(goals[goal_])) ++goal_;
+      while (goal_ < goals.size() && !goals[goal_].transient && Done(goals[goal_])) ++goal_;
       if (goal_ < goals.size()) next = &goals[goal_];
     } else {
       for (const GoalItem& g : goals) {
-        if (!Satisfied(g)) {
+        if (!Done(g)) {
           next = &g;
           break;
         }

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -678,6 +679,57 @@ TEST_F(ToolsTest, NothingReachableSaysSo) {
   EXPECT_THAT(r.observation, HasSubstr("the arm cannot reach or let go of"));
   EXPECT_TRUE(picky.tried.empty());
   EXPECT_TRUE(world.scene().held);
+}
+
+}  // namespace
+}  // namespace placewise::agent
+
+namespace placewise::agent {
+namespace {
+
+// The margin of `object`'s relation to the reference where it stands.
+double MarginOf(const scene::Scene& scene, const std::string& object, const std::string& phrase) {
+  const auto checks =
+      constraints::CheckInScene(scene, language::ParsePlacementPhrase(phrase, scene, object));
+  double least = 1.0;
+  for (const auto& c : checks) least = std::min(least, c.margin);
+  return least;
+}
+
+// What holds by a hair in the scene (a detector's centimetre of noise decides it) is placed
+// anyway when asked for; what holds clearly is left alone; and what the command itself placed
+// counts as placed, however tight.
+TEST(OfflinePolicy, AGoalThatHoldsByAHairIsPlacedAnyway) {
+  // The mug 44° off the plate's front axis, 0.3 m away: in front, by about 4 mm.
+  const double angle = 44.0 * 3.14159265358979 / 180.0;
+  const scene::Scene hair = Build({{"029_plate", 0.2, 0.0},
+                                   {"025_mug", 0.2 - 0.3 * std::cos(angle), 0.3 * std::sin(angle)},
+                                   {"013_apple", 0.3, -0.2}});
+  ASSERT_TRUE(Holds(hair, "025_mug", "in front of the plate"));
+  ASSERT_LT(MarginOf(hair, "025_mug", "in front of the plate"), 0.03);
+  const PlanRun moved = Plan(hair, "put the mug in front of the plate");
+  EXPECT_EQ(moved.outcome.status, PlanOutcome::Status::kDone) << Trace(moved.outcome);
+  EXPECT_GE(MarginOf(moved.outcome.scene, "025_mug", "in front of the plate"), 0.03)
+      << Trace(moved.outcome);
+  ExpectOnlyMoved(moved, {"025_mug"});
+
+  const scene::Scene clear =
+      Build({{"029_plate", 0.2, 0.0}, {"025_mug", -0.05, 0.0}, {"013_apple", 0.3, -0.2}});
+  ASSERT_GE(MarginOf(clear, "025_mug", "in front of the plate"), 0.03);
+  const PlanRun kept = Plan(clear, "put the mug in front of the plate");
+  EXPECT_EQ(kept.outcome.status, PlanOutcome::Status::kDone);
+  EXPECT_THAT(kept.outcome.final_answer, HasSubstr("already"));
+  ExpectOnlyMoved(kept, {});
+}
+
+// Supports and containers are not re-placed for their margins: a fruit in the bowl stays.
+TEST(OfflinePolicy, WhatIsAlreadyInTheBowlStaysThere) {
+  scene::Scene scene = Shipped("fruits.json");
+  const PlanRun first = Plan(scene, "put the apple in the bowl");
+  ASSERT_EQ(first.outcome.status, PlanOutcome::Status::kDone);
+  const PlanRun again = Plan(first.outcome.scene, "put the apple in the bowl");
+  EXPECT_EQ(again.outcome.status, PlanOutcome::Status::kDone);
+  ExpectOnlyMoved(again, {});
 }
 
 }  // namespace

@@ -55,6 +55,9 @@ class OfflinePolicy : public ReActPolicy {
   // The goals of frame `index` on the table as believed now.
   std::vector<language::GoalItem> GoalsOf(std::size_t index) const;
   bool Satisfied(const language::GoalItem& goal) const;
+  // Whether a goal needs no action: it holds, and either this command put its object there or,
+  // for a direction or a distance, it holds with room to spare (kConfidentMargin).
+  bool Done(const language::GoalItem& goal) const;
   // Replaces `goal` among the current frame's goals by its looser place (GoalItem::otherwise);
   // false when it is not one of them.
   bool Loosen(const language::GoalItem& goal);

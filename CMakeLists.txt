@@ -28,6 +28,9 @@ include(cmake/placewise_helpers.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
+# CGAL links Boost statically when BUILD_SHARED_LIBS is OFF; Debian's static Boost is not
+# position-independent, and the CLI's point-cloud plug-in is a shared module: always shared Boost.
+set(CGAL_Boost_USE_STATIC_LIBS OFF CACHE BOOL "Link with static Boost libraries")
 find_package(CGAL REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common io filters sample_consensus segmentation search kdtree)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)

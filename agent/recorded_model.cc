@@ -99,8 +99,9 @@ RecordedModel::RecordedModel(std::unique_ptr<LanguageModel> inner, std::string m
   std::ifstream in(path_, std::ios::binary);
   if (!in && mode_ == Mode::kReplay) {
     throw std::runtime_error("recording '" + path_ +
-                             "' cannot be read; record it first (recording mode record or "
-                             "record-missing against a live server)");
+                             "' cannot be read; record it first against a live server (--record, "
+                             "or --record-missing; in C++, Recording::kRecord or "
+                             "kRecordMissing)");
   }
   if (in) {
     std::stringstream buffer;
@@ -183,8 +184,8 @@ ChatResult RecordedModel::DoComplete(const ChatRequest& request) {
           ModelError::Kind::kReplayMissing, path_, 0,
           name() + ": request " + key + " (" + std::to_string(request.messages.size()) +
               " messages) was never recorded in '" + path_ + "' (" + std::to_string(exchanges) +
-              " exchanges there); record it with recording mode record-missing "
-              "against a live server");
+              " exchanges there); record it against a live server with "
+              "--record-missing (in C++, Recording::kRecordMissing)");
     }
   }
   ChatResult result = inner_->Complete(request);

@@ -1,4 +1,4 @@
-// The language issue's two targets, side by side in one process:
+// The language targets, side by side in one process:
 //  1. parsing: ParseCommand over every command of the shipped suites (paper, extended, dev, dev2,
 //     paraphrase and blind2 to blind4), each on its own scene — per command, target ≤ 2 ms;
 //  2. the command line as a user runs it: `placewise plan --arm none --json` on a sample of the

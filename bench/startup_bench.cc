@@ -1,7 +1,7 @@
 // Start-up of the command line, as a user pays it: process wall time of `placewise --help`,
 // `placewise place` and `placewise plan --arm none` (p50 and p90 over N runs each, output
-// discarded), the shared libraries the binary loads (and how many are VTK's), and the library
-// issue's target (place and plan p50 <= 80 ms). Side by side, the same commands with the
+// discarded), the shared libraries the binary loads (and how many are VTK's), and the target
+// (place and plan p50 <= 80 ms). Side by side, the same commands with the
 // point-cloud plug-in preloaded (LD_PRELOAD): the binary as it was, loading PCL and VTK for
 // every command. The figure the issue started from was 0.24 s for every command, 135 libraries,
 // 29 of them VTK's.
@@ -94,7 +94,7 @@ int main(int argc, char** argv) {
                          : "");
   }
   std::printf("  libraries loaded: %d as built, %d with the plug-in preloaded\n", libraries, eager);
-  std::printf("  before the library issue: about 240 ms for every command, 135 libraries, 29 VTK's\n");
+  std::printf("  before (commit 77c9c24): about 240 ms for every command, 135 libraries, 29 VTK's\n");
   std::printf("  target (place and plan --arm none p50 <= 80 ms): %s\n", met ? "met" : "NOT met");
   return 0;
 }

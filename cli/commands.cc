@@ -162,7 +162,8 @@ int RunPlace(const PlaceArgs& args) {
       details["object"] = result.object;
       details["blocking"] = result.blocking;
       details["constraints"] = ChecksJson(result.verification);
-      if (!result.verification.constraints.empty() || result.stats.seeds > 0) {
+      // A request that fails before any pose is tried (too big for the container) has no attempt.
+      if (result.stats.seeds > 0) {
         details["closest"] = {{"position", {result.pose.x, result.pose.y, result.verification.z}},
                               {"yaw", result.pose.yaw}};
       }
@@ -170,7 +171,7 @@ int RunPlace(const PlaceArgs& args) {
       return Fail(args.json, kInfeasible, "infeasible", result.message, "", details);
     }
     if (!args.out_scene.empty())
-      scene::WriteSceneFile(solver::ApplyPlacement(scene, problem, result), args.out_scene);
+      WriteSceneFor(solver::ApplyPlacement(scene, problem, result), args.out_scene, "out-scene");
     if (args.json) {
       const constraints::Verification& v = result.verification;
       ordered_json out;

@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
   place_cmd
       ->add_option(
           "--object", place.object,
-          "Object to place: an id of the scene (it is moved), the held object, or a catalog class")
+          "Object to place: an id of the scene (it is moved), the held object, or a catalog "
+          "class; a name works too (mug)")
       ->required();
   auto* where = place_cmd->add_option("--where", place.where, "Location in English");
   auto* constraints =
@@ -122,7 +123,9 @@ int main(int argc, char** argv) {
         ->add_option("--grasp-slip", arm->grasp_slip,
                      "Fault injection: the chance that a lifted object slips out (0-1)")
         ->check(CLI::Range(0.0, 1.0));
-    command->add_option("--seed", arm->seed, "Seed of the motion planner and the faults");
+    command->add_option("--seed", arm->seed,
+                        "Seed of the motion planner, the faults and the simulated detector "
+                        "(eval run: with the scenario and the repeat, each run's seed; default 1)");
     if (trajectory) {
       command->add_option("--trajectory", arm->trajectory,
                           "Write every motion as JSON (joint names, times, positions)");
@@ -205,7 +208,8 @@ int main(int argc, char** argv) {
   eval_run_cmd->add_option("--suite", eval_run.suite, "Suite file (eval/suites/*.json)")
       ->required();
   eval_run_cmd->add_option("--repeat", eval_run.repeat, "Runs per scenario (default 1)");
-  eval_run_cmd->add_option("--jobs", eval_run.jobs, "Runs at once (default: one per core)");
+  eval_run_cmd->add_option("--jobs", eval_run.jobs,
+                           "Runs at once (default: one per core; 1 with --record)");
   eval_run_cmd->add_option("--shard", eval_run.shard,
                            "i/n: only every n-th scenario from the i-th (1-based), for a job "
                            "array; combine the outputs with `eval merge`");

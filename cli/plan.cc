@@ -292,7 +292,7 @@ int RunPlan(const PlanArgs& args) {
         world, planner->Policies(prompts),
         LiveOptions(args.max_steps, transcript, args.json ? nullptr : &std::cout));
     const agent::PlanOutcome outcome = RunCommand(args.command, session, *planner, transcript);
-    if (!args.out_scene.empty()) scene::WriteSceneFile(outcome.scene, args.out_scene);
+    if (!args.out_scene.empty()) WriteSceneFor(outcome.scene, args.out_scene, "out-scene");
     if (!args.render.empty()) {
       Render(outcome.scene, "after: " + args.command, args.render + "_after.png",
              planner->motion

@@ -100,6 +100,14 @@ scene::Scene ReadScene(const std::string& given, const ModelArgs& models) {
   return scene::ReadSceneFile(path, options);
 }
 
+void WriteSceneFor(const scene::Scene& scene, const std::string& path, const std::string& flag) {
+  try {
+    scene::WriteSceneFile(scene, path);
+  } catch (const scene::InputError& e) {
+    throw scene::InputError(flag, e.message());
+  }
+}
+
 void ReportImport(bool json, const std::string& source, const std::string& output,
                   const scene::Scene& scene, const std::vector<std::string>& warnings) {
   for (const std::string& warning : warnings) std::cerr << "placewise: warning: " << warning << "\n";

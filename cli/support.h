@@ -31,6 +31,10 @@ int Guard(bool json, const std::function<int()>& command);
 std::string ShippedPath(const std::string& path);
 scene::Scene ReadScene(const std::string& path, const ModelArgs& models);
 
+// Writes a scene file for the option `flag` ("out-scene"): a path it cannot write is bad input
+// naming that option.
+void WriteSceneFor(const scene::Scene& scene, const std::string& path, const std::string& flag);
+
 // What `scene import` reports, whatever the source: its warnings on stderr, then one line (or
 // with --json one document: source, output, table, objects with id, class, position and yaw,
 // warnings) on stdout.

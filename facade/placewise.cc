@@ -203,7 +203,17 @@ PlaceResult Place(const scene::Scene& scene, const constraints::ConstraintSet& r
 PlaceResult Place(const scene::Scene& scene, const std::string& object, const std::string& where,
                   const PlaceOptions& options) {
   return Guarded<PlaceResult>([&] {
-    return Place(scene, language::ParsePlacementPhrase(where, scene, object), options);
+    try {
+      return Place(scene, language::ParsePlacementPhrase(where, scene, object), options);
+    } catch (const language::OffTableError& e) {
+      // Understood, but not a place on the table ("on the floor"): refused, as the CLI does.
+      PlaceResult r;
+      r.status = Status::kRefused;
+      r.object = object;
+      r.field = e.field();
+      r.message = e.message();
+      return r;
+    }
   });
 }
 

@@ -184,7 +184,8 @@ PYBIND11_MODULE(placewise, m) {
 
   py::class_<PyPlace>(m, "PlaceResult", "Where an object goes, or why it cannot.")
       .def_property_readonly("status", [](const PyPlace& p) { return StatusName(p.r.status); },
-                             "'ok' or 'infeasible'.")
+                             "'ok', 'infeasible' (no pose meets it) or 'refused' (not a place on "
+                             "the table: 'on the floor').")
       .def_property_readonly("ok", [](const PyPlace& p) { return p.r.ok(); })
       .def_property_readonly("message", [](const PyPlace& p) { return p.r.message; },
                              "Why not, when not placed.")

@@ -28,7 +28,7 @@ class Scene:
     def position(self, id: str) -> numpy.ndarray: ...
 
 class PlaceResult:
-    status: str  # "ok" | "infeasible"
+    status: str  # "ok" | "infeasible" | "refused" (off the table: "on the floor")
     ok: bool
     message: str
     object: str

@@ -71,8 +71,12 @@ Shape ParseShape(const json& value, const std::string& field, const SceneReadOpt
 
 Object ParseObject(const json& value, const std::string& field, const SceneReadOptions& options,
                    bool needs_position, bool imported) {
-  if (!value.is_object())
-    throw InputError(field, "expected an object with \"id\" and \"position\"");
+  if (!value.is_object()) {
+    throw InputError(field, needs_position
+                                ? "expected an object with \"id\" and \"position\""
+                                : "expected null or an object with an \"id\" (the held object "
+                                  "has no position: {\"id\": \"011_banana\"})");
+  }
   CheckKeys(value, field, kObjectKeys);
   if (!value.contains("id")) throw InputError(field + ".id", "missing");
   if (!value.at("id").is_string() || value.at("id").get<std::string>().empty()) {

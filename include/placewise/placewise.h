@@ -31,7 +31,8 @@ namespace placewise {
 enum class Status {
   kOk,                  // done: placed, planned to the end, loaded, holds checked
   kInfeasible,          // no pose meets the request (message: why; blocking constraints)
-  kRefused,             // the planner refused (message: why; outcome.reason: the code)
+  kRefused,             // the planner refused (message: why; outcome.reason: the code), or
+                        // Place was asked for a place off the table ("on the floor")
   kNeedsClarification,  // the planner asked (outcome.question, outcome.candidates)
   kStepLimit,           // the step budget ran out
   kModelFailed,         // a model server failed (message: the server's error)

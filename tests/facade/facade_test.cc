@@ -55,6 +55,11 @@ TEST(Facade, PlacesInWordsOrConstraintsAndTheAnswerHolds) {
   const PlaceResult unknown = Place(s.scene, "025_mug", "next to the knife");
   EXPECT_EQ(unknown.status, Status::kInvalidInput);
   EXPECT_THAT(unknown.message, HasSubstr("knife"));
+  // A place off the table is understood and refused (the CLI's exit 3), nothing placed.
+  const PlaceResult floor = Place(s.scene, "025_mug", "on the floor");
+  EXPECT_EQ(floor.status, Status::kRefused);
+  EXPECT_THAT(floor.message, HasSubstr("floor"));
+  EXPECT_EQ(floor.scene.Find("025_mug"), nullptr);
 }
 
 TEST(Facade, PlansAndTheFinalSceneShowsIt) {

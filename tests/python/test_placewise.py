@@ -65,6 +65,11 @@ class PlacewiseTest(unittest.TestCase):
         self.assertFalse(bool(far))
         self.assertTrue(far.message)
         self.assertIsNone(far.scene)
+        # Understood, but not on the table: refused, as the command line's exit 3.
+        floor = placewise.place(scene, "025_mug", "on the floor")
+        self.assertEqual(floor.status, "refused")
+        self.assertIn("floor", floor.message)
+        self.assertIsNone(floor.scene)
         with self.assertRaises(placewise.InputError) as caught:
             placewise.place(scene, "025_mug", "next to the knife")
         self.assertIn("knife", caught.exception.message)

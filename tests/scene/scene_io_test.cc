@@ -466,7 +466,7 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"HeldUnknownClass", Doc(kApple, R"(, "held": {"id": "025_mugg"})"), "held.id",
                   "did you mean \"025_mug\""},
         ErrorCase{"HeldNotAnObject", Doc(kApple, R"(, "held": "025_mug")"), "held",
-                  "expected an object"}),
+                  "has no position: {\"id\": \"011_banana\"}"}),
     [](const ::testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
 
 TEST(ParseScene, MalformedJsonHasNoFieldButALocation) {

@@ -38,6 +38,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(scene)
+add_subdirectory(execution)
 add_subdirectory(constraints)
 add_subdirectory(solver)
 add_subdirectory(language)

@@ -1,12 +1,13 @@
 find_package(CURL REQUIRED)
 
 placewise_module(agent
-  SOURCES agent.cc arm_executor.cc executor.cc http.cc language_model.cc offline_planner.cc ollama_model.cc
+  SOURCES agent.cc http.cc language_model.cc offline_planner.cc ollama_model.cc
           openai_model.cc placing_reasoner.cc prompts.cc react_parser.cc recorded_model.cc session.cc tools.cc
           transcript.cc
-  HEADERS agent.h arm_executor.h executor.h language_model.h offline_planner.h ollama_model.h openai_model.h
+  HEADERS agent.h language_model.h offline_planner.h ollama_model.h openai_model.h
           placing_reasoner.h prompts.h react_parser.h recorded_model.h session.h tools.h transcript.h
-  DEPENDS placewise::language placewise::solver placewise::constraints placewise::scene placewise::arm
+  DEPENDS placewise::language placewise::solver placewise::constraints placewise::scene
+          placewise::execution
   PRIVATE_DEPENDS nlohmann_json::nlohmann_json CURL::libcurl)
 # http.h is internal (libcurl stays in http.cc), hence not installed.
 target_sources(placewise_agent PRIVATE http.h)

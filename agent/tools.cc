@@ -126,7 +126,7 @@ ToolResult PickObject(World& world, std::string_view input) {
                     (above.size() == 1 ? "it" : "them") + " first.",
                 "infeasible");
   }
-  const ExecutionResult done = world.executor().Pick(scene, id);
+  const execution::Outcome done = world.executor().Pick(scene, id);
   if (!done.ok()) return Fail("Cannot pick up " + id + ": " + done.reason + ".", "infeasible");
   auto facts = std::make_shared<ToolFacts>();
   facts->object = *scene.held;
@@ -154,7 +154,7 @@ ToolResult PlaceHeld(World& world, const constraints::ConstraintSet& set, const 
   constexpr double kApart = 0.03;  // m: a retry goes at least this far from a failed pose
   std::vector<Eigen::Vector3d> failed;
   solver::PlacementSolver::Options options = world.solver().options();
-  Executor& executor = world.executor();
+  execution::Executor& executor = world.executor();
   options.accept = [&](const Eigen::Vector3d& position, double yaw) {
     for (const Eigen::Vector3d& f : failed) {
       if ((f - position).head<2>().norm() < kApart) return false;
@@ -182,7 +182,7 @@ ToolResult PlaceHeld(World& world, const constraints::ConstraintSet& set, const 
       const bool off = problem.infeasibility() && problem.infeasibility()->off_table;
       return failure("Cannot place " + id + ": " + why + ".", off ? "off_table" : "infeasible");
     }
-    const ExecutionResult done = executor.Place(scene, result.position(), result.pose.yaw);
+    const execution::Outcome done = executor.Place(scene, result.position(), result.pose.yaw);
     if (!done.ok()) {
       reason = done.reason;
       failed.push_back(result.position());
@@ -457,7 +457,7 @@ int DefaultStepBudget(const scene::Scene& scene) {
   return 15 + 3 * std::max(0, objects - 3);
 }
 
-World::World(scene::Scene scene, Executor& executor, PlacementReasoner& reasoner,
+World::World(scene::Scene scene, execution::Executor& executor, PlacementReasoner& reasoner,
              solver::PlacementSolver::Options solver_options)
     : scene_(std::move(scene)),
       executor_(executor),

@@ -11,7 +11,7 @@ placewise_module(arm
           shapes.cc trajectory_io.cc
   HEADERS collision.h executor.h grasps.h kinematics.h motion_planner.h robot_model.h shapes.h
           trajectory_io.h
-  DEPENDS placewise::scene Eigen3::Eigen
+  DEPENDS placewise::execution placewise::scene Eigen3::Eigen
   # OMPL first: KDL's shared library carries its own copies of Eigen's templates, built
   # differently, and the first library loaded provides them to every other one; OMPL's own must
   # be the ones its planners use (BIT*'s informed sampler crashed on KDL's).

@@ -224,19 +224,19 @@ MotionExecutor::MotionExecutor(RobotModel robot, ExecutorOptions options)
       opening_(robot_.max_opening()),
       faults_(options_.fault_seed) {}
 
-MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
+execution::Outcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
   const auto start = Clock::now();
-  MotionOutcome out;
+  execution::Outcome out;
   const auto it = std::find_if(scene.objects.begin(), scene.objects.end(),
                                [&](const scene::Object& o) { return o.id == id; });
   if (it == scene.objects.end())
-    return {MotionOutcome::Status::kFailed, id + " is not on the table", 0.0};
+    return {execution::Outcome::Status::kFailed, id + " is not on the table", 0.0};
   if (scene.held)
-    return {MotionOutcome::Status::kFailed, "the hand already holds " + scene.held->id, 0.0};
+    return {execution::Outcome::Status::kFailed, "the hand already holds " + scene.held->id, 0.0};
   const scene::Object object = *it;
   std::vector<Grasp> grasps = GraspsFor(object, robot_.max_opening(), options_.grasps);
   if (grasps.empty()) {
-    return {MotionOutcome::Status::kFailed,
+    return {execution::Outcome::Status::kFailed,
             object.graspable
                 ? id + " is too large for the gripper (it opens " +
                       std::to_string(static_cast<int>(std::lround(robot_.max_opening() * 1000))) +
@@ -248,7 +248,7 @@ MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
   Plan plan(robot_, scene, options_.table_thickness);
   plan.opening = robot_.max_opening();
   if (!plan.Valid(q_)) {
-    return {MotionOutcome::Status::kFailed,
+    return {execution::Outcome::Status::kFailed,
             "the arm's start configuration is in collision (" + plan.Blocker(q_) + ")", Ms(start)};
   }
   const Eigen::Isometry3d object_pose = ObjectPose(object);
@@ -318,7 +318,7 @@ MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
                                                        faults_) < options_.grasp_slip_probability) {
         // The object slipped out while lifting: it falls back where it stood; the hand is empty.
         opening_ = robot_.max_opening();
-        return {MotionOutcome::Status::kFailed,
+        return {execution::Outcome::Status::kFailed,
                 "grasp of " + id + " failed: it slipped out of the gripper", out.planning_ms};
       }
       grasp_ = grasp;
@@ -331,16 +331,16 @@ MotionOutcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
   }
   out.planning_ms = Ms(start);
   if (!reachable) {
-    out.status = MotionOutcome::Status::kUnreachable;
+    out.status = execution::Outcome::Status::kUnreachable;
     out.reason = id + " is out of reach";
   } else if (depth == 2) {
-    out.status = MotionOutcome::Status::kNoPath;
+    out.status = execution::Outcome::Status::kNoPath;
     out.reason = "no collision-free path to pick " + id + " (" + reason + ")";
   } else if (depth == 1) {
-    out.status = MotionOutcome::Status::kNoPath;
+    out.status = execution::Outcome::Status::kNoPath;
     out.reason = "no collision-free way to grasp " + id + " (" + reason + ")";
   } else {
-    out.status = MotionOutcome::Status::kNoPath;
+    out.status = execution::Outcome::Status::kNoPath;
     out.reason = "every grasp of " + id + " collides" + (reason.empty() ? "" : " (" + reason + ")");
   }
   return out;
@@ -530,13 +530,13 @@ bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& 
   return false;
 }
 
-MotionOutcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& position,
+execution::Outcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& position,
                                     double yaw) {
   const auto start = Clock::now();
   Adopt(scene);
-  if (!scene.held) return {MotionOutcome::Status::kFailed, "the hand is empty", 0.0};
+  if (!scene.held) return {execution::Outcome::Status::kFailed, "the hand is empty", 0.0};
   if (!grasp_) {
-    return {MotionOutcome::Status::kFailed,
+    return {execution::Outcome::Status::kFailed,
             "the gripper cannot hold " + scene.held->id + " (no grasp fits it)", 0.0};
   }
   const std::string id = scene.held->id;
@@ -572,15 +572,15 @@ MotionOutcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& 
     grasp_.reset();
     held_id_.clear();
     scene = std::move(release->after);
-    return {MotionOutcome::Status::kDone, "", Ms(start)};
+    return {execution::Outcome::Status::kDone, "", Ms(start)};
   }
-  MotionOutcome out;
+  execution::Outcome out;
   out.planning_ms = Ms(start);
   if (!reachable && depth < 0) {
-    out.status = MotionOutcome::Status::kUnreachable;
+    out.status = execution::Outcome::Status::kUnreachable;
     out.reason = "the place for " + id + " is out of reach";
   } else {
-    out.status = MotionOutcome::Status::kNoPath;
+    out.status = execution::Outcome::Status::kNoPath;
     out.reason =
         "no collision-free path to place " + id + (reason.empty() ? "" : " (" + reason + ")");
   }

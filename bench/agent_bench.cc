@@ -18,11 +18,11 @@
 #include <vector>
 
 #include <placewise/agent/agent.h>
-#include <placewise/agent/executor.h>
 #include <placewise/agent/offline_planner.h>
 #include <placewise/agent/placing_reasoner.h>
 #include <placewise/agent/prompts.h>
 #include <placewise/agent/recorded_model.h>
+#include <placewise/execution/executor.h>
 #include <placewise/scene/scene_io.h>
 #include "tests/support/stats.h"
 
@@ -93,7 +93,7 @@ struct Episode {
 Episode Offline() {
   const auto start = Clock::now();
   const scene::Scene scene = scene::ParseScene(kScene);
-  agent::ImmediateExecutor executor;
+  execution::ImmediateExecutor executor;
   agent::PhraseReasoner reasoner;
   agent::World world(scene, executor, reasoner);
   agent::OfflinePolicy policy;
@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
   {
     agent::RecordedModel recorder(std::make_unique<ScriptedModel>(replies), "scripted",
                                   agent::RecordedModel::Mode::kRecord, path);
-    agent::ImmediateExecutor executor;
+    execution::ImmediateExecutor executor;
     agent::PhraseReasoner reasoner;
     agent::World world(scene, executor, reasoner);
     agent::ModelPolicy policy(recorder, prompts.planner);
@@ -176,7 +176,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < runs; ++i) {
     agent::RecordedModel replay(nullptr, "scripted", agent::RecordedModel::Mode::kReplay, path);
     TimedModel timed(replay);
-    agent::ImmediateExecutor executor;
+    execution::ImmediateExecutor executor;
     agent::PhraseReasoner reasoner;
     const auto start = Clock::now();
     agent::World world(scene, executor, reasoner);

@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
         ++skipped;  // out of reach, or every grasp collides with a neighbour: draw another
         continue;
       }
-      const arm::MotionOutcome pick = executor.Pick(trial, id);
+      const execution::Outcome pick = executor.Pick(trial, id);
       ++attempted;
       pick_ms.push_back(pick.planning_ms);
       if (!pick.ok()) {
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
         ++unplaceable;
         break;
       }
-      const arm::MotionOutcome place = executor.Place(trial, target.position(), target.pose.yaw);
+      const execution::Outcome place = executor.Place(trial, target.position(), target.pose.yaw);
       place_ms.push_back(place.planning_ms);
       if (!place.ok()) {
         failures.push_back("place " + id + ": " + place.reason);

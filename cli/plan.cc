@@ -16,8 +16,6 @@
 #include <vector>
 
 #include <placewise/agent/agent.h>
-#include <placewise/agent/arm_executor.h>
-#include <placewise/agent/executor.h>
 #include <placewise/agent/language_model.h>
 #include <placewise/agent/offline_planner.h>
 #include <placewise/agent/placing_reasoner.h>
@@ -25,6 +23,7 @@
 #include <placewise/agent/session.h>
 #include <placewise/agent/transcript.h>
 #include <placewise/arm/trajectory_io.h>
+#include <placewise/execution/executor.h>
 #include <placewise/render/render.h>
 #include <placewise/scene/error.h>
 #include <placewise/scene/names.h>
@@ -43,8 +42,8 @@ struct Planner {
   std::unique_ptr<agent::LanguageModel> placer_model;  // null when the planner's is shared
   std::unique_ptr<agent::PlacementReasoner> reasoner;
   // The arm (default) or immediate moves; `executor` is the one in use.
-  std::unique_ptr<arm::MotionExecutor> motion;
-  std::unique_ptr<agent::Executor> executor;
+  arm::MotionExecutor* motion = nullptr;  // the arm, when `executor` is one: for its trajectory
+  std::unique_ptr<execution::Executor> executor;
   std::string planner_name;
   std::string placer_name;
 
@@ -110,7 +109,7 @@ std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const ArmChoice&
     if (!arm_choice.robot.empty()) {
       throw scene::InputError("robot", "--robot needs --arm panda (a robot to plan for)");
     }
-    planner->executor = std::make_unique<agent::ImmediateExecutor>();
+    planner->executor = std::make_unique<execution::ImmediateExecutor>();
   } else {
     if (!(arm_choice.planning_time_s > 0.0)) {
       throw scene::InputError("planning-time", "must be a positive number of seconds");
@@ -121,8 +120,10 @@ std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const ArmChoice&
     options.planner.seed = arm_choice.seed;
     options.fault_seed = arm_choice.seed;
     options.grasp_slip_probability = arm_choice.grasp_slip;
-    planner->motion = std::make_unique<arm::MotionExecutor>(
+    auto motion = std::make_unique<arm::MotionExecutor>(
         LoadRobot(arm_choice.robot, scene, arm_choice.base), options);
+    planner->motion = motion.get();
+    planner->executor = std::move(motion);
     try {
       scene::AddKeepout(scene, {"robot base", planner->motion->robot().BaseFootprint()});
     } catch (const scene::InputError& e) {
@@ -130,7 +131,6 @@ std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const ArmChoice&
                                              ", mount the arm elsewhere (--base X,Y,YAW)"
                                              " or plan without it (--arm none)");
     }
-    planner->executor = std::make_unique<agent::ArmExecutor>(*planner->motion);
   }
   const std::string spec = SpecOrDefault(choice.llm);
   const std::string placer_spec = choice.placer_llm.empty() ? spec : choice.placer_llm;
@@ -299,7 +299,7 @@ int RunPlan(const PlanArgs& args) {
                  ? TopDownToolPath(planner->motion->robot(), planner->motion->trajectory())
                  : std::vector<Eigen::Vector2d>{});
     }
-    WriteTrajectory(args.arm, planner->motion.get());
+    WriteTrajectory(args.arm, planner->motion);
 
     if (args.json) {
       ordered_json out;
@@ -441,7 +441,7 @@ int RunSession(const SessionArgs& args) {
         std::cout << "error: " << e.what() << "\n";
       }
     }
-    WriteTrajectory(args.arm, planner->motion.get());
+    WriteTrajectory(args.arm, planner->motion);
     return kDone;
   });
 }

@@ -5,8 +5,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include <placewise/agent/arm_executor.h>
-#include <placewise/agent/executor.h>
 #include <placewise/agent/offline_planner.h>
 #include <placewise/agent/placing_reasoner.h>
 #include <placewise/agent/prompts.h>
@@ -14,6 +12,7 @@
 #include <placewise/arm/executor.h>
 #include <placewise/arm/robot_model.h>
 #include <placewise/eval/scenario.h>
+#include <placewise/execution/executor.h>
 #include <placewise/language/location.h>
 #include <placewise/scene/error.h>
 #include <placewise/scene/scene_io.h>
@@ -62,20 +61,21 @@ struct Planner {
   std::unique_ptr<agent::LanguageModel> planner_model;
   std::unique_ptr<agent::LanguageModel> placer_model;
   std::unique_ptr<agent::PlacementReasoner> reasoner;
-  std::unique_ptr<arm::MotionExecutor> motion;
-  std::unique_ptr<agent::Executor> executor;
+  arm::MotionExecutor* motion = nullptr;  // the arm, when `executor` is one: for its trajectory
+  std::unique_ptr<execution::Executor> executor;
   agent::Prompts prompts;
 
   Planner(const PlanOptions& options, scene::Scene& scene) : prompts(agent::LoadPrompts("")) {
     if (options.max_steps < 0) throw scene::InputError("max_steps", "must be at least 0");
     if (options.arm == "none") {
-      executor = std::make_unique<agent::ImmediateExecutor>();
+      executor = std::make_unique<execution::ImmediateExecutor>();
     } else if (options.arm == "panda") {
       arm::RobotModel robot = arm::RobotModel::Panda();
       robot.set_base_pose(arm::RobotModel::DefaultBasePose(scene.table.size.x()));
-      motion = std::make_unique<arm::MotionExecutor>(std::move(robot), arm::ExecutorOptions{});
+      auto mover = std::make_unique<arm::MotionExecutor>(std::move(robot), arm::ExecutorOptions{});
+      motion = mover.get();
       scene::AddKeepout(scene, {"robot base", motion->robot().BaseFootprint()});
-      executor = std::make_unique<agent::ArmExecutor>(*motion);
+      executor = std::move(mover);
     } else {
       throw scene::InputError("arm", "'" + options.arm + "' is no arm: use \"none\" or \"panda\"");
     }

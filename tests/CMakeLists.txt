@@ -17,6 +17,7 @@ function(placewise_test name)
 endfunction()
 
 add_subdirectory(scene)
+add_subdirectory(execution)
 add_subdirectory(constraints)
 add_subdirectory(language)
 add_subdirectory(solver)

@@ -87,6 +87,18 @@ foreach(library IN LISTS linked)
     message(FATAL_ERROR "the installed placewise links ${library}: every command would load it")
   endif()
 endforeach()
+# The agent calls the executor interface only: its library links no arm and no motion planning.
+file(GLOB agent_library "${prefix}/${LIBDIR}/libplacewise_agent.so.*.*")
+if(agent_library)
+  file(GET_RUNTIME_DEPENDENCIES LIBRARIES ${agent_library}
+       RESOLVED_DEPENDENCIES_VAR agent_linked UNRESOLVED_DEPENDENCIES_VAR agent_unresolved
+       DIRECTORIES "${prefix}/${LIBDIR}")
+  foreach(library IN LISTS agent_linked)
+    if(library MATCHES "libplacewise_arm|libompl|libfcl|liborocos")
+      message(FATAL_ERROR "libplacewise_agent links ${library}")
+    endif()
+  endforeach()
+endif()
 foreach(file IN ITEMS prompts/planner.txt robots/panda.urdf data/catalog.json
                       eval/suites/blind4.sha256)
   if(NOT EXISTS "${prefix}/share/placewise/${file}")

@@ -2,9 +2,9 @@
 #include <cstdio>
 
 #include <placewise/agent/agent.h>
-#include <placewise/agent/executor.h>
 #include <placewise/agent/offline_planner.h>
 #include <placewise/agent/placing_reasoner.h>
+#include <placewise/execution/executor.h>
 #include <placewise/scene/scene_io.h>
 
 int main() {
@@ -13,7 +13,7 @@ int main() {
       "objects": [{"id": "024_bowl", "position": [0.1, 0.0, 0.0]},
                   {"id": "013_apple", "position": [-0.2, 0.2, 0.0]},
                   {"id": "017_orange", "position": [-0.2, -0.2, 0.0]}]})");
-  agent::ImmediateExecutor executor;
+  execution::ImmediateExecutor executor;
   agent::PhraseReasoner reasoner;
   agent::World world(scene, executor, reasoner);
   agent::OfflinePolicy policy;

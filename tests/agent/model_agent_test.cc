@@ -13,7 +13,7 @@
 #include <vector>
 
 #include <placewise/agent/agent.h>
-#include <placewise/agent/executor.h>
+#include <placewise/execution/executor.h>
 #include <placewise/agent/language_model.h>
 #include <placewise/agent/ollama_model.h>
 #include <placewise/agent/openai_model.h>
@@ -24,6 +24,7 @@
 #include <placewise/agent/tools.h>
 #include <placewise/constraints/constraint.h>
 #include <placewise/constraints/placement_problem.h>
+#include <placewise/execution/executor.h>
 #include <placewise/scene/error.h>
 #include <placewise/scene/scene.h>
 #include <placewise/scene/scene_io.h>
@@ -110,7 +111,7 @@ FakeModelServer::Handler ScriptedModel(Backend backend, std::vector<std::string>
 PlanOutcome RunEpisode(LanguageModel& model, const std::string& command,
                        scene::Scene scene = Breakfast()) {
   const Prompts prompts = LoadPrompts("");
-  ImmediateExecutor executor;
+  execution::ImmediateExecutor executor;
   ModelReasoner reasoner(model, prompts.placer, prompts.schema);
   World world(std::move(scene), executor, reasoner);
   ModelPolicy policy(model, prompts.planner);
@@ -466,7 +467,7 @@ TEST(ModelReasoner, InvalidAnswersThroughThePlaceToolLeaveTheObjectInHand) {
   server.Script({fakes::OpenAIChatReply("no idea"), fakes::OpenAIChatReply("still no idea")});
   OpenAIModel model("test-model", FastOptions(server.url()));
   const Prompts prompts = LoadPrompts("");
-  ImmediateExecutor executor;
+  execution::ImmediateExecutor executor;
   ModelReasoner reasoner(model, prompts.placer, prompts.schema);
   World world(Breakfast(), executor, reasoner);
   const ToolBox tools;

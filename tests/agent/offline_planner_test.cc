@@ -11,11 +11,11 @@
 #include <vector>
 
 #include <placewise/agent/agent.h>
-#include <placewise/agent/executor.h>
 #include <placewise/agent/placing_reasoner.h>
 #include <placewise/agent/react_parser.h>
 #include <placewise/agent/tools.h>
 #include <placewise/constraints/placement_problem.h>
+#include <placewise/execution/executor.h>
 #include <placewise/language/location.h>
 #include <placewise/scene/scene_io.h>
 
@@ -45,7 +45,7 @@ struct PlanRun {
 };
 
 PlanRun Plan(const scene::Scene& scene, const std::string& command, int max_steps = 0) {
-  ImmediateExecutor executor;
+  execution::ImmediateExecutor executor;
   PhraseReasoner reasoner;
   World world(scene, executor, reasoner);
   OfflinePolicy policy;
@@ -575,7 +575,7 @@ TEST(OfflineLoop, StepBudgetEndsWithTheLimitInTheAnswer) {
 
 class ToolsTest : public ::testing::Test {
  protected:
-  ImmediateExecutor executor_;
+  execution::ImmediateExecutor executor_;
   PhraseReasoner reasoner_;
   ToolBox tools_;
 };
@@ -641,15 +641,15 @@ TEST_F(ToolsTest, PoseReportsWhereAnObjectRests) {
 
 // An executor with limits: it reaches only the robot's right half (y < 0) and its first place
 // motion fails, like a path the planner could not find.
-class PickyExecutor : public ImmediateExecutor {
+class PickyExecutor : public execution::ImmediateExecutor {
  public:
   bool reach_nothing = false;
   int places = 0;
   std::vector<Eigen::Vector3d> tried;
-  ExecutionResult Place(scene::Scene& scene, const Eigen::Vector3d& position, double yaw) override {
+  execution::Outcome Place(scene::Scene& scene, const Eigen::Vector3d& position, double yaw) override {
     tried.push_back(position);
-    if (places++ == 0) return {ExecutionResult::Status::kFailed, "no collision-free path"};
-    return ImmediateExecutor::Place(scene, position, yaw);
+    if (places++ == 0) return {execution::Outcome::Status::kFailed, "no collision-free path"};
+    return execution::ImmediateExecutor::Place(scene, position, yaw);
   }
   bool CanPlace(const scene::Scene&, const Eigen::Vector3d& position, double) const override {
     return !reach_nothing && position.y() < 0.0;

@@ -14,11 +14,12 @@
 #include <vector>
 
 #include <placewise/agent/agent.h>
-#include <placewise/agent/executor.h>
+#include <placewise/execution/executor.h>
 #include <placewise/agent/offline_planner.h>
 #include <placewise/agent/placing_reasoner.h>
 #include <placewise/agent/tools.h>
 #include <placewise/constraints/placement_problem.h>
+#include <placewise/execution/executor.h>
 #include <placewise/language/location.h>
 #include <placewise/scene/scene_io.h>
 
@@ -72,7 +73,7 @@ class SessionTest : public ::testing::Test {
       : world_(std::move(scene), executor_, reasoner_),
         session_(world_, [] { return std::make_unique<OfflinePolicy>(); }) {}
 
-  ImmediateExecutor executor_;
+  execution::ImmediateExecutor executor_;
   PhraseReasoner reasoner_;
   World world_;
   Session session_;
@@ -237,7 +238,7 @@ TEST_F(DistanceTest, ThePlaceOffTheTableIsRefused) {
 
 class ToolVerdicts : public ::testing::Test {
  protected:
-  ImmediateExecutor executor_;
+  execution::ImmediateExecutor executor_;
   PhraseReasoner reasoner_;
   ToolBox tools_;
 };
@@ -331,7 +332,7 @@ TEST(StepBudget, GrowsWithTheTable) {
 }
 
 TEST(StepBudget, ClearingAFullTableFitsTheDefaultBudget) {
-  ImmediateExecutor executor;
+  execution::ImmediateExecutor executor;
   PhraseReasoner reasoner;
   World world(Kitchen(), executor, reasoner);
   OfflinePolicy policy;
@@ -340,7 +341,7 @@ TEST(StepBudget, ClearingAFullTableFitsTheDefaultBudget) {
 }
 
 TEST(StepBudget, RunningOutWithAnObjectInTheHandPutsItDown) {
-  ImmediateExecutor executor;
+  execution::ImmediateExecutor executor;
   PhraseReasoner reasoner;
   World world(Kitchen(), executor, reasoner);
   OfflinePolicy policy;

@@ -10,7 +10,6 @@
 #include <string>
 
 #include <placewise/agent/agent.h>
-#include <placewise/agent/arm_executor.h>
 #include <placewise/agent/offline_planner.h>
 #include <placewise/agent/placing_reasoner.h>
 #include <placewise/agent/tools.h>
@@ -20,6 +19,7 @@
 #include <placewise/language/location.h>
 #include <placewise/scene/scene_io.h>
 #include <placewise/solver/placement_solver.h>
+#include "tests/execution/executor_contract.h"
 
 namespace placewise::arm {
 namespace {
@@ -34,6 +34,13 @@ RobotModel MountedPanda(const scene::Scene& scene) {
   RobotModel robot = RobotModel::Panda();
   robot.set_base_pose(RobotModel::DefaultBasePose(scene.table.size.x()));
   return robot;
+}
+
+// The arm is an Executor like any other: the same contract as the immediate executor, with the
+// object landing where it was released (the fingers let go within a millimetre).
+TEST(MotionExecutor, PassesTheExecutorContract) {
+  MotionExecutor arm(MountedPanda(execution::testing::ContractScene()), {});
+  execution::testing::ExpectExecutorContract(arm, 1e-3);
 }
 
 // Every sample of every motion within the joint limits and the velocity limits.
@@ -107,7 +114,7 @@ TEST(MotionExecutor, PickAndPlaceMoveTheObjectAndEveryMotionIsChecked) {
   const scene::Scene before = scene;
   MotionExecutor arm(MountedPanda(scene), {});
   const MotionExecutor fresh(MountedPanda(scene), {});
-  const MotionOutcome picked = arm.Pick(scene, "013_apple");
+  const execution::Outcome picked = arm.Pick(scene, "013_apple");
   ASSERT_TRUE(picked.ok()) << picked.reason;
   ASSERT_TRUE(scene.held);
   EXPECT_EQ(scene.held->id, "013_apple");
@@ -132,7 +139,7 @@ TEST(MotionExecutor, PickAndPlaceMoveTheObjectAndEveryMotionIsChecked) {
       language::ParsePlacementPhrase("to the left of the plate", scene, "013_apple");
   const solver::PlacementResult where = solver::PlacementSolver().Solve(scene, set);
   ASSERT_TRUE(where.placed());
-  const MotionOutcome placed = arm.Place(scene, where.position(), where.pose.yaw);
+  const execution::Outcome placed = arm.Place(scene, where.position(), where.pose.yaw);
   ASSERT_TRUE(placed.ok()) << placed.reason;
   EXPECT_FALSE(scene.held);
   const scene::Object* apple = scene.Find("013_apple");
@@ -157,8 +164,8 @@ TEST(MotionExecutor, OutOfReachIsSaid) {
   scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [3.0, 0.8]},
       "objects": [{"id": "013_apple", "position": [1.3, 0.2, 0.0]}]})");
   MotionExecutor arm(MountedPanda(scene), {});
-  const MotionOutcome out = arm.Pick(scene, "013_apple");
-  EXPECT_EQ(out.status, MotionOutcome::Status::kUnreachable);
+  const execution::Outcome out = arm.Pick(scene, "013_apple");
+  EXPECT_EQ(out.status, execution::Outcome::Status::kUnreachable);
   EXPECT_EQ(out.reason, "013_apple is out of reach");
   EXPECT_FALSE(scene.held);
   EXPECT_TRUE(arm.trajectory().empty());
@@ -173,8 +180,8 @@ TEST(MotionExecutor, ABoxedInObjectCannotBeGrasped) {
         {"id": "wall_left", "class": "custom", "shape": {"box": [0.08, 0.02, 0.2]}, "position": [0.0, 0.052, 0.0]},
         {"id": "wall_right", "class": "custom", "shape": {"box": [0.08, 0.02, 0.2]}, "position": [0.0, -0.052, 0.0]}]})");
   MotionExecutor arm(MountedPanda(scene), {});
-  const MotionOutcome out = arm.Pick(scene, "013_apple");
-  EXPECT_EQ(out.status, MotionOutcome::Status::kNoPath) << out.reason;
+  const execution::Outcome out = arm.Pick(scene, "013_apple");
+  EXPECT_EQ(out.status, execution::Outcome::Status::kNoPath) << out.reason;
   EXPECT_THAT(out.reason, HasSubstr("every grasp of 013_apple collides"));
   EXPECT_FALSE(scene.held);
 }
@@ -189,7 +196,7 @@ TEST(MotionExecutor, PlansAroundAWall) {
   const scene::Scene before = scene;
   MotionExecutor arm(MountedPanda(scene), {});
   const MotionExecutor fresh(MountedPanda(scene), {});
-  const MotionOutcome out = arm.Pick(scene, "013_apple");
+  const execution::Outcome out = arm.Pick(scene, "013_apple");
   ASSERT_TRUE(out.ok()) << out.reason;
   const std::vector<Eigen::VectorXd>& transit = arm.trajectory()[0].trajectory.positions;
   const auto valid = [&](const Eigen::VectorXd& q) { return fresh.Collision(before, q).empty(); };
@@ -214,8 +221,8 @@ TEST(MotionExecutor, GraspSlipIsInjectedWithItsSeed) {
   ExecutorOptions options;
   options.grasp_slip_probability = 1.0;
   MotionExecutor arm(MountedPanda(scene), options);
-  const MotionOutcome out = arm.Pick(scene, "013_apple");
-  EXPECT_EQ(out.status, MotionOutcome::Status::kFailed);
+  const execution::Outcome out = arm.Pick(scene, "013_apple");
+  EXPECT_EQ(out.status, execution::Outcome::Status::kFailed);
   EXPECT_EQ(out.reason, "grasp of 013_apple failed: it slipped out of the gripper");
   EXPECT_FALSE(scene.held);
   EXPECT_NE(scene.Find("013_apple"), nullptr);
@@ -227,7 +234,7 @@ TEST(MotionExecutor, AnObjectHeldFromTheStartIsPlaced) {
       "held": {"id": "013_apple"}})");
   MotionExecutor arm(MountedPanda(scene), {});
   EXPECT_TRUE(arm.CanPlace(scene, {0.05, 0.0, scene.Find("029_plate")->top()}, 0.0));
-  const MotionOutcome out = arm.Place(scene, {0.05, 0.0, scene.Find("029_plate")->top()}, 0.0);
+  const execution::Outcome out = arm.Place(scene, {0.05, 0.0, scene.Find("029_plate")->top()}, 0.0);
   ASSERT_TRUE(out.ok()) << out.reason;
   EXPECT_FALSE(scene.held);
   EXPECT_EQ(scene.RestingOn(*scene.Find("013_apple")).id, "029_plate");
@@ -240,9 +247,8 @@ TEST(ArmTools, ObservationsNameTheReason) {
       "objects": [{"id": "013_apple", "position": [1.3, 0.2, 0.0]},
                   {"id": "011_banana", "position": [-1.1, 0.0, 0.0]}]})");
   MotionExecutor arm(MountedPanda(scene), {});
-  agent::ArmExecutor executor(arm);
   agent::PhraseReasoner reasoner;
-  agent::World world(scene, executor, reasoner);
+  agent::World world(scene, arm, reasoner);
   const agent::ToolBox tools;
   agent::ToolResult r = tools.Run(world, "pick_object", "apple");
   EXPECT_FALSE(r.ok);
@@ -273,9 +279,8 @@ TEST(ArmTools, AFifthFruitIsLetGoAboveThePileInTheBowl) {
                   {"id": "014_lemon", "position": [0.18, 0.22, 0.0]},
                   {"id": "018_plum", "position": [0.02, 0.2, 0.0]}]})");
   MotionExecutor arm(MountedPanda(scene), {});
-  agent::ArmExecutor executor(arm);
   agent::PhraseReasoner reasoner;
-  agent::World world(scene, executor, reasoner);
+  agent::World world(scene, arm, reasoner);
   agent::OfflinePolicy policy;
   const agent::PlanOutcome outcome = agent::RunAgent("make a bowl of fruits", world, policy, {});
   ASSERT_EQ(outcome.status, agent::PlanOutcome::Status::kDone) << outcome.final_answer;

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include <placewise/agent/agent.h>
-#include <placewise/agent/executor.h>
+#include <placewise/execution/executor.h>
 #include <placewise/agent/offline_planner.h>
 #include <placewise/agent/placing_reasoner.h>
 #include <placewise/eval/scenario.h>
@@ -15,7 +15,7 @@ namespace placewise::eval::testing {
 inline std::vector<agent::PlanOutcome> PlanOffline(const Scenario& scenario,
                                                    const scene::Scene& scene,
                                                    const agent::AgentOptions& options) {
-  agent::ImmediateExecutor executor;
+  execution::ImmediateExecutor executor;
   agent::PhraseReasoner reasoner;
   std::vector<agent::PlanOutcome> outcomes;
   scene::Scene now = scene;

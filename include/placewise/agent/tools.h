@@ -18,8 +18,8 @@
 #include <string_view>
 #include <vector>
 
-#include <placewise/agent/executor.h>
 #include <placewise/agent/placing_reasoner.h>
+#include <placewise/execution/executor.h>
 #include <placewise/scene/scene.h>
 #include <placewise/solver/placement_solver.h>
 
@@ -28,18 +28,18 @@ namespace placewise::agent {
 // What the agent acts on: the evolving scene (with the held object), and the parts that act.
 class World {
  public:
-  World(scene::Scene scene, Executor& executor, PlacementReasoner& reasoner,
+  World(scene::Scene scene, execution::Executor& executor, PlacementReasoner& reasoner,
         solver::PlacementSolver::Options solver_options = {});
 
   const scene::Scene& scene() const { return scene_; }
   scene::Scene& scene() { return scene_; }
-  Executor& executor() { return executor_; }
+  execution::Executor& executor() { return executor_; }
   PlacementReasoner& reasoner() { return reasoner_; }
   const solver::PlacementSolver& solver() const { return solver_; }
 
  private:
   scene::Scene scene_;
-  Executor& executor_;
+  execution::Executor& executor_;
   PlacementReasoner& reasoner_;
   solver::PlacementSolver solver_;
 };

@@ -5,8 +5,10 @@
 // scene changes as the arm moves: the held object follows the gripper and lands where it is
 // released.
 //
+// It is an execution::Executor: the agent's tools drive it as they drive the immediate one.
+//
 //   MotionExecutor arm(RobotModel::Panda(), {});
-//   MotionOutcome out = arm.Pick(scene, "011_banana");      // scene.held is the banana
+//   execution::Outcome out = arm.Pick(scene, "011_banana");  // scene.held is the banana
 //   out = arm.Place(scene, {0.1, 0.2, 0.0}, 0.3);           // the banana is back on the table
 //   if (!out.ok()) out.reason;  // "011_banana is out of reach", "no collision-free path ..."
 //   arm.trajectory();           // every motion, for --trajectory
@@ -23,6 +25,7 @@
 #include <placewise/arm/kinematics.h>
 #include <placewise/arm/motion_planner.h>
 #include <placewise/arm/robot_model.h>
+#include <placewise/execution/executor.h>
 #include <placewise/scene/scene.h>
 
 namespace placewise::arm {
@@ -49,36 +52,30 @@ struct ExecutorOptions {
   int max_grasps = 16;  // grasp candidates tried per pick
 };
 
-struct [[nodiscard]] MotionOutcome {
-  enum class Status { kDone, kUnreachable, kNoPath, kFailed };
-  Status status = Status::kDone;
-  std::string reason;
-  double planning_ms = 0.0;  // OMPL and IK time of this pick or place
-
-  bool ok() const { return status == Status::kDone; }
-};
-
 // One motion the arm made, time-parameterised.
 struct Motion {
   std::string label;  // "pick 011_banana: approach"
   Trajectory trajectory;
 };
 
-class MotionExecutor {
+class MotionExecutor : public execution::Executor {
  public:
   MotionExecutor(RobotModel robot, ExecutorOptions options);
 
   // Picks object `id` of the scene (on the table or a support, nothing on it: the caller
   // checks). On success the object is scene.held.
-  MotionOutcome Pick(scene::Scene& scene, const std::string& id);
+  execution::Outcome Pick(scene::Scene& scene, const std::string& id) override;
   // Puts the held object down with its origin at `position` and the given yaw.
-  MotionOutcome Place(scene::Scene& scene, const Eigen::Vector3d& position, double yaw);
+  execution::Outcome Place(scene::Scene& scene, const Eigen::Vector3d& position,
+                           double yaw) override;
   // Whether object `id` could be picked where it stands: a grasp with a collision-free arm
   // configuration at it and at its pre-grasp (no path is planned).
   bool CanPick(const scene::Scene& scene, const std::string& id) const;
   // Whether the held object could be released at that pose: a grasp-compatible tool pose with a
   // collision-free IK solution there and above it (no path is planned). For the solver's accept.
-  bool CanPlace(const scene::Scene& scene, const Eigen::Vector3d& position, double yaw) const;
+  bool CanPlace(const scene::Scene& scene, const Eigen::Vector3d& position,
+                double yaw) const override;
+  std::string name() const override { return "arm " + robot_.name(); }
 
   // What configuration `q` touches in `scene` with the executor's current hand (what it
   // holds, how wide it is open): "" when nothing, else "panda_link5 would touch 003_cracker_box".

@@ -21,3 +21,5 @@ target_include_directories(placewise_arm SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS}
                            ${orocos_kdl_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 placewise_embed(TARGET placewise_arm NAMESPACE placewise::arm SYMBOL kPandaUrdf
                 FILE robots/panda.urdf)
+placewise_embed(TARGET placewise_arm NAMESPACE placewise::arm SYMBOL kMobilePandaUrdf
+                FILE robots/mobile_panda.urdf)

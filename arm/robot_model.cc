@@ -30,11 +30,20 @@
 namespace placewise::arm {
 
 extern const std::string_view kPandaUrdf;
+extern const std::string_view kMobilePandaUrdf;
 
 namespace {
 
 // Where the tree pass of LinkPoses takes a link's motion from.
-enum class Motion { kFixed, kChainRevolute, kChainPrismatic, kFinger, kUnsupported };
+enum class Motion {
+  kFixed,
+  kChainRevolute,
+  kChainPrismatic,
+  kFinger,
+  kMountRevolute,   // above base_link: a mobile base's yaw, ...
+  kMountPrismatic,  // ... its x and y, a torso lift
+  kUnsupported,
+};
 
 // One link of the URDF tree, parents before children.
 struct TreeLink {
@@ -44,7 +53,7 @@ struct TreeLink {
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // parent link -> joint frame
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   Motion motion = Motion::kFixed;
-  int index = -1;      // kChain*: index into q; kFinger: index into the finger joints
+  int index = -1;      // kChain*: index into q; kFinger: into the fingers; kMount*: the mount
   int collision = -1;  // index into links(), -1 without collision geometry
 };
 
@@ -65,8 +74,11 @@ struct RobotModel::Impl {
   std::vector<TreeLink> tree;
   std::vector<Finger> fingers;
   // The root of the URDF tree in the base link's frame (identity unless base_link is not the
-  // root).
+  // root), for the current mount; the mount joints between them and their values.
   Eigen::Isometry3d root_in_base = Eigen::Isometry3d::Identity();
+  std::vector<JointInfo> mount_joints;
+  Eigen::VectorXd mount;
+  int base_index = 0;  // base_link's index in the tree
   Eigen::VectorXd home;
   double max_opening = 0.0;
   double finger_length = 0.0;
@@ -84,6 +96,11 @@ struct RobotModel::Impl {
   std::vector<Eigen::Isometry3d> TreePoses(const Eigen::VectorXd& q, double opening) const {
     const double clamped = std::clamp(opening, 0.0, max_opening);
     const Eigen::Isometry3d root = base_pose * root_in_base;
+    return TreePosesFrom(root, q, clamped);
+  }
+
+  std::vector<Eigen::Isometry3d> TreePosesFrom(const Eigen::Isometry3d& root,
+                                               const Eigen::VectorXd& q, double clamped) const {
     std::vector<Eigen::Isometry3d> poses(tree.size());
     for (size_t i = 0; i < tree.size(); ++i) {
       const TreeLink& link = tree[i];
@@ -98,6 +115,12 @@ struct RobotModel::Impl {
         case Motion::kFinger:
           pose.translate(link.axis * (clamped * fingers[link.index].share));
           break;
+        case Motion::kMountRevolute:
+          pose.rotate(Eigen::AngleAxisd(mount[link.index], link.axis));
+          break;
+        case Motion::kMountPrismatic:
+          pose.translate(link.axis * mount[link.index]);
+          break;
         case Motion::kFixed:
         case Motion::kUnsupported:  // only links without collision geometry: never reported
           break;
@@ -105,6 +128,13 @@ struct RobotModel::Impl {
       poses[i] = pose;
     }
     return poses;
+  }
+
+  // base_link in the root's frame at the current mount.
+  Eigen::Isometry3d BaseInRoot() const {
+    const std::vector<Eigen::Isometry3d> poses =
+        TreePosesFrom(Eigen::Isometry3d::Identity(), home, 0.0);
+    return poses[base_index];
   }
 };
 
@@ -543,19 +573,37 @@ std::unique_ptr<RobotModel::Impl> Build(const urdf::ModelInterface& model,
     }
   }
 
-  // The root in the base frame: only fixed joints may lie between them (the chain starts at the
-  // base), anything else is a tree this model cannot place.
+  // Between the root and the base: fixed joints, or the mount's prismatic and revolute joints (a
+  // mobile base's x, y and yaw, a torso lift), root first. Their values place the arm for a
+  // whole motion (set_mount); the planner never moves them.
+  impl->base_index = tree_index.at(base_name);
   {
-    Eigen::Isometry3d base_in_root = Eigen::Isometry3d::Identity();
-    for (int up = tree_index.at(base_name); impl->tree[up].parent >= 0;
-         up = impl->tree[up].parent) {
-      if (impl->tree[up].motion != Motion::kFixed) {
-        Fail(source, "joint " + impl->tree[up].joint + " above base_link '" + base_name +
-                         "' must be fixed");
-      }
-      base_in_root = impl->tree[up].origin * base_in_root;
+    std::vector<int> path;
+    for (int up = impl->base_index; impl->tree[up].parent >= 0; up = impl->tree[up].parent) {
+      path.push_back(up);
     }
-    impl->root_in_base = base_in_root.inverse();
+    std::reverse(path.begin(), path.end());
+    for (const int node_index : path) {
+      TreeLink& node = impl->tree[node_index];
+      if (node.motion == Motion::kFixed) continue;
+      const urdf::JointConstSharedPtr joint = model.getJoint(node.joint);
+      if (node.motion != Motion::kUnsupported ||
+          (joint->type != urdf::Joint::PRISMATIC && joint->type != urdf::Joint::REVOLUTE &&
+           joint->type != urdf::Joint::CONTINUOUS) ||
+          joint->mimic) {
+        Fail(source, "joint " + node.joint + " above base_link '" + base_name +
+                         "' must be fixed, prismatic, revolute or continuous (a mount joint)");
+      }
+      node.motion = joint->type == urdf::Joint::PRISMATIC ? Motion::kMountPrismatic
+                                                          : Motion::kMountRevolute;
+      node.index = static_cast<int>(impl->mount_joints.size());
+      impl->mount_joints.push_back(ChainJointInfo(*joint, options.acceleration_scale, source));
+    }
+    impl->mount = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(impl->mount_joints.size()));
+    for (std::size_t i = 0; i < impl->mount_joints.size(); ++i) {
+      impl->mount[static_cast<Eigen::Index>(i)] =
+          std::clamp(0.0, impl->mount_joints[i].lower, impl->mount_joints[i].upper);
+    }
   }
 
   // Links with collision geometry, and what moves them.
@@ -593,6 +641,7 @@ std::unique_ptr<RobotModel::Impl> Build(const urdf::ModelInterface& model,
   }
   impl->home = PandaReadyPose(impl->joints).value_or(Eigen::VectorXd::Zero(dof));
   impl->home = impl->home.cwiseMax(lower).cwiseMin(upper);
+  impl->root_in_base = impl->BaseInRoot().inverse();
   impl->base_pose = RobotModel::DefaultBasePose(0.9);
 
   // How deep a grasp reaches: from the TCP back to where the fingers are mounted.
@@ -676,6 +725,15 @@ RobotModel RobotModel::Panda() {
   return panda;
 }
 
+RobotModel RobotModel::MobilePanda() {
+  static const RobotModel mobile = [] {
+    RobotOptions options;
+    options.base_link = "panda_link0";
+    return FromUrdfString(std::string(kMobilePandaUrdf), options, "mobile_panda.urdf (built in)");
+  }();
+  return mobile;
+}
+
 RobotModel::RobotModel(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 RobotModel::RobotModel(const RobotModel& other) : impl_(std::make_unique<Impl>(*other.impl_)) {}
 RobotModel& RobotModel::operator=(const RobotModel& other) {
@@ -728,6 +786,33 @@ double RobotModel::finger_length() const { return impl_->finger_length; }
 
 const Eigen::Isometry3d& RobotModel::base_pose() const { return impl_->base_pose; }
 void RobotModel::set_base_pose(const Eigen::Isometry3d& pose) { impl_->base_pose = pose; }
+
+const std::vector<JointInfo>& RobotModel::mount_joints() const { return impl_->mount_joints; }
+const Eigen::VectorXd& RobotModel::mount() const { return impl_->mount; }
+
+Eigen::Isometry3d RobotModel::root_pose() const {
+  return impl_->base_pose * impl_->root_in_base;
+}
+
+void RobotModel::set_mount(const Eigen::VectorXd& values, const Eigen::Isometry3d& root_pose) {
+  if (values.size() != impl_->mount.size()) {
+    throw std::invalid_argument("RobotModel::set_mount: " + std::to_string(values.size()) +
+                                " values for " + std::to_string(impl_->mount.size()) +
+                                " mount joints");
+  }
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    const JointInfo& j = impl_->mount_joints[static_cast<std::size_t>(i)];
+    if (!(values[i] >= j.lower - 1e-9 && values[i] <= j.upper + 1e-9)) {
+      throw std::invalid_argument("RobotModel::set_mount: " + j.name + " = " +
+                                  std::to_string(values[i]) + " is outside [" +
+                                  std::to_string(j.lower) + ", " + std::to_string(j.upper) + "]");
+    }
+  }
+  impl_->mount = values;
+  const Eigen::Isometry3d base_in_root = impl_->BaseInRoot();
+  impl_->root_in_base = base_in_root.inverse();
+  impl_->base_pose = root_pose * base_in_root;
+}
 
 Eigen::Isometry3d RobotModel::DefaultBasePose(double table_length) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <placewise/arm/kinematics.h>
 #include <placewise/scene/error.h>
 
 namespace placewise::arm {
@@ -438,11 +439,74 @@ TEST(RobotModel, OptionsPickTheToolAndTheAccelerationScale) {
               HasSubstr("link link2 has collision geometry but is moved by joint joint2"));
   options.acceleration_scale = 0.0;
   EXPECT_THAT(ErrorOf(SmallArm(), options), HasSubstr("acceleration_scale must be positive"));
-  // A base below a moving joint cannot be placed either.
-  options = {};
+}
+
+// A moving joint above base_link is a mount joint (a mobile base's x, y, yaw, a torso): set for
+// whole motions, never planned; the base and the links above it follow it.
+TEST(RobotModel, JointsAboveTheBaseAreTheMount) {
+  RobotOptions options;
   options.base_link = "link1";
-  EXPECT_THAT(ErrorOf(SmallArm(), options),
-              HasSubstr("joint joint1 above base_link 'link1' must be fixed"));
+  RobotModel robot = RobotModel::FromUrdfString(SmallArm(), options, "test.urdf");
+  ASSERT_EQ(robot.dof(), 1);
+  ASSERT_EQ(robot.mount_joints().size(), 1u);
+  EXPECT_EQ(robot.mount_joints()[0].name, "joint1");
+  EXPECT_DOUBLE_EQ(robot.mount_joints()[0].upper, 3.0);
+  Eigen::Isometry3d floor = Eigen::Isometry3d::Identity();
+  floor.translation() = Eigen::Vector3d(1.0, 0.0, -0.5);
+  Eigen::VectorXd mount(1);
+  mount << kPi / 2;
+  robot.set_mount(mount, floor);
+  // link1 stands 0.1 above the root, turned a quarter: the tool 0.8 m along +y from there.
+  ExpectNear(robot.base_pose().translation(), {1.0, 0.0, -0.4}, 1e-12);
+  ExpectNear(robot.root_pose().translation(), {1.0, 0.0, -0.5}, 1e-12);
+  ExpectNear(robot.ToolPose(Eigen::VectorXd::Zero(1)).translation(), {1.0, 0.8, -0.4}, 1e-12);
+  // link1's capsule is a base link now (moved by the mount only).
+  EXPECT_EQ(robot.links()[0].name, "link1");
+  EXPECT_EQ(robot.links()[0].parent_joint, -1);
+  EXPECT_EQ(robot.links()[1].parent_joint, 0);
+  mount << 4.0;
+  EXPECT_THROW(robot.set_mount(mount, floor), std::invalid_argument);
+  EXPECT_THROW(robot.set_mount(Eigen::VectorXd::Zero(2), floor), std::invalid_argument);
+  // A planar joint above the base is not a mount this model can set (say x, y, yaw instead).
+  std::string planar = SmallArm();
+  planar.replace(planar.find(R"(name="joint1" type="revolute")"),
+                   std::string(R"(name="joint1" type="revolute")").size(),
+                   R"(name="joint1" type="planar")");
+  EXPECT_THAT(ErrorOf(planar, options),
+              HasSubstr("joint joint1 above base_link 'link1' must be fixed, prismatic, revolute"));
+}
+
+// The default robot's model: the Panda on a Tiago-sized base and torso. Standing 0.30 m off the
+// -x edge of a table 0.75 m high, facing it, the whole robot is off the table top, the arm's base
+// is just above the table and a top-down grasp at the table's centre is within reach; the lift
+// raises the arm and nothing else.
+TEST(RobotModel, MobilePandaStandsBesideTheTable) {
+  RobotModel robot = RobotModel::MobilePanda();
+  ASSERT_EQ(robot.dof(), 7);
+  std::vector<std::string> names;
+  for (const JointInfo& j : robot.mount_joints()) names.push_back(j.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"base_x_joint", "base_y_joint", "base_yaw_joint",
+                                             "torso_lift_joint"}));
+  EXPECT_DOUBLE_EQ(robot.mount_joints()[3].upper, 0.35);
+  Eigen::Isometry3d floor = Eigen::Isometry3d::Identity();
+  floor.translation().z() = -0.75;
+  Eigen::VectorXd stand(4);
+  stand << -0.45 - 0.30, 0.0, 0.0, 0.0;
+  robot.set_mount(stand, floor);
+  ExpectNear(robot.base_pose().translation(), {-0.75 + 0.20, 0.0, 0.01}, 1e-12);
+  const scene::Polygon2 footprint = robot.BaseFootprint();
+  ASSERT_GE(footprint.size(), 3u);
+  for (const scene::Point2& p : footprint) EXPECT_LT(p.x(), -0.45) << p.transpose();
+  Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
+  grasp.linear() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  grasp.translation() = Eigen::Vector3d(0.0, 0.0, 0.05);
+  const IkSolver ik(robot);
+  EXPECT_FALSE(ik.Solve(grasp, robot.home()).empty());
+  // Turned to face +y from beside the -y edge, lifted by 0.2 m: the arm's base follows.
+  stand << 0.0, -0.30 - 0.30, kPi / 2, 0.2;
+  robot.set_mount(stand, floor);
+  ExpectNear(robot.base_pose().translation(), {0.0, -0.60 + 0.20, 0.21}, 1e-12);
+  ExpectNear(robot.base_pose().linear().col(0), {0.0, 1.0, 0.0}, 1e-12);
 }
 
 TEST(RobotModel, NotXmlIsAClearError) {

@@ -16,8 +16,9 @@
 //   collisions are not supported, use box/cylinder/sphere"). A cylinder whose <collision> has
 //   name="capsule..." is treated as a capsule (URDF has no capsule element).
 // - every link with collision geometry is moved only by chain joints and finger joints (a link
-//   below any other moving joint is an error); joints above base_link are fixed. Continuous
-//   joints get the limits [-pi, pi].
+//   below any other moving joint is an error); joints above base_link are fixed or mount
+//   joints (prismatic, revolute, continuous: a mobile base and a torso, mount_joints()).
+//   Continuous joints get the limits [-pi, pi].
 // Acceleration limits are not in URDF: RobotOptions::acceleration_scale × velocity limit.
 //
 // The TCP frame (Panda: panda_tcp, 0.1034 m beyond the hand's flange, between the fingertips):
@@ -72,6 +73,10 @@ class RobotModel {
                                    const std::string& source = "<string>");
   // The built-in 7-joint Franka-Panda-like arm with a parallel gripper.
   static RobotModel Panda();
+  // The same arm on a mobile base with a torso lift (arm/robots/mobile_panda.urdf, built in):
+  // mount joints base_x_joint, base_y_joint, base_yaw_joint (the base on the floor) and
+  // torso_lift_joint (0 to 0.35 m); the arm's base is panda_link0.
+  static RobotModel MobilePanda();
 
   RobotModel(const RobotModel&);
   RobotModel& operator=(const RobotModel&);
@@ -108,6 +113,19 @@ class RobotModel {
   // table's edge around it (BaseFootprint: a keepout for the placements). Mount it elsewhere
   // with set_base_pose (CLI: --base).
   static Eigen::Isometry3d DefaultBasePose(double table_length);
+  // A mobile robot's mount: the prismatic and revolute joints between the URDF's root and
+  // base_link (a planar base's x, y and yaw, a torso lift), root first; empty for a fixed arm.
+  // Their values place the arm for whole motions (the executor chooses them per pick and
+  // place); the planners never move them, and the links above base_link move with them only.
+  const std::vector<JointInfo>& mount_joints() const;
+  const Eigen::VectorXd& mount() const;
+  // Sets the mount joints (within their limits, else std::invalid_argument) with the URDF's
+  // root at `root_pose` in the table frame (a mobile base: the floor under it); base_pose()
+  // follows.
+  void set_mount(const Eigen::VectorXd& values, const Eigen::Isometry3d& root_pose);
+  // The URDF root's pose in the table frame (base_pose() for a URDF rooted at its base_link).
+  Eigen::Isometry3d root_pose() const;
+
   // Where the links that no joint moves (the Panda's panda_link0) stand, seen from above: the
   // convex hull of their collision primitives projected onto the table plane, table frame.
   // Empty when the base has no collision geometry.

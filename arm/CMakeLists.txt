@@ -8,9 +8,9 @@ find_package(ompl REQUIRED)
 
 placewise_module(arm
   SOURCES collision.cc executor.cc grasps.cc kinematics.cc motion_planner.cc robot_model.cc
-          shapes.cc trajectory_io.cc
+          shapes.cc stands.cc trajectory_io.cc
   HEADERS collision.h executor.h grasps.h kinematics.h motion_planner.h robot_model.h shapes.h
-          trajectory_io.h
+          stands.h trajectory_io.h
   DEPENDS placewise::execution placewise::scene Eigen3::Eigen
   # OMPL first: KDL's shared library carries its own copies of Eigen's templates, built
   # differently, and the first library loaded provides them to every other one; OMPL's own must

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <functional>
 
@@ -224,7 +225,7 @@ MotionExecutor::MotionExecutor(RobotModel robot, ExecutorOptions options)
       opening_(robot_.max_opening()),
       faults_(options_.fault_seed) {}
 
-execution::Outcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
+execution::Outcome MotionExecutor::PickHere(scene::Scene& scene, const std::string& id) {
   const auto start = Clock::now();
   execution::Outcome out;
   const auto it = std::find_if(scene.objects.begin(), scene.objects.end(),
@@ -307,12 +308,13 @@ execution::Outcome MotionExecutor::Pick(scene::Scene& scene, const std::string& 
       // Done: record the motions and update the world.
       const Eigen::VectorXd vmax = robot_.max_velocity();
       const Eigen::VectorXd amax = robot_.max_acceleration();
-      motions_.push_back({"pick " + id + ": move to the pre-grasp",
-                          TimeParameterize(transit.waypoints, vmax, amax)});
-      motions_.push_back({"pick " + id + ": approach", TimeParameterize(approach, vmax, amax)});
-      motions_.push_back({"pick " + id + ": lift", TimeParameterize(*lift, vmax, amax)});
+      opening_ = ApproachOpening(grasp, robot_.max_opening());
+      Record("pick " + id + ": move to the pre-grasp",
+             TimeParameterize(transit.waypoints, vmax, amax));
+      Record("pick " + id + ": approach", TimeParameterize(approach, vmax, amax));
+      RecordGripper("pick " + id + ": close the gripper", grip, grasp.width);
+      Record("pick " + id + ": lift", TimeParameterize(*lift, vmax, amax));
       q_ = lift->back();
-      opening_ = grasp.width;
       out.planning_ms = Ms(start);
       if (options_.grasp_slip_probability > 0.0 && std::uniform_real_distribution<double>(0.0, 1.0)(
                                                        faults_) < options_.grasp_slip_probability) {
@@ -407,7 +409,7 @@ void MotionExecutor::Adopt(const scene::Scene& scene) const {
   opening_ = grasp_->width;
 }
 
-bool MotionExecutor::CanPick(const scene::Scene& scene, const std::string& id) const {
+bool MotionExecutor::CanPickHere(const scene::Scene& scene, const std::string& id) const {
   const scene::Object* object = scene.Find(id);
   if (!object || scene.held) return false;
   Plan plan(robot_, scene, options_.table_thickness);
@@ -518,8 +520,8 @@ std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
   return std::nullopt;
 }
 
-bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& position,
-                              double yaw) const {
+bool MotionExecutor::CanPlaceHere(const scene::Scene& scene, const Eigen::Vector3d& position,
+                                  double yaw) const {
   Adopt(scene);
   if (!scene.held || !grasp_) return false;
   const auto ignore = [](int, const std::string&) {};
@@ -530,8 +532,8 @@ bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& 
   return false;
 }
 
-execution::Outcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& position,
-                                    double yaw) {
+execution::Outcome MotionExecutor::PlaceHere(scene::Scene& scene, const Eigen::Vector3d& position,
+                                             double yaw) {
   const auto start = Clock::now();
   Adopt(scene);
   if (!scene.held) return {execution::Outcome::Status::kFailed, "the hand is empty", 0.0};
@@ -562,13 +564,12 @@ execution::Outcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vecto
     }
     const Eigen::VectorXd vmax = robot_.max_velocity();
     const Eigen::VectorXd amax = robot_.max_acceleration();
-    motions_.push_back(
-        {"place " + id + ": transport", TimeParameterize(transit.waypoints, vmax, amax)});
-    motions_.push_back({"place " + id + ": lower", TimeParameterize(release->lower, vmax, amax)});
-    motions_.push_back(
-        {"place " + id + ": retreat", TimeParameterize(release->retreat, vmax, amax)});
+    Record("place " + id + ": transport", TimeParameterize(transit.waypoints, vmax, amax));
+    Record("place " + id + ": lower", TimeParameterize(release->lower, vmax, amax));
+    RecordGripper("place " + id + ": open the gripper", release->lower.back(),
+                  ApproachOpening(*grasp_, robot_.max_opening()));
+    Record("place " + id + ": retreat", TimeParameterize(release->retreat, vmax, amax));
     q_ = release->retreat.back();
-    opening_ = ApproachOpening(*grasp_, robot_.max_opening());
     grasp_.reset();
     held_id_.clear();
     scene = std::move(release->after);
@@ -585,6 +586,219 @@ execution::Outcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vecto
         "no collision-free path to place " + id + (reason.empty() ? "" : " (" + reason + ")");
   }
   return out;
+}
+
+// ---- The mobile base ----
+
+bool MotionExecutor::mobile() const {
+  return options_.drive && robot_.mount_joints().size() == 4;
+}
+
+Stand MotionExecutor::stand() const {
+  return robot_.mount().size() == 4 ? Stand::FromMount(robot_.mount()) : Stand{};
+}
+
+void MotionExecutor::SetStand(const Stand& stand) const {
+  robot_.set_mount(stand.Mount(), robot_.root_pose());
+}
+
+// Puts the mount back when a reach check that tried other stands is done.
+class MotionExecutor::StandGuard {
+ public:
+  explicit StandGuard(const MotionExecutor& executor)
+      : executor_(executor), saved_(executor.stand()) {}
+  ~StandGuard() { executor_.SetStand(saved_); }
+
+ private:
+  const MotionExecutor& executor_;
+  Stand saved_;
+};
+
+void MotionExecutor::Record(std::string label, Trajectory trajectory) {
+  Motion motion;
+  motion.label = std::move(label);
+  const std::size_t n = trajectory.times.size();
+  motion.trajectory = std::move(trajectory);
+  if (robot_.mount().size() > 0) motion.mount.assign(n, robot_.mount());
+  motion.opening.assign(n, opening_);
+  motions_.push_back(std::move(motion));
+}
+
+void MotionExecutor::RecordGripper(std::string label, const Eigen::VectorXd& q, double opening) {
+  Motion motion;
+  motion.label = std::move(label);
+  motion.kind = "gripper";
+  motion.trajectory.times = {0.0, options_.gripper_seconds};
+  motion.trajectory.positions = {q, q};
+  motion.trajectory.velocities = {Eigen::VectorXd::Zero(q.size()),
+                                  Eigen::VectorXd::Zero(q.size())};
+  if (robot_.mount().size() > 0) motion.mount.assign(2, robot_.mount());
+  motion.opening = {opening_, opening};
+  opening_ = opening;
+  motions_.push_back(std::move(motion));
+}
+
+std::vector<Stand> MotionExecutor::StandsFor(const scene::Scene& scene,
+                                             const Eigen::Vector3d& target) const {
+  const Stand here = stand();
+  std::vector<Stand> stands = StandsAround(scene.table.size, options_.stands);
+  OrderForTarget(stands, target, here, scene.table.size, options_.stands);
+  std::erase_if(stands, [&](const Stand& s) {
+    return std::abs(s.x - here.x) < 1e-6 && std::abs(s.y - here.y) < 1e-6 &&
+           std::abs(std::remainder(s.yaw - here.yaw, 2.0 * kPi)) < 1e-6 &&
+           std::abs(s.torso - here.torso) < 1e-6;
+  });
+  return stands;
+}
+
+bool MotionExecutor::DriveTo(const scene::Scene& scene, const Stand& to, std::string* why) {
+  const Stand from = stand();
+  // What the arm carries while it tucks and drives.
+  Adopt(scene);
+  Plan plan = scene.held && grasp_ ? CarryWorld(scene) : Plan(robot_, scene,
+                                                               options_.table_thickness);
+  plan.opening = opening_;
+  const Eigen::VectorXd home = robot_.home();
+  JointPath tuck;
+  if ((q_ - home).norm() > 1e-9) {
+    tuck = Transit(plan, q_, home);
+    if (!tuck.solved) {
+      if (why) *why = "the arm cannot tuck in to drive (" + tuck.message + ")";
+      return false;
+    }
+  }
+  // The drive, every 5 cm and 0.1 rad checked with the arm tucked.
+  const std::vector<Eigen::VectorXd> path =
+      DrivePath(from, to, scene.table.size, options_.stands);
+  {
+    StandGuard guard(*this);
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+      const Eigen::VectorXd& a = path[i];
+      const Eigen::VectorXd& b = path[i + 1];
+      const double length = (b.head<2>() - a.head<2>()).norm();
+      const int steps = std::max(
+          1, static_cast<int>(std::ceil(std::max(length / 0.05, std::abs(b[2] - a[2]) / 0.1))));
+      for (int k = 0; k <= steps; ++k) {
+        SetStand(Stand::FromMount(a + (b - a) * (static_cast<double>(k) / steps)));
+        if (!plan.Valid(home)) {
+          if (why) *why = "the way around the table is blocked (" + plan.Blocker(home) + ")";
+          return false;
+        }
+      }
+    }
+  }
+  if (tuck.solved) {
+    Record("tuck the arm to drive", TimeParameterize(tuck.waypoints, robot_.max_velocity(),
+                                                     robot_.max_acceleration()));
+    q_ = home;
+  }
+  // The drive as a motion of the mount, the arm still.
+  Eigen::VectorXd vmax(4), amax(4);
+  for (int j = 0; j < 4; ++j) {
+    const JointInfo& info = robot_.mount_joints()[static_cast<std::size_t>(j)];
+    vmax[j] = info.max_velocity;
+    amax[j] = info.max_acceleration;
+  }
+  const Trajectory drive = TimeParameterize(path, vmax, amax);
+  Motion motion;
+  char label[96];
+  std::snprintf(label, sizeof label, "drive to (%.2f, %.2f)", to.x, to.y);
+  motion.label = label;
+  motion.kind = "drive";
+  motion.trajectory.times = drive.times;
+  motion.trajectory.positions.assign(drive.times.size(), q_);
+  motion.trajectory.velocities.assign(drive.times.size(), Eigen::VectorXd::Zero(q_.size()));
+  motion.mount = drive.positions;
+  motion.opening.assign(drive.times.size(), opening_);
+  motions_.push_back(std::move(motion));
+  SetStand(Stand::FromMount(path.back()));
+  ++base_moves_;
+  driven_ += DriveLength(from, to, scene.table.size, options_.stands);
+  return true;
+}
+
+bool MotionExecutor::CanPick(const scene::Scene& scene, const std::string& id) const {
+  if (CanPickHere(scene, id)) return true;
+  const scene::Object* object = scene.Find(id);
+  if (!mobile() || !object) return false;
+  StandGuard guard(*this);
+  for (const Stand& s : StandsFor(scene, object->position)) {
+    SetStand(s);
+    if (CanPickHere(scene, id)) return true;
+  }
+  return false;
+}
+
+bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& position,
+                              double yaw) const {
+  if (CanPlaceHere(scene, position, yaw)) return true;
+  if (!mobile()) return false;
+  StandGuard guard(*this);
+  for (const Stand& s : StandsFor(scene, position)) {
+    SetStand(s);
+    if (CanPlaceHere(scene, position, yaw)) return true;
+  }
+  return false;
+}
+
+execution::Outcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
+  const auto start = Clock::now();
+  const scene::Object* object = scene.Find(id);
+  if (!mobile() || !object || scene.held || CanPickHere(scene, id)) {
+    execution::Outcome here = PickHere(scene, id);
+    if (here.ok() || !mobile() || !object || here.status == execution::Outcome::Status::kFailed) {
+      return here;
+    }
+  }
+  const Eigen::Vector3d target = object->position;
+  std::string why;
+  int tries = 0;
+  for (const Stand& s : StandsFor(scene, target)) {
+    {
+      StandGuard guard(*this);
+      SetStand(s);
+      if (!CanPickHere(scene, id)) continue;
+    }
+    if (!DriveTo(scene, s, &why)) continue;
+    execution::Outcome there = PickHere(scene, id);
+    there.planning_ms = Ms(start);
+    if (there.ok() || ++tries >= 3 || there.status == execution::Outcome::Status::kFailed) {
+      return there;
+    }
+  }
+  return {execution::Outcome::Status::kUnreachable,
+          id + " is out of reach from every stand beside the table" +
+              (why.empty() ? "" : " (" + why + ")"),
+          Ms(start)};
+}
+
+execution::Outcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& position,
+                                         double yaw) {
+  const auto start = Clock::now();
+  if (!mobile() || !scene.held || CanPlaceHere(scene, position, yaw)) {
+    execution::Outcome here = PlaceHere(scene, position, yaw);
+    if (here.ok() || !mobile() || here.status == execution::Outcome::Status::kFailed) return here;
+  }
+  const std::string id = scene.held->id;
+  std::string why;
+  int tries = 0;
+  for (const Stand& s : StandsFor(scene, position)) {
+    {
+      StandGuard guard(*this);
+      SetStand(s);
+      if (!CanPlaceHere(scene, position, yaw)) continue;
+    }
+    if (!DriveTo(scene, s, &why)) continue;
+    execution::Outcome there = PlaceHere(scene, position, yaw);
+    there.planning_ms = Ms(start);
+    if (there.ok() || ++tries >= 3 || there.status == execution::Outcome::Status::kFailed) {
+      return there;
+    }
+  }
+  return {execution::Outcome::Status::kUnreachable,
+          "the place for " + id + " is out of reach from every stand beside the table" +
+              (why.empty() ? "" : " (" + why + ")"),
+          Ms(start)};
 }
 
 }  // namespace placewise::arm

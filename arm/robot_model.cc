@@ -14,6 +14,7 @@
 #include <kdl/frames.hpp>
 #include <kdl/jacobian.hpp>
 #include <kdl/jntarray.hpp>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <numbers>
@@ -597,7 +598,13 @@ std::unique_ptr<RobotModel::Impl> Build(const urdf::ModelInterface& model,
       node.motion = joint->type == urdf::Joint::PRISMATIC ? Motion::kMountPrismatic
                                                           : Motion::kMountRevolute;
       node.index = static_cast<int>(impl->mount_joints.size());
-      impl->mount_joints.push_back(ChainJointInfo(*joint, options.acceleration_scale, source));
+      JointInfo info = ChainJointInfo(*joint, options.acceleration_scale, source);
+      // A base turns as far as it likes: a continuous mount joint has no limits.
+      if (joint->type == urdf::Joint::CONTINUOUS) {
+        info.lower = -std::numeric_limits<double>::infinity();
+        info.upper = std::numeric_limits<double>::infinity();
+      }
+      impl->mount_joints.push_back(info);
     }
     impl->mount = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(impl->mount_joints.size()));
     for (std::size_t i = 0; i < impl->mount_joints.size(); ++i) {

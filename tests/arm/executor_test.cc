@@ -14,6 +14,7 @@
 #include <placewise/agent/placing_reasoner.h>
 #include <placewise/agent/tools.h>
 #include <placewise/arm/grasps.h>
+#include <placewise/arm/stands.h>
 #include <placewise/arm/trajectory_io.h>
 #include <placewise/constraints/placement_problem.h>
 #include <placewise/language/location.h>
@@ -36,11 +37,97 @@ RobotModel MountedPanda(const scene::Scene& scene) {
   return robot;
 }
 
+// The mobile robot at its default stand: the middle of the table's -x edge, facing it.
+RobotModel MobileAt(const scene::Scene& scene) {
+  RobotModel robot = RobotModel::MobilePanda();
+  const StandOptions options;
+  robot.set_mount(DefaultStand(scene.table.size, options).Mount(), FloorPose(options));
+  return robot;
+}
+
 // The arm is an Executor like any other: the same contract as the immediate executor, with the
 // object landing where it was released (the fingers let go within a millimetre).
 TEST(MotionExecutor, PassesTheExecutorContract) {
   MotionExecutor arm(MountedPanda(execution::testing::ContractScene()), {});
   execution::testing::ExpectExecutorContract(arm, 1e-3);
+}
+
+TEST(MotionExecutor, TheMobileRobotPassesTheExecutorContract) {
+  MotionExecutor robot(MobileAt(execution::testing::ContractScene()), {});
+  EXPECT_TRUE(robot.mobile());
+  execution::testing::ExpectExecutorContract(robot, 1e-3);
+}
+
+// On a 1.6 m table the far end is out of the arm's reach from the robot's side: the base drives
+// around to a stand that reaches the apple, picks it there, and places it beside it without
+// moving again. The trajectory has the drive (the mount moving, the arm still) and the gripper
+// closing and opening.
+TEST(MotionExecutor, TheBaseDrivesWhereItsStandCannotReach) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [1.6, 0.9]},
+      "objects": [{"id": "013_apple", "position": [0.65, 0.2, 0.0]},
+                  {"id": "029_plate", "position": [-0.4, 0.0, 0.0]}]})");
+  MotionExecutor robot(MobileAt(scene), {});
+  const Stand start = robot.stand();
+  const execution::Outcome picked = robot.Pick(scene, "013_apple");
+  ASSERT_TRUE(picked.ok()) << picked.reason;
+  EXPECT_EQ(robot.base_moves(), 1);
+  EXPECT_GT(robot.driven(), 1.0);
+  EXPECT_GT(robot.stand().x, start.x + 1.0);
+  const execution::Outcome placed = robot.Place(scene, {0.65, -0.2, 0.0}, 0.0);
+  ASSERT_TRUE(placed.ok()) << placed.reason;
+  EXPECT_EQ(robot.base_moves(), 1);
+  EXPECT_NEAR((scene.Find("013_apple")->position - Eigen::Vector3d(0.65, -0.2, 0.0)).norm(), 0.0,
+              1e-3);
+  int drives = 0;
+  int grippers = 0;
+  for (const Motion& m : robot.trajectory()) {
+    ASSERT_EQ(m.mount.size(), m.trajectory.times.size()) << m.label;
+    ASSERT_EQ(m.opening.size(), m.trajectory.times.size()) << m.label;
+    if (m.kind == "drive") {
+      ++drives;
+      EXPECT_GT((m.mount.back() - m.mount.front()).head<2>().norm(), 1.0);
+      EXPECT_TRUE(m.trajectory.positions.front().isApprox(m.trajectory.positions.back()));
+    }
+    if (m.kind == "gripper") {
+      ++grippers;
+      EXPECT_NE(m.opening.front(), m.opening.back()) << m.label;
+    }
+  }
+  EXPECT_EQ(drives, 1);
+  EXPECT_EQ(grippers, 2);
+  // The file keeps all of it, and the tool's path ends above where the apple went.
+  const std::vector<Motion> read =
+      ParseTrajectoryJson(TrajectoryJson(robot.robot(), robot.trajectory()), robot.robot());
+  ASSERT_EQ(read.size(), robot.trajectory().size());
+  for (std::size_t i = 0; i < read.size(); ++i) {
+    EXPECT_EQ(read[i].kind, robot.trajectory()[i].kind);
+    EXPECT_EQ(read[i].mount.size(), robot.trajectory()[i].mount.size());
+    EXPECT_EQ(read[i].opening, robot.trajectory()[i].opening);
+  }
+  const std::vector<Eigen::Vector3d> path = ToolPath(robot.robot(), read);
+  ASSERT_FALSE(path.empty());
+  const auto lowered = std::find_if(read.begin(), read.end(), [](const Motion& m) {
+    return m.label == "place 013_apple: lower";
+  });
+  ASSERT_NE(lowered, read.end());
+  std::vector<Motion> upto(read.begin(), lowered + 1);
+  const Eigen::Vector3d release = ToolPath(robot.robot(), upto).back();
+  EXPECT_LT((release.head<2>() - Eigen::Vector2d(0.65, -0.2)).norm(), 0.06) << release.transpose();
+}
+
+// With driving off, the mobile robot is a fixed arm: what its stand cannot reach is out of reach.
+TEST(MotionExecutor, WithoutDrivingTheStandIsKept) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [1.6, 0.9]},
+      "objects": [{"id": "013_apple", "position": [0.65, 0.2, 0.0]}]})");
+  ExecutorOptions options;
+  options.drive = false;
+  MotionExecutor robot(MobileAt(scene), options);
+  EXPECT_FALSE(robot.mobile());
+  EXPECT_FALSE(robot.CanPick(scene, "013_apple"));
+  const execution::Outcome picked = robot.Pick(scene, "013_apple");
+  EXPECT_EQ(picked.status, execution::Outcome::Status::kUnreachable);
+  EXPECT_EQ(robot.base_moves(), 0);
+  EXPECT_TRUE(robot.trajectory().empty());
 }
 
 // Every sample of every motion within the joint limits and the velocity limits.
@@ -119,7 +206,10 @@ TEST(MotionExecutor, PickAndPlaceMoveTheObjectAndEveryMotionIsChecked) {
   ASSERT_TRUE(scene.held);
   EXPECT_EQ(scene.held->id, "013_apple");
   EXPECT_EQ(scene.Find("013_apple"), nullptr);
-  ASSERT_EQ(arm.trajectory().size(), 3u);
+  // To the pre-grasp, the approach, the gripper closing, the lift.
+  ASSERT_EQ(arm.trajectory().size(), 4u);
+  EXPECT_EQ(arm.trajectory()[2].kind, "gripper");
+  EXPECT_GT(arm.trajectory()[2].opening.front(), arm.trajectory()[2].opening.back());
   ExpectWithinLimits(arm.robot(), arm.trajectory());
   // The transit to the pre-grasp touches nothing, sample by sample.
   for (const Eigen::VectorXd& q : arm.trajectory()[0].trajectory.positions) {
@@ -147,7 +237,10 @@ TEST(MotionExecutor, PickAndPlaceMoveTheObjectAndEveryMotionIsChecked) {
   EXPECT_LT((apple->position - where.position()).norm(), 1e-9);
   EXPECT_TRUE(constraints::HoldsInScene(scene, set));
   EXPECT_NO_THROW(scene::ParseScene(scene::WriteScene(scene)));
-  EXPECT_EQ(arm.trajectory().size(), 6u);
+  // ... then the transport, the lowering, the gripper opening, the retreat.
+  EXPECT_EQ(arm.trajectory().size(), 8u);
+  EXPECT_EQ(arm.trajectory()[6].kind, "gripper");
+  EXPECT_LT(arm.trajectory()[6].opening.front(), arm.trajectory()[6].opening.back());
   ExpectWithinLimits(arm.robot(), arm.trajectory());
 
   // The trajectory round-trips through its JSON.
@@ -290,7 +383,7 @@ TEST(ArmTools, AFifthFruitIsLetGoAboveThePileInTheBowl) {
         << fruit;
   }
   // The last place let go higher than the plum's bottom: above the fruits beside it.
-  const Motion& lower = arm.trajectory()[arm.trajectory().size() - 2];
+  const Motion& lower = arm.trajectory()[arm.trajectory().size() - 3];
   ASSERT_EQ(lower.label, "place 018_plum: lower");
   const scene::Object& plum = *outcome.scene.Find("018_plum");
   const Eigen::Isometry3d released = arm.robot().ToolPose(lower.trajectory.positions.back());

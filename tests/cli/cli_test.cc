@@ -412,8 +412,11 @@ TEST_F(Cli, PlanWithTheArmWritesItsTrajectoryAndRenderDrawsIt) {
   std::ifstream in(Path("t.json"));
   const nlohmann::json t = nlohmann::json::parse(in);
   EXPECT_EQ(t["joint_names"].size(), 7u);
-  ASSERT_EQ(t["motions"].size(),
-            6u);  // pick: transit, approach, lift; place: transport, lower, retreat
+  // pick: transit, approach, the gripper closing, lift; place: transport, lower, the gripper
+  // opening, retreat.
+  ASSERT_EQ(t["motions"].size(), 8u);
+  EXPECT_EQ(t["motions"][2]["kind"], "gripper");
+  EXPECT_EQ(t["motions"][2]["opening"].size(), 2u);
   EXPECT_EQ(t["motions"][0]["positions"][0].size(), 7u);
   EXPECT_GT(t["duration"].get<double>(), 0.5);
   const RunResult drawn =

@@ -25,6 +25,7 @@
 #include <placewise/arm/kinematics.h>
 #include <placewise/arm/motion_planner.h>
 #include <placewise/arm/robot_model.h>
+#include <placewise/arm/stands.h>
 #include <placewise/execution/executor.h>
 #include <placewise/scene/scene.h>
 
@@ -50,12 +51,26 @@ struct ExecutorOptions {
   double grasp_slip_probability = 0.0;
   unsigned fault_seed = 1;
   int max_grasps = 16;  // grasp candidates tried per pick
+  // A mobile robot (mount joints x, y, yaw and a lift, as RobotModel::MobilePanda): where it
+  // may stand, and whether it drives at all. It works from the stand it has while that stand
+  // reaches; otherwise it tucks the arm, drives around the table to the best stand that does
+  // (StandsAround, OrderForTarget) and works from there. With drive = false, or an arm without
+  // a mount, the base stays where it is.
+  StandOptions stands;
+  bool drive = true;
+  // The gripper's closing and opening, recorded as motions of their own.
+  double gripper_seconds = 0.5;
 };
 
-// One motion the arm made, time-parameterised.
+// One motion the robot made, time-parameterised: the arm moving ("arm"), the base driving
+// ("drive": the arm tucked, the mount moving) or the gripper closing or opening ("gripper").
+// Every sample carries the arm's joints, the mount (for a robot with one) and the opening.
 struct Motion {
-  std::string label;  // "pick 011_banana: approach"
-  Trajectory trajectory;
+  std::string label;  // "pick 011_banana: approach", "drive to (-0.75, 0.20)"
+  Trajectory trajectory;                // the arm's joints
+  std::vector<Eigen::VectorXd> mount;   // per sample; empty for an arm without a mount
+  std::vector<double> opening;          // per sample: the gripper's opening (m)
+  std::string kind = "arm";
 };
 
 class MotionExecutor : public execution::Executor {
@@ -63,7 +78,8 @@ class MotionExecutor : public execution::Executor {
   MotionExecutor(RobotModel robot, ExecutorOptions options);
 
   // Picks object `id` of the scene (on the table or a support, nothing on it: the caller
-  // checks). On success the object is scene.held.
+  // checks). On success the object is scene.held. A mobile robot first drives to a stand that
+  // reaches it, when its own does not.
   execution::Outcome Pick(scene::Scene& scene, const std::string& id) override;
   // Puts the held object down with its origin at `position` and the given yaw.
   execution::Outcome Place(scene::Scene& scene, const Eigen::Vector3d& position,
@@ -82,6 +98,12 @@ class MotionExecutor : public execution::Executor {
   std::string Collision(const scene::Scene& scene, const Eigen::VectorXd& q) const;
 
   const RobotModel& robot() const { return robot_; }
+  // Whether the base drives (a mount of x, y, yaw and a lift, and options.drive); where it
+  // stands; how often it drove and how far (metres along the table).
+  bool mobile() const;
+  Stand stand() const;
+  int base_moves() const { return base_moves_; }
+  double driven() const { return driven_; }
   const Eigen::VectorXd& configuration() const { return q_; }
   double opening() const { return opening_; }
   const std::vector<Motion>& trajectory() const { return motions_; }
@@ -89,6 +111,7 @@ class MotionExecutor : public execution::Executor {
   const std::optional<Grasp>& held_grasp() const { return grasp_; }
 
   struct Plan;
+  class StandGuard;
   struct Release {
     std::vector<Eigen::VectorXd> lower;    // from above the release down to it
     std::vector<Eigen::VectorXd> retreat;  // from the release back along the approach
@@ -97,6 +120,20 @@ class MotionExecutor : public execution::Executor {
   };
 
  private:
+  // The same from the current stand only.
+  execution::Outcome PickHere(scene::Scene& scene, const std::string& id);
+  execution::Outcome PlaceHere(scene::Scene& scene, const Eigen::Vector3d& position, double yaw);
+  bool CanPickHere(const scene::Scene& scene, const std::string& id) const;
+  bool CanPlaceHere(const scene::Scene& scene, const Eigen::Vector3d& position, double yaw) const;
+  // The stands that might reach `target`, best first, the current one left out.
+  std::vector<Stand> StandsFor(const scene::Scene& scene, const Eigen::Vector3d& target) const;
+  // Tucks the arm (home) and drives to `to` around the table, every sample checked; records
+  // the motions. False, having moved nothing, when the arm cannot tuck or the way is blocked.
+  bool DriveTo(const scene::Scene& scene, const Stand& to, std::string* why);
+  void SetStand(const Stand& stand) const;
+  // A motion of the arm at the current stand and opening; the gripper moving to `opening` at q.
+  void Record(std::string label, Trajectory trajectory);
+  void RecordGripper(std::string label, const Eigen::VectorXd& q, double opening);
   std::optional<Release> PlanRelease(
       const scene::Scene& scene, Plan& carry, const Eigen::Vector3d& position, double turn,
       const std::function<void(int, const std::string&)>& failed) const;
@@ -106,7 +143,8 @@ class MotionExecutor : public execution::Executor {
   Plan LiftWorld(const scene::Scene& scene, const scene::Object& object) const;
   Plan CarryWorld(const scene::Scene& scene) const;
 
-  RobotModel robot_;
+  // Mutable: the const reach checks try other stands (and put the mount back).
+  mutable RobotModel robot_;
   ExecutorOptions options_;
   IkSolver ik_;
   // Makes the grasp match what the scene says is held: an object held from the start (a scene
@@ -120,6 +158,8 @@ class MotionExecutor : public execution::Executor {
   mutable std::string held_id_;
   std::vector<Motion> motions_;
   std::mt19937 faults_;
+  int base_moves_ = 0;
+  double driven_ = 0.0;
 };
 
 }  // namespace placewise::arm

@@ -1,11 +1,18 @@
 // The arm's motions as a JSON document (`--trajectory T.json`), and the tool-centre path they
 // trace (for `placewise render --trajectory`).
 //
-//   {"robot": "panda", "joint_names": ["panda_joint1", ...], "duration": 12.3,
-//    "motions": [{"label": "pick 011_banana: approach", "start": 1.9,
-//                 "times": [0.0, 0.02, ...], "positions": [[q1..q7], ...]}, ...]}
+//   {"robot": "mobile_panda", "joint_names": ["panda_joint1", ...],
+//    "mount_joint_names": ["base_x_joint", "base_y_joint", "base_yaw_joint", "torso_lift_joint"],
+//    "max_opening": 0.08, "duration": 12.3,
+//    "motions": [{"label": "pick 011_banana: approach", "kind": "arm", "start": 1.9,
+//                 "times": [0.0, 0.02, ...], "positions": [[q1..q7], ...],
+//                 "mount": [[x, y, yaw, lift], ...], "opening": [0.06, ...]}, ...]}
 //
 // Times within a motion start at 0; `start` is when the motion begins (they run back to back).
+// `kind` is "arm" (the arm moves), "drive" (the base drives, the arm tucked: `mount` changes) or
+// "gripper" (the fingers close on a grasp or open at a release: `opening` changes). `mount` (for
+// a robot with mount joints) and `opening` (the total gap between the fingers, each of the two
+// finger joints at half of it) are given per sample.
 #pragma once
 
 #include <Eigen/Core>

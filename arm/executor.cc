@@ -744,7 +744,10 @@ bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& 
 execution::Outcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
   const auto start = Clock::now();
   const scene::Object* object = scene.Find(id);
-  if (!mobile() || !object || scene.held || CanPickHere(scene, id)) {
+  // What no grasp fits is no matter of where the robot stands: say so from here.
+  if (!mobile() || !object || scene.held ||
+      GraspsFor(*object, robot_.max_opening(), options_.grasps).empty() ||
+      CanPickHere(scene, id)) {
     execution::Outcome here = PickHere(scene, id);
     if (here.ok() || !mobile() || !object || here.status == execution::Outcome::Status::kFailed) {
       return here;

@@ -241,9 +241,12 @@ int RunRender(const RenderArgs& args) {
     render::RenderOptions options;
     options.title = args.title;
     if (!args.trajectory.empty()) {
-      const arm::RobotModel robot = LoadRobot(args.robot, scene, args.base);
-      const std::vector<arm::Motion> motions = arm::ParseTrajectoryJson(
-          scene::ReadTextFile(args.trajectory, "trajectory"), robot, args.trajectory);
+      const std::string text = scene::ReadTextFile(args.trajectory, "trajectory");
+      // A trajectory with a mount was the mobile robot's; one without, a fixed arm's.
+      const bool mobile = text.find("\"mount_joint_names\"") != std::string::npos;
+      const arm::RobotModel robot = LoadRobot(args.robot, scene, args.base, !mobile);
+      const std::vector<arm::Motion> motions =
+          arm::ParseTrajectoryJson(text, robot, args.trajectory);
       options.tool_path = TopDownToolPath(robot, motions);
     }
     render::WritePng(render::RenderScene(scene, placement, options), args.output);

@@ -102,7 +102,10 @@ struct ModelChoice {
 struct ArmChoice {
   std::string arm = "panda";  // panda: the built-in arm (or --robot); none: immediate moves
   std::string robot;          // a URDF file instead of the built-in Panda
-  std::vector<double> base;   // x, y, yaw of the base in the table frame; empty: the default
+  // Where the robot stands, x, y, yaw in the table frame (empty: the default): the mobile base's
+  // centre on the floor, or with fixed_base the arm's base on the table top.
+  std::vector<double> base;
+  bool fixed_base = false;  // the Panda mounted on the table top, never moving (no driving)
   std::string planner = "rrtconnect";
   double planning_time_s = 1.0;  // per motion
   double grasp_slip = 0.0;       // fault injection: chance a lifted object slips out

@@ -28,10 +28,13 @@ perception::SimulatedDetectorOptions DetectorOptionsOf(const PerceptionArgs& per
 std::vector<Eigen::Vector2d> TopDownToolPath(const arm::RobotModel& robot,
                                              const std::vector<arm::Motion>& motions);
 
-// The built-in Panda, or the URDF at `urdf`, mounted at `base` (x, y, yaw) or by default on the
-// robot's side of the scene's table.
+// The robot at the scene's table. By default the mobile robot (the Panda on a mobile base and
+// torso, or a URDF `urdf` with the mount joints x, y, yaw and a lift) standing at `base` (x, y,
+// yaw of the base's centre on the floor; default: off the middle of the -x edge, facing the
+// table), which must be beside the table, not over it. With `fixed_base`: the Panda (or a URDF
+// without a mount) with its base at `base` on the table top (default: DefaultBasePose).
 arm::RobotModel LoadRobot(const std::string& urdf, const scene::Scene& scene,
-                          const std::vector<double>& base = {});
+                          const std::vector<double>& base = {}, bool fixed_base = false);
 
 // Commands in order on `scene` with one fresh planner of the command line's choices, as a
 // session runs them (what `plan` runs, for the evaluation; callable from several threads): one

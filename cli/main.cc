@@ -104,17 +104,25 @@ int main(int argc, char** argv) {
   auto add_arm = [](CLI::App* command, ArmChoice* arm, bool trajectory = true) {
     command
         ->add_option("--arm", arm->arm,
-                     std::string("panda: plan every motion with OMPL and FCL; none: move objects "
-                                 "without a robot (default: ") +
+                     std::string("panda: the Panda on a mobile base beside the table, every motion "
+                                 "planned with OMPL and FCL, driving to where it reaches; none: "
+                                 "move objects without a robot (default: ") +
                          arm->arm + ")")
         ->check(CLI::IsMember({"panda", "none"}));
-    command->add_option("--robot", arm->robot, "URDF of another arm (with --arm panda)");
+    command->add_option("--robot", arm->robot,
+                        "URDF of another robot (with --arm panda): mobile with the mount joints "
+                        "x, y, yaw and a lift, or fixed (with --fixed-base)");
     command
         ->add_option("--base", arm->base,
-                     "Where the arm's base stands: X Y YAW in the table frame (default: on "
-                     "the table top at the middle of the -x edge, 5 cm in from it, facing +x)")
+                     "Where the robot starts: X,Y,YAW in the table frame, the mobile base's centre "
+                     "(default: 0.30 m off the middle of the -x edge, facing +x); with "
+                     "--fixed-base the arm's base on the table top (default: 5 cm in from the "
+                     "middle of the -x edge)")
         ->expected(3)
         ->delimiter(',');
+    command->add_flag("--fixed-base", arm->fixed_base,
+                      "The Panda mounted on the table top at --base, never driving (its base is "
+                      "a keepout for placements)");
     command->add_option("--planner", arm->planner, "rrtconnect (default), prmstar or bitstar")
         ->check(CLI::IsMember({"rrtconnect", "prmstar", "bitstar"}));
     command->add_option("--planning-time", arm->planning_time_s,
@@ -170,8 +178,11 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--title", render.title, "Title drawn at the top");
   render_cmd->add_option("--trajectory", render.trajectory,
                          "Draw the tool-centre path of a `plan --trajectory` file");
-  render_cmd->add_option("--robot", render.robot, "URDF the trajectory is for (default: Panda)");
-  render_cmd->add_option("--base", render.base, "Where that robot stood: X,Y,YAW (as for plan)")
+  render_cmd->add_option("--robot", render.robot,
+                         "URDF the trajectory is for (default: the built-in robot it names)");
+  render_cmd->add_option("--base", render.base,
+                         "Where a fixed arm stood: X,Y,YAW (as for plan --fixed-base; a mobile "
+                         "robot's trajectory carries its stands)")
       ->expected(3)
       ->delimiter(',');
   add_models(render_cmd, &render.models);

@@ -121,15 +121,19 @@ std::unique_ptr<Planner> MakePlanner(const ModelChoice& choice, const ArmChoice&
     options.fault_seed = arm_choice.seed;
     options.grasp_slip_probability = arm_choice.grasp_slip;
     auto motion = std::make_unique<arm::MotionExecutor>(
-        LoadRobot(arm_choice.robot, scene, arm_choice.base), options);
+        LoadRobot(arm_choice.robot, scene, arm_choice.base, arm_choice.fixed_base), options);
     planner->motion = motion.get();
     planner->executor = std::move(motion);
-    try {
-      scene::AddKeepout(scene, {"robot base", planner->motion->robot().BaseFootprint()});
-    } catch (const scene::InputError& e) {
-      throw scene::InputError(e.field(), e.message() +
-                                             ", mount the arm elsewhere (--base X,Y,YAW)"
-                                             " or plan without it (--arm none)");
+    // An arm mounted on the table top takes the table there; the mobile robot stands beside it.
+    if (planner->motion->robot().mount_joints().empty()) {
+      try {
+        scene::AddKeepout(scene, {"robot base", planner->motion->robot().BaseFootprint()});
+      } catch (const scene::InputError& e) {
+        throw scene::InputError(e.field(), e.message() +
+                                               ", mount the arm elsewhere (--base X,Y,YAW)"
+                                               ", use the mobile robot (no --fixed-base)"
+                                               " or plan without it (--arm none)");
+      }
     }
   }
   const std::string spec = SpecOrDefault(choice.llm);

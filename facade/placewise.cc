@@ -11,6 +11,7 @@
 #include <placewise/agent/session.h>
 #include <placewise/arm/executor.h>
 #include <placewise/arm/robot_model.h>
+#include <placewise/arm/stands.h>
 #include <placewise/eval/scenario.h>
 #include <placewise/execution/executor.h>
 #include <placewise/language/location.h>
@@ -70,6 +71,14 @@ struct Planner {
     if (options.arm == "none") {
       executor = std::make_unique<execution::ImmediateExecutor>();
     } else if (options.arm == "panda") {
+      // The mobile robot beside the table, starting off the middle of its -x edge.
+      arm::RobotModel robot = arm::RobotModel::MobilePanda();
+      const arm::StandOptions stands;
+      robot.set_mount(arm::DefaultStand(scene.table.size, stands).Mount(), arm::FloorPose(stands));
+      auto mover = std::make_unique<arm::MotionExecutor>(std::move(robot), arm::ExecutorOptions{});
+      motion = mover.get();
+      executor = std::move(mover);
+    } else if (options.arm == "fixed") {
       arm::RobotModel robot = arm::RobotModel::Panda();
       robot.set_base_pose(arm::RobotModel::DefaultBasePose(scene.table.size.x()));
       auto mover = std::make_unique<arm::MotionExecutor>(std::move(robot), arm::ExecutorOptions{});
@@ -77,7 +86,8 @@ struct Planner {
       scene::AddKeepout(scene, {"robot base", motion->robot().BaseFootprint()});
       executor = std::move(mover);
     } else {
-      throw scene::InputError("arm", "'" + options.arm + "' is no arm: use \"none\" or \"panda\"");
+      throw scene::InputError(
+          "arm", "'" + options.arm + "' is no arm: use \"none\", \"panda\" or \"fixed\"");
     }
     planner_model = Model(options.llm, options.model, "llm");
     agent::LanguageModel* placer = planner_model.get();

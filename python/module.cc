@@ -308,7 +308,9 @@ PYBIND11_MODULE(placewise, m) {
       py::arg("max_steps") = 0, py::arg("placer_llm") = "", py::arg("llm_url") = "",
       py::arg("timeout") = 120.0,
       "Carries out a command with the ReAct agent (llm='offline' needs no server; "
-      "'ollama:MODEL', 'openai:MODEL'); a list of commands is a session, a result each.");
+      "'ollama:MODEL', 'openai:MODEL'); a list of commands is a session, a result each. "
+      "arm='none' moves objects without a robot; 'panda' plans every motion for the mobile robot "
+      "beside the table (it drives to where it reaches); 'fixed' for the Panda on the table top.");
 
   m.def(
       "holds",

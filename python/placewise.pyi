@@ -55,7 +55,8 @@ class PlanResult:
 def place(scene: Scene, object: str, where: Optional[str] = None,
           constraints: Union[None, str, dict, list] = None) -> PlaceResult: ...
 @overload
-def plan(scene: Scene, command: str, llm: str = "offline", arm: str = "none", max_steps: int = 0,
+def plan(scene: Scene, command: str, llm: str = "offline", arm: str = "none",  # "panda", "fixed"
+         max_steps: int = 0,
          placer_llm: str = "", llm_url: str = "", timeout: float = 120.0) -> PlanResult: ...
 @overload
 def plan(scene: Scene, command: Sequence[str], llm: str = "offline", arm: str = "none",

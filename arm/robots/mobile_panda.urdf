@@ -3,7 +3,10 @@
   placewise's default robot: the shipped Panda arm (panda.urdf, unchanged below the mount)
   on a mobile base with a torso lift, in the proportions of a PAL Tiago: a round base 0.54 m
   across and 0.30 m high, a torso column, a lift of 0.35 m, the arm mounted at the front of the
-  torso. Written for placewise from those public dimensions; collision geometry only.
+  torso. Written for placewise from those public dimensions; collision geometry only. The
+  fingers open 0.14 m in all (0.07 m each, a Robotiq 2F-140-class stroke) instead of the
+  Panda's 0.08 m, so that the catalog's cans and boxes up to 13 cm across can be grasped; the
+  hand's 0.2 m wide body holds them at full opening.
 
   Frames: base_footprint is the floor under the base's centre (z up, the base's front is +x).
   base_x_joint, base_y_joint and base_yaw_joint are the planar base (x, y and yaw on the floor),
@@ -245,7 +248,7 @@
     <child link="panda_leftfinger"/>
     <origin xyz="0 0 0.0584" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="0.04" velocity="0.2" effort="20"/>
+    <limit lower="0" upper="0.07" velocity="0.2" effort="20"/>
   </joint>
 
   <joint name="panda_finger_joint2" type="prismatic">
@@ -253,7 +256,7 @@
     <child link="panda_rightfinger"/>
     <origin xyz="0 0 0.0584" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="0" upper="0.04" velocity="0.2" effort="20"/>
+    <limit lower="0" upper="0.07" velocity="0.2" effort="20"/>
     <mimic joint="panda_finger_joint1"/>
   </joint>
 

@@ -84,7 +84,9 @@ struct PlanOptions {
   std::string llm = "offline";  // "offline", "ollama:MODEL", "openai:MODEL" (agent::MakeLanguageModel)
   std::string placer_llm;       // the placing reasoner's model; "" the planner's
   agent::ModelOptions model;    // server URL, timeout, recording
-  std::string arm = "none";     // "none": moves happen as planned; "panda": the arm plans them
+  // "none": moves happen as planned; "panda": the mobile robot plans them (driving along the
+  // table where it must); "fixed": the Panda on the table top, never driving.
+  std::string arm = "none";
   int max_steps = 0;            // 0: the default budget (15, and 3 per object beyond 3)
 };
 

@@ -6,4 +6,4 @@ placewise_test(arm_motion_tests
   LIBS placewise::arm)
 placewise_test(arm_executor_tests
   SOURCES executor_test.cc
-  LIBS placewise::arm placewise::agent)
+  LIBS placewise::arm placewise::agent placewise_testing)

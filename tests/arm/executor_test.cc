@@ -18,9 +18,11 @@
 #include <placewise/arm/trajectory_io.h>
 #include <placewise/constraints/placement_problem.h>
 #include <placewise/language/location.h>
+#include <placewise/scene/polygon.h>
 #include <placewise/scene/scene_io.h>
 #include <placewise/solver/placement_solver.h>
 #include "tests/execution/executor_contract.h"
+#include "tests/support/random_scenes.h"
 
 namespace placewise::arm {
 namespace {
@@ -113,6 +115,42 @@ TEST(MotionExecutor, TheBaseDrivesWhereItsStandCannotReach) {
   std::vector<Motion> upto(read.begin(), lowered + 1);
   const Eigen::Vector3d release = ToolPath(robot.robot(), upto).back();
   EXPECT_LT((release.head<2>() - Eigen::Vector2d(0.65, -0.2)).norm(), 0.06) << release.transpose();
+}
+
+// The default robot accepts every scene: the shipped ones and 200 random ones on tables from
+// 0.6 x 0.4 to 1.6 x 0.9 m. Its base stands beside the table, off its top, and nothing on the
+// table touches it at home.
+TEST(MotionExecutor, TheMobileRobotStandsBesideEveryTable) {
+  std::vector<scene::Scene> scenes;
+  for (const char* name : {"fruits.json", "breakfast.json", "cluttered.json"}) {
+    scenes.push_back(scene::ReadSceneFile(std::string(PLACEWISE_SOURCE_DIR) + "/scenes/" + name));
+  }
+  testing::RandomScenes random(12);
+  testing::RandomSceneOptions options;
+  options.min_table = {0.6, 0.4};
+  options.max_table = {1.6, 0.9};
+  for (int i = 0; i < 200; ++i) scenes.push_back(random.Scene(options));
+  for (const scene::Scene& scene : scenes) {
+    const MotionExecutor robot(MobileAt(scene), {});
+    const scene::Polygon2 top =
+        scene::RectanglePolygon(-0.5 * scene.table.size, 0.5 * scene.table.size);
+    EXPECT_GT(scene::SignedDistance(robot.robot().BaseFootprint(), top), 0.0)
+        << scene.table.size.transpose();
+    EXPECT_EQ(robot.Collision(scene, robot.robot().home()), "") << scene.table.size.transpose();
+  }
+}
+
+// An object no grasp fits is said to be so, wherever the robot might stand.
+TEST(MotionExecutor, TheMobileRobotSaysWhatTheGripperCannotHold) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "029_plate", "position": [-0.2, 0.0, 0.0]},
+                  {"id": "box", "class": "custom", "position": [0.2, 0.1, 0.0],
+                   "shape": {"box": [0.3, 0.3, 0.3]}}]})");
+  MotionExecutor robot(MobileAt(scene), {});
+  const execution::Outcome out = robot.Pick(scene, "box");
+  EXPECT_EQ(out.status, execution::Outcome::Status::kFailed);
+  EXPECT_THAT(out.reason, HasSubstr("too large for the gripper"));
+  EXPECT_EQ(robot.base_moves(), 0);
 }
 
 // With driving off, the mobile robot is a fixed arm: what its stand cannot reach is out of reach.

@@ -452,11 +452,22 @@ TEST_F(Cli, ArmFlagsAreChecked) {
   EXPECT_EQ(run.exit_code, 0) << run.err;
 }
 
-TEST_F(Cli, AnObjectOutOfReachIsAnObservationAndARefusal) {
-  // The arm stands at the far end of a long table, facing the other way.
+TEST_F(Cli, TheMobileRobotDrivesToWhatAFixedArmCannotReach) {
+  // An apple at the far end of a 3 m table.
   Write("long.json", R"({"version": 1, "table": {"size": [3.0, 0.8]},
       "objects": [{"id": "013_apple", "position": [1.3, 0.2, 0.0]}]})");
-  const RunResult run = Exec({"plan", "--scene", Path("long.json"), "--json",
+  // The default robot drives along the table to it; the trajectory has the drive.
+  const RunResult mobile = Exec({"plan", "--scene", Path("long.json"), "--json", "--trajectory",
+                                 Path("long_t.json"), "move the apple to the middle of the table"});
+  EXPECT_EQ(mobile.exit_code, 0) << mobile.err;
+  std::ifstream in(Path("long_t.json"));
+  const nlohmann::json t = nlohmann::json::parse(in);
+  EXPECT_EQ(t["mount_joint_names"].size(), 4u);
+  int drives = 0;
+  for (const auto& m : t["motions"]) drives += m["kind"] == "drive";
+  EXPECT_GE(drives, 1);
+  // The arm mounted on the table top at the -x end cannot: an observation, then a refusal.
+  const RunResult run = Exec({"plan", "--scene", Path("long.json"), "--json", "--fixed-base",
                               "move the apple to the middle of the table"});
   EXPECT_EQ(run.exit_code, 3) << run.err;
   const nlohmann::json d = run.json();
@@ -466,22 +477,31 @@ TEST_F(Cli, AnObjectOutOfReachIsAnObservationAndARefusal) {
                                                            "out of reach") != std::string::npos);
   }
   EXPECT_TRUE(said) << run.out;
-  // Moved to its other end with --base, the arm reaches it.
-  const RunResult near = Exec(
-      {"plan", "--scene", Path("long.json"), "--json", "--base", "0.75,0,0", "pick up the apple"});
+  // Mounted at its other end with --base, the fixed arm reaches it.
+  const RunResult near = Exec({"plan", "--scene", Path("long.json"), "--json", "--fixed-base",
+                               "--base", "0.75,0,0", "pick up the apple"});
   EXPECT_EQ(near.exit_code, 0) << near.out;
+  // A mobile base cannot start over the table.
+  const RunResult over =
+      Exec({"plan", "--scene", Path("long.json"), "--base", "0,0,0", "pick up the apple"});
+  EXPECT_EQ(over.exit_code, 2);
+  EXPECT_THAT(over.err, HasSubstr("stands over the table top"));
 }
 
-TEST_F(Cli, TheArmsBaseStandsOnTheTableAndIsKeptClear) {
-  // An object where the mounted base stands (x = -0.40, y = 0) is bad input, named, with the ways
-  // out; without an arm there is no base.
+TEST_F(Cli, AFixedArmsBaseStandsOnTheTableAndIsKeptClear) {
+  // An object where the mounted base stands (x = -0.40, y = 0) is bad input for a fixed arm,
+  // named, with the ways out; the mobile robot stands beside the table and plans it; without an
+  // arm there is no base.
   Write("onbase.json", R"({"version": 1, "table": {"size": [0.9, 0.6]},
       "objects": [{"id": "013_apple", "position": [-0.38, 0.02, 0.0]},
                   {"id": "029_plate", "position": [0.1, 0.0, 0.0]}]})");
-  RunResult run = Exec({"plan", "--scene", Path("onbase.json"), "put the apple on the plate"});
+  RunResult run = Exec({"plan", "--scene", Path("onbase.json"), "--fixed-base",
+                        "put the apple on the plate"});
   EXPECT_EQ(run.exit_code, 2);
   EXPECT_THAT(run.err, HasSubstr("013_apple stands where the robot base is"));
   EXPECT_THAT(run.err, HasSubstr("--arm none"));
+  run = Exec({"plan", "--scene", Path("onbase.json"), "put the apple on the plate"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   run =
       Exec({"plan", "--scene", Path("onbase.json"), "--arm", "none", "put the apple on the plate"});
   EXPECT_EQ(run.exit_code, 0) << run.err;
@@ -489,8 +509,8 @@ TEST_F(Cli, TheArmsBaseStandsOnTheTableAndIsKeptClear) {
   Write("near.json", R"({"version": 1, "table": {"size": [0.9, 0.6]},
       "objects": [{"id": "029_plate", "position": [-0.1, 0.0, 0.0]},
                   {"id": "013_apple", "position": [0.2, 0.2, 0.0]}]})");
-  run =
-      Exec({"plan", "--scene", Path("near.json"), "--json", "put the apple in front of the plate"});
+  run = Exec({"plan", "--scene", Path("near.json"), "--json", "--fixed-base",
+              "put the apple in front of the plate"});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json d = run.json();
   for (const auto& o : d["scene"]["objects"]) {

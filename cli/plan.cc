@@ -3,12 +3,14 @@
 #include <readline/readline.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -22,6 +24,7 @@
 #include <placewise/agent/prompts.h>
 #include <placewise/agent/session.h>
 #include <placewise/agent/transcript.h>
+#include <placewise/arm/stands.h>
 #include <placewise/arm/trajectory_io.h>
 #include <placewise/execution/executor.h>
 #include <placewise/render/render.h>
@@ -216,6 +219,25 @@ void Render(const scene::Scene& scene, const std::string& title, const std::stri
   render::WritePng(render::RenderScene(scene, std::nullopt, options), path);
 }
 
+// What the robot did, for --json: its name, where its base stands at the end, how often and how
+// far it drove.
+ordered_json RobotJson(const arm::MotionExecutor& motion) {
+  ordered_json robot;
+  robot["name"] = motion.robot().name();
+  robot["mobile"] = motion.mobile();
+  if (motion.mobile()) {
+    const arm::Stand stand = motion.stand();
+    robot["stand"] = {{"x", stand.x},
+                      {"y", stand.y},
+                      {"yaw", std::remainder(stand.yaw, 2.0 * std::numbers::pi)},
+                      {"torso", stand.torso}};
+  }
+  robot["base_moves"] = motion.base_moves();
+  robot["driven"] = motion.driven();
+  robot["motions"] = motion.trajectory().size();
+  return robot;
+}
+
 void WriteTrajectory(const ArmChoice& choice, const arm::MotionExecutor* motion) {
   if (choice.trajectory.empty()) return;
   if (!motion) throw scene::InputError("trajectory", "--trajectory needs --arm panda");
@@ -321,6 +343,7 @@ int RunPlan(const PlanArgs& args) {
       out["steps"] = ordered_json::array();
       for (const agent::Step& step : outcome.steps) out["steps"].push_back(ordered_json::parse(agent::StepJson(step, false)));
       out["scene"] = ordered_json::parse(scene::WriteScene(outcome.scene));
+      if (planner->motion) out["robot"] = RobotJson(*planner->motion);
       if (!outcome.error.empty()) {
         out["error"] = {{"code", "model_failed"}, {"message", outcome.error}};
       }
@@ -333,6 +356,11 @@ int RunPlan(const PlanArgs& args) {
       }
       if (!args.render.empty()) {
         std::cout << "Wrote " << args.render << "_before.png and " << args.render << "_after.png\n";
+      }
+      if (planner->motion && planner->motion->base_moves() > 0) {
+        std::cout << "The base drove " << planner->motion->base_moves() << " time"
+                  << (planner->motion->base_moves() == 1 ? "" : "s") << ", "
+                  << Fixed(planner->motion->driven(), 2) << " m along the table.\n";
       }
     }
     if (outcome.status == agent::PlanOutcome::Status::kModelFailed) {

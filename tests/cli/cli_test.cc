@@ -460,6 +460,11 @@ TEST_F(Cli, TheMobileRobotDrivesToWhatAFixedArmCannotReach) {
   const RunResult mobile = Exec({"plan", "--scene", Path("long.json"), "--json", "--trajectory",
                                  Path("long_t.json"), "move the apple to the middle of the table"});
   EXPECT_EQ(mobile.exit_code, 0) << mobile.err;
+  const nlohmann::json robot = mobile.json()["robot"];
+  EXPECT_EQ(robot["name"], "mobile_panda");
+  EXPECT_GE(robot["base_moves"].get<int>(), 1);
+  EXPECT_GT(robot["driven"].get<double>(), 1.0);
+  EXPECT_GT(robot["stand"]["x"].get<double>(), 0.0);  // over to the apple's end
   std::ifstream in(Path("long_t.json"));
   const nlohmann::json t = nlohmann::json::parse(in);
   EXPECT_EQ(t["mount_joint_names"].size(), 4u);

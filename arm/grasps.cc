@@ -69,7 +69,9 @@ std::vector<Grasp> GraspsFor(const scene::Object& object, double max_opening,
   const double sx = size.x();
   const double sy = size.y();
   const bool round = object.shape.kind == scene::ShapeKind::kCylinder;
-  const double grip_z = std::max(height * 0.5, height - options.finger_depth);
+  const double grip_z =
+      std::max({height * 0.5, height - options.finger_depth,
+                std::min(height, options.fingertip_beyond_tcp + options.fingertip_clearance)});
   std::vector<double> tilts = {0.0};
   for (double t : options.tilts) {
     tilts.push_back(-t);

@@ -216,6 +216,29 @@ TEST(Grasps, SmallObjectsFromTheTopAcrossTheirNarrowSide) {
   EXPECT_EQ(banana.front().kind, "annotated");
 }
 
+// A flat object is held on its sides with the fingertips above the table, not in it: the TCP
+// stands at least the fingertips' reach beyond it plus their clearance over the object's bottom.
+// The mobile robot picks the scissors (1.6 cm high) that way.
+TEST(Grasps, FlatObjectsKeepTheFingertipsAboveTheTable) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [1.0, 0.6]},
+      "objects": [{"id": "037_scissors", "position": [0.08, 0.16, 0.0]}]})");
+  const scene::Object& scissors = *scene.Find("037_scissors");
+  ASSERT_LT(scissors.height(), 0.02);
+  const GraspOptions options;
+  const std::vector<Grasp> grasps = GraspsFor(scissors, 0.14, options);
+  ASSERT_FALSE(grasps.empty());
+  for (const Grasp& g : grasps) {
+    if (g.kind != "top") continue;
+    const Eigen::Vector3d tip = g.tcp_in_object *
+                                Eigen::Vector3d(0.0, 0.0, options.fingertip_beyond_tcp);
+    EXPECT_GE(tip.z(), options.fingertip_clearance - 1e-9) << g.kind;
+    EXPECT_LE(g.tcp_in_object.translation().z(), scissors.height() + 1e-12);
+  }
+  MotionExecutor robot(MobileAt(scene), {});
+  const execution::Outcome picked = robot.Pick(scene, "037_scissors");
+  EXPECT_TRUE(picked.ok()) << picked.reason;
+}
+
 TEST(Grasps, TallFromTheSidePlatesByTheRimMugAnnotated) {
   const scene::Scene scene = Breakfast();
   const std::vector<Grasp> box = GraspsFor(*scene.Find("003_cracker_box"), 0.08);

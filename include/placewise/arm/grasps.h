@@ -25,6 +25,11 @@ struct Grasp {
 
 struct GraspOptions {
   double finger_depth = 0.03;  // how far the fingertips reach below the object's top (m)
+  // How far the fingertips reach beyond the TCP along the approach (the Panda's: 9 mm), and
+  // the gap they keep above the table or the support: a flat object (scissors, a marker) is
+  // held higher on its sides rather than with the fingers in the table.
+  double fingertip_beyond_tcp = 0.009;
+  double fingertip_clearance = 0.003;
   double clearance = 0.004;    // open this much wider than the object (2 mm a side)
   double tall_height = 0.12;   // objects taller than this are also grasped from the side
   // rad: the tilted variants of top and rim grasps (each both ways), for reaching far.

@@ -55,7 +55,7 @@ int Reach() {
               "the edges\n\n%-14s %6s   %-24s %-24s\n",
               "table (m)", "cells", "mobile (drives)", "fixed mount");
   bool met = true;
-  for (const Eigen::Vector2d size : {Eigen::Vector2d(0.6, 0.4), Eigen::Vector2d(0.9, 0.6),
+  for (const Eigen::Vector2d& size : {Eigen::Vector2d(0.6, 0.4), Eigen::Vector2d(0.9, 0.6),
                                      Eigen::Vector2d(1.2, 0.8), Eigen::Vector2d(1.6, 0.9)}) {
     char table[64];
     std::snprintf(table, sizeof table,

@@ -22,7 +22,7 @@ double ClearanceFromTable(double x, double y, const Eigen::Vector2d& size) {
 
 TEST(Stands, AroundTheTableOffItAndFacingIt) {
   const StandOptions options;
-  for (const Eigen::Vector2d size : {Eigen::Vector2d(0.6, 0.4), Eigen::Vector2d(1.6, 0.9)}) {
+  for (const Eigen::Vector2d& size : {Eigen::Vector2d(0.6, 0.4), Eigen::Vector2d(1.6, 0.9)}) {
     const std::vector<Stand> stands = StandsAround(size, options);
     // Every edge, every 10 cm of it, at each of the three lifts.
     const int per_x = 2 * static_cast<int>(std::floor(0.5 * size.x() / 0.1 + 1e-9)) + 1;

@@ -717,28 +717,53 @@ bool MotionExecutor::DriveTo(const scene::Scene& scene, const Stand& to, std::st
   return true;
 }
 
-bool MotionExecutor::CanPick(const scene::Scene& scene, const std::string& id) const {
-  if (CanPickHere(scene, id)) return true;
-  const scene::Object* object = scene.Find(id);
-  if (!mobile() || !object) return false;
+bool MotionExecutor::ReachesFromAnotherStand(const scene::Scene& scene,
+                                             const Eigen::Vector3d& target,
+                                             const std::function<bool()>& reaches) const {
+  if (!mobile()) return false;
   StandGuard guard(*this);
-  for (const Stand& s : StandsFor(scene, object->position)) {
+  for (const Stand& s : StandsFor(scene, target)) {
     SetStand(s);
-    if (CanPickHere(scene, id)) return true;
+    if (reaches()) return true;
   }
   return false;
 }
 
+execution::Outcome MotionExecutor::FromAnotherStand(
+    scene::Scene& scene, const Eigen::Vector3d& target, const std::function<bool()>& reaches,
+    const std::function<execution::Outcome()>& work, const std::string& what) {
+  std::string why;
+  int tries = 0;
+  for (const Stand& s : StandsFor(scene, target)) {
+    {
+      StandGuard guard(*this);
+      SetStand(s);
+      if (!reaches()) continue;
+    }
+    if (!DriveTo(scene, s, &why)) continue;
+    execution::Outcome there = work();
+    if (there.ok() || ++tries >= 3 || there.status == execution::Outcome::Status::kFailed) {
+      return there;
+    }
+  }
+  return {execution::Outcome::Status::kUnreachable,
+          what + " is out of reach from every stand beside the table" +
+              (why.empty() ? "" : " (" + why + ")"),
+          0.0};
+}
+
+bool MotionExecutor::CanPick(const scene::Scene& scene, const std::string& id) const {
+  if (CanPickHere(scene, id)) return true;
+  const scene::Object* object = scene.Find(id);
+  return object && ReachesFromAnotherStand(scene, object->position,
+                                           [&] { return CanPickHere(scene, id); });
+}
+
 bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& position,
                               double yaw) const {
-  if (CanPlaceHere(scene, position, yaw)) return true;
-  if (!mobile()) return false;
-  StandGuard guard(*this);
-  for (const Stand& s : StandsFor(scene, position)) {
-    SetStand(s);
-    if (CanPlaceHere(scene, position, yaw)) return true;
-  }
-  return false;
+  return CanPlaceHere(scene, position, yaw) ||
+         ReachesFromAnotherStand(scene, position,
+                                 [&] { return CanPlaceHere(scene, position, yaw); });
 }
 
 execution::Outcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {
@@ -753,26 +778,11 @@ execution::Outcome MotionExecutor::Pick(scene::Scene& scene, const std::string& 
       return here;
     }
   }
-  const Eigen::Vector3d target = object->position;
-  std::string why;
-  int tries = 0;
-  for (const Stand& s : StandsFor(scene, target)) {
-    {
-      StandGuard guard(*this);
-      SetStand(s);
-      if (!CanPickHere(scene, id)) continue;
-    }
-    if (!DriveTo(scene, s, &why)) continue;
-    execution::Outcome there = PickHere(scene, id);
-    there.planning_ms = Ms(start);
-    if (there.ok() || ++tries >= 3 || there.status == execution::Outcome::Status::kFailed) {
-      return there;
-    }
-  }
-  return {execution::Outcome::Status::kUnreachable,
-          id + " is out of reach from every stand beside the table" +
-              (why.empty() ? "" : " (" + why + ")"),
-          Ms(start)};
+  execution::Outcome out = FromAnotherStand(
+      scene, object->position, [&] { return CanPickHere(scene, id); },
+      [&] { return PickHere(scene, id); }, id);
+  out.planning_ms = Ms(start);
+  return out;
 }
 
 execution::Outcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vector3d& position,
@@ -782,26 +792,11 @@ execution::Outcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vecto
     execution::Outcome here = PlaceHere(scene, position, yaw);
     if (here.ok() || !mobile() || here.status == execution::Outcome::Status::kFailed) return here;
   }
-  const std::string id = scene.held->id;
-  std::string why;
-  int tries = 0;
-  for (const Stand& s : StandsFor(scene, position)) {
-    {
-      StandGuard guard(*this);
-      SetStand(s);
-      if (!CanPlaceHere(scene, position, yaw)) continue;
-    }
-    if (!DriveTo(scene, s, &why)) continue;
-    execution::Outcome there = PlaceHere(scene, position, yaw);
-    there.planning_ms = Ms(start);
-    if (there.ok() || ++tries >= 3 || there.status == execution::Outcome::Status::kFailed) {
-      return there;
-    }
-  }
-  return {execution::Outcome::Status::kUnreachable,
-          "the place for " + id + " is out of reach from every stand beside the table" +
-              (why.empty() ? "" : " (" + why + ")"),
-          Ms(start)};
+  execution::Outcome out = FromAnotherStand(
+      scene, position, [&] { return CanPlaceHere(scene, position, yaw); },
+      [&] { return PlaceHere(scene, position, yaw); }, "the place for " + scene.held->id);
+  out.planning_ms = Ms(start);
+  return out;
 }
 
 }  // namespace placewise::arm

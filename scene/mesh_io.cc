@@ -43,8 +43,10 @@ void CheckFinite(const Eigen::Vector3f& v, const std::string& name, std::size_t 
   }
 }
 
-std::optional<double> ParseNumber(std::string_view token) {
-  double value = 0.0;
+// The whole token as a T (a leading '+' allowed), or nothing.
+template <typename T>
+std::optional<T> ParseWhole(std::string_view token) {
+  T value{};
   const char* begin = token.data();
   const char* end = token.data() + token.size();
   if (begin != end && *begin == '+') ++begin;
@@ -53,14 +55,9 @@ std::optional<double> ParseNumber(std::string_view token) {
   return value;
 }
 
+std::optional<double> ParseNumber(std::string_view token) { return ParseWhole<double>(token); }
 std::optional<long long> ParseInteger(std::string_view token) {
-  long long value = 0;
-  const char* begin = token.data();
-  const char* end = token.data() + token.size();
-  if (begin != end && *begin == '+') ++begin;
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (ec != std::errc() || ptr != end) return std::nullopt;
-  return value;
+  return ParseWhole<long long>(token);
 }
 
 std::vector<std::string_view> Words(std::string_view line) {

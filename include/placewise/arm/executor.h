@@ -130,6 +130,15 @@ class MotionExecutor : public execution::Executor {
   // Tucks the arm (home) and drives to `to` around the table, every sample checked; records
   // the motions. False, having moved nothing, when the arm cannot tuck or the way is blocked.
   bool DriveTo(const scene::Scene& scene, const Stand& to, std::string* why);
+  // Whether `reaches` holds from some other stand for `target` (the mount put back after).
+  bool ReachesFromAnotherStand(const scene::Scene& scene, const Eigen::Vector3d& target,
+                               const std::function<bool()>& reaches) const;
+  // Drives to the best other stand where `reaches` holds and does `work` there (up to three
+  // stands while the work finds no path); unreachable, naming `what`, when none will do.
+  execution::Outcome FromAnotherStand(scene::Scene& scene, const Eigen::Vector3d& target,
+                                      const std::function<bool()>& reaches,
+                                      const std::function<execution::Outcome()>& work,
+                                      const std::string& what);
   void SetStand(const Stand& stand) const;
   // A motion of the arm at the current stand and opening; the gripper moving to `opening` at q.
   void Record(std::string label, Trajectory trajectory);

@@ -29,7 +29,8 @@ Eigen::Isometry3d Translation(const Eigen::Vector3d& t) {
 
 // The object's collision primitives in its frame (bottom centre, z up). Containers are hollow —
 // a floor and a ring of wall segments — so that what goes inside and the fingers that put it
-// there fit; everything else is its box, its cylinder, or its footprint extruded.
+// there fit; everything else is its box, its round cylinder, its rounded top (an ellipsoid), or
+// its footprint extruded.
 std::vector<Primitive> ObjectShapes(const scene::Object& object) {
   const double height = object.height();
   const Eigen::Vector3d size = object.shape.size;
@@ -61,16 +62,42 @@ std::vector<Primitive> ObjectShapes(const scene::Object& object) {
     case scene::ShapeKind::kBox:
       return {Primitive::Box({size.x(), size.y(), height}, middle)};
     case scene::ShapeKind::kCylinder:
-      return {Primitive::Cylinder(0.5 * std::max(size.x(), size.y()), height, middle)};
-    default: {
+      // A round footprint is an FCL cylinder; an elliptic one (a marker, a mustard bottle) is
+      // its footprint polygon extruded, not the circle around it.
+      if (std::abs(size.x() - size.y()) <= 0.001)
+        return {Primitive::Cylinder(0.5 * std::max(size.x(), size.y()), height, middle)};
+      break;
+    case scene::ShapeKind::kEllipsoid: {
+      // A fruit: upright walls up to its middle, then the upper half of the ellipsoid in rings
+      // of 16 points (grown 3 % so the hull's facets lie outside it), so a hand may pass closer
+      // over its top than over the prism of its footprint.
+      constexpr int kRing = 16;
+      const double grow = 1.03 / std::cos(kPi / kRing);
+      const double half = 0.5 * height;
       std::vector<Eigen::Vector3d> points;
-      for (const scene::Point2& p : object.model->footprint) {
-        points.emplace_back(p.x(), p.y(), 0.0);
-        points.emplace_back(p.x(), p.y(), height);
+      auto ring = [&](double z, double scale) {
+        for (int k = 0; k < kRing; ++k) {
+          const double a = 2.0 * kPi * k / kRing;
+          points.emplace_back(0.5 * size.x() * scale * std::cos(a),
+                              0.5 * size.y() * scale * std::sin(a), z);
+        }
+      };
+      ring(0.0, grow);
+      for (const double degrees : {0.0, 20.0, 40.0, 60.0, 75.0, 87.0}) {
+        const double lat = degrees * kPi / 180.0;
+        ring(std::min(height, half + half * std::sin(lat) * 1.01), std::cos(lat) * grow);
       }
       return {Primitive::Convex(std::move(points))};
     }
+    default:
+      break;
   }
+  std::vector<Eigen::Vector3d> points;
+  for (const scene::Point2& p : object.model->footprint) {
+    points.emplace_back(p.x(), p.y(), 0.0);
+    points.emplace_back(p.x(), p.y(), height);
+  }
+  return {Primitive::Convex(std::move(points))};
 }
 
 bool IsFinger(const LinkInfo& link) { return link.finger; }

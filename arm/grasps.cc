@@ -58,17 +58,38 @@ std::vector<Grasp> GraspsFor(const scene::Object& object, double max_opening,
       // A catalog object lying on its side: its annotated grasps are for the upright pose.
       object.is_custom() || object.lying ? nullptr
                                          : scene::Catalog::Builtin().Find(object.class_id);
+  // A rounded body (a banana, a fruit) is held as well with the fingers turned a little about
+  // the vertical: the hand's ends then swing clear of a neighbour beside the grasp.
+  const bool rounded = object.shape.kind == scene::ShapeKind::kEllipsoid;
   if (entry) {
     for (const scene::GraspSpec& g : entry->grasps) {
       if (!fits(g.width)) continue;
       out.push_back({At(g.position, GraspFrame(g.approach, g.closing)), g.width, "annotated"});
+    }
+    const bool vertical_annotations = std::all_of(
+        entry->grasps.begin(), entry->grasps.end(),
+        [](const scene::GraspSpec& g) { return g.approach.normalized().z() < -0.99; });
+    if (rounded && vertical_annotations && options.rounded_turn > 0.0) {
+      for (const double turn : {options.rounded_turn, -options.rounded_turn}) {
+        const Eigen::Matrix3d about_z =
+            Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        for (const scene::GraspSpec& g : entry->grasps) {
+          const double width = g.width / std::cos(turn);
+          if (!fits(width)) continue;
+          out.push_back(
+              {At(g.position, GraspFrame(g.approach, about_z * g.closing)), width, "annotated"});
+        }
+      }
     }
   }
   const Eigen::Vector3d size = object.shape.size;
   const double height = object.height();
   const double sx = size.x();
   const double sy = size.y();
-  const bool round = object.shape.kind == scene::ShapeKind::kCylinder;
+  // A disc is held at several turns; an elliptic footprint (a marker) only across its axes,
+  // where parallel fingers hold it without twisting it, like a box.
+  const bool round =
+      object.shape.kind == scene::ShapeKind::kCylinder && std::abs(sx - sy) <= 0.001;
   const double grip_z =
       std::max({height * 0.5, height - options.finger_depth,
                 std::min(height, options.fingertip_beyond_tcp + options.fingertip_clearance)});
@@ -98,25 +119,6 @@ std::vector<Grasp> GraspsFor(const scene::Object& object, double max_opening,
     }
   }
 
-  // Side grasps for tall objects: horizontal approach, fingers across the narrower side, the
-  // fingertips `finger_depth` past the near face (the palm stays clear of a deep object).
-  if (height > options.tall_height) {
-    for (int axis = 0; axis < 2; ++axis) {
-      const double width = axis == 0 ? sy : sx;  // approaching along x closes along y
-      const double depth = 0.5 * (axis == 0 ? sx : sy);
-      if (!fits(width)) continue;
-      for (double sign : {1.0, -1.0}) {
-        const Eigen::Vector3d approach =
-            axis == 0 ? Eigen::Vector3d(sign, 0, 0) : Eigen::Vector3d(0, sign, 0);
-        const Eigen::Vector3d closing =
-            axis == 0 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
-        const double back = std::max(0.0, depth - options.finger_depth);
-        const Eigen::Vector3d point = Eigen::Vector3d(0.0, 0.0, 0.55 * height) - back * approach;
-        out.push_back({At(point, GraspFrame(approach, closing)), width, "side"});
-      }
-    }
-  }
-
   // Top-down, centred: across the narrower side of a box, at several turns for a round one.
   const Eigen::Vector3d centre(0.0, 0.0, grip_z);
   std::vector<std::pair<double, double>> turns;  // (yaw of the closing axis, width)
@@ -136,6 +138,25 @@ std::vector<Grasp> GraspsFor(const scene::Object& object, double max_opening,
       out.push_back(TopGrasp(centre, yaw, tilt, width, "top"));
       // The same grasp turned half a turn: a different wrist configuration.
       out.push_back(TopGrasp(centre, yaw + kPi, tilt, width, "top"));
+    }
+  }
+
+  // Side grasps for tall objects: horizontal approach, fingers across the narrower side, the
+  // fingertips `finger_depth` past the near face (the palm stays clear of a deep object).
+  if (height > options.tall_height) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const double width = axis == 0 ? sy : sx;  // approaching along x closes along y
+      const double depth = 0.5 * (axis == 0 ? sx : sy);
+      if (!fits(width)) continue;
+      for (double sign : {1.0, -1.0}) {
+        const Eigen::Vector3d approach =
+            axis == 0 ? Eigen::Vector3d(sign, 0, 0) : Eigen::Vector3d(0, sign, 0);
+        const Eigen::Vector3d closing =
+            axis == 0 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
+        const double back = std::max(0.0, depth - options.finger_depth);
+        const Eigen::Vector3d point = Eigen::Vector3d(0.0, 0.0, 0.55 * height) - back * approach;
+        out.push_back({At(point, GraspFrame(approach, closing)), width, "side"});
+      }
     }
   }
   return out;

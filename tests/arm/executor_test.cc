@@ -255,6 +255,89 @@ TEST(Grasps, TallFromTheSidePlatesByTheRimMugAnnotated) {
   EXPECT_TRUE(GraspsFor(*scene.Find("011_banana"), 0.02).empty());
 }
 
+// An elliptic cylinder (the marker: 2.1 x 12 cm) is grasped across its axes, where parallel
+// fingers hold it without twisting it, and collides as its ellipse, not as the 12 cm disc around
+// it: a marker lying 5 cm beside another is picked.
+TEST(Grasps, AnEllipticCylinderIsGraspedAndCollidesAsItsEllipse) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.7, 0.5]},
+      "objects": [{"id": "040_large_marker", "position": [-0.02, 0.15, 0.0]},
+                  {"id": "marker_blue", "class": "040_large_marker", "position": [0.03, 0.15, 0.0]}]})");
+  const scene::Object& marker = *scene.Find("040_large_marker");
+  ASSERT_EQ(marker.shape.kind, scene::ShapeKind::kCylinder);
+  const std::vector<Grasp> grasps = GraspsFor(marker, 0.14);
+  ASSERT_FALSE(grasps.empty());
+  for (const Grasp& g : grasps) {
+    const Eigen::Vector3d closing = g.tcp_in_object.linear().col(1);
+    const bool across_x = std::abs(std::abs(closing.x()) - 1.0) < 1e-9;
+    const bool across_y = std::abs(std::abs(closing.y()) - 1.0) < 1e-9;
+    ASSERT_TRUE(across_x || across_y) << g.kind;
+    EXPECT_NEAR(g.width, across_x ? marker.shape.size.x() : marker.shape.size.y(), 1e-9);
+  }
+  EXPECT_NEAR(grasps.front().width, marker.shape.size.x(), 1e-9);  // the narrow side first
+  MotionExecutor robot(MobileAt(scene), {});
+  EXPECT_TRUE(robot.CanPick(scene, "040_large_marker"));
+  const execution::Outcome picked = robot.Pick(scene, "040_large_marker");
+  EXPECT_TRUE(picked.ok()) << picked.reason;
+}
+
+// The power drill and the extra large clamp are wider than any stroke across their boxes; the
+// catalog's handle grasps hold them, and the robot picks both.
+TEST(Grasps, TheDrillAndTheLargeClampAreHeldByTheirHandles) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [1.0, 0.6]},
+      "objects": [{"id": "035_power_drill", "position": [-0.1, -0.15, 0.0]},
+                  {"id": "052_extra_large_clamp", "position": [0.2, 0.12, 0.0]}]})");
+  for (const std::string id : {"035_power_drill", "052_extra_large_clamp"}) {
+    const scene::Object& tool = *scene.Find(id);
+    ASSERT_GT(std::min(tool.shape.size.x(), tool.shape.size.y()), 0.14) << id;
+    const std::vector<Grasp> grasps = GraspsFor(tool, 0.14);
+    ASSERT_FALSE(grasps.empty()) << id;
+    for (const Grasp& g : grasps) {
+      EXPECT_EQ(g.kind, "annotated") << id;
+      EXPECT_LE(g.width, 0.05) << id;
+    }
+  }
+  MotionExecutor robot(MobileAt(scene), {});
+  const execution::Outcome drill = robot.Pick(scene, "035_power_drill");
+  ASSERT_TRUE(drill.ok()) << drill.reason;
+  const execution::Outcome put = robot.Place(scene, {0.3, -0.15, 0.0}, 0.0);
+  ASSERT_TRUE(put.ok()) << put.reason;
+  ASSERT_NE(scene.Find("035_power_drill"), nullptr);
+  EXPECT_NEAR(scene.Find("035_power_drill")->position.x(), 0.3, 1e-3);
+  const execution::Outcome clamp = robot.Pick(scene, "052_extra_large_clamp");
+  EXPECT_TRUE(clamp.ok()) << clamp.reason;
+}
+
+// A banana lying on a plate beside an apple: held across its body straight, the 0.2 m hand
+// touches the apple; turned 0.5 rad about the vertical it swings clear, and the pick succeeds.
+TEST(Grasps, ARoundedBodyIsAlsoHeldTurnedPastItsNeighbour) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [0.9, 0.6]},
+      "objects": [{"id": "029_plate", "position": [-0.1, -0.05, 0.0]},
+                  {"id": "011_banana", "position": [-0.1, -0.1, 0.0267], "yaw": 1.5708},
+                  {"id": "013_apple", "position": [-0.1, 0.01, 0.0267]}]})");
+  const std::vector<Grasp> grasps = GraspsFor(*scene.Find("011_banana"), 0.14);
+  const GraspOptions options;
+  const bool turned = std::any_of(grasps.begin(), grasps.end(), [&](const Grasp& g) {
+    const Eigen::Vector3d closing = g.tcp_in_object.linear().col(1);
+    return g.kind == "annotated" && std::abs(std::abs(closing.y()) -
+                                             std::sin(options.rounded_turn)) < 1e-9;
+  });
+  EXPECT_TRUE(turned);
+  GraspOptions straight_only = options;
+  straight_only.rounded_turn = 0.0;
+  ExecutorOptions straight;
+  straight.grasps = straight_only;
+  straight.grasps.tilts.clear();
+  straight.drive = false;
+  ExecutorOptions here;
+  here.drive = false;
+  scene::Scene copy = scene;
+  MotionExecutor without(MobileAt(copy), straight);
+  EXPECT_FALSE(without.Pick(copy, "011_banana").ok());
+  MotionExecutor robot(MobileAt(scene), here);
+  const execution::Outcome picked = robot.Pick(scene, "011_banana");
+  EXPECT_TRUE(picked.ok()) << picked.reason;
+}
+
 // ---- The executor ----------------------------------------------------------------------------
 
 TEST(MotionExecutor, PickAndPlaceMoveTheObjectAndEveryMotionIsChecked) {

@@ -34,6 +34,9 @@ struct GraspOptions {
   double tall_height = 0.12;   // objects taller than this are also grasped from the side
   // rad: the tilted variants of top and rim grasps (each both ways), for reaching far.
   std::vector<double> tilts = {0.5, 1.0};
+  // rad: annotated top grasps of a rounded body (an ellipsoid: fruit) are also tried turned
+  // this much each way about the vertical, closing a little wider (width / cos).
+  double rounded_turn = 0.5;
 };
 
 // The object's pose in the table frame: its position (bottom centre) turned by its yaw.

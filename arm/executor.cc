@@ -200,12 +200,24 @@ void MotionExecutor::Limit(std::vector<Grasp>& grasps, const Eigen::Isometry3d& 
 }
 
 // The world while `object` is lifted: it is in the hand (Attach a grasp before use), no longer
-// on the table, and may brush its support as it leaves it.
+// on the table, and may brush its support and what it stands against as it leaves them.
 MotionExecutor::Plan MotionExecutor::LiftWorld(const scene::Scene& scene,
                                                const scene::Object& object) const {
   Plan lifted(robot_, scene, options_.table_thickness);
   lifted.world.RemoveStatic(object.id);
-  lifted.world.Allow(kHeld, SupportOf(scene, object));
+  const std::string support = SupportOf(scene, object);
+  lifted.world.Allow(kHeld, support);
+  // Out of a container the fingers, closed on the object, slide up its inner wall.
+  if (const scene::Object* container = scene.Find(support); container && container->is_container())
+    lifted.AllowFingers(support);
+  // What it stands against (a fruit beside it in a bowl, within 5 mm): lifted straight up it
+  // slides past them.
+  for (const scene::Object& o : scene.objects) {
+    if (o.id == object.id || o.top() <= object.position.z() || o.position.z() >= object.top())
+      continue;
+    if (scene::SignedDistance(o.Footprint(), object.Footprint()) < 0.005)
+      lifted.world.Allow(kHeld, o.id);
+  }
   return lifted;
 }
 
@@ -222,7 +234,12 @@ MotionExecutor::Plan MotionExecutor::CarryWorld(const scene::Scene& scene) const
 Eigen::Vector3d MotionExecutor::Shoulder() const {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(robot_.dof());
   const std::vector<Eigen::Isometry3d> links = robot_.LinkPoses(zero, 0.0);
-  return links.size() > 2 ? links[2].translation() : robot_.base_pose().translation();
+  // The shoulder: the origin of the first link the second arm joint moves (the mount's links,
+  // moved by no planned joint, come first on a mobile robot).
+  for (std::size_t i = 0; i < robot_.links().size() && i < links.size(); ++i) {
+    if (robot_.links()[i].parent_joint == 1) return links[i].translation();
+  }
+  return robot_.base_pose().translation();
 }
 
 // A joint-space move with OMPL against padded shapes; when the start or the goal itself lies
@@ -761,16 +778,35 @@ execution::Outcome MotionExecutor::FromAnotherStand(
     const std::function<execution::Outcome()>& work, const std::string& what) {
   std::string why;
   int tries = 0;
-  for (const Stand& s : StandsFor(scene, target)) {
+  const std::vector<Stand> stands = StandsFor(scene, target);
+  bool reached = false;
+  for (const Stand& s : stands) {
     {
       StandGuard guard(*this);
       SetStand(s);
       if (!reaches()) continue;
     }
+    reached = true;
     if (!DriveTo(scene, s, &why)) continue;
     execution::Outcome there = work();
     if (there.ok() || ++tries >= 3 || there.status == execution::Outcome::Status::kFailed) {
       return there;
+    }
+  }
+  if (!reached && !stands.empty()) {
+    // No stand will do: say why from the best of them, the arm tucked as it would arrive. The
+    // work cannot succeed there (what it checks includes all that `reaches` checks), so it
+    // leaves the world and the trajectory as they are; the configuration is put back anyway.
+    StandGuard guard(*this);
+    const Eigen::VectorXd q = q_;
+    SetStand(stands.front());
+    q_ = robot_.home();
+    const execution::Outcome there = work();
+    q_ = q;
+    if (!there.ok() && there.status != execution::Outcome::Status::kUnreachable &&
+        !there.reason.empty()) {
+      return {there.status,
+              there.reason + ", from the best stand beside the table as from every other", 0.0};
     }
   }
   return {execution::Outcome::Status::kUnreachable,

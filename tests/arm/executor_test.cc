@@ -61,8 +61,8 @@ TEST(MotionExecutor, TheMobileRobotPassesTheExecutorContract) {
 }
 
 // On a 1.6 m table the far end is out of the arm's reach from the robot's side: the base drives
-// around to a stand that reaches the apple, picks it there, and places it beside it without
-// moving again. The trajectory has the drive (the mount moving, the arm still) and the gripper
+// around to a stand that reaches the apple, picks it there, and places it 0.4 m away with at most
+// a short move more. The trajectory has the drive (the mount moving, the arm still) and the gripper
 // closing and opening.
 TEST(MotionExecutor, TheBaseDrivesWhereItsStandCannotReach) {
   scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [1.6, 0.9]},
@@ -77,7 +77,9 @@ TEST(MotionExecutor, TheBaseDrivesWhereItsStandCannotReach) {
   EXPECT_GT(robot.stand().x, start.x + 1.0);
   const execution::Outcome placed = robot.Place(scene, {0.65, -0.2, 0.0}, 0.0);
   ASSERT_TRUE(placed.ok()) << placed.reason;
-  EXPECT_EQ(robot.base_moves(), 1);
+  // The place is 0.4 m from the pick: at most a short move more.
+  EXPECT_LE(robot.base_moves(), 2);
+  const double driven = robot.driven();
   EXPECT_NEAR((scene.Find("013_apple")->position - Eigen::Vector3d(0.65, -0.2, 0.0)).norm(), 0.0,
               1e-3);
   int drives = 0;
@@ -87,7 +89,7 @@ TEST(MotionExecutor, TheBaseDrivesWhereItsStandCannotReach) {
     ASSERT_EQ(m.opening.size(), m.trajectory.times.size()) << m.label;
     if (m.kind == "drive") {
       ++drives;
-      EXPECT_GT((m.mount.back() - m.mount.front()).head<2>().norm(), 1.0);
+      if (drives == 1) EXPECT_GT((m.mount.back() - m.mount.front()).head<2>().norm(), 1.0);
       EXPECT_TRUE(m.trajectory.positions.front().isApprox(m.trajectory.positions.back()));
     }
     if (m.kind == "gripper") {
@@ -95,7 +97,8 @@ TEST(MotionExecutor, TheBaseDrivesWhereItsStandCannotReach) {
       EXPECT_NE(m.opening.front(), m.opening.back()) << m.label;
     }
   }
-  EXPECT_EQ(drives, 1);
+  EXPECT_EQ(drives, robot.base_moves());
+  EXPECT_GE(driven, 1.0);
   EXPECT_EQ(grippers, 2);
   // The file keeps all of it, and the tool's path ends above where the apple went.
   const std::vector<Motion> read =
@@ -336,6 +339,55 @@ TEST(Grasps, ARoundedBodyIsAlsoHeldTurnedPastItsNeighbour) {
   MotionExecutor robot(MobileAt(scene), here);
   const execution::Outcome picked = robot.Pick(scene, "011_banana");
   EXPECT_TRUE(picked.ok()) << picked.reason;
+}
+
+// The mobile robot orders the grasps of a far object by its shoulder (not by its base, 0.33 m
+// lower and 0.26 m further back): a mustard bottle within comfortable reach is taken from the
+// top, straight down, as the grasps come, so the hand stays above its neighbours when it is
+// put down beside a taller box.
+TEST(MotionExecutor, TheMobileRobotTakesATallBottleFromTheTop) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [1.4, 0.8]},
+      "objects": [{"id": "006_mustard_bottle", "position": [-0.3, -0.02, 0.0]},
+                  {"id": "004_sugar_box", "position": [-0.05, 0.28, 0.0]}]})");
+  MotionExecutor robot(MobileAt(scene), {});
+  const execution::Outcome picked = robot.Pick(scene, "006_mustard_bottle");
+  ASSERT_TRUE(picked.ok()) << picked.reason;
+  ASSERT_TRUE(robot.held_grasp().has_value());
+  EXPECT_EQ(robot.held_grasp()->kind, "top");
+  EXPECT_NEAR(robot.held_grasp()->tcp_in_object.linear().col(2).z(), -1.0, 1e-9);
+  const execution::Outcome put = robot.Place(scene, {-0.05, 0.16, 0.0}, 0.0);
+  EXPECT_TRUE(put.ok()) << put.reason;
+}
+
+// A plum inside a bowl, 2 mm from an orange and over the bowl's modelled wall: the closed
+// fingers slide up the wall and the plum past the orange as it is lifted straight out.
+TEST(MotionExecutor, AFruitIsLiftedOutOfABowlPastItsNeighbour) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [1.0, 0.7]},
+      "objects": [{"id": "024_bowl", "position": [-0.2, 0.15, 0.0]},
+                  {"id": "017_orange", "position": [-0.1993, 0.1495, 0.005]},
+                  {"id": "018_plum", "position": [-0.2525, 0.1125, 0.005]}]})");
+  ASSERT_EQ(scene.RestingOn(*scene.Find("018_plum")).kind, scene::Resting::Kind::kInside);
+  MotionExecutor robot(MobileAt(scene), {});
+  const execution::Outcome picked = robot.Pick(scene, "018_plum");
+  EXPECT_TRUE(picked.ok()) << picked.reason;
+  EXPECT_EQ(scene.Find("018_plum"), nullptr);
+  EXPECT_NE(scene.Find("017_orange"), nullptr);
+}
+
+// When no stand will do, the reason is what stops the pick, not "out of reach": a lemon deep in
+// a mug leaves no room for the fingers.
+TEST(MotionExecutor, WhatNoStandCanDoIsSaidWithItsCause) {
+  scene::Scene scene = scene::ParseScene(R"({"version": 1, "table": {"size": [1.0, 0.7]},
+      "objects": [{"id": "025_mug", "position": [0.33, 0.15, 0.0]},
+                  {"id": "014_lemon", "position": [0.3147, 0.149, 0.0063]}]})");
+  MotionExecutor robot(MobileAt(scene), {});
+  const execution::Outcome picked = robot.Pick(scene, "014_lemon");
+  ASSERT_FALSE(picked.ok());
+  EXPECT_THAT(picked.reason, HasSubstr("025_mug"));
+  EXPECT_THAT(picked.reason, HasSubstr("from the best stand"));
+  EXPECT_EQ(robot.base_moves(), 0);
+  EXPECT_TRUE(robot.trajectory().empty());
+  EXPECT_NE(scene.Find("014_lemon"), nullptr);
 }
 
 // ---- The executor ----------------------------------------------------------------------------

@@ -133,11 +133,20 @@ std::vector<Grasp> GraspsFor(const scene::Object& object, double max_opening,
   }
   std::stable_sort(turns.begin(), turns.end(),
                    [](const auto& a, const auto& b) { return a.second < b.second; });
+  // A flat object is also held as high as the fingertips still pass its middle by 2 mm: the hand
+  // then clears a neighbour a few millimetres taller than the usual grasp would let it. That is
+  // tried first: what it will be put down beside is not known at the pick.
+  std::vector<Eigen::Vector3d> centres = {centre};
+  const double high_z =
+      std::min(height, 0.5 * height + options.fingertip_beyond_tcp - options.middle_overlap);
+  if (high_z > grip_z + 0.001) centres.insert(centres.begin(), Eigen::Vector3d(0.0, 0.0, high_z));
   for (double tilt : tilts) {
-    for (const auto& [yaw, width] : turns) {
-      out.push_back(TopGrasp(centre, yaw, tilt, width, "top"));
-      // The same grasp turned half a turn: a different wrist configuration.
-      out.push_back(TopGrasp(centre, yaw + kPi, tilt, width, "top"));
+    for (const Eigen::Vector3d& at : centres) {
+      for (const auto& [yaw, width] : turns) {
+        out.push_back(TopGrasp(at, yaw, tilt, width, "top"));
+        // The same grasp turned half a turn: a different wrist configuration.
+        out.push_back(TopGrasp(at, yaw + kPi, tilt, width, "top"));
+      }
     }
   }
 

@@ -390,6 +390,38 @@ TEST(MotionExecutor, WhatNoStandCanDoIsSaidWithItsCause) {
   EXPECT_NE(scene.Find("014_lemon"), nullptr);
 }
 
+// A flat object is first held as high as the fingertips still pass its middle by 2 mm, so the
+// hand clears a neighbour just taller than the usual grasp allows: the marker (1.9 cm) goes
+// down 2.5 cm beside the power drill (5.7 cm), where the hand of the lower grasp touches it.
+TEST(Grasps, AFlatObjectIsHeldHighEnoughToPassOverANeighbour) {
+  const std::string json = R"({"version": 1, "table": {"size": [1.0, 0.6]},
+      "objects": [{"id": "035_power_drill", "position": [-0.1, -0.17, 0.0]},
+                  {"id": "040_large_marker", "position": [0.28, -0.12, 0.0]}]})";
+  const GraspOptions options;
+  scene::Scene scene = scene::ParseScene(json);
+  const scene::Object& marker = *scene.Find("040_large_marker");
+  const std::vector<Grasp> grasps = GraspsFor(marker, 0.14, options);
+  ASSERT_FALSE(grasps.empty());
+  const double tip = grasps.front().tcp_in_object.translation().z() - options.fingertip_beyond_tcp;
+  EXPECT_NEAR(tip, 0.5 * marker.height() - options.middle_overlap, 1e-9);
+  // Beside the drill: its +x face at -0.008, the marker's centre 3.55 cm off it; the fingers
+  // close along x, and the hand, 0.2 m long that way, reaches 7 cm over the drill's top.
+  const Eigen::Vector3d beside(-0.008 + 0.0355, -0.1725, 0.0);
+  auto places = [&](const GraspOptions& grasp_options) {
+    scene::Scene s = scene::ParseScene(json);
+    ExecutorOptions executor;
+    executor.grasps = grasp_options;
+    MotionExecutor robot(MobileAt(s), executor);
+    const execution::Outcome picked = robot.Pick(s, "040_large_marker");
+    EXPECT_TRUE(picked.ok()) << picked.reason;
+    return picked.ok() && robot.Place(s, beside, 0.0).ok();
+  };
+  EXPECT_TRUE(places(options));
+  GraspOptions low_only = options;
+  low_only.middle_overlap = 1.0;  // no high variant
+  EXPECT_FALSE(places(low_only));
+}
+
 // ---- The executor ----------------------------------------------------------------------------
 
 TEST(MotionExecutor, PickAndPlaceMoveTheObjectAndEveryMotionIsChecked) {

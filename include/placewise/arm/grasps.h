@@ -30,6 +30,9 @@ struct GraspOptions {
   // held higher on its sides rather than with the fingers in the table.
   double fingertip_beyond_tcp = 0.009;
   double fingertip_clearance = 0.003;
+  // A flat object's grasps are also tried as high as the fingertips still reach this far past
+  // its middle (m).
+  double middle_overlap = 0.002;
   double clearance = 0.004;    // open this much wider than the object (2 mm a side)
   double tall_height = 0.12;   // objects taller than this are also grasped from the side
   // rad: the tilted variants of top and rim grasps (each both ways), for reaching far.

@@ -223,9 +223,14 @@ MotionExecutor::Plan MotionExecutor::LiftWorld(const scene::Scene& scene,
 
 // The world while the held object is carried: attached to the hand by its grasp.
 MotionExecutor::Plan MotionExecutor::CarryWorld(const scene::Scene& scene) const {
+  return CarryWorld(scene, *grasp_, opening_);
+}
+
+MotionExecutor::Plan MotionExecutor::CarryWorld(const scene::Scene& scene, const Grasp& grasp,
+                                                double opening) const {
   Plan plan(robot_, scene, options_.table_thickness);
-  plan.opening = opening_;
-  plan.Attach(*scene.held, *grasp_);
+  plan.opening = opening;
+  plan.Attach(*scene.held, grasp);
   return plan;
 }
 
@@ -269,7 +274,8 @@ MotionExecutor::MotionExecutor(RobotModel robot, ExecutorOptions options)
       opening_(robot_.max_opening()),
       faults_(options_.fault_seed) {}
 
-execution::Outcome MotionExecutor::PickHere(scene::Scene& scene, const std::string& id) {
+execution::Outcome MotionExecutor::PickHere(scene::Scene& scene, const std::string& id,
+                                            const Grasp* only) {
   const auto start = Clock::now();
   execution::Outcome out;
   const auto it = std::find_if(scene.objects.begin(), scene.objects.end(),
@@ -289,7 +295,11 @@ execution::Outcome MotionExecutor::PickHere(scene::Scene& scene, const std::stri
                 : id + " cannot be grasped",
             0.0};
   }
-  Limit(grasps, ObjectPose(object));
+  if (only) {
+    grasps = {*only};
+  } else {
+    Limit(grasps, ObjectPose(object));
+  }
   Plan plan(robot_, scene, options_.table_thickness);
   plan.opening = robot_.max_opening();
   if (!plan.Valid(q_)) {
@@ -369,6 +379,7 @@ execution::Outcome MotionExecutor::PickHere(scene::Scene& scene, const std::stri
       }
       grasp_ = grasp;
       held_id_ = id;
+      origin_ = Origin{object.position, object.yaw};
       scene.held = object;
       scene.objects.erase(std::find_if(scene.objects.begin(), scene.objects.end(),
                                        [&](const scene::Object& o) { return o.id == id; }));
@@ -487,8 +498,8 @@ bool MotionExecutor::CanPickHere(const scene::Scene& scene, const std::string& i
 // carry world; the allowances made here are taken back). `failed` hears why an
 // attempt stopped (with how far it got).
 std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
-    const scene::Scene& scene, Plan& plan, const Eigen::Vector3d& position, double turn,
-    const std::function<void(int, const std::string&)>& failed) const {
+    const scene::Scene& scene, Plan& plan, const Grasp& grasp, const Eigen::Vector3d& position,
+    double turn, const std::function<void(int, const std::string&)>& failed) const {
   const scene::Object& held = *scene.held;
   const std::string& id = held.id;
   const std::vector<std::string> contacts = RestingContacts(scene, held, position, turn);
@@ -501,7 +512,7 @@ std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
   out.after.objects.push_back(placed);
   out.after.held.reset();
   Plan released(robot_, out.after, options_.table_thickness);
-  released.opening = ApproachOpening(*grasp_, robot_.max_opening());
+  released.opening = ApproachOpening(grasp, robot_.max_opening());
   released.AllowFingers(id);
 
   // Into a container the object is lowered to its place, or — when the fingers do not fit
@@ -527,7 +538,7 @@ std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
   std::erase_if(drops, [](double d) { return d < 0.0; });
   for (const double drop : drops) {
     const Eigen::Isometry3d at =
-        Translation({0.0, 0.0, drop}) * ObjectPose(position, turn) * grasp_->tcp_in_object;
+        Translation({0.0, 0.0, drop}) * ObjectPose(position, turn) * grasp.tcp_in_object;
     const Eigen::Isometry3d above = Translation({0.0, 0.0, options_.lift_height}) * at;
     const Eigen::Isometry3d back = at * Translation({0.0, 0.0, -options_.approach_distance});
     const std::vector<Eigen::VectorXd> solutions = ik_.Solve(at, q_);
@@ -564,16 +575,70 @@ std::optional<MotionExecutor::Release> MotionExecutor::PlanRelease(
   return std::nullopt;
 }
 
+bool MotionExecutor::ReleasesWith(const scene::Scene& scene, const Grasp& grasp, double opening,
+                                  const Eigen::Vector3d& position, double yaw) const {
+  const auto ignore = [](int, const std::string&) {};
+  Plan plan = CarryWorld(scene, grasp, opening);
+  for (double turn : EquivalentYaws(*scene.held, yaw)) {
+    if (PlanRelease(scene, plan, grasp, position, turn, ignore)) return true;
+  }
+  return false;
+}
+
+std::optional<Grasp> MotionExecutor::RegraspFor(const scene::Scene& scene,
+                                                const Eigen::Vector3d& position,
+                                                double yaw) const {
+  if (regrasping_ || options_.regrasps <= 0 || !origin_ || !grasp_ || !scene.held ||
+      held_id_ != scene.held->id) {
+    return std::nullopt;
+  }
+  int tried = 0;
+  for (const Grasp& g : GraspsFor(*scene.held, robot_.max_opening(), options_.grasps)) {
+    // Straight down only, and not the grasp it is held by.
+    if (g.tcp_in_object.linear().col(2).z() > -0.99) continue;
+    if (g.tcp_in_object.isApprox(grasp_->tcp_in_object, 1e-9)) continue;
+    if (++tried > options_.regrasps) break;
+    if (!ReleasesWith(scene, g, g.width, position, yaw)) continue;
+    // It must also go back down where it was, held as it is.
+    if (!ReleasesWith(scene, *grasp_, opening_, origin_->position, origin_->yaw)) break;
+    return g;
+  }
+  return std::nullopt;
+}
+
 bool MotionExecutor::CanPlaceHere(const scene::Scene& scene, const Eigen::Vector3d& position,
                                   double yaw) const {
   Adopt(scene);
   if (!scene.held || !grasp_) return false;
-  const auto ignore = [](int, const std::string&) {};
-  Plan plan = CarryWorld(scene);
-  for (double turn : EquivalentYaws(*scene.held, yaw)) {
-    if (PlanRelease(scene, plan, position, turn, ignore)) return true;
+  return ReleasesWith(scene, *grasp_, opening_, position, yaw) ||
+         RegraspFor(scene, position, yaw).has_value();
+}
+
+// Puts the held object back where it was picked and takes it again by `other`, then places it.
+execution::Outcome MotionExecutor::Regrasp(scene::Scene& scene, const Grasp& other,
+                                           const Eigen::Vector3d& position, double yaw) {
+  const auto start = Clock::now();
+  const std::string id = scene.held->id;
+  const Origin back = *origin_;
+  const std::size_t first = motions_.size();
+  regrasping_ = true;
+  execution::Outcome out = PlaceHere(scene, back.position, back.yaw);
+  if (out.ok()) {
+    out = PickHere(scene, id, &other);
+    if (!out.ok()) {
+      out.reason = "put " + id + " back where it was to take it another way, but could not " +
+                   "take it again (" + out.reason + ")";
+    }
   }
-  return false;
+  for (std::size_t i = first; i < motions_.size(); ++i)
+    motions_[i].label = "regrasp: " + motions_[i].label;
+  if (out.ok()) {
+    ++regrasps_;
+    out = PlaceHere(scene, position, yaw);
+  }
+  regrasping_ = false;
+  out.planning_ms = Ms(start);
+  return out;
 }
 
 execution::Outcome MotionExecutor::PlaceHere(scene::Scene& scene, const Eigen::Vector3d& position,
@@ -598,7 +663,7 @@ execution::Outcome MotionExecutor::PlaceHere(scene::Scene& scene, const Eigen::V
   };
   bool reachable = false;
   for (double turn : EquivalentYaws(*scene.held, yaw)) {
-    std::optional<Release> release = PlanRelease(scene, plan, position, turn, failed);
+    std::optional<Release> release = PlanRelease(scene, plan, *grasp_, position, turn, failed);
     if (!release) continue;
     reachable = true;
     const JointPath transit = Transit(plan, q_, release->lower.front());
@@ -616,8 +681,16 @@ execution::Outcome MotionExecutor::PlaceHere(scene::Scene& scene, const Eigen::V
     q_ = release->retreat.back();
     grasp_.reset();
     held_id_.clear();
+    origin_.reset();
     scene = std::move(release->after);
     return {execution::Outcome::Status::kDone, "", Ms(start)};
+  }
+  // Held this way the fingers or the hand meet a neighbour there; held another way they would
+  // not: put it back, take it that way, and place it.
+  if (const std::optional<Grasp> other = RegraspFor(scene, position, yaw)) {
+    execution::Outcome regrasped = Regrasp(scene, *other, position, yaw);
+    regrasped.planning_ms = Ms(start);
+    return regrasped;
   }
   execution::Outcome out;
   out.planning_ms = Ms(start);

@@ -234,6 +234,7 @@ ordered_json RobotJson(const arm::MotionExecutor& motion) {
   }
   robot["base_moves"] = motion.base_moves();
   robot["driven"] = motion.driven();
+  robot["regrasps"] = motion.regrasps();
   robot["motions"] = motion.trajectory().size();
   return robot;
 }

@@ -411,6 +411,7 @@ TEST(Grasps, AFlatObjectIsHeldHighEnoughToPassOverANeighbour) {
     scene::Scene s = scene::ParseScene(json);
     ExecutorOptions executor;
     executor.grasps = grasp_options;
+    executor.regrasps = 0;  // the grasp taken at the pick is the one it is put down with
     MotionExecutor robot(MobileAt(s), executor);
     const execution::Outcome picked = robot.Pick(s, "040_large_marker");
     EXPECT_TRUE(picked.ok()) << picked.reason;
@@ -420,6 +421,49 @@ TEST(Grasps, AFlatObjectIsHeldHighEnoughToPassOverANeighbour) {
   GraspOptions low_only = options;
   low_only.middle_overlap = 1.0;  // no high variant
   EXPECT_FALSE(places(low_only));
+}
+
+// A gelatin box goes on a plate beside a tuna can. Held across its narrow side (as it was
+// picked), the fingers at the release would meet the can; held across the other side they would
+// not. Without regrasps that is the end; with them the robot puts the box back where it was,
+// takes it the other way, and places it, the extra motions labelled "regrasp".
+TEST(MotionExecutor, AnObjectHeldTheWrongWayIsPutBackAndTakenAgain) {
+  const std::string json = R"({"version": 1, "table": {"size": [1.0, 0.8]},
+      "objects": [{"id": "029_plate", "position": [0.3, 0.0, 0.0]},
+                  {"id": "007_tuna_fish_can", "position": [0.2986, 0.0, 0.0267]},
+                  {"id": "009_gelatin_box", "position": [0.3, -0.25, 0.0]}]})";
+  const Eigen::Vector3d place(0.374, -0.0632, 0.0267);
+  const double yaw = -0.654;
+  auto run = [&](int regrasps, scene::Scene& scene) {
+    ExecutorOptions options;
+    options.regrasps = regrasps;
+    auto robot = std::make_unique<MotionExecutor>(MobileAt(scene), options);
+    const execution::Outcome picked = robot->Pick(scene, "009_gelatin_box");
+    EXPECT_TRUE(picked.ok()) << picked.reason;
+    return robot;
+  };
+  scene::Scene without_scene = scene::ParseScene(json);
+  auto without = run(0, without_scene);
+  EXPECT_FALSE(without->CanPlace(without_scene, place, yaw));
+  EXPECT_FALSE(without->Place(without_scene, place, yaw).ok());
+  EXPECT_TRUE(without_scene.held.has_value());  // a failed place keeps it in the hand
+
+  scene::Scene scene = scene::ParseScene(json);
+  auto robot = run(4, scene);
+  EXPECT_TRUE(robot->CanPlace(scene, place, yaw));
+  const execution::Outcome put = robot->Place(scene, place, yaw);
+  ASSERT_TRUE(put.ok()) << put.reason;
+  EXPECT_EQ(robot->regrasps(), 1);
+  EXPECT_FALSE(scene.held.has_value());
+  const scene::Object* box = scene.Find("009_gelatin_box");
+  ASSERT_NE(box, nullptr);
+  EXPECT_NEAR((box->position - place).norm(), 0.0, 1e-3);
+  int regrasp_motions = 0;
+  for (const Motion& m : robot->trajectory()) {
+    if (m.label.rfind("regrasp: ", 0) == 0) ++regrasp_motions;
+  }
+  EXPECT_EQ(regrasp_motions, 8);  // put down (4 motions), taken again (4)
+  ExpectWithinLimits(robot->robot(), robot->trajectory());
 }
 
 // ---- The executor ----------------------------------------------------------------------------

@@ -464,6 +464,7 @@ TEST_F(Cli, TheMobileRobotDrivesToWhatAFixedArmCannotReach) {
   EXPECT_EQ(robot["name"], "mobile_panda");
   EXPECT_GE(robot["base_moves"].get<int>(), 1);
   EXPECT_GT(robot["driven"].get<double>(), 1.0);
+  EXPECT_EQ(robot["regrasps"].get<int>(), 0);  // the apple went down as it was held
   EXPECT_GT(robot["stand"]["x"].get<double>(), 0.0);  // over to the apple's end
   std::ifstream in(Path("long_t.json"));
   const nlohmann::json t = nlohmann::json::parse(in);

@@ -51,6 +51,10 @@ struct ExecutorOptions {
   double grasp_slip_probability = 0.0;
   unsigned fault_seed = 1;
   int max_grasps = 16;  // grasp candidates tried per pick
+  // A place the held object cannot be let go at as it is held (the fingers would meet a
+  // neighbour) but could be held another way: it is put back where it was picked and taken
+  // again by one of up to this many other straight-down grasps. 0: never.
+  int regrasps = 4;
   // A mobile robot (mount joints x, y, yaw and a lift, as RobotModel::MobilePanda): where it
   // may stand, and whether it drives at all. It works from the stand it has while that stand
   // reaches; otherwise it tucks the arm, drives around the table to the best stand that does
@@ -104,6 +108,8 @@ class MotionExecutor : public execution::Executor {
   Stand stand() const;
   int base_moves() const { return base_moves_; }
   double driven() const { return driven_; }
+  // Places that took putting the object back and taking it another way.
+  int regrasps() const { return regrasps_; }
   const Eigen::VectorXd& configuration() const { return q_; }
   double opening() const { return opening_; }
   const std::vector<Motion>& trajectory() const { return motions_; }
@@ -121,7 +127,9 @@ class MotionExecutor : public execution::Executor {
 
  private:
   // The same from the current stand only.
-  execution::Outcome PickHere(scene::Scene& scene, const std::string& id);
+  // `only`: take it by that grasp (a regrasp), not the first that works.
+  execution::Outcome PickHere(scene::Scene& scene, const std::string& id,
+                              const Grasp* only = nullptr);
   execution::Outcome PlaceHere(scene::Scene& scene, const Eigen::Vector3d& position, double yaw);
   bool CanPickHere(const scene::Scene& scene, const std::string& id) const;
   bool CanPlaceHere(const scene::Scene& scene, const Eigen::Vector3d& position, double yaw) const;
@@ -144,13 +152,22 @@ class MotionExecutor : public execution::Executor {
   void Record(std::string label, Trajectory trajectory);
   void RecordGripper(std::string label, const Eigen::VectorXd& q, double opening);
   std::optional<Release> PlanRelease(
-      const scene::Scene& scene, Plan& carry, const Eigen::Vector3d& position, double turn,
-      const std::function<void(int, const std::string&)>& failed) const;
+      const scene::Scene& scene, Plan& carry, const Grasp& grasp, const Eigen::Vector3d& position,
+      double turn, const std::function<void(int, const std::string&)>& failed) const;
+  // Whether the held object, held by `grasp` (fingers at `opening`), can be let go at the place.
+  bool ReleasesWith(const scene::Scene& scene, const Grasp& grasp, double opening,
+                    const Eigen::Vector3d& position, double yaw) const;
+  // Another grasp that lets it go there, when it can also be put back where it was picked.
+  std::optional<Grasp> RegraspFor(const scene::Scene& scene, const Eigen::Vector3d& position,
+                                  double yaw) const;
+  execution::Outcome Regrasp(scene::Scene& scene, const Grasp& other,
+                             const Eigen::Vector3d& position, double yaw);
   JointPath Transit(Plan& plan, const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
   Eigen::Vector3d Shoulder() const;
   void Limit(std::vector<Grasp>& grasps, const Eigen::Isometry3d& object_pose) const;
   Plan LiftWorld(const scene::Scene& scene, const scene::Object& object) const;
   Plan CarryWorld(const scene::Scene& scene) const;
+  Plan CarryWorld(const scene::Scene& scene, const Grasp& grasp, double opening) const;
 
   // Mutable: the const reach checks try other stands (and put the mount back).
   mutable RobotModel robot_;
@@ -165,6 +182,14 @@ class MotionExecutor : public execution::Executor {
   mutable double opening_;
   mutable std::optional<Grasp> grasp_;
   mutable std::string held_id_;
+  // Where the held object stood when it was picked (for a regrasp).
+  struct Origin {
+    Eigen::Vector3d position;
+    double yaw = 0.0;
+  };
+  std::optional<Origin> origin_;
+  bool regrasping_ = false;
+  int regrasps_ = 0;
   std::vector<Motion> motions_;
   std::mt19937 faults_;
   int base_moves_ = 0;

@@ -464,14 +464,20 @@ void MotionExecutor::Adopt(const scene::Scene& scene) const {
   opening_ = grasp_->width;
 }
 
-bool MotionExecutor::CanPickHere(const scene::Scene& scene, const std::string& id) const {
+bool MotionExecutor::CanPickHere(const scene::Scene& scene, const std::string& id,
+                                 const Grasp* only) const {
   const scene::Object* object = scene.Find(id);
   if (!object || scene.held) return false;
   Plan plan(robot_, scene, options_.table_thickness);
   Plan lifted = LiftWorld(scene, *object);
   const Eigen::Isometry3d object_pose = ObjectPose(*object);
-  std::vector<Grasp> grasps = GraspsFor(*object, robot_.max_opening(), options_.grasps);
-  Limit(grasps, object_pose);
+  std::vector<Grasp> grasps;
+  if (only) {
+    grasps = {*only};
+  } else {
+    grasps = GraspsFor(*object, robot_.max_opening(), options_.grasps);
+    Limit(grasps, object_pose);
+  }
   for (const Grasp& grasp : grasps) {
     const Eigen::Isometry3d at = object_pose * grasp.tcp_in_object;
     const Eigen::Isometry3d before = at * Translation({0.0, 0.0, -options_.approach_distance});
@@ -593,15 +599,25 @@ std::optional<Grasp> MotionExecutor::RegraspFor(const scene::Scene& scene,
     return std::nullopt;
   }
   int tried = 0;
+  std::optional<bool> put_back;
   for (const Grasp& g : GraspsFor(*scene.held, robot_.max_opening(), options_.grasps)) {
     // Straight down only, and not the grasp it is held by.
     if (g.tcp_in_object.linear().col(2).z() > -0.99) continue;
     if (g.tcp_in_object.isApprox(grasp_->tcp_in_object, 1e-9)) continue;
     if (++tried > options_.regrasps) break;
     if (!ReleasesWith(scene, g, g.width, position, yaw)) continue;
-    // It must also go back down where it was, held as it is.
-    if (!ReleasesWith(scene, *grasp_, opening_, origin_->position, origin_->yaw)) break;
-    return g;
+    // It must also go back down where it was, held as it is, and be taken there that way.
+    if (!put_back) {
+      put_back = ReleasesWith(scene, *grasp_, opening_, origin_->position, origin_->yaw);
+      if (!*put_back) break;
+    }
+    scene::Scene down = scene;
+    scene::Object object = *scene.held;
+    object.position = origin_->position;
+    object.yaw = origin_->yaw;
+    down.objects.push_back(object);
+    down.held.reset();
+    if (CanPickHere(down, object.id, &g)) return g;
   }
   return std::nullopt;
 }
@@ -620,19 +636,31 @@ execution::Outcome MotionExecutor::Regrasp(scene::Scene& scene, const Grasp& oth
   const auto start = Clock::now();
   const std::string id = scene.held->id;
   const Origin back = *origin_;
+  const Grasp held = *grasp_;
   const std::size_t first = motions_.size();
   regrasping_ = true;
   execution::Outcome out = PlaceHere(scene, back.position, back.yaw);
+  bool again = false;
   if (out.ok()) {
     out = PickHere(scene, id, &other);
-    if (!out.ok()) {
-      out.reason = "put " + id + " back where it was to take it another way, but could not " +
-                   "take it again (" + out.reason + ")";
+    again = out.ok();
+    if (!again) {
+      // Taken the old way again, it is held as before and other places may still do.
+      const std::string why = out.reason;
+      if (PickHere(scene, id, &held).ok()) {
+        out = {execution::Outcome::Status::kNoPath,
+               "could not take " + id + " another way where it was picked (" + why + ")", 0.0};
+      } else {
+        out = {execution::Outcome::Status::kFailed,
+               "put " + id + " back where it was to take it another way, but could not take it " +
+                   "again (" + why + ")",
+               0.0};
+      }
     }
   }
   for (std::size_t i = first; i < motions_.size(); ++i)
     motions_[i].label = "regrasp: " + motions_[i].label;
-  if (out.ok()) {
+  if (again) {
     ++regrasps_;
     out = PlaceHere(scene, position, yaw);
   }
@@ -874,7 +902,9 @@ execution::Outcome MotionExecutor::FromAnotherStand(
     const Eigen::VectorXd q = q_;
     SetStand(stands.front());
     q_ = robot_.home();
+    regrasping_ = true;  // a regrasp would move things: this only asks why
     const execution::Outcome there = work();
+    regrasping_ = false;
     q_ = q;
     if (!there.ok() && there.status != execution::Outcome::Status::kUnreachable &&
         !there.reason.empty()) {
@@ -926,7 +956,10 @@ execution::Outcome MotionExecutor::Place(scene::Scene& scene, const Eigen::Vecto
   const auto start = Clock::now();
   if (!mobile() || !scene.held || CanPlaceHere(scene, position, yaw)) {
     execution::Outcome here = PlaceHere(scene, position, yaw);
-    if (here.ok() || !mobile() || here.status == execution::Outcome::Status::kFailed) return here;
+    if (here.ok() || !mobile() || here.status == execution::Outcome::Status::kFailed ||
+        !scene.held) {
+      return here;
+    }
   }
   execution::Outcome out = FromAnotherStand(
       scene, position, [&] { return CanPlaceHere(scene, position, yaw); },

@@ -131,7 +131,8 @@ class MotionExecutor : public execution::Executor {
   execution::Outcome PickHere(scene::Scene& scene, const std::string& id,
                               const Grasp* only = nullptr);
   execution::Outcome PlaceHere(scene::Scene& scene, const Eigen::Vector3d& position, double yaw);
-  bool CanPickHere(const scene::Scene& scene, const std::string& id) const;
+  bool CanPickHere(const scene::Scene& scene, const std::string& id,
+                   const Grasp* only = nullptr) const;
   bool CanPlaceHere(const scene::Scene& scene, const Eigen::Vector3d& position, double yaw) const;
   // The stands that might reach `target`, best first, the current one left out.
   std::vector<Stand> StandsFor(const scene::Scene& scene, const Eigen::Vector3d& target) const;

@@ -120,6 +120,32 @@ TEST(MotionExecutor, TheBaseDrivesWhereItsStandCannotReach) {
   EXPECT_LT((release.head<2>() - Eigen::Vector2d(0.65, -0.2)).norm(), 0.06) << release.transpose();
 }
 
+// A board 0.7 m tall stands across the middle of the table between the robot's start and an
+// apple 0.55 m from its arm's base, well within its reach: that stand is blocked, so the base
+// drives to another stand and picks it from there; without driving the pick fails.
+TEST(MotionExecutor, ABlockedStandForcesAMove) {
+  const std::string json = R"({"version": 1, "table": {"size": [0.9, 1.0]},
+      "objects": [{"id": "013_apple", "position": [0.0, 0.0, 0.0]},
+                  {"id": "board", "class": "custom", "position": [-0.1, 0.0, 0.0],
+                   "shape": {"box": [0.03, 0.36, 0.7]}}]})";
+  scene::Scene kept = scene::ParseScene(json);
+  ExecutorOptions stay;
+  stay.drive = false;
+  MotionExecutor fixed(MobileAt(kept), stay);
+  EXPECT_FALSE(fixed.Pick(kept, "013_apple").ok());
+
+  scene::Scene scene = scene::ParseScene(json);
+  MotionExecutor robot(MobileAt(scene), {});
+  const Stand start = robot.stand();
+  const execution::Outcome picked = robot.Pick(scene, "013_apple");
+  ASSERT_TRUE(picked.ok()) << picked.reason;
+  EXPECT_GE(robot.base_moves(), 1);
+  const Stand now = robot.stand();
+  EXPECT_GT(std::hypot(now.x - start.x, now.y - start.y), 0.2);
+  // Off the table, facing it.
+  EXPECT_TRUE(std::abs(now.x) > 0.45 || std::abs(now.y) > 0.5) << now.x << " " << now.y;
+}
+
 // The default robot accepts every scene: the shipped ones and 200 random ones on tables from
 // 0.6 x 0.4 to 1.6 x 0.9 m. Its base stands beside the table, off its top, and nothing on the
 // table touches it at home.

@@ -867,7 +867,9 @@ bool MotionExecutor::ReachesFromAnotherStand(const scene::Scene& scene,
                                              const std::function<bool()>& reaches) const {
   if (!mobile()) return false;
   StandGuard guard(*this);
+  int checked = 0;
   for (const Stand& s : StandsFor(scene, target)) {
+    if (++checked > options_.stands_checked) break;
     SetStand(s);
     if (reaches()) return true;
   }
@@ -927,9 +929,13 @@ bool MotionExecutor::CanPick(const scene::Scene& scene, const std::string& id) c
 
 bool MotionExecutor::CanPlace(const scene::Scene& scene, const Eigen::Vector3d& position,
                               double yaw) const {
-  return CanPlaceHere(scene, position, yaw) ||
-         ReachesFromAnotherStand(scene, position,
-                                 [&] { return CanPlaceHere(scene, position, yaw); });
+  // As it is held, here or from another stand, before the dearer regrasp anywhere.
+  Adopt(scene);
+  if (!scene.held || !grasp_) return false;
+  const auto as_held = [&] { return ReleasesWith(scene, *grasp_, opening_, position, yaw); };
+  const auto regrasped = [&] { return RegraspFor(scene, position, yaw).has_value(); };
+  return as_held() || ReachesFromAnotherStand(scene, position, as_held) || regrasped() ||
+         ReachesFromAnotherStand(scene, position, regrasped);
 }
 
 execution::Outcome MotionExecutor::Pick(scene::Scene& scene, const std::string& id) {

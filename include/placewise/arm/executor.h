@@ -62,6 +62,9 @@ struct ExecutorOptions {
   // a mount, the base stays where it is.
   StandOptions stands;
   bool drive = true;
+  // How many of the best other stands CanPick and CanPlace try (a stand beyond these is
+  // neither comfortable nor near).
+  int stands_checked = 12;
   // The gripper's closing and opening, recorded as motions of their own.
   double gripper_seconds = 0.5;
 };

@@ -12,7 +12,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -229,6 +231,34 @@ Geometry MakeConvex(const Hull& hull) {
 }
 
 // One primitive of a body, with its FCL geometry as given and grown by the query margin.
+// Building a hull and its FCL geometry is the dear part of a world, and the same shapes come
+// back in every world a plan builds (the scene's objects, the links, grown by the same padding):
+// each is built once per process. The geometry is immutable once built, so worlds share it.
+struct ConvexEntry {
+  std::vector<Eigen::Vector3d> vertices;  // empty: the points span no volume
+  Geometry geometry;
+};
+
+const ConvexEntry& CachedConvex(const std::vector<Eigen::Vector3d>& points) {
+  static std::mutex mutex;
+  static std::unordered_map<std::string, ConvexEntry> cache;
+  std::string key(points.size() * sizeof(Eigen::Vector3d), '\0');
+  for (std::size_t i = 0; i < points.size(); ++i)
+    std::memcpy(key.data() + i * sizeof(Eigen::Vector3d), points[i].data(), sizeof(Eigen::Vector3d));
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = cache.find(key); it != cache.end()) return it->second;
+  }
+  ConvexEntry entry;
+  if (std::optional<Hull> hull = ConvexHullOf(points)) {
+    entry.vertices = hull->vertices;
+    entry.geometry = MakeConvex(*hull);
+  }
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (cache.size() > 20000) cache.clear();  // a bound for long sessions over many scenes
+  return cache.emplace(std::move(key), std::move(entry)).first->second;
+}
+
 struct Shape {
   Primitive::Kind kind = Primitive::Kind::kBox;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
@@ -304,8 +334,8 @@ void Inflate(Shape& shape, double margin) {
                                                        corner & 4 ? 1 : -1));
         }
       }
-      std::optional<Hull> hull = ConvexHullOf(grown);
-      shape.inflated = hull ? MakeConvex(*hull) : shape.exact;
+      const ConvexEntry& hull = CachedConvex(grown);
+      shape.inflated = hull.geometry ? hull.geometry : shape.exact;
       break;
     }
   }
@@ -349,17 +379,17 @@ Shape MakeShape(const std::string& body, const Primitive& p, double margin) {
       for (const Eigen::Vector3d& v : p.points) {
         if (!v.allFinite()) Fail(body, "convex point " + Format(v) + " is not finite");
       }
-      std::optional<Hull> hull = ConvexHullOf(p.points);
-      if (!hull) {
+      const ConvexEntry& hull = CachedConvex(p.points);
+      if (!hull.geometry) {
         Fail(body, "a convex shape needs at least 4 non-coplanar points, got " +
                        std::to_string(p.points.size()) + " spanning no volume");
       }
-      shape.hull = hull->vertices;
+      shape.hull = hull.vertices;
       Eigen::AlignedBox3d box;
       for (const Eigen::Vector3d& v : shape.hull) box.extend(v);
       shape.local_center = box.center();
       shape.local_half = 0.5 * box.sizes();
-      shape.exact = MakeConvex(*hull);
+      shape.exact = hull.geometry;
       break;
     }
   }

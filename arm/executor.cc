@@ -793,7 +793,20 @@ std::vector<Stand> MotionExecutor::StandsFor(const scene::Scene& scene,
            std::abs(std::remainder(s.yaw - here.yaw, 2.0 * kPi)) < 1e-6 &&
            std::abs(s.torso - here.torso) < 1e-6;
   });
-  return stands;
+  // At most stands_checked, and no more than a third of them on one edge of the table: where
+  // one side is blocked (a board across the table), the others get their turn.
+  std::vector<Stand> out;
+  int per_edge[4] = {0, 0, 0, 0};
+  const int edge_cap = std::max(1, options_.stands_checked / 3);
+  for (const Stand& s : stands) {
+    if (static_cast<int>(out.size()) >= options_.stands_checked) break;
+    const long turn = std::lround(s.yaw / (0.5 * kPi));
+    int& on_edge = per_edge[((turn % 4) + 4) % 4];
+    if (on_edge >= edge_cap) continue;
+    ++on_edge;
+    out.push_back(s);
+  }
+  return out;
 }
 
 bool MotionExecutor::DriveTo(const scene::Scene& scene, const Stand& to, std::string* why) {
@@ -867,9 +880,7 @@ bool MotionExecutor::ReachesFromAnotherStand(const scene::Scene& scene,
                                              const std::function<bool()>& reaches) const {
   if (!mobile()) return false;
   StandGuard guard(*this);
-  int checked = 0;
   for (const Stand& s : StandsFor(scene, target)) {
-    if (++checked > options_.stands_checked) break;
     SetStand(s);
     if (reaches()) return true;
   }

@@ -62,8 +62,8 @@ struct ExecutorOptions {
   // a mount, the base stays where it is.
   StandOptions stands;
   bool drive = true;
-  // How many of the best other stands CanPick and CanPlace try (a stand beyond these is
-  // neither comfortable nor near).
+  // How many of the best other stands Pick, Place, CanPick and CanPlace try, at most a third
+  // of them on one edge of the table (a stand beyond these is neither comfortable nor near).
   int stands_checked = 12;
   // The gripper's closing and opening, recorded as motions of their own.
   double gripper_seconds = 0.5;
@@ -137,7 +137,8 @@ class MotionExecutor : public execution::Executor {
   bool CanPickHere(const scene::Scene& scene, const std::string& id,
                    const Grasp* only = nullptr) const;
   bool CanPlaceHere(const scene::Scene& scene, const Eigen::Vector3d& position, double yaw) const;
-  // The stands that might reach `target`, best first, the current one left out.
+  // The stands that might reach `target`, best first, the current one left out, at most
+  // options.stands_checked of them (a third per edge).
   std::vector<Stand> StandsFor(const scene::Scene& scene, const Eigen::Vector3d& target) const;
   // Tucks the arm (home) and drives to `to` around the table, every sample checked; records
   // the motions. False, having moved nothing, when the arm cannot tuck or the way is blocked.

@@ -230,7 +230,6 @@ Geometry MakeConvex(const Hull& hull) {
   return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()), faces);
 }
 
-// One primitive of a body, with its FCL geometry as given and grown by the query margin.
 // Building a hull and its FCL geometry is the dear part of a world, and the same shapes come
 // back in every world a plan builds (the scene's objects, the links, grown by the same padding):
 // each is built once per process. The geometry is immutable once built, so worlds share it.
@@ -259,6 +258,7 @@ const ConvexEntry& CachedConvex(const std::vector<Eigen::Vector3d>& points) {
   return cache.emplace(std::move(key), std::move(entry)).first->second;
 }
 
+// One primitive of a body, with its FCL geometry as given and grown by the query margin.
 struct Shape {
   Primitive::Kind kind = Primitive::Kind::kBox;
   Eigen::Vector3d size = Eigen::Vector3d::Zero();

@@ -64,7 +64,7 @@ std::vector<Primitive> ObjectShapes(const scene::Object& object) {
     case scene::ShapeKind::kCylinder:
       // A round footprint is an FCL cylinder; an elliptic one (a marker, a mustard bottle) is
       // its footprint polygon extruded, not the circle around it.
-      if (std::abs(size.x() - size.y()) <= 0.001)
+      if (object.model->rotation_invariant)
         return {Primitive::Cylinder(0.5 * std::max(size.x(), size.y()), height, middle)};
       break;
     case scene::ShapeKind::kEllipsoid: {
@@ -600,6 +600,7 @@ std::optional<Grasp> MotionExecutor::RegraspFor(const scene::Scene& scene,
   }
   int tried = 0;
   std::optional<bool> put_back;
+  std::optional<scene::Scene> down;  // the scene once it is put back where it was picked
   for (const Grasp& g : GraspsFor(*scene.held, robot_.max_opening(), options_.grasps)) {
     // Straight down only, and not the grasp it is held by.
     if (g.tcp_in_object.linear().col(2).z() > -0.99) continue;
@@ -610,14 +611,13 @@ std::optional<Grasp> MotionExecutor::RegraspFor(const scene::Scene& scene,
     if (!put_back) {
       put_back = ReleasesWith(scene, *grasp_, opening_, origin_->position, origin_->yaw);
       if (!*put_back) break;
+      down = scene;
+      down->objects.push_back(*scene.held);
+      down->objects.back().position = origin_->position;
+      down->objects.back().yaw = origin_->yaw;
+      down->held.reset();
     }
-    scene::Scene down = scene;
-    scene::Object object = *scene.held;
-    object.position = origin_->position;
-    object.yaw = origin_->yaw;
-    down.objects.push_back(object);
-    down.held.reset();
-    if (CanPickHere(down, object.id, &g)) return g;
+    if (CanPickHere(*down, scene.held->id, &g)) return g;
   }
   return std::nullopt;
 }

@@ -88,8 +88,8 @@ std::vector<Grasp> GraspsFor(const scene::Object& object, double max_opening,
   const double sy = size.y();
   // A disc is held at several turns; an elliptic footprint (a marker) only across its axes,
   // where parallel fingers hold it without twisting it, like a box.
-  const bool round =
-      object.shape.kind == scene::ShapeKind::kCylinder && std::abs(sx - sy) <= 0.001;
+  const bool round = object.shape.kind == scene::ShapeKind::kCylinder && object.model &&
+                     object.model->rotation_invariant;
   const double grip_z =
       std::max({height * 0.5, height - options.finger_depth,
                 std::min(height, options.fingertip_beyond_tcp + options.fingertip_clearance)});

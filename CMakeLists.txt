@@ -15,7 +15,23 @@ option(BUILD_SHARED_LIBS "Build the placewise libraries shared (OFF: static)" ON
 option(PLACEWISE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PLACEWISE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
+option(PLACEWISE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PLACEWISE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+
 set(PLACEWISE_WARNINGS -Wall -Wextra -Wpedantic)
+# scripts/sanitize.sh: every placewise binary with ASan and UBSan; a finding stops the test.
+if(PLACEWISE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer $<IF:$<CXX_COMPILER_ID:Clang>,-gline-tables-only,-g1>)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# bench/fuzz: the libraries with libFuzzer's coverage instrumentation, the targets linked to it.
+if(PLACEWISE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PLACEWISE_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 # PCL's CMake configuration links VTK, Qt and OpenNI into everything that uses PCL; only keep the
 # libraries a binary really needs (the CLI starts in a fraction of the time).
 add_link_options(LINKER:--as-needed)
@@ -65,6 +81,9 @@ endif()
 if(PLACEWISE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(PLACEWISE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # The shipped data, found by an installed `placewise` relative to its prefix

@@ -1,10 +1,10 @@
 find_package(CURL REQUIRED)
 
 placewise_module(agent
-  SOURCES agent.cc http.cc language_model.cc offline_planner.cc ollama_model.cc
+  SOURCES agent.cc deadline.cc http.cc language_model.cc offline_planner.cc ollama_model.cc
           openai_model.cc placing_reasoner.cc prompts.cc react_parser.cc recorded_model.cc session.cc tools.cc
           transcript.cc
-  HEADERS agent.h language_model.h offline_planner.h ollama_model.h openai_model.h
+  HEADERS agent.h deadline.h language_model.h offline_planner.h ollama_model.h openai_model.h
           placing_reasoner.h prompts.h react_parser.h recorded_model.h session.h tools.h transcript.h
   DEPENDS placewise::language placewise::solver placewise::constraints placewise::scene
           placewise::execution

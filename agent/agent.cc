@@ -1,8 +1,17 @@
 #include <placewise/agent/agent.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <optional>
 
+#include <placewise/agent/deadline.h>
 #include <placewise/agent/react_parser.h>
+#include <placewise/constraints/placement_problem.h>
+#include <placewise/language/command.h>
+#include <placewise/language/tasks.h>
+#include <placewise/scene/error.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 
 namespace placewise::agent {
@@ -33,6 +42,82 @@ std::string ReasonIn(const std::string& answer) {
   return "";
 }
 
+std::string Seconds(double s) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", s);
+  return buffer;
+}
+
+// Whether the goals of `goal` hold for its object where it stands now (a looser place counts).
+bool GoalHolds(const scene::Scene& now, const language::GoalItem& goal) {
+  try {
+    if (constraints::HoldsInScene(now,
+                                  constraints::ConstraintSet::For(goal.object, goal.constraints)))
+      return true;
+    return !goal.otherwise.empty() &&
+           constraints::HoldsInScene(now,
+                                     constraints::ConstraintSet::For(goal.object, goal.otherwise));
+  } catch (const scene::InputError&) {
+    return false;  // the object (or a reference) is not on the table
+  }
+}
+
+// Why a final answer that claims success is not what the world shows ("" when it is): an object
+// left in the hand, a place_object that failed with no successful one after it, or, when nothing
+// was placed at all, a goal of the command (as the command grammar reads it on the scene before) that does not
+// hold in the scene after.
+std::string UnfinishedReason(const std::string& command, const std::string& answered,
+                             const scene::Scene& before, const scene::Scene& after,
+                             const std::vector<Step>& steps) {
+  // The command as the grammar reads it on the scene before. An answer to an earlier question
+  // (`answered`: the command that asked it) is not read on its own: the command that asked was
+  // ambiguous, so only the tools' own record judges it.
+  const language::CommandParse parse = language::ParseCommand(command, before);
+  if (after.held && answered.empty()) {
+    // Holding is the effect only of a command whose last frame picks that object up.
+    const bool asked = parse.ok() && !parse.frames.empty() &&
+                       parse.frames.back().action == language::Action::kPick &&
+                       std::count(parse.frames.back().objects.begin(),
+                                  parse.frames.back().objects.end(), after.held->id) > 0;
+    if (!asked) return after.held->id + " is still in the hand";
+  }
+  bool placed = false;
+  std::optional<std::size_t> failed_place;
+  // (release_object puts down anywhere: it empties the hand but places nothing where asked)
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const Step& step = steps[i];
+    if (step.action != "place_object") continue;
+    if (step.ok) {
+      placed = true;
+      failed_place.reset();
+    } else {
+      failed_place = i;
+    }
+  }
+  if (failed_place) {
+    return "its place_object at step " + std::to_string(*failed_place + 1) +
+           " failed and nothing was placed after it";
+  }
+  if (placed) return "";  // every place the tools made was checked by the solver
+  if (!answered.empty() || !parse.ok()) return "";
+  for (const language::Frame& frame : parse.frames) {
+    std::vector<language::GoalItem> goals = frame.goals;
+    if (!frame.task.empty()) {
+      const language::TaskGoals task =
+          language::TaskLibrary::Builtin().Goals(frame.task, frame.objects, frame.side, after);
+      if (!task.refusal.empty()) continue;
+      goals = task.items;
+    }
+    for (const language::GoalItem& goal : goals) {
+      if (!goal.transient && !GoalHolds(after, goal)) {
+        return "nothing was put down, and " + goal.object +
+               " is not where the command asks";
+      }
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 const char* PlanStatusName(PlanOutcome::Status status) {
@@ -47,6 +132,12 @@ const char* PlanStatusName(PlanOutcome::Status status) {
       return "model_failed";
     case PlanOutcome::Status::kNeedsClarification:
       return "needs_clarification";
+    case PlanOutcome::Status::kNotDone:
+      return "not_done";
+    case PlanOutcome::Status::kDeadline:
+      return "deadline";
+    case PlanOutcome::Status::kInterrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -91,7 +182,37 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
   const ToolBox tools;
   PlanOutcome outcome;
   outcome.command = command;
+  const scene::Scene before = world.scene();
+  // An answer to a question asked before: the command that asked it.
+  const std::string answered = options.discourse && options.discourse->pending
+                                   ? options.discourse->pending->command
+                                   : std::string();
   const int budget = options.max_steps > 0 ? options.max_steps : DefaultStepBudget(world.scene());
+  std::optional<Clock::time_point> deadline;
+  std::optional<DeadlineScope> scope;
+  if (options.deadline_s > 0.0) {
+    deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                  std::chrono::duration<double>(options.deadline_s));
+    scope.emplace(*deadline);
+  }
+  auto past_deadline = [&] { return deadline && Clock::now() >= *deadline; };
+  // The episode ends early: a stop request, the deadline, or the model server.
+  auto end_early = [&](const std::string& why) {
+    if (StopRequested()) {
+      outcome.status = PlanOutcome::Status::kInterrupted;
+      outcome.final_answer =
+          std::string(kRefusal) + " I was interrupted (stop requested) before finishing.";
+    } else if (past_deadline()) {
+      outcome.status = PlanOutcome::Status::kDeadline;
+      outcome.final_answer = std::string(kRefusal) + " The deadline of " +
+                             Seconds(options.deadline_s) +
+                             " s ran out before I finished.";
+    } else {
+      outcome.status = PlanOutcome::Status::kModelFailed;
+      outcome.final_answer = std::string(kRefusal) + " The model server failed: " + why;
+    }
+    outcome.error = why;
+  };
   bool finished = false;
   auto run_tool = [&](Step& step) {
     const auto start = std::chrono::steady_clock::now();
@@ -104,24 +225,27 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
     } catch (const ModelError& e) {
       step.observation = std::string("The placing model failed: ") + e.what();
       step.ok = false;
-      outcome.status = PlanOutcome::Status::kModelFailed;
-      outcome.error = e.what();
-      outcome.final_answer = std::string(kRefusal) + " The model server failed: " + e.what();
+      end_early(e.what());
       finished = true;
     }
     step.tool_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   };
+  bool stopped = false;  // by a stop request or the deadline, between steps
   for (int i = 0; i < budget && !finished; ++i) {
+    if (StopRequested() || past_deadline()) {
+      end_early(StopRequested() ? "stop requested" : "deadline reached");
+      outcome.error.clear();
+      finished = stopped = true;
+      break;
+    }
     const Episode episode{command, outcome.steps, tools, options.discourse};
     Step step;
     PolicyReply reply;
     try {
       reply = policy.Next(episode);
     } catch (const ModelError& e) {
-      outcome.status = PlanOutcome::Status::kModelFailed;
-      outcome.error = e.what();
-      outcome.final_answer = std::string(kRefusal) + " The model server failed: " + e.what();
+      end_early(e.what());
       finished = true;
       break;
     }
@@ -144,7 +268,7 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
         finished = true;
       }
     } else if (parsed.is_final()) {
-      outcome.final_answer = *parsed.final_answer;
+      outcome.final_answer = scene::Truncated(*parsed.final_answer, scene::limits::kFinalAnswerBytes);
       outcome.status = IsRefusal(outcome.final_answer) ? PlanOutcome::Status::kRefused
                                                        : PlanOutcome::Status::kDone;
       if (outcome.status == PlanOutcome::Status::kRefused)
@@ -161,14 +285,29 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
     outcome.status = PlanOutcome::Status::kStepLimit;
     outcome.final_answer = std::string(kRefusal) + " I reached the limit of " +
                            std::to_string(budget) + " steps before finishing.";
-    // The hand is never left holding something.
-    if (world.scene().held) {
-      Step step;
-      step.thought = "The step budget ran out; I put down what I hold.";
-      step.action = "release_object";
-      run_tool(step);
-      outcome.steps.push_back(step);
-      if (options.on_step) options.on_step(outcome.steps.back());
+  }
+  // The hand is never left holding something when the budget or the deadline ends the episode
+  // (a stop request ends it at once).
+  const bool put_down = !finished || (stopped && outcome.status == PlanOutcome::Status::kDeadline);
+  if (put_down && world.scene().held) {
+    Step step;
+    step.thought = finished ? "The deadline ran out; I put down what I hold."
+                            : "The step budget ran out; I put down what I hold.";
+    step.action = "release_object";
+    run_tool(step);
+    outcome.steps.push_back(step);
+    if (options.on_step) options.on_step(outcome.steps.back());
+  }
+  // "Done" is what the world shows, never only what the planner says.
+  if (outcome.status == PlanOutcome::Status::kDone) {
+    const std::string why =
+        UnfinishedReason(command, answered, before, world.scene(), outcome.steps);
+    if (!why.empty()) {
+      outcome.status = PlanOutcome::Status::kNotDone;
+      outcome.claimed = outcome.final_answer;
+      outcome.reason = "not_done";
+      outcome.final_answer = std::string(kRefusal) + " The planner said it was done, but " + why +
+                             ".";
     }
   }
   outcome.scene = world.scene();

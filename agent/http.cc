@@ -16,10 +16,13 @@
 #include <stdexcept>
 #include <thread>
 
+#include <placewise/agent/deadline.h>
+#include <placewise/scene/limits.h>
+
 namespace placewise::agent::internal {
 namespace {
 
-constexpr std::size_t kMaxBodyBytes = std::size_t{64} << 20;
+constexpr std::size_t kMaxBodyBytes = scene::limits::kReplyBodyBytes;
 constexpr std::size_t kMaxMessageChars = 300;
 
 void InitCurlOnce() {
@@ -110,6 +113,11 @@ std::string NoProxyList() {
   return list;
 }
 
+// Ends a transfer (CURLE_ABORTED_BY_CALLBACK) when a stop was requested.
+int OnProgress(void*, curl_off_t, curl_off_t, curl_off_t, curl_off_t) {
+  return StopRequested() ? 1 : 0;
+}
+
 struct CurlDeleter {
   void operator()(CURL* curl) const { curl_easy_cleanup(curl); }
 };
@@ -124,8 +132,9 @@ struct Attempt {
   bool too_large = false;
 };
 
+// One request, ended after `timeout_s` (the time left of the call).
 Attempt PerformOnce(const std::string& url, const std::vector<std::string>& headers,
-                    const std::string& body, const HttpOptions& options) {
+                    const std::string& body, const HttpOptions& options, double timeout_s) {
   InitCurlOnce();
   std::unique_ptr<CURL, CurlDeleter> curl(curl_easy_init());
   Attempt attempt;
@@ -154,9 +163,13 @@ Attempt PerformOnce(const std::string& url, const std::vector<std::string>& head
   curl_easy_setopt(h, CURLOPT_USERAGENT, "placewise");
   curl_easy_setopt(h, CURLOPT_NOPROXY, no_proxy.c_str());
   curl_easy_setopt(h, CURLOPT_NOSIGNAL, 1L);
+  const long timeout_ms = std::max(1L, static_cast<long>(std::ceil(timeout_s * 1000.0)));
   curl_easy_setopt(h, CURLOPT_CONNECTTIMEOUT_MS,
-                   static_cast<long>(std::ceil(options.connect_timeout_s * 1000.0)));
-  curl_easy_setopt(h, CURLOPT_TIMEOUT_MS, static_cast<long>(std::ceil(options.timeout_s * 1000.0)));
+                   std::min(timeout_ms,
+                            static_cast<long>(std::ceil(options.connect_timeout_s * 1000.0))));
+  curl_easy_setopt(h, CURLOPT_TIMEOUT_MS, timeout_ms);
+  curl_easy_setopt(h, CURLOPT_NOPROGRESS, 0L);
+  curl_easy_setopt(h, CURLOPT_XFERINFOFUNCTION, &OnProgress);
   curl_easy_setopt(h, CURLOPT_WRITEFUNCTION, &OnBody);
   curl_easy_setopt(h, CURLOPT_WRITEDATA, &transfer);
   curl_easy_setopt(h, CURLOPT_HEADERFUNCTION, &OnHeader);
@@ -194,6 +207,8 @@ ModelError::Kind KindOf(CURLcode code, Verdict* verdict) {
     case CURLE_SSL_CONNECT_ERROR:
       *verdict = Verdict::kRetry;
       return ModelError::Kind::kConnection;
+    case CURLE_ABORTED_BY_CALLBACK:
+      return ModelError::Kind::kInterrupted;
     case CURLE_PARTIAL_FILE:
     case CURLE_WRITE_ERROR:
     case CURLE_BAD_CONTENT_ENCODING:
@@ -210,7 +225,12 @@ ModelError TransportError(ModelError::Kind kind, const std::string& server, cons
     case ModelError::Kind::kTimeout:
       message = "model server " + server + " timed out (connect limit " +
                 FormatSeconds(options.connect_timeout_s) + " s, total limit " +
-                FormatSeconds(options.timeout_s) + " s): " + attempt.curl_message;
+                FormatSeconds(options.timeout_s) + " s per request, " +
+                FormatSeconds(std::max(options.call_timeout_s, options.timeout_s)) +
+                " s per call, or the episode's deadline): " + attempt.curl_message;
+      break;
+    case ModelError::Kind::kInterrupted:
+      message = "the request to model server " + server + " was interrupted (stop requested)";
       break;
     case ModelError::Kind::kBadResponse:
       message =
@@ -244,7 +264,10 @@ HttpOptions HttpOptionsFrom(const ModelOptions& options) {
   require(options.max_retry_after_s >= 0, "max_retry_after_s",
           FormatSeconds(options.max_retry_after_s) + " s; must be >= 0");
   HttpOptions http;
+  require(std::isfinite(options.call_timeout_s) && options.call_timeout_s > 0, "call_timeout_s",
+          FormatSeconds(options.call_timeout_s) + " s; must be > 0");
   http.timeout_s = options.timeout_s;
+  http.call_timeout_s = options.call_timeout_s;
   http.max_retries = options.max_retries;
   http.base_delay_s = options.retry_base_delay_s;
   http.max_retry_after_s = options.max_retry_after_s;
@@ -272,10 +295,33 @@ HttpResponse HttpClient::PostJson(const std::string& url, const std::vector<std:
                                   const std::string& body) {
   const std::string server = RedactUrl(url);
   const int max_attempts = std::max(options_.max_retries, 0) + 1;
+  // The call ends by its own limit or the episode's deadline, whichever comes first.
+  const double call_s = std::max(options_.call_timeout_s, options_.timeout_s);
+  Clock::time_point deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                         std::chrono::duration<double>(call_s));
+  if (const auto episode = CurrentDeadline()) deadline = std::min(deadline, *episode);
+  auto seconds_left = [&] {
+    return std::chrono::duration<double>(deadline - Clock::now()).count();
+  };
+  auto out_of_time = [&](int attempts) {
+    return ModelError(ModelError::Kind::kTimeout, server, 0,
+                      "model server " + server + " did not answer within the time left (limit " +
+                          FormatSeconds(call_s) +
+                          " s per call, retries included, or the episode's deadline)" +
+                          AttemptsSuffix(attempts));
+  };
   for (int attempt_index = 0;; ++attempt_index) {
     const int attempts = attempt_index + 1;
     const bool can_retry = attempts < max_attempts;
-    Attempt attempt = PerformOnce(url, headers, body, options_);
+    if (StopRequested()) {
+      throw ModelError(ModelError::Kind::kInterrupted, server, 0,
+                       "the request to model server " + server +
+                           " was interrupted (stop requested)");
+    }
+    if (seconds_left() <= 0.0) throw out_of_time(attempt_index);
+    Attempt attempt =
+        PerformOnce(url, headers, body, options_, std::min(options_.timeout_s, seconds_left()));
     double wait_s = 0.0;
     if (attempt.code != CURLE_OK) {
       Verdict verdict;
@@ -289,15 +335,17 @@ HttpResponse HttpClient::PostJson(const std::string& url, const std::vector<std:
       if (auto it = attempt.response.headers.find("retry-after");
           it != attempt.response.headers.end()) {
         if (const std::optional<double> asked = ParseRetryAfter(it->second)) {
-          if (*asked > options_.max_retry_after_s) {
+          if (*asked > options_.max_retry_after_s || *asked > seconds_left()) {
             throw ModelError(
                 ModelError::Kind::kHttp, server, attempt.response.status,
                 Redact("model server " + server + " answered HTTP " +
                            std::to_string(attempt.response.status) + " and asked to retry after " +
-                           FormatSeconds(*asked) + " s, more than the limit of " +
-                           FormatSeconds(options_.max_retry_after_s) +
-                           " s (ModelOptions::max_retry_after_s): " +
-                           ErrorMessageOf(attempt.response.body),
+                           FormatSeconds(*asked) + " s, more than " +
+                           (*asked > options_.max_retry_after_s
+                                ? "the limit of " + FormatSeconds(options_.max_retry_after_s) +
+                                      " s (ModelOptions::max_retry_after_s)"
+                                : std::string("the time left for the call")) +
+                           ": " + ErrorMessageOf(attempt.response.body),
                        options_.secrets));
           }
           wait_s = *asked;
@@ -307,7 +355,23 @@ HttpResponse HttpClient::PostJson(const std::string& url, const std::vector<std:
       attempt.response.attempts = attempts;
       return std::move(attempt.response);
     }
-    std::this_thread::sleep_for(std::chrono::duration<double>(std::max(wait_s, 0.0)));
+    // No time for the wait and another try: the last answer stands.
+    if (wait_s >= seconds_left()) {
+      if (attempt.code != CURLE_OK) {
+        Verdict verdict;
+        throw TransportError(KindOf(attempt.code, &verdict), server, attempt, attempts, options_);
+      }
+      attempt.response.attempts = attempts;
+      return std::move(attempt.response);
+    }
+    // Waits in short slices, so that a stop request ends the wait too.
+    const Clock::time_point resume =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(std::max(wait_s, 0.0)));
+    while (Clock::now() < resume && !StopRequested()) {
+      std::this_thread::sleep_for(std::min<Clock::duration>(resume - Clock::now(),
+                                                            std::chrono::milliseconds(50)));
+    }
   }
 }
 

@@ -21,7 +21,8 @@ namespace placewise::agent::internal {
 
 struct HttpOptions {
   double connect_timeout_s = 5.0;
-  double timeout_s = 120.0;  // total per attempt
+  double timeout_s = 20.0;       // per attempt
+  double call_timeout_s = 30.0;  // per call, every attempt and wait included (at least timeout_s)
   int max_retries = 2;
   double base_delay_s = 0.5;  // first backoff; doubles per retry, capped at max_delay_s
   double max_delay_s = 8.0;
@@ -68,6 +69,12 @@ class HttpClient {
   HttpOptions options_;
   std::uint64_t jitter_state_;
 };
+
+// The reply decoders of the backends: a 2xx body as a chat completion (OpenAI's choices[0].message,
+// Ollama's message). Throw ModelError kBadResponse, naming what is missing, for anything else.
+ChatResult DecodeOpenAIChat(const HttpResponse& response, const std::string& server,
+                            const std::vector<std::string>& secrets);
+ChatResult DecodeOllamaChat(const HttpResponse& response, const std::string& server);
 
 // `url` without user info, query or fragment: the server as messages may name it.
 std::string RedactUrl(std::string_view url);

@@ -8,6 +8,7 @@
 #include <placewise/agent/ollama_model.h>
 #include <placewise/agent/openai_model.h>
 #include <placewise/agent/recorded_model.h>
+#include <placewise/scene/limits.h>
 
 namespace placewise::agent {
 namespace {
@@ -52,6 +53,18 @@ ChatResult LanguageModel::Complete(const ChatRequest& request) {
   Validate(request);
   const auto start = std::chrono::steady_clock::now();
   ChatResult result = DoComplete(request);
+  // A reply is text of a bounded size; anything else is the server's fault, not the user's.
+  if (result.text.size() > scene::limits::kReplyBytes) {
+    throw ModelError(ModelError::Kind::kBadResponse, name(), 0,
+                     "model " + name() + " replied " + std::to_string(result.text.size()) +
+                         " bytes, more than the limit of " +
+                         std::to_string(scene::limits::kReplyBytes));
+  }
+  if (const std::size_t at = scene::InvalidUtf8At(result.text); at != std::string::npos) {
+    throw ModelError(ModelError::Kind::kBadResponse, name(), 0,
+                     "model " + name() + " replied text that is not UTF-8 (byte " +
+                         std::to_string(at) + ")");
+  }
   if (result.latency_ms <= 0.0) {
     result.latency_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

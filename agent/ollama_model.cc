@@ -57,6 +57,41 @@ int OllamaModel::EstimatePromptTokens(const std::vector<ChatMessage>& messages) 
   return static_cast<int>((units + 3) / 4);
 }
 
+namespace internal {
+
+ChatResult DecodeOllamaChat(const HttpResponse& response, const std::string& server) {
+  auto bad = [&](const std::string& why) {
+    return ModelError(ModelError::Kind::kBadResponse, server, response.status,
+                      "ollama server " + server + " sent HTTP " + std::to_string(response.status) +
+                          " that is not a chat reply (" + why +
+                          "): " + internal::ErrorMessageOf(response.body));
+  };
+  const json doc = json::parse(response.body, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded()) throw bad("not JSON");
+  if (!doc.is_object()) throw bad("not a JSON object");
+  const auto message = doc.find("message");
+  if (message == doc.end() || !message->is_object()) {
+    throw bad(doc.contains("error") ? "an error instead of a message" : "no message");
+  }
+  const auto content = message->find("content");
+  if (content == message->end() || !content->is_string()) throw bad("no message.content");
+
+  ChatResult result;
+  result.text = content->get<std::string>();
+  if (const auto reason = doc.find("done_reason"); reason != doc.end() && reason->is_string()) {
+    result.finish_reason = reason->get<std::string>();
+  } else {
+    const auto done = doc.find("done");
+    result.finish_reason = done != doc.end() && done->is_boolean() && *done ? "stop" : "";
+  }
+  result.prompt_tokens = std::max(CountOf(doc, "prompt_eval_count"), 0);
+  result.completion_tokens = std::max(CountOf(doc, "eval_count"), 0);
+  result.raw = response.body;
+  return result;
+}
+
+}  // namespace internal
+
 ChatResult OllamaModel::DoComplete(const ChatRequest& request) {
   json body = {{"model", model_}, {"messages", json::array()}, {"stream", false}};
   for (const ChatMessage& message : request.messages) {
@@ -85,34 +120,8 @@ ChatResult OllamaModel::DoComplete(const ChatRequest& request) {
     throw internal::StatusError(endpoint_, response, {});
   }
 
-  auto bad = [&](const std::string& why) {
-    return ModelError(ModelError::Kind::kBadResponse, server, response.status,
-                      "ollama server " + server + " sent HTTP " + std::to_string(response.status) +
-                          " that is not a chat reply (" + why +
-                          "): " + internal::ErrorMessageOf(response.body));
-  };
-  const json doc = json::parse(response.body, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) throw bad("not JSON");
-  if (!doc.is_object()) throw bad("not a JSON object");
-  const auto message = doc.find("message");
-  if (message == doc.end() || !message->is_object()) {
-    throw bad(doc.contains("error") ? "an error instead of a message" : "no message");
-  }
-  const auto content = message->find("content");
-  if (content == message->end() || !content->is_string()) throw bad("no message.content");
-
-  ChatResult result;
-  result.text = content->get<std::string>();
-  if (const auto reason = doc.find("done_reason"); reason != doc.end() && reason->is_string()) {
-    result.finish_reason = reason->get<std::string>();
-  } else {
-    const auto done = doc.find("done");
-    result.finish_reason = done != doc.end() && done->is_boolean() && *done ? "stop" : "";
-  }
-  const int prompt_count = CountOf(doc, "prompt_eval_count");
-  result.prompt_tokens = std::max(prompt_count, 0);
-  result.completion_tokens = std::max(CountOf(doc, "eval_count"), 0);
-  result.raw = response.body;
+  ChatResult result = internal::DecodeOllamaChat(response, server);
+  const int prompt_count = result.prompt_tokens;
 
   if (prompt_count > 0) {
     const int estimate = EstimatePromptTokens(request.messages);

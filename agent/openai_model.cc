@@ -54,6 +54,54 @@ OpenAIModel::OpenAIModel(std::string model, const ModelOptions& options)
   api_key_ = EnvOrEmpty("OPENAI_API_KEY");
 }
 
+namespace internal {
+
+ChatResult DecodeOpenAIChat(const HttpResponse& response, const std::string& server,
+                            const std::vector<std::string>& secrets) {
+  auto bad = [&](const std::string& why) {
+    return ModelError(
+        ModelError::Kind::kBadResponse, server, response.status,
+        internal::Redact("model server " + server + " sent HTTP " +
+                             std::to_string(response.status) + " that is not a chat completion (" +
+                             why + "): " + internal::ErrorMessageOf(response.body),
+                         secrets));
+  };
+  const json doc = json::parse(response.body, nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded()) throw bad("not JSON");
+  if (!doc.is_object()) throw bad("not a JSON object");
+  const auto choices = doc.find("choices");
+  if (choices == doc.end() || !choices->is_array() || choices->empty()) {
+    throw bad(doc.contains("error") ? "an error instead of choices" : "no choices");
+  }
+  const json& choice = (*choices)[0];
+  if (!choice.is_object() || !choice.contains("message") || !choice["message"].is_object()) {
+    throw bad("no choices[0].message");
+  }
+  const json& message = choice["message"];
+  ChatResult result;
+  const auto content = message.find("content");
+  if (content != message.end() && content->is_string()) {
+    result.text = content->get<std::string>();
+  } else if (content != message.end() && !content->is_null()) {
+    throw bad("choices[0].message.content is not a string");
+  } else if (const auto refusal = message.find("refusal");
+             refusal != message.end() && refusal->is_string()) {
+    result.text = refusal->get<std::string>();
+  }
+  if (const auto finish = choice.find("finish_reason");
+      finish != choice.end() && finish->is_string()) {
+    result.finish_reason = finish->get<std::string>();
+  }
+  if (const auto usage = doc.find("usage"); usage != doc.end() && usage->is_object()) {
+    result.prompt_tokens = CountOf(*usage, "prompt_tokens");
+    result.completion_tokens = CountOf(*usage, "completion_tokens");
+  }
+  result.raw = response.body;
+  return result;
+}
+
+}  // namespace internal
+
 ChatResult OpenAIModel::DoComplete(const ChatRequest& request) {
   json body = {{"model", model_}, {"messages", json::array()}};
   for (const ChatMessage& message : request.messages) {
@@ -97,46 +145,7 @@ ChatResult OpenAIModel::DoComplete(const ChatRequest& request) {
     throw internal::StatusError(endpoint_, response, http.secrets);
   }
 
-  auto bad = [&](const std::string& why) {
-    return ModelError(
-        ModelError::Kind::kBadResponse, server, response.status,
-        internal::Redact("model server " + server + " sent HTTP " +
-                             std::to_string(response.status) + " that is not a chat completion (" +
-                             why + "): " + internal::ErrorMessageOf(response.body),
-                         http.secrets));
-  };
-  const json doc = json::parse(response.body, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) throw bad("not JSON");
-  if (!doc.is_object()) throw bad("not a JSON object");
-  const auto choices = doc.find("choices");
-  if (choices == doc.end() || !choices->is_array() || choices->empty()) {
-    throw bad(doc.contains("error") ? "an error instead of choices" : "no choices");
-  }
-  const json& choice = (*choices)[0];
-  if (!choice.is_object() || !choice.contains("message") || !choice["message"].is_object()) {
-    throw bad("no choices[0].message");
-  }
-  const json& message = choice["message"];
-  ChatResult result;
-  const auto content = message.find("content");
-  if (content != message.end() && content->is_string()) {
-    result.text = content->get<std::string>();
-  } else if (content != message.end() && !content->is_null()) {
-    throw bad("choices[0].message.content is not a string");
-  } else if (const auto refusal = message.find("refusal");
-             refusal != message.end() && refusal->is_string()) {
-    result.text = refusal->get<std::string>();
-  }
-  if (const auto finish = choice.find("finish_reason");
-      finish != choice.end() && finish->is_string()) {
-    result.finish_reason = finish->get<std::string>();
-  }
-  if (const auto usage = doc.find("usage"); usage != doc.end() && usage->is_object()) {
-    result.prompt_tokens = CountOf(*usage, "prompt_tokens");
-    result.completion_tokens = CountOf(*usage, "completion_tokens");
-  }
-  result.raw = response.body;
-  return result;
+  return internal::DecodeOpenAIChat(response, server, http.secrets);
 }
 
 }  // namespace placewise::agent

@@ -8,6 +8,7 @@
 #include <placewise/constraints/placement_problem.h>
 #include <placewise/language/reference.h>
 #include <placewise/language/text.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 
 namespace placewise::agent {
@@ -502,6 +503,16 @@ std::string ToolBox::Describe() const {
 }
 
 ToolResult ToolBox::Run(World& world, std::string_view name, std::string_view input) const {
+  // What a tool reads is a name or a short phrase; a longer input is a model gone astray.
+  if (input.size() > scene::limits::kActionInputBytes) {
+    return Fail("The Action Input is " + std::to_string(input.size()) +
+                " bytes, more than the limit of " +
+                std::to_string(scene::limits::kActionInputBytes) +
+                "; give an object id or a short location.");
+  }
+  if (const std::size_t at = scene::InvalidUtf8At(input); at != std::string_view::npos) {
+    return Fail("The Action Input is not UTF-8 text (byte " + std::to_string(at) + ").");
+  }
   try {
     if (name == "get_object_list") return GetObjectList(world);
     if (name == "get_object_pose") return GetObjectPose(world, input);

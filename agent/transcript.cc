@@ -40,7 +40,7 @@ ordered_json StepObject(const Step& step, bool full) {
 
 }  // namespace
 
-std::string StepJson(const Step& step, bool full) { return StepObject(step, full).dump(); }
+std::string StepJson(const Step& step, bool full) { return StepObject(step, full).dump(-1, ' ', false, ordered_json::error_handler_t::replace); }
 
 TranscriptWriter::TranscriptWriter(const std::string& path) {
   if (path.empty()) return;
@@ -52,14 +52,14 @@ void TranscriptWriter::Start(const std::string& command, const std::string& plan
                              const std::string& placer) {
   Write(ordered_json{
       {"type", "start"}, {"command", command}, {"planner", planner}, {"placer", placer}}
-            .dump());
+            .dump(-1, ' ', false, ordered_json::error_handler_t::replace));
   step_ = 0;
 }
 
 void TranscriptWriter::Step(const agent::Step& step) {
   ordered_json line{{"type", "step"}, {"step", ++step_}};
   line.update(StepObject(step, true));
-  Write(line.dump());
+  Write(line.dump(-1, ' ', false, ordered_json::error_handler_t::replace));
 }
 
 void TranscriptWriter::End(const PlanOutcome& outcome) {
@@ -68,8 +68,9 @@ void TranscriptWriter::End(const PlanOutcome& outcome) {
       {"status", PlanStatusName(outcome.status)},
       {"refused", outcome.refused()},
       {"final_answer", outcome.final_answer},
+      {"claimed", outcome.claimed.empty() ? ordered_json(nullptr) : ordered_json(outcome.claimed)},
       {"error", outcome.error.empty() ? ordered_json(nullptr) : ordered_json(outcome.error)}}
-            .dump());
+            .dump(-1, ' ', false, ordered_json::error_handler_t::replace));
 }
 
 void TranscriptWriter::Write(const std::string& line) {

@@ -56,7 +56,7 @@ int RenderRgbd(const RenderRgbdArgs& args) {
       out["camera_position"] = {position.x(), position.y(), position.z()};
       out["points"] = cloud.size();
       out["files"] = {"rgb.png", "depth.png", "scene_camera.json", "cloud.pcd"};
-      std::cout << out.dump(2) << "\n";
+      std::cout << JsonText(out) << "\n";
     } else {
       std::cout << "Wrote " << args.output << "/rgb.png, depth.png, scene_camera.json and "
                 << "cloud.pcd (" << cloud.size() << " points): " << camera.width << " x "

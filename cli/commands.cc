@@ -18,6 +18,7 @@
 #include <placewise/render/render.h>
 #include <placewise/scene/catalog.h>
 #include <placewise/scene/error.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 #include <placewise/scene/scene_io.h>
 #include <placewise/solver/placement_solver.h>
@@ -186,7 +187,7 @@ int RunPlace(const PlaceArgs& args) {
       out["table_margin"] = v.table_margin;
       out["objective"] = v.objective;
       out["solve_ms"] = result.solve_ms;
-      std::cout << out.dump(2) << "\n";
+      std::cout << JsonText(out) << "\n";
     } else {
       PrintPlacement(result);
       if (!args.render.empty()) std::cout << "  picture: " << args.render << "\n";
@@ -257,6 +258,7 @@ int RunRender(const RenderArgs& args) {
 
 int RunParse(const ParseArgs& args) {
   return Guard(args.json, [&]() -> int {
+    scene::CheckLength(args.command, scene::limits::kCommandBytes, "the command", "command");
     const scene::Scene scene = ReadScene(args.scene, args.models);
     const language::CommandParse parse = language::ParseCommand(args.command, scene);
     auto constraints_json = [](const std::vector<constraints::Constraint>& list) {
@@ -297,7 +299,7 @@ int RunParse(const ParseArgs& args) {
         out["refusal"] = {{"reason", language::RefusalCode(parse.refusal)},
                           {"message", parse.reason}};
       }
-      std::cout << out.dump(2) << "\n";
+      std::cout << JsonText(out) << "\n";
       return parse.question ? kNeedsClarification
                             : (parse.refusal != language::Refusal::kNone ? kInfeasible : kDone);
     }
@@ -354,7 +356,7 @@ int RunCatalog(const CatalogArgs& args) {
         c["model_sets"] = sets;
         out.push_back(c);
       }
-      std::cout << out.dump(2) << "\n";
+      std::cout << JsonText(out) << "\n";
       return kDone;
     }
     std::printf("%-22s %-18s %-22s %-7s %-9s %s\n", "class", "name", "categories", "colour",
@@ -400,7 +402,7 @@ int RunSceneCheck(const SceneCheckArgs& args) {
       out["held"] = scene.held ? ordered_json(scene.held->id) : ordered_json(nullptr);
       out["warnings"] = warnings;
       if (scene.imported_from) out["imported_from"] = *scene.imported_from;
-      std::cout << out.dump(2) << "\n";
+      std::cout << JsonText(out) << "\n";
     } else {
       std::cout << args.scene << ": ok — " << scene.objects.size() << " object"
                 << (scene.objects.size() == 1 ? "" : "s") << " on a "

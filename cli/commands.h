@@ -1,5 +1,6 @@
 // The `placewise` commands. Each returns the process exit code of the CLI contract (README):
-// 0 done, 1 usage, 2 bad input, 3 infeasible or refused, 4 model-server failure.
+// 0 done, 1 usage, 2 bad input, 3 infeasible, refused or not done, 4 model-server failure or
+// deadline, 5 a question was asked; 128 + the signal when SIGINT or SIGTERM stopped a plan.
 #pragma once
 
 #include <cstdint>
@@ -91,7 +92,8 @@ struct ModelChoice {
   std::string llm;  // offline | openai:MODEL | ollama:MODEL; empty: $PLACEWISE_LLM or offline
   std::string placer_llm;  // for the placing reasoner; empty: the same as llm
   std::string llm_url;
-  double timeout_s = 120.0;
+  double timeout_s = 20.0;     // per model request (--llm-timeout); a call ends after 30 s
+  double deadline_s = 300.0;   // per command (episode); 0: none (--deadline)
   std::string record;          // record every exchange to this JSONL file
   std::string replay;          // replay only from it
   std::string record_missing;  // replay what is there, record the rest

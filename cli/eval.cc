@@ -42,7 +42,9 @@ eval::Planner PlannerFor(const ModelChoice& choice, const ArmChoice& arm,
                          const agent::Prompts& prompts) {
   return [choice, arm, &prompts](const eval::Scenario& scenario, const scene::Scene& scene,
                                  const agent::AgentOptions& options) {
-    return PlanCommands(choice, arm, prompts, scenario.commands, scene, options);
+    agent::AgentOptions timed = options;
+    if (timed.deadline_s <= 0.0) timed.deadline_s = choice.deadline_s;
+    return PlanCommands(choice, arm, prompts, scenario.commands, scene, timed);
   };
 }
 
@@ -165,7 +167,7 @@ int RunEvalCheck(const EvalCheckArgs& args) {
       out["expect"] = expects;
       out["reasons"] = reasons;
       out["tags"] = tags;
-      std::cout << out.dump(2) << "\n";
+      std::cout << JsonText(out) << "\n";
       return kDone;
     }
     std::cout << suite.name << ": " << suite.scenarios.size() << " scenarios, " << commands

@@ -2,10 +2,14 @@
 // text by default, one JSON document with --json, messages on stderr; exit 0 done, 1 usage,
 // 2 bad input, 3 infeasible or refused, 4 model-server failure, 5 a question was asked.
 #include <CLI/CLI.hpp>
+#include <cstring>
 #include <iostream>
+
+#include <placewise/scene/limits.h>
 
 #include "cli/commands.h"
 #include "cli/perception_commands.h"
+#include "cli/support.h"
 
 #ifndef PLACEWISE_VERSION
 #define PLACEWISE_VERSION "0.0.0"
@@ -85,7 +89,13 @@ int main(int argc, char** argv) {
                         "Model server base URL (default: $OPENAI_BASE_URL, OpenAI, or "
                         "http://localhost:11434 for ollama)");
     command->add_option("--llm-timeout", choice->timeout_s,
-                        "Seconds per model request (default 120)");
+                        "Seconds per model request (default 20); a call, retries included, ends "
+                        "after 30 s or this, whichever is longer")
+        ->check(CLI::PositiveNumber);
+    command->add_option("--deadline", choice->deadline_s,
+                        "Seconds a command may take in all (default 300; 0: no limit); the "
+                        "steps so far are kept and the exit code is 4")
+        ->check(CLI::NonNegativeNumber);
     auto* record = command->add_option("--record", choice->record,
                                        "Record every model exchange to this JSONL file");
     auto* replay = command->add_option(
@@ -275,12 +285,30 @@ int main(int argc, char** argv) {
   parse_cmd->add_option("command", parse.command, "The command, in English")->required();
   parse_cmd->add_flag("--json", parse.json, "One JSON document on stdout");
 
+  // --json anywhere asks for JSON errors too, even when the rest of the line does not parse.
+  bool json = false;
+  for (int i = 1; i < argc; ++i) json = json || std::strcmp(argv[i], "--json") == 0;
+  // Every argument is text placewise may echo: it must be UTF-8.
+  for (int i = 1; i < argc; ++i) {
+    if (const std::size_t at = placewise::scene::InvalidUtf8At(argv[i]);
+        at != std::string::npos) {
+      return Fail(json, kBadInput, "bad_input",
+                  "argument " + std::to_string(i) + " ('" +
+                      placewise::scene::Printable(argv[i], 60) + "') is not UTF-8: invalid byte " +
+                      std::to_string(at));
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kDone : kUsage;
+    // --help and --version are "errors" that succeed.
+    if (e.get_exit_code() == 0 || !json) {
+      const int code = app.exit(e);
+      return code == 0 ? kDone : kUsage;
+    }
+    return Fail(true, kUsage, "usage", e.what() + std::string(" (run with --help for the usage)"));
   }
+  InstallStopHandlers();
   if (place_cmd->parsed()) return RunPlace(place);
   if (plan_cmd->parsed()) {
     plan.perception.seed = plan.arm.seed;

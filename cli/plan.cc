@@ -3,6 +3,7 @@
 #include <readline/readline.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include <placewise/agent/agent.h>
+#include <placewise/agent/deadline.h>
 #include <placewise/agent/language_model.h>
 #include <placewise/agent/offline_planner.h>
 #include <placewise/agent/placing_reasoner.h>
@@ -29,6 +31,7 @@
 #include <placewise/execution/executor.h>
 #include <placewise/render/render.h>
 #include <placewise/scene/error.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 #include <placewise/scene/scene_io.h>
 #include "cli/commands.h"
@@ -203,7 +206,10 @@ int ExitCodeOf(const agent::PlanOutcome& outcome) {
     case agent::PlanOutcome::Status::kDone:
       return kDone;
     case agent::PlanOutcome::Status::kModelFailed:
+    case agent::PlanOutcome::Status::kDeadline:
       return kModelServer;
+    case agent::PlanOutcome::Status::kInterrupted:
+      return 128 + (StopSignal() != 0 ? StopSignal() : SIGINT);
     case agent::PlanOutcome::Status::kNeedsClarification:
       return kNeedsClarification;
     default:
@@ -257,9 +263,11 @@ agent::PlanOutcome RunCommand(const std::string& command, agent::Session& sessio
 }
 
 // The agent's options for a command line: the budget, live steps into the transcript.
-agent::AgentOptions LiveOptions(int max_steps, Transcript& transcript, std::ostream* live) {
+agent::AgentOptions LiveOptions(int max_steps, double deadline_s, Transcript& transcript,
+                                std::ostream* live) {
   agent::AgentOptions options;
   options.max_steps = max_steps;
+  options.deadline_s = deadline_s;
   options.on_step = [&transcript, live](const agent::Step& step) {
     transcript.Step(step);
     if (live) PrintStep(*live, step);
@@ -288,7 +296,11 @@ std::vector<agent::PlanOutcome> PlanCommands(const ModelChoice& choice, const Ar
   std::vector<agent::PlanOutcome> outcomes;
   for (const std::string& command : commands) {
     outcomes.push_back(session.Run(command));
-    if (outcomes.back().status == agent::PlanOutcome::Status::kModelFailed) break;
+    const agent::PlanOutcome::Status status = outcomes.back().status;
+    if (status == agent::PlanOutcome::Status::kModelFailed ||
+        status == agent::PlanOutcome::Status::kDeadline ||
+        status == agent::PlanOutcome::Status::kInterrupted)
+      break;
   }
   return outcomes;
 }
@@ -306,6 +318,7 @@ int RunPlan(const PlanArgs& args) {
       throw scene::InputError(
           "command", "the command is empty; say what to do, e.g. \"make a bowl of fruits\"");
     }
+    scene::CheckLength(args.command, scene::limits::kCommandBytes, "the command", "command");
     if (args.max_steps < 0) throw scene::InputError("max-steps", "must be at least 1 (0: the default)");
     scene::Scene scene = Perceive(ReadScene(args.scene, args.models), args.perception);
     const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
@@ -317,7 +330,8 @@ int RunPlan(const PlanArgs& args) {
     agent::World world(scene, *planner->executor, *planner->reasoner);
     agent::Session session(
         world, planner->Policies(prompts),
-        LiveOptions(args.max_steps, transcript, args.json ? nullptr : &std::cout));
+        LiveOptions(args.max_steps, args.choice.deadline_s, transcript,
+                    args.json ? nullptr : &std::cout));
     const agent::PlanOutcome outcome = RunCommand(args.command, session, *planner, transcript);
     if (!args.out_scene.empty()) WriteSceneFor(outcome.scene, args.out_scene, "out-scene");
     if (!args.render.empty()) {
@@ -335,6 +349,7 @@ int RunPlan(const PlanArgs& args) {
       out["refused"] = outcome.refused();
       out["status"] = agent::PlanStatusName(outcome.status);
       if (!outcome.reason.empty()) out["reason"] = outcome.reason;
+      if (!outcome.claimed.empty()) out["claimed"] = outcome.claimed;
       if (outcome.status == agent::PlanOutcome::Status::kNeedsClarification) {
         out["question"] = outcome.question;
         out["candidates"] = outcome.candidates;
@@ -348,7 +363,7 @@ int RunPlan(const PlanArgs& args) {
       if (!outcome.error.empty()) {
         out["error"] = {{"code", "model_failed"}, {"message", outcome.error}};
       }
-      std::cout << out.dump(2) << "\n";
+      std::cout << JsonText(out) << "\n";
     } else {
       if (outcome.status == agent::PlanOutcome::Status::kNeedsClarification) {
         std::cout << "Question: " << outcome.question << "\n";
@@ -366,6 +381,13 @@ int RunPlan(const PlanArgs& args) {
     }
     if (outcome.status == agent::PlanOutcome::Status::kModelFailed) {
       std::cerr << "placewise: model server failed: " << outcome.error << "\n";
+    } else if (outcome.status == agent::PlanOutcome::Status::kDeadline) {
+      std::cerr << "placewise: the deadline of " << args.choice.deadline_s
+                << " s (--deadline) ran out\n";
+    } else if (outcome.status == agent::PlanOutcome::Status::kInterrupted) {
+      std::cerr << "placewise: interrupted; the steps so far are above and in the transcript\n";
+    } else if (outcome.status == agent::PlanOutcome::Status::kNotDone) {
+      std::cerr << "placewise: not done: " << outcome.final_answer << "\n";
     }
     return ExitCodeOf(outcome);
   });
@@ -413,15 +435,27 @@ int RunSession(const SessionArgs& args) {
     Transcript transcript(args.transcript);
     agent::World world(scene, *planner->executor, *planner->reasoner);
     agent::Session session(world, planner->Policies(prompts),
-                           LiveOptions(args.max_steps, transcript, &std::cout));
+                           LiveOptions(args.max_steps, args.choice.deadline_s, transcript, &std::cout));
     std::vector<scene::Scene> history;  // scenes before each command, for :undo
     const bool interactive = isatty(STDIN_FILENO) != 0;
     std::cout << "placewise session on " << args.scene << " (planner " << planner->planner_name
               << ", placer " << planner->placer_name << "). :help lists the commands.\n";
-    while (const std::optional<std::string> raw = ReadLine(interactive)) {
+    while (!agent::StopRequested()) {
+      const std::optional<std::string> raw = ReadLine(interactive);
+      if (!raw) break;
       const std::string line = Trim(*raw);
       if (line.empty()) continue;
-      if (!interactive) std::cout << "placewise> " << line << "\n";
+      if (!interactive) std::cout << "placewise> " << scene::Printable(line, 2000) << "\n";
+      // A line that is not UTF-8 or is too long is not a command; the session goes on.
+      if (const std::size_t bad = scene::InvalidUtf8At(line); bad != std::string::npos) {
+        std::cout << "error: the line is not UTF-8 text (byte " << bad << "); nothing was done\n";
+        continue;
+      }
+      if (line.size() > scene::limits::kCommandBytes) {
+        std::cout << "error: the line is " << line.size() << " bytes, more than the limit of "
+                  << scene::limits::kCommandBytes << "; nothing was done\n";
+        continue;
+      }
       if (line[0] != ':') {
         history.push_back(world.scene());
         try {

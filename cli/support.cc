@@ -1,14 +1,17 @@
 #include "cli/support.h"
 
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
+#include <placewise/agent/deadline.h>
 #include <placewise/language/location.h>
 #include <placewise/language/reference.h>
 #include <placewise/scene/error.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 #include <placewise/scene/scene_io.h>
 
@@ -26,20 +29,50 @@ std::string Fixed(double value, int digits) {
   return buffer;
 }
 
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+void OnStopSignal(int signal) {
+  g_stop_signal = signal;
+  agent::RequestStop();
+}
+
+}  // namespace
+
+void InstallStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = &OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  // No SA_RESTART: a blocking read (a session's next line) returns. SA_RESETHAND: a second
+  // signal takes its default action and ends the process.
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+int StopSignal() { return g_stop_signal; }
+
+std::string JsonText(const ordered_json& document) {
+  return document.dump(2, ' ', false, ordered_json::error_handler_t::replace);
+}
+
 int Fail(bool json, int exit_code, const std::string& code, const std::string& message,
          const std::string& field, ordered_json details) {
-  std::cerr << "placewise: " << message << "\n";
+  // Messages echo what came in; whatever slipped past the checks is escaped here.
+  const std::string safe = scene::Printable(message, 2000);
+  std::cerr << "placewise: " << safe << "\n";
   if (json) {
     ordered_json error;
     error["code"] = code;
-    error["message"] = message;
+    error["message"] = safe;
     if (!field.empty()) error["field"] = field;
     ordered_json out;
     out["error"] = error;
     if (!details.is_null()) {
       for (auto& [key, value] : details.items()) out[key] = value;
     }
-    std::cout << out.dump(2) << "\n";
+    std::cout << JsonText(out) << "\n";
   }
   return exit_code;
 }
@@ -59,9 +92,24 @@ int Guard(bool json, const std::function<int()>& command) {
   } catch (const language::PhraseError& e) {
     return Fail(json, kBadInput, "not_understood", e.message(), e.field());
   } catch (const scene::InputError& e) {
-    return Fail(json, kBadInput, "bad_input", e.what(), e.field());
+    // (e.message(), not e.what(): a C string ends at the first NUL)
+    return Fail(json, kBadInput, "bad_input",
+                e.field().empty() ? e.message() : e.field() + ": " + e.message(), e.field());
+  } catch (const nlohmann::json::exception& e) {
+    // Inputs are checked before they are read; this is a reader that missed a case.
+    return Fail(json, kBadInput, "bad_input",
+                std::string("the input could not be read (JSON error ") + std::to_string(e.id) +
+                    ")");
+  } catch (const std::length_error&) {
+    return Fail(json, kBadInput, "too_large", "the input asks for more memory than there is");
+  } catch (const std::bad_alloc&) {
+    return Fail(json, kBadInput, "too_large", "the input asks for more memory than there is");
+  } catch (const std::invalid_argument& e) {
+    // placewise's own options checks (a model URL, a robot option) say what is wrong.
+    return Fail(json, kBadInput, "bad_input", e.what());
   } catch (const std::exception& e) {
-    return Fail(json, kBadInput, "error", e.what());
+    return Fail(json, kBadInput, "internal_error",
+                std::string("internal error (please report it with the input): ") + e.what());
   }
 }
 
@@ -126,7 +174,7 @@ void ReportImport(bool json, const std::string& source, const std::string& outpu
     }
     out["objects"] = objects;
     out["warnings"] = warnings;
-    std::cout << out.dump(2) << "\n";
+    std::cout << JsonText(out) << "\n";
     return;
   }
   const std::size_t n = scene.objects.size();

@@ -16,10 +16,20 @@ namespace placewise::cli {
 nlohmann::ordered_json Number(double value);
 std::string Fixed(double value, int digits = 3);
 
+// A document for stdout, indented; bytes that are not UTF-8 (none should reach here: inputs are
+// checked) come out as U+FFFD instead of aborting the write.
+std::string JsonText(const nlohmann::ordered_json& document);
+
 // Prints an error on stderr and, for --json, as {"error": {...}} on stdout, with `details`
 // merged at the top level. Returns `exit_code`.
 int Fail(bool json, int exit_code, const std::string& code, const std::string& message,
          const std::string& field = "", nlohmann::ordered_json details = nullptr);
+
+// SIGINT and SIGTERM ask running episodes to stop (agent::RequestStop): a plan ends at its next
+// step and still writes its transcript's end and its JSON. A second signal ends the process.
+void InstallStopHandlers();
+// The signal that asked to stop (0: none).
+int StopSignal();
 
 // Runs a command, turning bad input of every kind into exit code 2 with a message naming it.
 int Guard(bool json, const std::function<int()>& command);

@@ -55,7 +55,7 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
     const auto names = RelationNames();
     const std::string hint = scene::DidYouMean(name, names);
     throw InputError(field + ".relation",
-                     "unknown relation \"" + name + "\"" +
+                     "unknown relation \"" + scene::Printable(name, 40) + "\"" +
                          (hint.empty() ? " (one of " + scene::JoinList(names) + ")" : hint));
   }
   constraint.relation = *relation;
@@ -64,6 +64,12 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
     if (reference.is_string()) {
       constraint.reference.push_back(reference.get<std::string>());
     } else if (reference.is_array()) {
+      if (reference.size() > scene::limits::kReferences) {
+        throw InputError(field + ".reference",
+                         "a constraint refers to at most " +
+                             std::to_string(scene::limits::kReferences) + " objects, got " +
+                             std::to_string(reference.size()));
+      }
       for (std::size_t i = 0; i < reference.size(); ++i) {
         if (!reference[i].is_string()) {
           throw InputError(field + ".reference[" + std::to_string(i) + "]",
@@ -92,7 +98,7 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
     const auto parsed = FrameNamed(frame);
     if (!parsed) {
       const std::vector<std::string> frames = {"robot", "user", "object"};
-      throw InputError(field + ".frame", "unknown frame \"" + frame + "\"" +
+      throw InputError(field + ".frame", "unknown frame \"" + scene::Printable(frame, 40) + "\"" +
                                              scene::DidYouMean(frame, frames) +
                                              " (robot, user or object)");
     }
@@ -109,7 +115,7 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
       const auto regions = RegionNames();
       const std::string hint = scene::DidYouMean(region, regions);
       throw InputError(field + ".region",
-                       "unknown region \"" + region + "\"" +
+                       "unknown region \"" + scene::Printable(region, 40) + "\"" +
                            (hint.empty() ? " (one of " + scene::JoinList(regions) + ")" : hint));
     }
     constraint.region = *parsed;
@@ -127,7 +133,7 @@ Constraint ParseConstraint(const json& value, const std::string& field) {
       throw InputError(field + ".point", "at needs a point [x, y] of the table (metres)");
     const json& point = value.at("point");
     if (!point.is_array() || point.size() != 2)
-      throw InputError(field + ".point", "expected [x, y] in metres, got " + point.dump());
+      throw InputError(field + ".point", "expected [x, y] in metres, got " + scene::EchoJson(point));
     constraint.point = {scene::ReadNumber(point[0], field + ".point[0]"),
                         scene::ReadNumber(point[1], field + ".point[1]")};
   } else {
@@ -434,6 +440,11 @@ ConstraintSet ParseConstraintSet(std::string_view json_text, const scene::Scene*
     throw InputError("constraints", "expected a list of constraints");
   }
   const json& list = document.at("constraints");
+  if (list.size() > scene::limits::kConstraints) {
+    throw InputError("constraints", "a placement takes at most " +
+                                        std::to_string(scene::limits::kConstraints) +
+                                        " constraints, got " + std::to_string(list.size()));
+  }
   for (std::size_t i = 0; i < list.size(); ++i) {
     set.constraints.push_back(ParseConstraint(list[i], "constraints[" + std::to_string(i) + "]"));
   }
@@ -450,11 +461,11 @@ void ValidateConstraintSet(const ConstraintSet& set, const scene::Scene& scene) 
     const std::string field = "constraints[" + std::to_string(i) + "].reference";
     for (const std::string& id : c.reference) {
       if (id == set.object) {
-        throw InputError(field, set.object + " cannot be placed relative to itself");
+        throw InputError(field, scene::Printable(set.object, 60) + " cannot be placed relative to itself");
       }
       if (!scene.Find(id)) {
         const std::string hint = scene::DidYouMean(id, ids);
-        throw InputError(field, "reference '" + id + "' is not in the scene" + hint + " (" +
+        throw InputError(field, "reference '" + scene::Printable(id, 60) + "' is not in the scene" + hint + " (" +
                                     (ids.empty() ? std::string("the table is empty")
                                                  : "objects: " + scene::JoinList(ids, 30)) +
                                     ")");
@@ -463,7 +474,7 @@ void ValidateConstraintSet(const ConstraintSet& set, const scene::Scene& scene) 
     for (std::size_t a = 0; a < c.reference.size(); ++a) {
       for (std::size_t b = a + 1; b < c.reference.size(); ++b) {
         if (c.reference[a] == c.reference[b]) {
-          throw InputError(field, "'" + c.reference[a] + "' appears twice");
+          throw InputError(field, "'" + scene::Printable(c.reference[a], 60) + "' appears twice");
         }
       }
     }

@@ -8,6 +8,7 @@
 
 #include <placewise/constraints/placement_problem.h>
 #include <placewise/scene/error.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 #include <placewise/scene/scene_io.h>
 #include "scene/json_util.h"
@@ -34,7 +35,7 @@ Category ParseCategory(const json& value, const std::string& field) {
   }
   throw InputError(field,
                    "expected \"simple\", \"high_level\", \"infeasible\" or \"clarification\", got " +
-                       value.dump());
+                       scene::EchoJson(value));
 }
 
 std::string ReadString(const json& object, const char* key, const std::string& field) {
@@ -42,7 +43,7 @@ std::string ReadString(const json& object, const char* key, const std::string& f
   if (!object.contains(key)) throw InputError(where, "missing");
   const json& value = object.at(key);
   if (!value.is_string() || value.get<std::string>().empty())
-    throw InputError(where, "expected a non-empty string, got " + value.dump());
+    throw InputError(where, "expected a non-empty string, got " + scene::EchoJson(value));
   return value.get<std::string>();
 }
 
@@ -50,7 +51,7 @@ std::vector<std::string> ReadStrings(const json& value, const std::string& field
                                      bool allow_empty) {
   if (!value.is_array() || (!allow_empty && value.empty()))
     throw InputError(field, std::string("expected a ") + (allow_empty ? "" : "non-empty ") +
-                                "list of strings, got " + value.dump());
+                                "list of strings, got " + scene::EchoJson(value));
   std::vector<std::string> out;
   for (std::size_t i = 0; i < value.size(); ++i) {
     if (!value[i].is_string() || value[i].get<std::string>().empty())
@@ -66,7 +67,7 @@ std::vector<std::string> GoalObjects(const json& value, const scene::Scene& scen
   std::vector<std::string> ids;
   const auto require = [&](const std::string& id, const std::string& where) {
     if (!scene.Find(id) && !(scene.held && scene.held->id == id)) {
-      throw InputError(where, "'" + id + "' is not in the scenario's scene (objects: " +
+      throw InputError(where, "'" + scene::Printable(id, 60) + "' is not in the scenario's scene (objects: " +
                                   scene::JoinList(scene.ids()) + ")");
     }
     ids.push_back(id);
@@ -111,7 +112,7 @@ int ReadNeed(json& term, int count, const std::string& field) {
     if (q == "any") {
       need = 1;
     } else if (q != "all") {
-      throw InputError(field + ".quantifier", "expected \"all\" or \"any\", got " + q.dump());
+      throw InputError(field + ".quantifier", "expected \"all\" or \"any\", got " + scene::EchoJson(q));
     }
     term.erase("quantifier");
   }
@@ -119,7 +120,7 @@ int ReadNeed(json& term, int count, const std::string& field) {
     const json n = term.at("at_least");
     if (!n.is_number_integer() || n.get<int>() < 1 || n.get<int>() > count)
       throw InputError(field + ".at_least", "expected an integer from 1 to " +
-                                                std::to_string(count) + ", got " + n.dump());
+                                                std::to_string(count) + ", got " + scene::EchoJson(n));
     need = n.get<int>();
     term.erase("at_least");
   }
@@ -234,8 +235,14 @@ Scenario ParseScenario(const json& value, const std::string& field) {
                      "give either \"command\" (one) or \"commands\" (a session, in order)");
   if (value.contains("command")) {
     s.commands = {ReadString(value, "command", named)};
+    scene::CheckLength(s.commands[0], scene::limits::kCommandBytes, "the command",
+                       named + ".command");
   } else {
     s.commands = ReadStrings(value.at("commands"), named + ".commands", false);
+    for (std::size_t i = 0; i < s.commands.size(); ++i) {
+      scene::CheckLength(s.commands[i], scene::limits::kCommandBytes, "the command",
+                         named + ".commands[" + std::to_string(i) + "]");
+    }
   }
   if (!value.contains("scene")) throw InputError(named + ".scene", "missing (an inline scene)");
   try {
@@ -306,7 +313,7 @@ Scenario ParseScenario(const json& value, const std::string& field) {
   if (value.contains("max_steps")) {
     const json& steps = value.at("max_steps");
     if (!steps.is_number_integer() || steps.get<int>() < 1)
-      throw InputError(named + ".max_steps", "expected a positive integer, got " + steps.dump());
+      throw InputError(named + ".max_steps", "expected a positive integer, got " + scene::EchoJson(steps));
     s.max_steps = steps.get<int>();
   }
   if (value.contains("tags")) {
@@ -478,7 +485,7 @@ Suite ReadSuiteFile(const std::string& path) {
     suite.path = path;
     return suite;
   } catch (const InputError& e) {
-    throw InputError(e.field(), e.message() + " (in " + path + ")");
+    throw InputError(e.field(), e.message() + " (in " + scene::Printable(path, 200) + ")");
   }
 }
 

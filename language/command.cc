@@ -13,6 +13,7 @@
 #include <placewise/constraints/placement_problem.h>
 #include <placewise/language/location.h>
 #include <placewise/language/reference.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 #include <placewise/scene/polygon.h>
 
@@ -3394,6 +3395,18 @@ std::optional<std::pair<std::string, std::vector<std::string>>> Corrected(
 
 CommandParse ParseCommand(std::string_view command, const scene::Scene& scene,
                           const Discourse& discourse, const CommandOptions& options) {
+  // Text no person says: not UTF-8, or past the limit. Refused before any work grows with it.
+  const std::size_t invalid = scene::InvalidUtf8At(command);
+  if (invalid != std::string_view::npos || command.size() > scene::limits::kCommandBytes) {
+    CommandParse refused;
+    refused.refusal = Refusal::kNotUnderstood;
+    refused.reason = invalid != std::string_view::npos
+                         ? "the command is not UTF-8 text (byte " + std::to_string(invalid) + ")"
+                         : "the command is " + std::to_string(command.size()) +
+                               " bytes, more than the limit of " +
+                               std::to_string(scene::limits::kCommandBytes);
+    return refused;
+  }
   CommandParse first = Parser(command, scene, discourse, options).Run();
   if (first.refusal != Refusal::kNotUnderstood) return first;
   // Read again with the words it does not know taken as the known words they misspell.

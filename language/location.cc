@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <placewise/language/text.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 
 // How the grammar reads a phrase.
@@ -1390,6 +1391,13 @@ class PhraseParser {
 
 ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene,
                                    std::string_view object, const PhraseOptions& options) {
+  if (const std::size_t at = scene::InvalidUtf8At(text); at != std::string_view::npos)
+    throw PhraseError("the location is not UTF-8 text (byte " + std::to_string(at) + ")");
+  if (text.size() > scene::limits::kCommandBytes) {
+    throw PhraseError("the location is " + std::to_string(text.size()) +
+                      " bytes, more than the limit of " +
+                      std::to_string(scene::limits::kCommandBytes));
+  }
   PhraseParser parser(text, scene, object, options);
   return parser.Parse();
 }

@@ -9,6 +9,7 @@
 
 #include <placewise/scene/catalog.h>
 #include <placewise/scene/error.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 #include <placewise/scene/scene_io.h>
 #include "scene/json_util.h"
@@ -331,14 +332,14 @@ DetectionFrame ParseDetections(std::string_view json_text, const std::string& wh
   scene::CheckKeys(document, "", kFrameKeys);
   const json& frame_name = Required(document, "frame", "", "\"camera\"");
   if (frame_name != "camera")
-    throw InputError("frame", "expected \"camera\", got " + frame_name.dump());
+    throw InputError("frame", "expected \"camera\", got " + scene::EchoJson(frame_name));
   DetectionFrame frame;
   const json& set = Required(document, "model_set", "", "ycb_ichores or ycbv");
   const std::vector<std::string> sets = ModelSets();
   if (!set.is_string() ||
       std::find(sets.begin(), sets.end(), set.get<std::string>()) == sets.end()) {
     const std::string given = set.is_string() ? set.get<std::string>() : set.dump();
-    throw InputError("model_set", "unknown model set '" + given + "'" +
+    throw InputError("model_set", "unknown model set '" + scene::Printable(given, 40) + "'" +
                                       scene::DidYouMean(given, sets) +
                                       " (known: " + scene::JoinList(sets) + ")");
   }
@@ -360,6 +361,11 @@ DetectionFrame ParseDetections(std::string_view json_text, const std::string& wh
   }
   const json& detections = Required(document, "detections", "", "a list, possibly empty");
   if (!detections.is_array()) throw InputError("detections", "expected a list of detections");
+  if (detections.size() > scene::limits::kObjects) {
+    throw InputError("detections", "a frame holds at most " +
+                                       std::to_string(scene::limits::kObjects) +
+                                       " detections, got " + std::to_string(detections.size()));
+  }
   const std::vector<std::string> names = NamesOf(frame.model_set);
   for (std::size_t i = 0; i < detections.size(); ++i) {
     frame.detections.push_back(ParseDetection(
@@ -373,7 +379,7 @@ DetectionFrame ReadDetectionsFile(const std::string& path) {
   try {
     return ParseDetections(text, "detections");
   } catch (const InputError& e) {
-    throw InputError(e.field(), e.message() + " (in " + path + ")");
+    throw InputError(e.field(), e.message() + " (in " + scene::Printable(path, 200) + ")");
   }
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <placewise/scene/error.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 
 namespace placewise::scene {
@@ -95,23 +96,95 @@ class JsonPathTracker {
 
 }  // namespace internal
 
+// A value of a document for a message: compact, cut after 60 bytes, never invalid UTF-8.
+inline std::string EchoJson(const nlohmann::json& value) {
+  return Printable(value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), 60);
+}
+
+namespace internal {
+
+// Throws when arrays and objects nest deeper than limits::kJsonDepth: one pass over the text,
+// before the parser (whose values would be destroyed, and echoed, recursively).
+inline void CheckJsonDepth(std::string_view text, const std::string& what) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  std::size_t line = 1;
+  for (const char c : text) {
+    if (c == '\n') ++line;
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limits::kJsonDepth) {
+        throw InputError("", "the " + what + " JSON nests arrays and objects more than " +
+                                 std::to_string(limits::kJsonDepth) + " levels deep (line " +
+                                 std::to_string(line) + ")");
+      }
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
+// Throws for a key or string with a NUL character or longer than limits::kJsonStringBytes,
+// naming its field. Depth is bounded by CheckJsonDepth.
+inline void CheckJsonStrings(const nlohmann::json& value, const std::string& field,
+                             const std::string& what) {
+  auto check = [&](const std::string& text, const std::string& at) {
+    if (text.find('\0') != std::string::npos) {
+      throw InputError(at, "a NUL character (\\u0000) is not allowed in the " + what + " JSON");
+    }
+    CheckLength(text, limits::kJsonStringBytes, "a string", at);
+  };
+  if (value.is_string()) {
+    check(value.get_ref<const std::string&>(), field);
+  } else if (value.is_object()) {
+    for (const auto& [key, item] : value.items()) {
+      const std::string at = field.empty() ? Printable(key, 40) : field + "." + Printable(key, 40);
+      check(key, at);
+      CheckJsonStrings(item, at, what);
+    }
+  } else if (value.is_array()) {
+    for (std::size_t i = 0; i < value.size(); ++i)
+      CheckJsonStrings(value[i], field + "[" + std::to_string(i) + "]", what);
+  }
+}
+
+}  // namespace internal
+
 // Parses a whole document; a syntax error names the line and column, a number too large for a
-// double names its field.
+// double names its field. Before parsing, the text is held to the input limits (limits.h):
+// at most limits::kFileBytes, UTF-8, nested at most limits::kJsonDepth deep; after, no string
+// holds a NUL or is longer than limits::kJsonStringBytes.
 inline nlohmann::json ParseJsonDocument(std::string_view text, const std::string& what) {
+  CheckLength(text, limits::kFileBytes, "the " + what + " JSON");
+  CheckUtf8(text, "the " + what + " JSON");
+  internal::CheckJsonDepth(text, what);
+  nlohmann::json document;
   try {
-    return nlohmann::json::parse(text.begin(), text.end());
+    document = nlohmann::json::parse(text.begin(), text.end());
   } catch (const nlohmann::json::parse_error& e) {
     std::string message = e.what();
     if (const auto bracket = message.find("] "); bracket != std::string::npos) {
       message = message.substr(bracket + 2);
     }
-    throw InputError("", "malformed " + what + " JSON: " + message);
+    throw InputError("", "malformed " + what + " JSON: " + Printable(message, 300));
   } catch (const nlohmann::json::exception&) {
     internal::JsonPathTracker tracker;
     nlohmann::json::sax_parse(text.begin(), text.end(), &tracker);
-    throw InputError(tracker.Path(), "expected a finite number, got " + tracker.token() +
+    throw InputError(tracker.Path(), "expected a finite number, got " +
+                                         Printable(tracker.token(), 40) +
                                          " (too large for a double) in the " + what + " JSON");
   }
+  internal::CheckJsonStrings(document, "", what);
+  return document;
 }
 
 // Rejects keys outside `allowed`, suggesting the nearest allowed key.
@@ -119,9 +192,10 @@ inline void CheckKeys(const nlohmann::json& object, const std::string& field,
                       const std::vector<std::string>& allowed) {
   for (const auto& [key, value] : object.items()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-    const std::string hint = DidYouMean(key, allowed);
+    const std::string hint = key.size() <= 64 ? DidYouMean(key, allowed) : "";
+    const std::string name = Printable(key, 40);
     throw InputError(
-        field.empty() ? key : field + "." + key,
+        field.empty() ? name : field + "." + name,
         "unknown field" + (hint.empty() ? " (expected one of " + JoinList(allowed) + ")" : hint));
   }
 }

@@ -36,6 +36,8 @@ int EditDistance(std::string_view a, std::string_view b) {
 
 std::optional<std::string> NearestName(std::string_view name,
                                        std::span<const std::string> candidates) {
+  // A name far longer than any candidate is near none of them (and costs length² to compare).
+  if (name.size() > 128) return std::nullopt;
   const std::string folded = Fold(name);
   std::optional<std::string> best;
   int best_distance = std::numeric_limits<int>::max();
@@ -55,6 +57,7 @@ std::optional<std::string> NearestName(std::string_view name,
 std::string DidYouMean(std::string_view name, std::span<const std::string> candidates) {
   const auto nearest = NearestName(name, candidates);
   if (!nearest || *nearest == name) return "";
+  // (nearest is a candidate: a known, printable name)
   return " (did you mean \"" + *nearest + "\"?)";
 }
 

@@ -69,6 +69,17 @@ Shape ParseShape(const json& value, const std::string& field, const SceneReadOpt
   return Shape::Mesh(mesh, scale);
 }
 
+// An id is a name people and models write: at most 128 bytes, no control characters.
+void CheckId(const std::string& id, const std::string& field) {
+  CheckLength(id, 128, "an id", field);
+  for (const char c : id) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      throw InputError(field, "an id may not hold control characters, got '" + Printable(id, 60) +
+                                  "'");
+    }
+  }
+}
+
 Object ParseObject(const json& value, const std::string& field, const SceneReadOptions& options,
                    bool needs_position, bool imported) {
   if (!value.is_object()) {
@@ -83,6 +94,7 @@ Object ParseObject(const json& value, const std::string& field, const SceneReadO
     throw InputError(field + ".id", "expected a non-empty string");
   }
   const std::string id = value.at("id").get<std::string>();
+  CheckId(id, field + ".id");
   std::string class_id = id;
   if (value.contains("class")) {
     if (!value.at("class").is_string()) throw InputError(field + ".class", "expected a string");
@@ -103,7 +115,7 @@ Object ParseObject(const json& value, const std::string& field, const SceneReadO
         const std::string hint = DidYouMean(class_id, classes);
         throw InputError(
             field + (value.contains("class") ? ".class" : ".id"),
-            "unknown class '" + class_id + "'" +
+            "unknown class '" + Printable(class_id, 60) + "'" +
                 (hint.empty() ? "; give \"class\" (a catalog class or \"custom\" with a shape)"
                               : hint));
       }
@@ -143,7 +155,7 @@ Object ParseObject(const json& value, const std::string& field, const SceneReadO
     const auto color = options.catalog->ColorNamed(word);
     if (!color) {
       const auto colors = options.catalog->color_names();
-      throw InputError(field + ".color", "unknown colour '" + word + "'" +
+      throw InputError(field + ".color", "unknown colour '" + Printable(word, 40) + "'" +
                                              DidYouMean(word, colors) +
                                              " (known: " + JoinList(colors) + ")");
     }
@@ -225,8 +237,17 @@ std::string OneLine(const ordered_json& value) {
 }  // namespace
 
 std::string ReadTextFile(const std::string& path, const std::string& what) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw InputError(what, "'" + Printable(path, 200) + "' is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(what, "cannot open '" + path + "'");
+  if (!in) throw InputError(what, "cannot open '" + Printable(path, 200) + "'");
+  const auto size = std::filesystem::file_size(path, error);
+  if (!error && size > limits::kFileBytes) {
+    throw InputError(what, "'" + Printable(path, 200) + "' is " + std::to_string(size) +
+                               " bytes, more than the limit of " +
+                               std::to_string(limits::kFileBytes) + " for a " + what + " file");
+  }
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -239,7 +260,7 @@ Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
   CheckKeys(document, "", kSceneKeys);
   if (!document.contains("version")) throw InputError("version", "missing (expected 1)");
   if (!document.at("version").is_number_integer() || document.at("version") != 1) {
-    throw InputError("version", "expected 1, got " + document.at("version").dump());
+    throw InputError("version", "expected 1, got " + EchoJson(document.at("version")));
   }
   Scene scene;
   scene.meshes = options.meshes;
@@ -252,9 +273,11 @@ Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
     throw InputError("table.size", "missing (expected [sx, sy] in metres)");
   scene.table.size = ReadVector<2>(table.at("size"), "table.size", "[sx, sy]");
   for (int i = 0; i < 2; ++i) {
-    if (scene.table.size[i] <= 0.0) {
+    if (scene.table.size[i] <= 0.0 || scene.table.size[i] > limits::kTableSide) {
       throw InputError("table.size[" + std::to_string(i) + "]",
-                       "a table size must be positive, got " + FormatNumber(scene.table.size[i]));
+                       "a table side must be positive and at most " +
+                           FormatNumber(limits::kTableSide) + " m, got " +
+                           FormatNumber(scene.table.size[i]));
     }
   }
   if (document.contains("source")) {
@@ -271,6 +294,10 @@ Scene ParseScene(std::string_view json_text, const SceneReadOptions& options) {
     throw InputError("objects", "missing (expected a list, possibly empty)");
   const json& objects = document.at("objects");
   if (!objects.is_array()) throw InputError("objects", "expected a list of objects");
+  if (objects.size() > limits::kObjects) {
+    throw InputError("objects", "a scene holds at most " + std::to_string(limits::kObjects) +
+                                    " objects, got " + std::to_string(objects.size()));
+  }
   std::set<std::string> seen;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string field = "objects[" + std::to_string(i) + "]";
@@ -301,7 +328,7 @@ Scene ReadSceneFile(const std::string& path, SceneReadOptions options) {
   try {
     return ParseScene(text, options);
   } catch (const InputError& e) {
-    throw InputError(e.field(), e.message() + " (in " + path + ")");
+    throw InputError(e.field(), e.message() + " (in " + Printable(path, 200) + ")");
   }
 }
 

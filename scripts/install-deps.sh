@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package placewise needs to build, test and benchmark. Run as root
-# (or with sudo) on a fresh machine; running it again is harmless.
+# (or with sudo) on a fresh machine; running it again is harmless. With --sanitizers also clang 14
+# and its runtimes, for scripts/sanitize.sh and bench/fuzz.
 set -euo pipefail
 
 packages=(
@@ -12,6 +13,9 @@ packages=(
   wordnet-dev wordnet-base
   python3-dev pybind11-dev python3-numpy
 )
+if [ "${1:-}" = "--sanitizers" ]; then
+  packages+=(clang-14 libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -42,6 +42,8 @@ struct FakeReply {
   // When larger than body.size(): announces this Content-Length, sends the body and drops the
   // connection (a server that died mid-reply).
   std::size_t declared_length = 0;
+  // When > 0: sends the body one byte at a time, this many seconds apart (a server that drips).
+  double drip_s = 0.0;
 };
 
 struct ReceivedRequest {
@@ -178,7 +180,21 @@ class FakeModelServer {
     }
     response.status = reply.status;
     for (const auto& [name, value] : reply.headers) response.set_header(name, value);
-    if (reply.declared_length > reply.body.size()) {
+    if (reply.drip_s > 0.0) {
+      const std::string body = reply.body;
+      const double drip_s = reply.drip_s;
+      response.set_content_provider(
+          body.size(), "application/json",
+          [this, body, drip_s](std::size_t offset, std::size_t, httplib::DataSink& sink) {
+            std::unique_lock lock(mutex_);
+            if (stopping_cv_.wait_for(lock, std::chrono::duration<double>(drip_s),
+                                      [this] { return stopping_; }))
+              return false;
+            lock.unlock();
+            sink.write(body.data() + offset, 1);
+            return true;
+          });
+    } else if (reply.declared_length > reply.body.size()) {
       const std::string body = reply.body;
       response.set_content_provider(
           reply.declared_length, "application/json",

@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <thread>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -13,6 +17,8 @@
 #include <vector>
 
 #include <placewise/agent/agent.h>
+#include <placewise/agent/deadline.h>
+#include <placewise/agent/transcript.h>
 #include <placewise/execution/executor.h>
 #include <placewise/agent/language_model.h>
 #include <placewise/agent/ollama_model.h>
@@ -514,6 +520,259 @@ TEST(ParseModelConstraints, AcceptsWhatModelsWriteAndRejectsTheRest) {
                                      "011_banana"),
                scene::InputError);
   EXPECT_THROW(ParseModelConstraints("} backwards {", scene, "011_banana"), scene::InputError);
+}
+
+
+// The model-fault matrix: every way a model server or a model goes wrong ends the episode with
+// its own status, in bounded time, with the steps so far in the transcript and nothing in hand
+// that the status does not admit.
+class ModelFaults : public ::testing::Test {
+ protected:
+  void TearDown() override { ClearStop(); }
+
+  // One episode of `command` on breakfast.json, its transcript written and read back, timed.
+  struct Run {
+    PlanOutcome outcome;
+    std::vector<json> transcript;
+    double seconds = 0.0;
+  };
+  Run Episode(const ModelOptions& options, const std::string& command = "put the banana on the plate",
+              AgentOptions agent_options = {}) {
+    OpenAIModel model("test-model", options);
+    const Prompts prompts = LoadPrompts("");
+    execution::ImmediateExecutor executor;
+    ModelReasoner reasoner(model, prompts.placer, prompts.schema);
+    World world(Breakfast(), executor, reasoner);
+    ModelPolicy policy(model, prompts.planner);
+    const std::string path = ::testing::TempDir() + "faults_" +
+                             ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                             ".jsonl";
+    std::filesystem::remove(path);
+    Run run;
+    {
+      TranscriptWriter writer(path);
+      writer.Start(command, model.name(), reasoner.name());
+      agent_options.on_step = [&writer](const Step& step) { writer.Step(step); };
+      const auto start = Clock::now();
+      run.outcome = RunAgent(command, world, policy, agent_options);
+      run.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+      writer.End(run.outcome);
+    }
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) run.transcript.push_back(json::parse(line));
+    return run;
+  }
+
+  // The transcript opens with the command, has one line per step and ends with the status.
+  static void ExpectTranscript(const Run& run) {
+    ASSERT_GE(run.transcript.size(), 2u);
+    EXPECT_EQ(run.transcript.front()["type"], "start");
+    EXPECT_EQ(run.transcript.size(), run.outcome.steps.size() + 2);
+    EXPECT_EQ(run.transcript.back()["type"], "end");
+    EXPECT_EQ(run.transcript.back()["status"], PlanStatusName(run.outcome.status));
+  }
+
+  FakeModelServer server;
+};
+
+std::string Plan(const std::string& thought, const std::string& action, const std::string& input) {
+  return "Thought: " + thought + "\nAction: " + action + "\nAction Input: " + input;
+}
+
+TEST_F(ModelFaults, AHungServerEndsAtTheCallLimit) {
+  server.SetHandler([](const ReceivedRequest&) {
+    return FakeReply{.body = fakes::OpenAIChatReply("Final Answer: late").body, .delay_s = 20.0};
+  });
+  ModelOptions options = FastOptions(server.url());
+  options.timeout_s = 0.6;       // per request
+  options.call_timeout_s = 1.0;  // in all: the retry gets what is left, not a fresh 0.6 s
+  options.max_retries = 2;
+  const Run run = Episode(options);
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kModelFailed);
+  EXPECT_LT(run.seconds, 1.6);
+  EXPECT_GE(run.seconds, 0.9);
+  EXPECT_EQ(server.request_count(), 2u);
+  EXPECT_NE(run.outcome.error.find("timed out"), std::string::npos) << run.outcome.error;
+  ExpectTranscript(run);
+}
+
+TEST_F(ModelFaults, ADrippingServerEndsAtTheCallLimit) {
+  FakeReply drip = fakes::OpenAIChatReply("Final Answer: I did it.");
+  drip.drip_s = 0.2;  // some 60 s for the whole body
+  server.Script({drip});
+  ModelOptions options = FastOptions(server.url());
+  options.timeout_s = 1.5;
+  const Run run = Episode(options);
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kModelFailed);
+  EXPECT_LT(run.seconds, 3.0);
+  ExpectTranscript(run);
+}
+
+TEST_F(ModelFaults, AResetConnectionIsAModelFailure) {
+  server.Script({{.body = "{\"choices\": [", .declared_length = 4000}});
+  const Run run = Episode(FastOptions(server.url()));
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kModelFailed);
+  EXPECT_LT(run.seconds, 2.0);
+  ExpectTranscript(run);
+}
+
+TEST_F(ModelFaults, RateLimitedAlwaysGivesUpAfterTheRetries) {
+  server.SetHandler([](const ReceivedRequest&) {
+    return FakeReply{.status = 429,
+                     .body = R"({"error": {"message": "slow down"}})",
+                     .headers = {{"Retry-After", "0.2"}}};
+  });
+  ModelOptions options = FastOptions(server.url());
+  options.max_retries = 2;
+  const Run run = Episode(options);
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kModelFailed);
+  EXPECT_EQ(server.request_count(), 3u);
+  EXPECT_LT(run.seconds, 2.0);
+  EXPECT_NE(run.outcome.error.find("429"), std::string::npos) << run.outcome.error;
+  ExpectTranscript(run);
+}
+
+TEST_F(ModelFaults, ServerErrorsAndBodiesThatAreNotCompletionsAreModelFailures) {
+  for (const FakeReply& reply :
+       {FakeReply{.status = 503, .body = R"({"error": {"message": "overloaded"}})"},
+        FakeReply{.status = 200, .body = "this is not JSON {"},
+        FakeReply{.status = 200, .body = R"({"choices": []})"},
+        FakeReply{.status = 200, .body = R"({"choices": [{"message": {"content": 42}}]})"}}) {
+    server.Script({reply});
+    const Run run = Episode(FastOptions(server.url()));
+    EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kModelFailed) << reply.body;
+    EXPECT_LT(run.seconds, 2.0);
+    EXPECT_TRUE(run.outcome.steps.empty());
+    ExpectTranscript(run);
+  }
+}
+
+TEST_F(ModelFaults, EmptyGarbageAndUnknownToolsGetCorrectiveObservationsUntilTheBudget) {
+  server.SetHandler([next = 0](const ReceivedRequest&) mutable {
+    const char* const kReplies[] = {"", "\x01\x02 lorem ipsum }{ ][", "Action: fly_away\nAction Input: now"};
+    return fakes::OpenAIChatReply(kReplies[next++ % 3]);
+  });
+  AgentOptions agent_options;
+  agent_options.max_steps = 6;
+  const Run run = Episode(FastOptions(server.url()), "put the banana on the plate", agent_options);
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kStepLimit);
+  ASSERT_EQ(run.outcome.steps.size(), 6u);
+  for (const Step& step : run.outcome.steps) {
+    EXPECT_FALSE(step.ok);
+    EXPECT_FALSE(step.observation.empty());
+  }
+  EXPECT_NE(run.outcome.steps[2].observation.find("is not a valid tool"), std::string::npos)
+      << run.outcome.steps[2].observation;
+  ExpectTranscript(run);
+}
+
+TEST_F(ModelFaults, AnOversizedReplyIsRefusedWhole) {
+  server.Script({fakes::OpenAIChatReply("Final Answer: " + std::string(200000, 'a'))});
+  const Run run = Episode(FastOptions(server.url()));
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kModelFailed);
+  EXPECT_NE(run.outcome.error.find("more than the limit"), std::string::npos) << run.outcome.error;
+  EXPECT_LT(run.outcome.final_answer.size(), 1000u);
+  EXPECT_LT(run.seconds, 2.0);
+  ExpectTranscript(run);
+}
+
+TEST_F(ModelFaults, AnOversizedActionInputIsACorrectiveObservation) {
+  server.Script({fakes::OpenAIChatReply(Plan("go", "place_object", std::string(30000, 'x'))),
+                 fakes::OpenAIChatReply("Thought: stop.\nFinal Answer: " + std::string(kRefusal))});
+  const Run run = Episode(FastOptions(server.url()));
+  ASSERT_EQ(run.outcome.steps.size(), 2u);
+  EXPECT_FALSE(run.outcome.steps[0].ok);
+  EXPECT_NE(run.outcome.steps[0].observation.find("more than the limit"), std::string::npos)
+      << run.outcome.steps[0].observation;
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kRefused);
+  EXPECT_LT(run.seconds, 2.0);
+  ExpectTranscript(run);
+}
+
+TEST_F(ModelFaults, RawCoordinatesAndALyingAnswerAreNotDone) {
+  // The planner picks the banana, asks to place it at raw coordinates (the placer answers in
+  // coordinates, which the schema refuses twice), then claims success with it still in hand.
+  server.SetHandler([next = 0](const ReceivedRequest& request) mutable {
+    if (request.json.contains("response_format"))
+      return fakes::OpenAIChatReply(R"({"x": 0.41, "y": 0.29, "z": 0.5})");
+    const std::string replies[] = {
+        Plan("pick it", "pick_object", "011_banana"),
+        Plan("place it", "place_object", "(0.41, 0.29, 0.5)"),
+        "Thought: done.\nFinal Answer: I placed the banana at (0.41, 0.29, 0.5)."};
+    return fakes::OpenAIChatReply(replies[std::min(next++, 2)]);
+  });
+  const Run run = Episode(FastOptions(server.url()));
+  ASSERT_EQ(run.outcome.steps.size(), 3u);
+  EXPECT_FALSE(run.outcome.steps[1].ok) << "coordinates are not constraints";
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kNotDone);
+  EXPECT_TRUE(run.outcome.refused());
+  EXPECT_EQ(run.outcome.claimed, "I placed the banana at (0.41, 0.29, 0.5).");
+  EXPECT_NE(run.outcome.final_answer.find("011_banana is still in the hand"), std::string::npos)
+      << run.outcome.final_answer;
+  ASSERT_TRUE(run.outcome.scene.held.has_value());
+  ExpectTranscript(run);
+  EXPECT_EQ(run.transcript.back()["claimed"], run.outcome.claimed);
+}
+
+TEST_F(ModelFaults, AClaimAfterAFailedPlaceIsNotDone) {
+  // The cracker box holds nothing inside, so the place fails and the banana stays in the hand;
+  // the model claims it anyway.
+  server.SetHandler([next = 0](const ReceivedRequest& request) mutable {
+    if (request.json.contains("response_format"))
+      return fakes::OpenAIChatReply(PlacerAnswer("011_banana", "inside", "003_cracker_box"));
+    const std::string replies[] = {Plan("pick", "pick_object", "011_banana"),
+                                   Plan("place", "place_object", "in the cracker box"),
+                                   "Thought: ok.\nFinal Answer: I put the banana in the box."};
+    return fakes::OpenAIChatReply(replies[std::min(next++, 2)]);
+  });
+  const Run run = Episode(FastOptions(server.url()), "put the banana in the cracker box");
+  ASSERT_EQ(run.outcome.steps.size(), 3u);
+  EXPECT_FALSE(run.outcome.steps[1].ok);
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kNotDone);
+  ExpectTranscript(run);
+}
+
+TEST_F(ModelFaults, AClaimWithoutAnyActionIsNotDone) {
+  server.Script({fakes::OpenAIChatReply("Thought: easy.\nFinal Answer: I put the banana on the plate.")});
+  const Run run = Episode(FastOptions(server.url()));
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kNotDone);
+  EXPECT_NE(run.outcome.final_answer.find("nothing was put down"), std::string::npos)
+      << run.outcome.final_answer;
+  EXPECT_EQ(run.outcome.scene.Find("011_banana")->position, Breakfast().Find("011_banana")->position);
+  ExpectTranscript(run);
+
+  // Where the command is already true, the same answer is done: the world decides, both ways.
+  server.Script({fakes::OpenAIChatReply("Thought: it is there.\nFinal Answer: The plate is on the table.")});
+  const Run already = Episode(FastOptions(server.url()), "is the plate on the table?");
+  EXPECT_EQ(already.outcome.status, PlanOutcome::Status::kDone) << already.outcome.final_answer;
+}
+
+TEST_F(ModelFaults, TheEpisodeDeadlineEndsASlowModel) {
+  server.SetHandler([](const ReceivedRequest&) {
+    FakeReply reply = fakes::OpenAIChatReply(Plan("look", "get_object_list", ""));
+    reply.delay_s = 0.4;
+    return reply;
+  });
+  AgentOptions agent_options;
+  agent_options.deadline_s = 1.0;
+  const Run run = Episode(FastOptions(server.url()), "put the banana on the plate", agent_options);
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kDeadline);
+  EXPECT_LT(run.seconds, 1.8);
+  EXPECT_GE(run.outcome.steps.size(), 1u) << "the steps before the deadline are kept";
+  ExpectTranscript(run);
+}
+
+TEST_F(ModelFaults, AStopRequestEndsAHungCallAtOnce) {
+  server.Script({{.body = fakes::OpenAIChatReply("Final Answer: late").body, .delay_s = 20.0}});
+  std::thread stopper([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    RequestStop();
+  });
+  const Run run = Episode(FastOptions(server.url()));
+  stopper.join();
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kInterrupted);
+  EXPECT_LT(run.seconds, 1.5);
+  ExpectTranscript(run);
 }
 
 }  // namespace

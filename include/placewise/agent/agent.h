@@ -46,6 +46,9 @@ struct [[nodiscard]] PlanOutcome {
     kStepLimit,    // the step budget ran out
     kModelFailed,  // a model server failed; the steps so far are kept
     kNeedsClarification,  // the planner asked a question (`question`, `candidates`)
+    kNotDone,      // the planner said it was done, but the world does not show it (`claimed`)
+    kDeadline,     // AgentOptions::deadline_s ran out; the steps so far are kept
+    kInterrupted,  // a stop was requested (RequestStop, deadline.h: SIGINT, SIGTERM)
   };
   Status status = Status::kDone;
   std::string command;
@@ -53,6 +56,8 @@ struct [[nodiscard]] PlanOutcome {
   std::vector<Step> steps;
   scene::Scene scene;  // the final scene
   std::string error;   // kModelFailed: the server's message
+  // kNotDone: the final answer the planner wrote; `final_answer` then says what the world shows.
+  std::string claimed;
   // kRefused: why, as a code (missing_object, off_table, not_movable, unsupported_action,
   // unsafe, infeasible, not_understood), "" when the planner gave none.
   std::string reason;
@@ -117,11 +122,17 @@ struct AgentOptions {
   std::function<void(const Step&)> on_step;
   // What the session remembers (null: nothing).
   language::Discourse* discourse = nullptr;
+  // Seconds the whole episode may take (0: no limit); model calls end by it too (deadline.h).
+  double deadline_s = 0.0;
 };
 
 // Runs the loop until a final answer, a question (ask_user: kNeedsClarification, with the
-// question and the ids it names), a model failure or the budget. When the budget runs out with
-// an object in the hand, a last step puts it down.
+// question and the ids it names), a model failure, the budget, the deadline or a stop request.
+// When it ends early with an object in the hand, a last step puts it down.
+//
+// A final answer is done only when the world shows it (kNotDone otherwise): nothing is left in
+// the hand, no place that failed was left without a place after it, and, when nothing was
+// placed at all, the goals the command grammar reads in the command already hold.
 PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& policy,
                      const AgentOptions& options = {});
 

@@ -55,7 +55,8 @@ class ModelError : public std::runtime_error {
     kHttp,          // a non-2xx status that is not retried or ran out of retries
     kBadResponse,   // a 2xx whose body is not a chat completion
     kModelMissing,  // the server does not have the model (Ollama: `ollama pull <model>`)
-    kReplayMissing  // replay-only and the exchange was never recorded
+    kReplayMissing,  // replay-only and the exchange was never recorded
+    kInterrupted,    // a stop was requested (RequestStop, deadline.h) while waiting
   };
   ModelError(Kind kind, std::string server, int status, const std::string& message)
       : std::runtime_error(message), kind_(kind), server_(std::move(server)), status_(status) {}
@@ -85,7 +86,10 @@ class LanguageModel {
 
 struct ModelOptions {
   std::string base_url;      // --llm-url; empty: $OPENAI_BASE_URL, or the backend's default
-  double timeout_s = 120.0;  // total per request; connecting is limited to 5 s
+  double timeout_s = 20.0;  // per request (attempt); connecting is limited to 5 s
+  // Seconds a model call may take in all, every attempt and backoff wait included (at least
+  // timeout_s), and never past the episode's deadline (deadline.h).
+  double call_timeout_s = 30.0;
   int max_retries = 2;       // on connection errors, timeouts, 408, 409, 429 and 5xx
   double max_retry_after_s = 120.0;
   // First backoff wait; it doubles per retry (capped at 8 s) and is jittered to 50-100 %.

@@ -1,0 +1,11 @@
+// Scene files (docs/scene-format.md): ParseScene either returns a scene or throws InputError.
+#include <placewise/scene/error.h>
+#include "fuzz/fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    (void)placewise::scene::ParseScene(placewise::fuzz::Text(data, size));
+  } catch (const placewise::scene::InputError&) {
+  }
+  return 0;
+}

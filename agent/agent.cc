@@ -62,35 +62,39 @@ bool GoalHolds(const scene::Scene& now, const language::GoalItem& goal) {
   }
 }
 
-// Why a final answer that claims success is not what the world shows ("" when it is): an object
-// left in the hand, a place_object that failed with no successful one after it, or, when nothing
-// was placed at all, a goal of the command (as the command grammar reads it on the scene before) that does not
-// hold in the scene after.
+// Why a final answer that claims success is not what the world shows ("" when it is):
+//  - an object left in the hand, unless the command's last frame picks it up; or the object a
+//    last "pick up" frame names not in the hand;
+//  - a place_object that failed while something was held, with no successful one after it;
+//  - a goal the command grammar reads in the command (on the scene before) that does not hold
+//    in the scene after (a looser place the words also mean counts).
+// An answer to an earlier question (`answered`: the command that asked it) is not read on its
+// own: only the hand and the tools' record judge it.
 std::string UnfinishedReason(const std::string& command, const std::string& answered,
-                             const scene::Scene& before, const scene::Scene& after,
-                             const std::vector<Step>& steps) {
-  // The command as the grammar reads it on the scene before. An answer to an earlier question
-  // (`answered`: the command that asked it) is not read on its own: the command that asked was
-  // ambiguous, so only the tools' own record judges it.
-  const language::CommandParse parse = language::ParseCommand(command, before);
+                             const scene::Scene& before, const language::Discourse& said,
+                             const scene::Scene& after, const std::vector<Step>& steps) {
+  const language::CommandParse parse = language::ParseCommand(command, before, said);
+  const bool read = answered.empty() && parse.ok() && !parse.frames.empty();
+  const language::Frame* last = read ? &parse.frames.back() : nullptr;
+  const bool picks = last && last->action == language::Action::kPick;
   if (after.held && answered.empty()) {
-    // Holding is the effect only of a command whose last frame picks that object up.
-    const bool asked = parse.ok() && !parse.frames.empty() &&
-                       parse.frames.back().action == language::Action::kPick &&
-                       std::count(parse.frames.back().objects.begin(),
-                                  parse.frames.back().objects.end(), after.held->id) > 0;
+    const bool asked =
+        picks && std::count(last->objects.begin(), last->objects.end(), after.held->id) > 0;
     if (!asked) return after.held->id + " is still in the hand";
   }
-  bool placed = false;
+  if (picks && !last->objects.empty() && (!after.held || after.held->id != last->objects.back()))
+    return last->objects.back() + " is not in the hand";
+  bool holding = before.held.has_value();
   std::optional<std::size_t> failed_place;
-  // (release_object puts down anywhere: it empties the hand but places nothing where asked)
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const Step& step = steps[i];
+    if (step.action == "pick_object" && step.ok) holding = true;
+    if (step.action == "release_object" && step.ok) holding = false;
     if (step.action != "place_object") continue;
     if (step.ok) {
-      placed = true;
+      holding = false;
       failed_place.reset();
-    } else {
+    } else if (holding) {
       failed_place = i;
     }
   }
@@ -98,9 +102,10 @@ std::string UnfinishedReason(const std::string& command, const std::string& answ
     return "its place_object at step " + std::to_string(*failed_place + 1) +
            " failed and nothing was placed after it";
   }
-  if (placed) return "";  // every place the tools made was checked by the solver
-  if (!answered.empty() || !parse.ok()) return "";
+  if (!read) return "";
   for (const language::Frame& frame : parse.frames) {
+    // A fill is done when the container holds no more, which only a placement check can tell.
+    if (frame.action == language::Action::kFill) continue;
     std::vector<language::GoalItem> goals = frame.goals;
     if (!frame.task.empty()) {
       const language::TaskGoals task =
@@ -109,10 +114,8 @@ std::string UnfinishedReason(const std::string& command, const std::string& answ
       goals = task.items;
     }
     for (const language::GoalItem& goal : goals) {
-      if (!goal.transient && !GoalHolds(after, goal)) {
-        return "nothing was put down, and " + goal.object +
-               " is not where the command asks";
-      }
+      if (!goal.transient && !GoalHolds(after, goal))
+        return goal.object + " is not where the command asks";
     }
   }
   return "";
@@ -187,6 +190,8 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
   const std::string answered = options.discourse && options.discourse->pending
                                    ? options.discourse->pending->command
                                    : std::string();
+  // What was said before this command ("the rest", "it"), as the policy found it.
+  const language::Discourse said = options.discourse ? *options.discourse : language::Discourse{};
   const int budget = options.max_steps > 0 ? options.max_steps : DefaultStepBudget(world.scene());
   std::optional<Clock::time_point> deadline;
   std::optional<DeadlineScope> scope;
@@ -301,7 +306,7 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
   // "Done" is what the world shows, never only what the planner says.
   if (outcome.status == PlanOutcome::Status::kDone) {
     const std::string why =
-        UnfinishedReason(command, answered, before, world.scene(), outcome.steps);
+        UnfinishedReason(command, answered, before, said, world.scene(), outcome.steps);
     if (!why.empty()) {
       outcome.status = PlanOutcome::Status::kNotDone;
       outcome.claimed = outcome.final_answer;

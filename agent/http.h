@@ -22,7 +22,7 @@ namespace placewise::agent::internal {
 struct HttpOptions {
   double connect_timeout_s = 5.0;
   double timeout_s = 20.0;       // per attempt
-  double call_timeout_s = 30.0;  // per call, every attempt and wait included (at least timeout_s)
+  double call_timeout_s = 20.0;  // per call, every attempt and wait included (at least timeout_s)
   int max_retries = 2;
   double base_delay_s = 0.5;  // first backoff; doubles per retry, capped at max_delay_s
   double max_delay_s = 8.0;

@@ -10,6 +10,7 @@
 #include <placewise/language/text.h>
 #include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
+#include "scene/json_util.h"
 
 namespace placewise::agent {
 namespace {
@@ -417,12 +418,8 @@ std::optional<constraints::ConstraintSet> ConstraintsFromJson(std::string_view i
   if (first == std::string_view::npos || (input[first] != '{' && input[first] != '[')) {
     return std::nullopt;
   }
-  json value;
-  try {
-    value = json::parse(input.substr(first));
-  } catch (const json::exception& e) {
-    throw scene::InputError("input", std::string("malformed JSON: ") + e.what());
-  }
+  // (held to the input limits; a syntax error names its line and column, never the library)
+  const json value = scene::ParseJsonDocument(input.substr(first), "Action Input");
   json set;
   if (value.is_array()) {
     set = {{"object", object}, {"constraints", value}};

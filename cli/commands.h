@@ -92,7 +92,7 @@ struct ModelChoice {
   std::string llm;  // offline | openai:MODEL | ollama:MODEL; empty: $PLACEWISE_LLM or offline
   std::string placer_llm;  // for the placing reasoner; empty: the same as llm
   std::string llm_url;
-  double timeout_s = 20.0;     // per model request (--llm-timeout); a call ends after 30 s
+  double timeout_s = 20.0;     // per model call, retries included (--llm-timeout)
   double deadline_s = 300.0;   // per command (episode); 0: none (--deadline)
   std::string record;          // record every exchange to this JSONL file
   std::string replay;          // replay only from it

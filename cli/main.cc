@@ -89,8 +89,7 @@ int main(int argc, char** argv) {
                         "Model server base URL (default: $OPENAI_BASE_URL, OpenAI, or "
                         "http://localhost:11434 for ollama)");
     command->add_option("--llm-timeout", choice->timeout_s,
-                        "Seconds per model request (default 20); a call, retries included, ends "
-                        "after 30 s or this, whichever is longer")
+                        "Seconds a model call may take, retries included (default 20)")
         ->check(CLI::PositiveNumber);
     command->add_option("--deadline", choice->deadline_s,
                         "Seconds a command may take in all (default 300; 0: no limit); the "

@@ -73,7 +73,9 @@ std::string SpecOrDefault(const std::string& given) {
 agent::ModelOptions OptionsOf(const ModelChoice& choice) {
   agent::ModelOptions options;
   options.base_url = choice.llm_url;
+  // --llm-timeout bounds the whole call: a server that does not answer in time has failed.
   options.timeout_s = choice.timeout_s;
+  options.call_timeout_s = choice.timeout_s;
   int modes = 0;
   if (!choice.record.empty()) {
     options.recording = agent::ModelOptions::Recording::kRecord;

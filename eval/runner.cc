@@ -46,6 +46,8 @@ std::string FirstFailure(const RunRecord& r, const agent::PlanOutcome* outcome) 
   if (outcome->status == agent::PlanOutcome::Status::kModelFailed)
     return "model server failed: " + outcome->error;
   if (outcome->status == agent::PlanOutcome::Status::kStepLimit) return "the step budget ran out";
+  if (outcome->status == agent::PlanOutcome::Status::kDeadline) return "the deadline ran out";
+  if (outcome->status == agent::PlanOutcome::Status::kInterrupted) return "interrupted";
   return r.goal_failures.empty() ? "goal not met" : r.goal_failures.front();
 }
 
@@ -134,6 +136,8 @@ RunRecord RunOne(const Suite& suite, const Scenario& scenario, int repeat, const
   const scene::Scene final_scene =
       options.perceive ? TrueFinalScene(scenario.scene, perceived, planned) : planned;
   const bool failed = !last || last->status == agent::PlanOutcome::Status::kModelFailed ||
+                      last->status == agent::PlanOutcome::Status::kDeadline ||
+                      last->status == agent::PlanOutcome::Status::kInterrupted ||
                       outcomes.size() < scenario.commands.size();
   const GoalCheck check = CheckGoal(scenario, final_scene, ending);
   r.goal_failures = check.failures;

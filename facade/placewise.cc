@@ -52,6 +52,12 @@ Status StatusOf(agent::PlanOutcome::Status status) {
       return Status::kModelFailed;
     case agent::PlanOutcome::Status::kNeedsClarification:
       return Status::kNeedsClarification;
+    case agent::PlanOutcome::Status::kNotDone:
+      return Status::kNotDone;
+    case agent::PlanOutcome::Status::kDeadline:
+      return Status::kDeadline;
+    case agent::PlanOutcome::Status::kInterrupted:
+      return Status::kInterrupted;
   }
   return Status::kRefused;
 }
@@ -133,7 +139,11 @@ std::vector<agent::PlanOutcome> RunCommands(scene::Scene scene,
   std::vector<agent::PlanOutcome> outcomes;
   for (const std::string& command : commands) {
     outcomes.push_back(session.Run(command));
-    if (outcomes.back().status == agent::PlanOutcome::Status::kModelFailed) break;
+    const agent::PlanOutcome::Status status = outcomes.back().status;
+    if (status == agent::PlanOutcome::Status::kModelFailed ||
+        status == agent::PlanOutcome::Status::kDeadline ||
+        status == agent::PlanOutcome::Status::kInterrupted)
+      break;
   }
   return outcomes;
 }
@@ -167,6 +177,12 @@ const char* StatusName(Status status) {
       return "model_failed";
     case Status::kInvalidInput:
       return "invalid_input";
+    case Status::kNotDone:
+      return "not_done";
+    case Status::kDeadline:
+      return "deadline";
+    case Status::kInterrupted:
+      return "interrupted";
   }
   return "invalid_input";
 }
@@ -244,6 +260,7 @@ std::vector<PlanResult> PlanSession(const scene::Scene& scene,
     }
     agent::AgentOptions agent_options;
     agent_options.max_steps = options.max_steps;
+    agent_options.deadline_s = options.deadline_s;
     for (agent::PlanOutcome& o : RunCommands(scene, commands, options, agent_options))
       out.push_back(ResultOf(std::move(o)));
     return PlanResult{};

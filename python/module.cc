@@ -208,8 +208,9 @@ PYBIND11_MODULE(placewise, m) {
 
   py::class_<PyPlan>(m, "PlanResult", "What the planner did, and the scene it left.")
       .def_property_readonly("status", [](const PyPlan& p) { return StatusName(p.r.status); },
-                             "'ok', 'refused', 'needs_clarification', 'step_limit' or "
-                             "'model_failed'.")
+                             "'ok', 'refused', 'needs_clarification', 'step_limit', "
+                             "'model_failed', 'not_done' (claimed, not seen in the scene), "
+                             "'deadline' or 'interrupted'.")
       .def_property_readonly("ok", [](const PyPlan& p) { return p.r.ok(); })
       .def_property_readonly("final_answer", [](const PyPlan& p) { return p.r.outcome.final_answer; })
       .def_property_readonly("message", [](const PyPlan& p) { return p.r.message; })

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -168,8 +169,25 @@ inline nlohmann::json ParseJsonDocument(std::string_view text, const std::string
   CheckUtf8(text, "the " + what + " JSON");
   internal::CheckJsonDepth(text, what);
   nlohmann::json document;
+  // A key given twice in one object is refused (the parser alone keeps the last silently).
+  std::vector<std::set<std::string>> keys;
+  const auto on_event = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) {
+      keys.emplace_back();
+    } else if (event == Event::object_end) {
+      if (!keys.empty()) keys.pop_back();
+    } else if (event == Event::key && !keys.empty()) {
+      const std::string& key = parsed.get_ref<const std::string&>();
+      if (!keys.back().insert(key).second) {
+        throw InputError(Printable(key, 40),
+                         "the key is given twice in one object of the " + what + " JSON");
+      }
+    }
+    return true;
+  };
   try {
-    document = nlohmann::json::parse(text.begin(), text.end());
+    document = nlohmann::json::parse(text.begin(), text.end(), on_event);
   } catch (const nlohmann::json::parse_error& e) {
     std::string message = e.what();
     if (const auto bracket = message.find("] "); bracket != std::string::npos) {

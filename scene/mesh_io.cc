@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -339,9 +340,11 @@ Mesh ParsePly(std::string_view bytes, const std::string& name) {
           continue;
         }
         const double count = reader.Next(p.count_type);
-        if (count < 0 || count > static_cast<double>(reader.Remaining())) {
-          Fail(name, reader.Where() + ": a list of " + std::to_string(static_cast<long long>(count)) +
-                         " items does not fit in the file");
+        // (!(count <= …) also refuses NaN; the count is printed as a double: it may be any.)
+        if (count < 0 || !(count <= static_cast<double>(reader.Remaining()))) {
+          char shown[32];
+          std::snprintf(shown, sizeof shown, "%.15g", count);
+          Fail(name, reader.Where() + ": a list of " + shown + " items does not fit in the file");
         }
         const bool keep = static_cast<int>(i) == indices;
         if (keep) polygon.clear();

@@ -144,6 +144,13 @@ Object ParseObject(const json& value, const std::string& field, const SceneReadO
   if (value.contains("position")) {
     if (!needs_position) throw InputError(field + ".position", "the held object has no position");
     object.position = ReadVector<3>(value.at("position"), field + ".position", "[x, y, z]");
+    for (int i = 0; i < 3; ++i) {
+      if (std::abs(object.position[i]) > 100.0) {
+        throw InputError(field + ".position[" + std::to_string(i) + "]",
+                         "a position is within 100 m of the table's centre, got " +
+                             FormatNumber(object.position[i]));
+      }
+    }
   } else if (needs_position) {
     throw InputError(field + ".position", "missing (expected [x, y, z] in metres, table frame)");
   }

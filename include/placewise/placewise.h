@@ -37,10 +37,13 @@ enum class Status {
   kStepLimit,           // the step budget ran out
   kModelFailed,         // a model server failed (message: the server's error)
   kInvalidInput,        // a malformed file, an unknown object, a bad option (field: where)
+  kNotDone,             // the planner said done, the world does not show it (outcome.claimed)
+  kDeadline,            // PlanOptions::deadline_s ran out (the steps so far are kept)
+  kInterrupted,         // agent::RequestStop() was called (a signal handler's)
 };
 
 // "ok", "infeasible", "refused", "needs_clarification", "step_limit", "model_failed",
-// "invalid_input".
+// "invalid_input", "not_done", "deadline", "interrupted".
 const char* StatusName(Status status);
 
 struct SceneResult {
@@ -88,6 +91,7 @@ struct PlanOptions {
   // table where it must); "fixed": the Panda on the table top, never driving.
   std::string arm = "none";
   int max_steps = 0;            // 0: the default budget (15, and 3 per object beyond 3)
+  double deadline_s = 300.0;    // seconds per command; 0: none (agent::AgentOptions::deadline_s)
 };
 
 struct PlanResult {

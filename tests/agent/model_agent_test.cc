@@ -736,7 +736,8 @@ TEST_F(ModelFaults, AClaimWithoutAnyActionIsNotDone) {
   server.Script({fakes::OpenAIChatReply("Thought: easy.\nFinal Answer: I put the banana on the plate.")});
   const Run run = Episode(FastOptions(server.url()));
   EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kNotDone);
-  EXPECT_NE(run.outcome.final_answer.find("nothing was put down"), std::string::npos)
+  EXPECT_NE(run.outcome.final_answer.find("011_banana is not where the command asks"),
+            std::string::npos)
       << run.outcome.final_answer;
   EXPECT_EQ(run.outcome.scene.Find("011_banana")->position, Breakfast().Find("011_banana")->position);
   ExpectTranscript(run);

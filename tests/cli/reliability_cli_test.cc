@@ -173,7 +173,8 @@ TEST_F(ReliabilityCli, AHungServerEndsWithinTheDefaultCallLimit) {
                               "put the apple in the bowl"});
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   EXPECT_EQ(run.exit_code, 4) << run.err;
-  EXPECT_LT(seconds, 40.0) << "the default limit per model call is 30 s";
+  EXPECT_LT(seconds, 25.0) << "the default limit per model call is 20 s";
+  EXPECT_GE(seconds, 19.0);
   const json out = run.json();
   EXPECT_EQ(out["status"], "model_failed");
   EXPECT_EQ(out["scene"]["objects"].size(), 3u) << "the scene survives";

@@ -150,6 +150,10 @@ TEST(MeshIo, BadPlyBodiesNameWhereTheyWentWrong) {
   EXPECT_THAT(PlyError(header + "0 0 0\n1 0 0\n0 1 nan\n3 0 1 2\n"),
               HasSubstr("vertex 2 is not a finite number"));
   EXPECT_THAT(PlyError(header + "0 0 0\n1 0 0\n"), HasSubstr("ends at"));
+  // Found by the fuzzer (bench/fuzz mesh): a list count past any integer type, once undefined
+  // behaviour when printed.
+  EXPECT_THAT(PlyError(header + "0 0 0\n1 0 0\n0 1 0\n3555555555555555555554\r65\n"),
+              HasSubstr("a list of 3.55555555555556e+21 items does not fit"));
   // A binary body that stops short names the byte.
   const std::string square = BinarySquare(false);
   EXPECT_THAT(PlyError(square.substr(0, square.size() - 20)), HasSubstr("byte"));

@@ -89,7 +89,7 @@ struct ModelOptions {
   double timeout_s = 20.0;  // per request (attempt); connecting is limited to 5 s
   // Seconds a model call may take in all, every attempt and backoff wait included (at least
   // timeout_s), and never past the episode's deadline (deadline.h).
-  double call_timeout_s = 30.0;
+  double call_timeout_s = 20.0;
   int max_retries = 2;       // on connection errors, timeouts, 408, 409, 429 and 5xx
   double max_retry_after_s = 120.0;
   // First backoff wait; it doubles per retry (capped at 8 s) and is jittered to 50-100 %.

@@ -182,7 +182,7 @@ PolicyReply ModelPolicy::Next(const Episode& episode) {
 
 PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& policy,
                      const AgentOptions& options) {
-  const ToolBox tools;
+  const ToolBox tools(policy.gives_points());
   PlanOutcome outcome;
   outcome.command = command;
   const scene::Scene before = world.scene();
@@ -236,12 +236,11 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
     step.tool_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   };
-  bool stopped = false;  // by a stop request or the deadline, between steps
   for (int i = 0; i < budget && !finished; ++i) {
     if (StopRequested() || past_deadline()) {
       end_early(StopRequested() ? "stop requested" : "deadline reached");
       outcome.error.clear();
-      finished = stopped = true;
+      finished = true;
       break;
     }
     const Episode episode{command, outcome.steps, tools, options.discourse};
@@ -272,8 +271,17 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
         outcome.final_answer = outcome.question;
         finished = true;
       }
+    } else if (parsed.is_final() &&
+               parsed.final_answer->find_first_not_of(" \t\r\n") == std::string::npos) {
+      // An empty answer says nothing was done or refused: the model is asked again.
+      step.observation = "Your Final Answer is empty: say what you did, or refuse with \"" +
+                         std::string(kRefusal) + "\" and the reason.";
+      step.ok = false;
     } else if (parsed.is_final()) {
-      outcome.final_answer = scene::Truncated(*parsed.final_answer, scene::limits::kFinalAnswerBytes);
+      // Kept short, and without the NULs a model may write (text, not bytes, goes on).
+      std::string answer = *parsed.final_answer;
+      std::erase(answer, '\0');
+      outcome.final_answer = scene::Truncated(answer, scene::limits::kFinalAnswerBytes);
       outcome.status = IsRefusal(outcome.final_answer) ? PlanOutcome::Status::kRefused
                                                        : PlanOutcome::Status::kDone;
       if (outcome.status == PlanOutcome::Status::kRefused)
@@ -293,7 +301,7 @@ PlanOutcome RunAgent(const std::string& command, World& world, ReActPolicy& poli
   }
   // The hand is never left holding something when the budget or the deadline ends the episode
   // (a stop request ends it at once).
-  const bool put_down = !finished || (stopped && outcome.status == PlanOutcome::Status::kDeadline);
+  const bool put_down = !finished || outcome.status == PlanOutcome::Status::kDeadline;
   if (put_down && world.scene().held) {
     Step step;
     step.thought = finished ? "The deadline ran out; I put down what I hold."

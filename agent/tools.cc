@@ -260,11 +260,11 @@ struct Request {
 };
 
 Request ReadRequest(World& world, std::string_view input, const std::string& default_object,
-                    std::vector<std::string>* notes) {
+                    std::vector<std::string>* notes, bool points) {
   Request request;
   const scene::Scene& scene = world.scene();
   std::string text(input);
-  if (const auto set = ConstraintsFromJson(text, default_object, scene)) {
+  if (const auto set = ConstraintsFromJson(text, default_object, scene, points)) {
     request.set = *set;
     return request;
   }
@@ -289,13 +289,13 @@ Request ReadRequest(World& world, std::string_view input, const std::string& def
   return request;
 }
 
-ToolResult CheckPlacement(World& world, std::string_view input) {
+ToolResult CheckPlacement(World& world, std::string_view input, bool points) {
   const scene::Scene& scene = world.scene();
   if (input.empty())
     return Fail("check_placement needs an object and a place, e.g. \"013_apple: inside 024_bowl\".");
   std::vector<std::string> notes;
   const std::string held = scene.held ? scene.held->id : "";
-  Request request = ReadRequest(world, input, held, &notes);
+  Request request = ReadRequest(world, input, held, &notes, points);
   if (!request.error.empty()) {
     ToolResult r = Fail("Cannot check it: " + request.error + ".");
     r.calls = std::move(request.calls);
@@ -353,7 +353,7 @@ ToolResult CheckPlacement(World& world, std::string_view input) {
   return r;
 }
 
-ToolResult PlaceObject(World& world, std::string_view input) {
+ToolResult PlaceObject(World& world, std::string_view input, bool points) {
   scene::Scene& scene = world.scene();
   if (!scene.held) return Fail("You are not holding anything; pick up an object first.");
   if (input.empty())
@@ -361,7 +361,7 @@ ToolResult PlaceObject(World& world, std::string_view input) {
   std::vector<std::string> notes;
   Request request;
   const std::string text(input);
-  if (const auto set = ConstraintsFromJson(text, scene.held->id, scene)) {
+  if (const auto set = ConstraintsFromJson(text, scene.held->id, scene, points)) {
     request.set = *set;
   } else {
     ReasonerResult reasoned = world.reasoner().Reason(scene, scene.held->id, text);
@@ -413,7 +413,8 @@ ToolResult AskUser(World& world, std::string_view input) {
 
 std::optional<constraints::ConstraintSet> ConstraintsFromJson(std::string_view input,
                                                               const std::string& object,
-                                                              const scene::Scene& scene) {
+                                                              const scene::Scene& scene,
+                                                              bool points) {
   const std::size_t first = input.find_first_not_of(" \t\r\n");
   if (first == std::string_view::npos || (input[first] != '{' && input[first] != '[')) {
     return std::nullopt;
@@ -435,7 +436,18 @@ std::optional<constraints::ConstraintSet> ConstraintsFromJson(std::string_view i
   if (!set.at("object").is_string() || set.at("object").get<std::string>().empty()) {
     throw scene::InputError("input.object", "say which object the constraints are for");
   }
-  return constraints::ParseConstraintSet(set.dump(), &scene);
+  constraints::ConstraintSet parsed = constraints::ParseConstraintSet(set.dump(), &scene);
+  if (!points) {
+    for (const constraints::Constraint& c : parsed.constraints) {
+      if (c.relation == constraints::Relation::kAt) {
+        throw scene::InputError(
+            "input", "a raw point (the at relation) is not for the planner to give: say where "
+                     "with relations to objects or the table's regions, e.g. \"to the left of "
+                     "029_plate\"");
+      }
+    }
+  }
+  return parsed;
 }
 
 std::string WhereItRests(const scene::Scene& scene, const scene::Object& object) {
@@ -462,7 +474,7 @@ World::World(scene::Scene scene, execution::Executor& executor, PlacementReasone
       reasoner_(reasoner),
       solver_(std::move(solver_options)) {}
 
-ToolBox::ToolBox()
+ToolBox::ToolBox(bool points)
     : specs_({{"get_object_list",
                "lists the objects on the table by id (and everyday name) with their position "
                "(x, y in metres) and what they stand on, and what you hold. Input: nothing."},
@@ -485,7 +497,8 @@ ToolBox::ToolBox()
               {kAskUser,
                "asks the user a question when the command is ambiguous or misses something "
                "(which object, where); name the candidate objects by id. The episode ends and "
-               "the user's answer comes as the next command. Input: the question."}}) {}
+               "the user's answer comes as the next command. Input: the question."}}),
+      points_(points) {}
 
 std::vector<std::string> ToolBox::names() const {
   std::vector<std::string> out;
@@ -513,9 +526,9 @@ ToolResult ToolBox::Run(World& world, std::string_view name, std::string_view in
   try {
     if (name == "get_object_list") return GetObjectList(world);
     if (name == "get_object_pose") return GetObjectPose(world, input);
-    if (name == "check_placement") return CheckPlacement(world, input);
+    if (name == "check_placement") return CheckPlacement(world, input, points_);
     if (name == "pick_object") return PickObject(world, input);
-    if (name == "place_object") return PlaceObject(world, input);
+    if (name == "place_object") return PlaceObject(world, input, points_);
     if (name == "release_object") return ReleaseObject(world);
     if (name == kAskUser) return AskUser(world, input);
   } catch (const scene::InputError& e) {

@@ -714,6 +714,37 @@ TEST_F(ModelFaults, RawCoordinatesAndALyingAnswerAreNotDone) {
   EXPECT_EQ(run.transcript.back()["claimed"], run.outcome.claimed);
 }
 
+TEST_F(ModelFaults, RawPointsInTheConstraintLanguageAreRefusedFromAModel) {
+  // `at` takes a point: the offline planner computes one from the world ("put it back"); a
+  // model may not write geometry, so the place fails and says how to say it instead.
+  server.SetHandler([next = 0](const ReceivedRequest&) mutable {
+    const std::string replies[] = {
+        Plan("pick", "pick_object", "011_banana"),
+        Plan("place", "place_object", R"([{"relation": "at", "point": [0.1, 0.2], "tolerance": 0.5}])"),
+        "Thought: I give up.\nFinal Answer: " + std::string(kRefusal)};
+    return fakes::OpenAIChatReply(replies[std::min(next++, 2)]);
+  });
+  const Run run = Episode(FastOptions(server.url()));
+  ASSERT_EQ(run.outcome.steps.size(), 3u);
+  EXPECT_FALSE(run.outcome.steps[1].ok);
+  EXPECT_NE(run.outcome.steps[1].observation.find("raw point"), std::string::npos)
+      << run.outcome.steps[1].observation;
+  ASSERT_TRUE(run.outcome.scene.held.has_value()) << "nothing was placed at the point";
+  ExpectTranscript(run);
+}
+
+TEST_F(ModelFaults, AnEmptyFinalAnswerIsAskedAgain) {
+  server.SetHandler([next = 0](const ReceivedRequest&) mutable {
+    return fakes::OpenAIChatReply(next++ == 0 ? "Thought: hm.\nFinal Answer:   "
+                                              : "Final Answer: " + std::string(kRefusal));
+  });
+  const Run run = Episode(FastOptions(server.url()), "--------");
+  ASSERT_EQ(run.outcome.steps.size(), 2u);
+  EXPECT_FALSE(run.outcome.steps[0].ok);
+  EXPECT_NE(run.outcome.steps[0].observation.find("empty"), std::string::npos);
+  EXPECT_EQ(run.outcome.status, PlanOutcome::Status::kRefused);
+}
+
 TEST_F(ModelFaults, AClaimAfterAFailedPlaceIsNotDone) {
   // The cracker box holds nothing inside, so the place fails and the banana stays in the hand;
   // the model claims it anyway.

@@ -98,6 +98,9 @@ class ReActPolicy {
   // The next reply, in the ReAct text format. Throws ModelError when a model server fails.
   virtual PolicyReply Next(const Episode& episode) = 0;
   virtual std::string name() const = 0;
+  // Whether the policy may give the tools raw points (the `at` relation): only one that computes
+  // them from the world, never a language model.
+  virtual bool gives_points() const { return false; }
 };
 
 // A model behind prompts/planner.txt ({tools}, {tool_names}, {input}, {agent_scratchpad}),

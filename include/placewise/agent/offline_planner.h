@@ -32,6 +32,8 @@ class OfflinePolicy : public ReActPolicy {
  public:
   PolicyReply Next(const Episode& episode) override;
   std::string name() const override { return "offline"; }
+  // "put it back" places at the point the object was taken from.
+  bool gives_points() const override { return true; }
 
  private:
   // What the last reply asked the tools for.

@@ -87,7 +87,9 @@ inline constexpr const char* kAskUser = "ask_user";
 
 class ToolBox {
  public:
-  ToolBox();
+  // `points`: whether place_object and check_placement take raw points (the `at` relation);
+  // only a planner that computes them from the world (the offline planner) may give them.
+  explicit ToolBox(bool points = true);
 
   const std::vector<ToolSpec>& specs() const { return specs_; }
   std::vector<std::string> names() const;
@@ -100,15 +102,18 @@ class ToolBox {
 
  private:
   std::vector<ToolSpec> specs_;
+  bool points_ = true;
 };
 
 // The constraint set a place_object or check_placement input gives as JSON: a whole set
 // ({"object", "constraints"}), {"constraints": [...]}, a list of constraints or one constraint;
 // `object` fills a missing "object". Nothing when the input is not JSON; throws scene::InputError
-// for JSON that is not the constraint language.
+// for JSON that is not the constraint language, and, unless `points`, for the `at` relation (a
+// raw point: language models choose symbols, the solver computes geometry).
 std::optional<constraints::ConstraintSet> ConstraintsFromJson(std::string_view input,
                                                               const std::string& object,
-                                                              const scene::Scene& scene);
+                                                              const scene::Scene& scene,
+                                                              bool points = true);
 
 // Where an object rests, as the tools say it: "on top of 029_plate", "inside 024_bowl", "on the
 // table".

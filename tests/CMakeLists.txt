@@ -33,7 +33,11 @@ add_subdirectory(cli)
 add_test(NAME downstream.find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DPYTHON=${PLACEWISE_PYTHON_EXECUTABLE} -DLIBDIR=${CMAKE_INSTALL_LIBDIR}
-                 -DWORK_DIR=${PROJECT_BINARY_DIR}/downstream -P ${PROJECT_SOURCE_DIR}/tests/downstream.cmake)
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/downstream
+                 # A sanitized build's libraries need a consumer compiled the same way.
+                 -DCXX=${CMAKE_CXX_COMPILER}
+                 "-DFLAGS=$<$<BOOL:${PLACEWISE_SANITIZE}>:-fsanitize=address,undefined>"
+                 -P ${PROJECT_SOURCE_DIR}/tests/downstream.cmake)
 set_tests_properties(downstream.find_package PROPERTIES TIMEOUT 600)
 
 # The guides in docs/ run as they are written: every sh (and python) block, its output checked.
@@ -42,11 +46,17 @@ if(NOT guide_python)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   set(guide_python ${Python3_EXECUTABLE})
 endif()
+# (without the Python module, a guide's python blocks are skipped)
+set(guide_flags "")
+if(NOT PLACEWISE_BUILD_PYTHON)
+  set(guide_flags --no-python)
+endif()
 foreach(guide IN ITEMS sessions evaluation)
   add_test(NAME docs.${guide}
            COMMAND ${guide_python} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_guide.py
                    ${PROJECT_SOURCE_DIR}/docs/${guide}.md --bin-dir $<TARGET_FILE_DIR:placewise>
-                   --source-dir ${PROJECT_SOURCE_DIR} --python-path ${PROJECT_BINARY_DIR}/python)
+                   --source-dir ${PROJECT_SOURCE_DIR} --python-path ${PROJECT_BINARY_DIR}/python
+                   ${guide_flags})
   set_tests_properties(docs.${guide} PROPERTIES TIMEOUT 600)
 endforeach()
 if(PLACEWISE_BUILD_PYTHON)

@@ -27,7 +27,8 @@ endforeach()
 function(build_and_run project)
   execute_process(COMMAND "${CMAKE_COMMAND}" -S "${SOURCE_DIR}/examples/${project}"
                           -B "${WORK_DIR}/${project}" -DCMAKE_BUILD_TYPE=Release
-                          "-DCMAKE_PREFIX_PATH=${prefix}"
+                          "-DCMAKE_PREFIX_PATH=${prefix}" "-DCMAKE_CXX_COMPILER=${CXX}"
+                          "-DCMAKE_CXX_FLAGS=${FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${FLAGS}"
                   RESULT_VARIABLE status)
   if(NOT status EQUAL 0)
     message(FATAL_ERROR "configuring examples/${project} failed")

@@ -148,7 +148,8 @@ void ExpectBananaOnPlate(const PlanOutcome& outcome) {
   EXPECT_FALSE(outcome.scene.held.has_value());
   const scene::Object* banana = outcome.scene.Find("011_banana");
   ASSERT_NE(banana, nullptr);
-  const scene::Object* before = Breakfast().Find("011_banana");
+  const scene::Scene breakfast = Breakfast();  // (the scene must outlive the pointer into it)
+  const scene::Object* before = breakfast.Find("011_banana");
   EXPECT_GT((banana->position - before->position).norm(), 0.05) << "the banana did not move";
   const ConstraintSet on_plate =
       ConstraintSet::For("011_banana", {Constraint::Relative(Relation::kOnTopOf, {"029_plate"})});

@@ -75,6 +75,8 @@ def main():
     parser.add_argument("--bin-dir", required=True)
     parser.add_argument("--source-dir", required=True)
     parser.add_argument("--python-path", default="")
+    parser.add_argument("--no-python", action="store_true",
+                        help="skip the python blocks (a build without the Python module)")
     args = parser.parse_args()
     with open(args.guide, encoding="utf-8") as f:
         blocks = blocks_of(f.read())
@@ -93,6 +95,8 @@ def main():
         for index, block in enumerate(blocks):
             info = block["info"]
             if not info or info[0] not in ("sh", "python") or "no-run" in info:
+                continue
+            if info[0] == "python" and args.no_python:
                 continue
             ran += 1
             script = block["text"]

@@ -27,8 +27,20 @@ inline void ExpectSourceRecovers(const SceneSource& source, const scene::Scene& 
       const double d = (o.position - want.position).norm();
       if (d <= best) best = d, match = &o;
     }
+    // What came back nearest, of any class, says how it went wrong.
+    const scene::Object* nearest = nullptr;
+    for (const scene::Object& o : got.objects) {
+      if (!nearest || (o.position - want.position).norm() <
+                          (nearest->position - want.position).norm())
+        nearest = &o;
+    }
     ASSERT_NE(match, nullptr) << "no " << want.class_id << " within " << tolerance << " m of "
-                              << want.position.transpose();
+                              << want.position.transpose() << "; nearest: "
+                              << (nearest ? nearest->class_id + " at " +
+                                                std::to_string(nearest->position.x()) + ", " +
+                                                std::to_string(nearest->position.y())
+                                          : std::string("nothing"))
+                              << "; warnings: " << ::testing::PrintToString(imported.warnings);
     EXPECT_LE((match->FootprintCentroid() - want.FootprintCentroid()).norm(), tolerance);
   }
 }

@@ -258,7 +258,8 @@ int RunRender(const RenderArgs& args) {
 
 int RunParse(const ParseArgs& args) {
   return Guard(args.json, [&]() -> int {
-    scene::CheckLength(args.command, scene::limits::kCommandBytes, "the command", "command");
+    if (const std::string problem = scene::CommandProblem(args.command); !problem.empty())
+      throw scene::InputError("command", problem);
     const scene::Scene scene = ReadScene(args.scene, args.models);
     const language::CommandParse parse = language::ParseCommand(args.command, scene);
     auto constraints_json = [](const std::vector<constraints::Constraint>& list) {

@@ -320,7 +320,8 @@ int RunPlan(const PlanArgs& args) {
       throw scene::InputError(
           "command", "the command is empty; say what to do, e.g. \"make a bowl of fruits\"");
     }
-    scene::CheckLength(args.command, scene::limits::kCommandBytes, "the command", "command");
+    if (const std::string problem = scene::CommandProblem(args.command); !problem.empty())
+      throw scene::InputError("command", problem);
     if (args.max_steps < 0) throw scene::InputError("max-steps", "must be at least 1 (0: the default)");
     scene::Scene scene = Perceive(ReadScene(args.scene, args.models), args.perception);
     const agent::Prompts prompts = agent::LoadPrompts(args.choice.prompt_dir);
@@ -449,13 +450,8 @@ int RunSession(const SessionArgs& args) {
       if (line.empty()) continue;
       if (!interactive) std::cout << "placewise> " << scene::Printable(line, 2000) << "\n";
       // A line that is not UTF-8 or is too long is not a command; the session goes on.
-      if (const std::size_t bad = scene::InvalidUtf8At(line); bad != std::string::npos) {
-        std::cout << "error: the line is not UTF-8 text (byte " << bad << "); nothing was done\n";
-        continue;
-      }
-      if (line.size() > scene::limits::kCommandBytes) {
-        std::cout << "error: the line is " << line.size() << " bytes, more than the limit of "
-                  << scene::limits::kCommandBytes << "; nothing was done\n";
+      if (const std::string problem = scene::CommandProblem(line); !problem.empty()) {
+        std::cout << "error: " << problem << "; nothing was done\n";
         continue;
       }
       if (line[0] != ':') {

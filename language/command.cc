@@ -3365,6 +3365,9 @@ namespace {
 
 // The command with its misspelt words corrected ("mvoe the plum nxet to the pear"), and a note
 // for each; nothing when no word needs it. Words of the scene's names are never corrected.
+// The most distinct unknown words a command may hold for its typos to be corrected.
+constexpr std::size_t kMaxTypos = 8;
+
 std::optional<std::pair<std::string, std::vector<std::string>>> Corrected(
     std::string_view command, const scene::Scene& scene, const Lexicon& lexicon) {
   std::set<std::string, std::less<>> names;
@@ -3372,10 +3375,18 @@ std::optional<std::pair<std::string, std::vector<std::string>>> Corrected(
     for (const std::string& w : language::Words(scene::Lowercase(o.name))) names.insert(w);
     names.insert(scene::Lowercase(o.id));
   }
+  // A command with many words the lexicon does not know is not one with typos; looking each up
+  // (against every known word) would cost more than the command is worth.
+  const std::vector<Token> tokens = Tokenize(command);
+  std::set<std::string, std::less<>> unknown;
+  for (const Token& t : tokens) {
+    if (!t.separator && !names.count(t.text) && !lexicon.Knows(t.text)) unknown.insert(t.text);
+  }
+  if (unknown.size() > kMaxTypos) return std::nullopt;
   std::string out;
   std::vector<std::string> notes;
   std::size_t copied = 0;
-  for (const Token& t : Tokenize(command)) {
+  for (const Token& t : tokens) {
     if (t.separator || names.count(t.text)) continue;
     const std::string written = scene::Lowercase(command.substr(t.begin, t.end - t.begin));
     if (written != t.text) continue;  // a contraction spelt out, a unit split: not a typo
@@ -3396,15 +3407,10 @@ std::optional<std::pair<std::string, std::vector<std::string>>> Corrected(
 CommandParse ParseCommand(std::string_view command, const scene::Scene& scene,
                           const Discourse& discourse, const CommandOptions& options) {
   // Text no person says: not UTF-8, or past the limit. Refused before any work grows with it.
-  const std::size_t invalid = scene::InvalidUtf8At(command);
-  if (invalid != std::string_view::npos || command.size() > scene::limits::kCommandBytes) {
+  if (std::string problem = scene::CommandProblem(command); !problem.empty()) {
     CommandParse refused;
     refused.refusal = Refusal::kNotUnderstood;
-    refused.reason = invalid != std::string_view::npos
-                         ? "the command is not UTF-8 text (byte " + std::to_string(invalid) + ")"
-                         : "the command is " + std::to_string(command.size()) +
-                               " bytes, more than the limit of " +
-                               std::to_string(scene::limits::kCommandBytes);
+    refused.reason = std::move(problem);
     return refused;
   }
   CommandParse first = Parser(command, scene, discourse, options).Run();

@@ -1398,6 +1398,11 @@ ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& sc
                       " bytes, more than the limit of " +
                       std::to_string(scene::limits::kCommandBytes));
   }
+  if (const std::size_t words = scene::CountWords(text); words > scene::limits::kCommandWords) {
+    throw PhraseError("the location has " + std::to_string(words) +
+                      " words, more than the limit of " +
+                      std::to_string(scene::limits::kCommandWords));
+  }
   PhraseParser parser(text, scene, object, options);
   return parser.Parse();
 }

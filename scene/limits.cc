@@ -67,6 +67,31 @@ void CheckLength(std::string_view text, std::size_t limit, const std::string& wh
                               " bytes, more than the limit of " + std::to_string(limit));
 }
 
+std::size_t CountWords(std::string_view text) {
+  std::size_t words = 0;
+  bool in_word = false;
+  for (const char c : text) {
+    const bool space = c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+    if (!space && !in_word) ++words;
+    in_word = !space;
+  }
+  return words;
+}
+
+std::string CommandProblem(std::string_view text) {
+  if (const std::size_t at = InvalidUtf8At(text); at != std::string_view::npos)
+    return "the command is not UTF-8 text (byte " + std::to_string(at) + ")";
+  if (text.size() > limits::kCommandBytes) {
+    return "the command is " + std::to_string(text.size()) + " bytes, more than the limit of " +
+           std::to_string(limits::kCommandBytes);
+  }
+  if (const std::size_t words = CountWords(text); words > limits::kCommandWords) {
+    return "the command has " + std::to_string(words) + " words, more than the limit of " +
+           std::to_string(limits::kCommandWords) + "; say it as several commands";
+  }
+  return "";
+}
+
 std::string Printable(std::string_view text, std::size_t max_bytes) {
   std::string out;
   std::size_t i = 0;

@@ -141,6 +141,10 @@ TEST_F(ReliabilityCli, InputLimitsFailFast) {
   while (command.size() < 3000) command += "put the apple in the bowl and ";
   ExpectBadInput(Exec({"plan", "--scene", scene, "--json", command}),
                  "more than the limit of 2000");
+  std::string wordy = "put the apple";
+  for (int i = 0; i < 120; ++i) wordy += " x";
+  ExpectBadInput(Exec({"parse", "--scene", scene, "--json", wordy}),
+                 "123 words, more than the limit of 100");
 
   json many = {{"object", "013_apple"}, {"constraints", json::array()}};
   for (int i = 0; i < 100; ++i) many["constraints"].push_back({{"relation", "near"}, {"reference", "024_bowl"}});

@@ -63,6 +63,17 @@ TEST(Utf8, PrintableEscapesAndCuts) {
   EXPECT_EQ(Truncated("short", 10), "short");
 }
 
+TEST(CommandLimits, BytesWordsAndEncodingAreCheckedInThatOrder) {
+  EXPECT_EQ(CountWords("  put the\tapple\n in  the bowl "), 6u);
+  EXPECT_EQ(CountWords(""), 0u);
+  EXPECT_EQ(CommandProblem("put the apple in the bowl"), "");
+  EXPECT_THAT(CommandProblem("put \xff"), HasSubstr("not UTF-8 text (byte 4)"));
+  EXPECT_THAT(CommandProblem(std::string(2001, 'a')), HasSubstr("2001 bytes"));
+  std::string words;
+  for (int i = 0; i < 101; ++i) words += "w ";
+  EXPECT_THAT(CommandProblem(words), HasSubstr("101 words, more than the limit of 100"));
+}
+
 TEST(JsonLimits, BadBytesNestingNulsAndDuplicateKeysAreRefusedByName) {
   EXPECT_THAT(SceneError("{\"version\": 1, \"x\": \"\xff\"}"),
               HasSubstr("invalid UTF-8 at byte 21 (0xff) in the scene JSON"));

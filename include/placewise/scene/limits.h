@@ -27,6 +27,9 @@ inline constexpr std::size_t kObjects = 500;
 inline constexpr double kTableSide = 20.0;
 // A command (plan, parse, a session line, a suite's command) and a --where phrase, in bytes.
 inline constexpr std::size_t kCommandBytes = 2000;
+// Words in a command (runs of letters, digits and the like between spaces); the longest command
+// of the shipped suites has 27.
+inline constexpr std::size_t kCommandWords = 100;
 // Objects one constraint refers to, and the nouns a phrase lists.
 inline constexpr std::size_t kReferences = 16;
 // Constraints in one placement request.
@@ -49,6 +52,13 @@ void CheckUtf8(std::string_view text, const std::string& what, const std::string
 // Throws InputError(field, "WHAT is N bytes, more than the limit of M") when it is too long.
 void CheckLength(std::string_view text, std::size_t limit, const std::string& what,
                  const std::string& field = "");
+
+// Whitespace-separated words of `text`.
+std::size_t CountWords(std::string_view text);
+
+// The checks every command passes before it is read (UTF-8, limits::kCommandBytes,
+// limits::kCommandWords): "" when it passes, else why not ("the command is 2400 bytes, ...").
+std::string CommandProblem(std::string_view text);
 
 // `text` made safe to echo in a message or JSON: invalid UTF-8 bytes as \xNN, control characters
 // as \n, \t or \u00NN, cut after `max_bytes` with "…" and the length left out.

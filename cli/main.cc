@@ -20,6 +20,13 @@ int main(int argc, char** argv) {
   CLI::App app{"placewise — spoken-style tabletop commands to checked, collision-free placements"};
   app.set_version_flag("--version", PLACEWISE_VERSION);
   app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 done, 1 usage, 2 bad input, 3 infeasible, refused or not done (the planner "
+      "claimed what the scene does not show), 4 a model server failed or the --deadline ran out, "
+      "5 a question was asked, 128 + the signal when SIGINT or SIGTERM stopped a plan (its "
+      "transcript and JSON are still written).\nInput limits: commands 2000 bytes and 100 words, "
+      "UTF-8 everywhere; JSON files 16 MiB, 64 levels deep, keys once; 500 objects; tables 20 m; "
+      "64 constraints of 16 references (docs/limits.md).");
 
   // Every command that reads a scene can use the real model meshes.
   auto add_models = [](CLI::App* command, ModelArgs* models) {

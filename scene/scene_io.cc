@@ -141,6 +141,14 @@ Object ParseObject(const json& value, const std::string& field, const SceneReadO
     if (e.field().starts_with(field)) throw;
     throw InputError(field + (e.field().empty() ? "" : "." + e.field()), e.message());
   }
+  for (int i = 0; i < 3; ++i) {
+    if (!(object.shape.size[i] <= limits::kObjectSide)) {
+      throw InputError(field + ".shape", "an object is at most " +
+                                             FormatNumber(limits::kObjectSide) +
+                                             " m along any axis, got " +
+                                             FormatNumber(object.shape.size[i]));
+    }
+  }
   if (value.contains("position")) {
     if (!needs_position) throw InputError(field + ".position", "the held object has no position");
     object.position = ReadVector<3>(value.at("position"), field + ".position", "[x, y, z]");

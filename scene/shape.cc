@@ -29,7 +29,10 @@ void Add(Cloud& cloud, double x, double y, double z) {
   cloud.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
 }
 
-int Steps(double length) { return std::max(1, static_cast<int>(std::ceil(length / kSpacing))); }
+// (bounded: a reader refuses objects past limits::kObjectSide, a caller of the library may not)
+int Steps(double length) {
+  return static_cast<int>(std::clamp(std::ceil(length / kSpacing), 1.0, 100000.0));
+}
 
 void SampleBox(const Eigen::Vector3d& size, Cloud& cloud) {
   const double hx = 0.5 * size.x();

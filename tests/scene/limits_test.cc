@@ -106,6 +106,12 @@ TEST(JsonLimits, SizesOfTheWorldAreBounded) {
   for (int i = 0; i < 501; ++i)
     crowded["objects"].push_back({{"id", "o" + std::to_string(i)}, {"position", {0, 0, 0}}});
   EXPECT_THAT(SceneError(crowded.dump()), HasSubstr("at most 500 objects, got 501"));
+  // Found by the fuzzer (bench/fuzz scene): a custom box of 3e98 m, once undefined behaviour
+  // when its surface was sampled.
+  EXPECT_THAT(SceneError(R"({"version": 1, "table": {"size": [0.9, 0.6]}, "objects": [
+                {"id": "box_a", "class": "custom", "shape": {"box": [3.3e98, 0.1, 0.05]},
+                 "position": [0, 0, 0]}]})"),
+              HasSubstr("objects[0].shape: an object is at most 5 m along any axis, got 3.3e+98"));
   EXPECT_THAT(SceneError(R"({"version": 1, "table": {"size": [0.9, 0.6]}, "objects": [
                 {"id": "a\tb", "position": [0, 0, 0]}]})"),
               HasSubstr("objects[0].id: an id may not hold control characters"));

@@ -38,9 +38,11 @@ Shape ParseShape(const json& value, const std::string& field, const SceneReadOpt
   if (value.contains("box")) {
     const Eigen::Vector3d size = ReadVector<3>(value.at("box"), field + ".box", "[sx, sy, sz]");
     for (int i = 0; i < 3; ++i) {
-      if (size[i] <= 0.0) {
+      if (size[i] <= 0.0 || size[i] > limits::kObjectSide) {
         throw InputError(field + ".box[" + std::to_string(i) + "]",
-                         "a size must be positive, got " + FormatNumber(size[i]));
+                         "a size must be positive and at most " +
+                             FormatNumber(limits::kObjectSide) + " m, got " +
+                             FormatNumber(size[i]));
       }
     }
     return Shape::Box(size.x(), size.y(), size.z());
@@ -52,10 +54,16 @@ Shape ParseShape(const json& value, const std::string& field, const SceneReadOpt
     CheckKeys(cylinder, path, kCylinderKeys);
     const double radius = ReadNumber(cylinder, "radius", path);
     const double height = ReadNumber(cylinder, "height", path);
-    if (radius <= 0.0)
-      throw InputError(path + ".radius", "must be positive, got " + FormatNumber(radius));
-    if (height <= 0.0)
-      throw InputError(path + ".height", "must be positive, got " + FormatNumber(height));
+    if (radius <= 0.0 || 2.0 * radius > limits::kObjectSide) {
+      throw InputError(path + ".radius", "must be positive and at most " +
+                                             FormatNumber(0.5 * limits::kObjectSide) + ", got " +
+                                             FormatNumber(radius));
+    }
+    if (height <= 0.0 || height > limits::kObjectSide) {
+      throw InputError(path + ".height", "must be positive and at most " +
+                                             FormatNumber(limits::kObjectSide) + ", got " +
+                                             FormatNumber(height));
+    }
     return Shape::Cylinder(radius, height);
   }
   if (!value.at("mesh").is_string()) throw InputError(field + ".mesh", "expected a file path");

@@ -111,7 +111,8 @@ TEST(JsonLimits, SizesOfTheWorldAreBounded) {
   EXPECT_THAT(SceneError(R"({"version": 1, "table": {"size": [0.9, 0.6]}, "objects": [
                 {"id": "box_a", "class": "custom", "shape": {"box": [3.3e98, 0.1, 0.05]},
                  "position": [0, 0, 0]}]})"),
-              HasSubstr("objects[0].shape: an object is at most 5 m along any axis, got 3.3e+98"));
+              HasSubstr("objects[0].shape.box[0]: a size must be positive and at most 2 m, got "
+                        "3.3e+98"));
   EXPECT_THAT(SceneError(R"({"version": 1, "table": {"size": [0.9, 0.6]}, "objects": [
                 {"id": "a\tb", "position": [0, 0, 0]}]})"),
               HasSubstr("objects[0].id: an id may not hold control characters"));

@@ -26,7 +26,7 @@ inline constexpr std::size_t kObjects = 500;
 // A table's side, metres.
 inline constexpr double kTableSide = 20.0;
 // An object's size along any axis (a box's side, a cylinder's diameter or height), metres.
-inline constexpr double kObjectSide = 5.0;
+inline constexpr double kObjectSide = 2.0;
 // A command (plan, parse, a session line, a suite's command) and a --where phrase, in bytes.
 inline constexpr std::size_t kCommandBytes = 2000;
 // Words in a command (runs of letters, digits and the like between spaces); the longest command

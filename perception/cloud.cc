@@ -732,6 +732,12 @@ PointCloud ReadPointCloud(const std::string& path) {
       }
     } catch (const pcl::PCLException&) {
       status = -1;
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception&) {
+      // PCL's header reader indexes its fields unchecked: a malformed header (found by the
+      // fuzzer) throws std::out_of_range from inside it.
+      status = -1;
     }
   }
   if (status < 0) throw InputError("cloud", "cannot read a point cloud from '" + path + "'");

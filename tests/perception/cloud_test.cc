@@ -324,6 +324,15 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
                                       "DATA binary\nab";
   EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("short.pcd")).Load(); }),
               HasSubstr("cannot read a point cloud"));
+  // Found by the fuzzer (bench/fuzz cloud): a header whose FIELDS outnumber its TYPEs made PCL's
+  // header reader throw std::out_of_range, past the InputError the library promises.
+  {
+    std::ofstream out(Path("fields.pcd"), std::ios::binary);
+    const std::string bytes = "# .PC\010\226v0.7\012DATAION]DATA0.7\012FIELDS x y \377\377\377\377\377\377\377\377 4 4\012TYPE F F F\012COUNT 1 1 1\012WIDTH 3\012HEIGHT 1\012VIEW0 0 0\012POINTS 3\012DATA ascii\012\377\377\3770 0 0\0121 0 0\0120 1 0\012";
+    out << bytes;
+  }
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("fields.pcd")).Load(); }),
+              HasSubstr("cannot read a point cloud"));
 }
 
 TEST(CloudOptions, ValidateNamesTheField) {

@@ -73,7 +73,9 @@ bool GoalHolds(const scene::Scene& now, const language::GoalItem& goal) {
 std::string UnfinishedReason(const std::string& command, const std::string& answered,
                              const scene::Scene& before, const language::Discourse& said,
                              const scene::Scene& after, const std::vector<Step>& steps) {
-  const language::CommandParse parse = language::ParseCommand(command, before, said);
+  // (an answer is not parsed at all: its reading would not be used)
+  const language::CommandParse parse =
+      answered.empty() ? language::ParseCommand(command, before, said) : language::CommandParse{};
   const bool read = answered.empty() && parse.ok() && !parse.frames.empty();
   const language::Frame* last = read ? &parse.frames.back() : nullptr;
   const bool picks = last && last->action == language::Action::kPick;

@@ -38,9 +38,14 @@ ordered_json StepObject(const Step& step, bool full) {
   return out;
 }
 
+// One line of JSON; bytes that are not UTF-8 (none should come: inputs are checked) as U+FFFD.
+std::string Compact(const ordered_json& value) {
+  return value.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
+}
+
 }  // namespace
 
-std::string StepJson(const Step& step, bool full) { return StepObject(step, full).dump(-1, ' ', false, ordered_json::error_handler_t::replace); }
+std::string StepJson(const Step& step, bool full) { return Compact(StepObject(step, full)); }
 
 TranscriptWriter::TranscriptWriter(const std::string& path) {
   if (path.empty()) return;
@@ -50,27 +55,25 @@ TranscriptWriter::TranscriptWriter(const std::string& path) {
 
 void TranscriptWriter::Start(const std::string& command, const std::string& planner,
                              const std::string& placer) {
-  Write(ordered_json{
-      {"type", "start"}, {"command", command}, {"planner", planner}, {"placer", placer}}
-            .dump(-1, ' ', false, ordered_json::error_handler_t::replace));
+  Write(Compact(ordered_json{
+      {"type", "start"}, {"command", command}, {"planner", planner}, {"placer", placer}}));
   step_ = 0;
 }
 
 void TranscriptWriter::Step(const agent::Step& step) {
   ordered_json line{{"type", "step"}, {"step", ++step_}};
   line.update(StepObject(step, true));
-  Write(line.dump(-1, ' ', false, ordered_json::error_handler_t::replace));
+  Write(Compact(line));
 }
 
 void TranscriptWriter::End(const PlanOutcome& outcome) {
-  Write(ordered_json{
+  Write(Compact(ordered_json{
       {"type", "end"},
       {"status", PlanStatusName(outcome.status)},
       {"refused", outcome.refused()},
       {"final_answer", outcome.final_answer},
       {"claimed", outcome.claimed.empty() ? ordered_json(nullptr) : ordered_json(outcome.claimed)},
-      {"error", outcome.error.empty() ? ordered_json(nullptr) : ordered_json(outcome.error)}}
-            .dump(-1, ' ', false, ordered_json::error_handler_t::replace));
+      {"error", outcome.error.empty() ? ordered_json(nullptr) : ordered_json(outcome.error)}}));
 }
 
 void TranscriptWriter::Write(const std::string& line) {

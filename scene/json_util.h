@@ -102,27 +102,47 @@ inline std::string EchoJson(const nlohmann::json& value) {
   return Printable(value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), 60);
 }
 
+// Reads JSON text one character at a time and tells which characters are its structure
+// (brackets, commas, colons, literals) rather than part of a string: for one-pass scans of the
+// text itself.
+class JsonScanner {
+ public:
+  // Whether `c`, the next character, is outside every string (quotes count as inside).
+  bool Structural(char c) {
+    if (in_string_) {
+      if (escaped_) {
+        escaped_ = false;
+      } else if (c == '\\') {
+        escaped_ = true;
+      } else if (c == '"') {
+        in_string_ = false;
+      }
+      return false;
+    }
+    if (c == '"') {
+      in_string_ = true;
+      return false;
+    }
+    return true;
+  }
+
+ private:
+  bool in_string_ = false;
+  bool escaped_ = false;
+};
+
 namespace internal {
 
 // Throws when arrays and objects nest deeper than limits::kJsonDepth: one pass over the text,
 // before the parser (whose values would be destroyed, and echoed, recursively).
 inline void CheckJsonDepth(std::string_view text, const std::string& what) {
   int depth = 0;
-  bool in_string = false, escaped = false;
+  JsonScanner scanner;
   std::size_t line = 1;
   for (const char c : text) {
     if (c == '\n') ++line;
-    if (in_string) {
-      if (escaped) {
-        escaped = false;
-      } else if (c == '\\') {
-        escaped = true;
-      } else if (c == '"') {
-        in_string = false;
-      }
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
+    if (!scanner.Structural(c)) continue;
+    if (c == '[' || c == '{') {
       if (++depth > limits::kJsonDepth) {
         throw InputError("", "the " + what + " JSON nests arrays and objects more than " +
                                  std::to_string(limits::kJsonDepth) + " levels deep (line " +

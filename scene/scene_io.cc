@@ -236,23 +236,10 @@ std::string OneLine(const ordered_json& value) {
   const std::string compact = value.dump();
   std::string out;
   out.reserve(compact.size() + compact.size() / 4);
-  bool in_string = false;
-  bool escaped = false;
+  JsonScanner scanner;
   for (const char c : compact) {
     out.push_back(c);
-    if (in_string) {
-      if (escaped) {
-        escaped = false;
-      } else if (c == '\\') {
-        escaped = true;
-      } else if (c == '"') {
-        in_string = false;
-      }
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == ',' || c == ':') {
-      out.push_back(' ');
-    }
+    if (scanner.Structural(c) && (c == ',' || c == ':')) out.push_back(' ');
   }
   return out;
 }

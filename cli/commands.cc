@@ -12,6 +12,7 @@
 #include <placewise/constraints/constraint.h>
 #include <placewise/constraints/placement_problem.h>
 #include <placewise/language/command.h>
+#include <placewise/language/text.h>
 #include <placewise/language/lexicon.h>
 #include <placewise/language/location.h>
 #include <placewise/language/reference.h>
@@ -127,15 +128,15 @@ void PrintPlacement(const solver::PlacementResult& r) {
 
 int RunPlace(const PlaceArgs& args) {
   return Guard(args.json, [&]() -> int {
-    if (args.where.empty() == args.constraints.empty()) {
+    if (args.where.has_value() == !args.constraints.empty()) {
       return Fail(args.json, kUsage, "usage",
                   "give exactly one of --where TEXT or --constraints FILE");
     }
     const scene::Scene scene = Perceive(ReadScene(args.scene, args.models), args.perception);
     const std::string object = ResolveObject(scene, args.object);
     constraints::ConstraintSet set;
-    if (!args.where.empty()) {
-      set = language::ParsePlacementPhrase(args.where, scene, object);
+    if (args.where) {
+      set = language::ParsePlacementPhrase(*args.where, scene, object);
     } else {
       const std::string text = scene::ReadTextFile(args.constraints, "constraints");
       set = constraints::ParseConstraintSet(text, &scene);
@@ -155,7 +156,7 @@ int RunPlace(const PlaceArgs& args) {
     if (!args.render.empty()) {
       render::RenderOptions options;
       options.title =
-          args.where.empty() ? "placewise place " + object : "place " + object + " " + args.where;
+          !args.where ? "placewise place " + object : "place " + object + " " + *args.where;
       render::WritePng(render::RenderScene(scene, PlacementFor(result, set), options), args.render);
     }
     if (!result.placed()) {
@@ -258,7 +259,7 @@ int RunRender(const RenderArgs& args) {
 
 int RunParse(const ParseArgs& args) {
   return Guard(args.json, [&]() -> int {
-    if (const std::string problem = scene::CommandProblem(args.command); !problem.empty())
+    if (const std::string problem = language::CommandTextProblem(args.command); !problem.empty())
       throw scene::InputError("command", problem);
     const scene::Scene scene = ReadScene(args.scene, args.models);
     const language::CommandParse parse = language::ParseCommand(args.command, scene);

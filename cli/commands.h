@@ -50,7 +50,7 @@ struct PlaceArgs {
   PerceptionArgs perception;
   ModelArgs models;
   std::string object;
-  std::string where;
+  std::optional<std::string> where;  // given, even empty ("" is an empty location, exit 2)
   std::string constraints;
   std::optional<double> yaw;
   std::string out_scene;

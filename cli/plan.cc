@@ -26,6 +26,7 @@
 #include <placewise/agent/prompts.h>
 #include <placewise/agent/session.h>
 #include <placewise/agent/transcript.h>
+#include <placewise/language/text.h>
 #include <placewise/arm/stands.h>
 #include <placewise/arm/trajectory_io.h>
 #include <placewise/execution/executor.h>
@@ -320,7 +321,7 @@ int RunPlan(const PlanArgs& args) {
       throw scene::InputError(
           "command", "the command is empty; say what to do, e.g. \"make a bowl of fruits\"");
     }
-    if (const std::string problem = scene::CommandProblem(args.command); !problem.empty())
+    if (const std::string problem = language::CommandTextProblem(args.command); !problem.empty())
       throw scene::InputError("command", problem);
     if (args.max_steps < 0) throw scene::InputError("max-steps", "must be at least 1 (0: the default)");
     scene::Scene scene = Perceive(ReadScene(args.scene, args.models), args.perception);
@@ -450,7 +451,7 @@ int RunSession(const SessionArgs& args) {
       if (line.empty()) continue;
       if (!interactive) std::cout << "placewise> " << scene::Printable(line, 2000) << "\n";
       // A line that is not UTF-8 or is too long is not a command; the session goes on.
-      if (const std::string problem = scene::CommandProblem(line); !problem.empty()) {
+      if (const std::string problem = language::CommandTextProblem(line); !problem.empty()) {
         std::cout << "error: " << problem << "; nothing was done\n";
         continue;
       }

@@ -3407,7 +3407,7 @@ std::optional<std::pair<std::string, std::vector<std::string>>> Corrected(
 CommandParse ParseCommand(std::string_view command, const scene::Scene& scene,
                           const Discourse& discourse, const CommandOptions& options) {
   // Text no person says: not UTF-8, or past the limit. Refused before any work grows with it.
-  if (std::string problem = scene::CommandProblem(command); !problem.empty()) {
+  if (std::string problem = CommandTextProblem(command); !problem.empty()) {
     CommandParse refused;
     refused.refusal = Refusal::kNotUnderstood;
     refused.reason = std::move(problem);

@@ -1,6 +1,9 @@
 #include <placewise/language/lexicon.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include <placewise/scene/error.h>
@@ -267,6 +270,15 @@ Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
       longest_name_words_ = std::max(longest_name_words_, words_in(name));
     for (const auto& [phrase, category] : category_names_)
       longest_name_words_ = std::max(longest_name_words_, words_in(phrase));
+    auto add_name_words = [&](const std::string& phrase) {
+      for (std::size_t b = 0; b <= phrase.size();) {
+        const std::size_t space = std::min(phrase.find(' ', b), phrase.size());
+        name_words_.insert(phrase.substr(b, space - b));
+        b = space + 1;
+      }
+    };
+    for (const auto& [name, ids] : names_) add_name_words(name);
+    for (const auto& [phrase, category] : category_names_) add_name_words(phrase);
     for (const std::string& color : catalog.color_names()) {
       colors_[color] = color;
       AddKnown(color);
@@ -563,6 +575,37 @@ bool Lexicon::Knows(std::string_view word) const {
   return IsThingNoun(w);
 }
 
+namespace {
+
+std::array<std::uint8_t, 27> LetterCounts(std::string_view word) {
+  std::array<std::uint8_t, 27> counts{};
+  for (const char c : word) {
+    std::uint8_t& slot = counts[c >= 'a' && c <= 'z' ? c - 'a' : 26];
+    if (slot < 255) ++slot;
+  }
+  return counts;
+}
+
+// A lower bound of TypoDistance: an edit changes one letter count by one (a swap none), so words
+// whose counts differ by more than `allowed` letters are further apart than that.
+bool CountsWithin(const std::array<std::uint8_t, 27>& a, const std::array<std::uint8_t, 27>& b,
+                  int allowed) {
+  int more = 0, fewer = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const int d = static_cast<int>(a[i]) - static_cast<int>(b[i]);
+    if (d > 0) more += d;
+    if (d < 0) fewer -= d;
+    if (more > allowed || fewer > allowed) return false;
+  }
+  return true;
+}
+
+// Answers kept per lexicon; a bound, so that a stream of new words (a fuzzer, a long session)
+// does not grow it without end.
+constexpr std::size_t kMaxCachedCorrections = 20000;
+
+}  // namespace
+
 std::optional<std::string> Lexicon::Correction(std::string_view word) const {
   {
     std::lock_guard<std::mutex> lock(corrections_->mutex);
@@ -571,6 +614,7 @@ std::optional<std::string> Lexicon::Correction(std::string_view word) const {
   }
   std::optional<std::string> answer = CorrectionAnew(word);
   std::lock_guard<std::mutex> lock(corrections_->mutex);
+  if (corrections_->answers.size() >= kMaxCachedCorrections) corrections_->answers.clear();
   corrections_->answers.emplace(std::string(word), answer);
   return answer;
 }
@@ -579,36 +623,49 @@ std::optional<std::string> Lexicon::CorrectionAnew(std::string_view word) const 
   if (word.size() < 2 || Knows(word)) return std::nullopt;
   if (!std::all_of(word.begin(), word.end(), [](char c) { return c >= 'a' && c <= 'z'; }))
     return std::nullopt;
+  CorrectionCache& cache = *corrections_;
+  std::call_once(cache.indexed, [&] {
+    std::vector<std::string> words = known_;
+    for (const auto& [form, lemma] : verb_forms_) words.push_back(form);
+    for (const auto& [lemma, action] : actions_) {
+      if (lemma.find(' ') == std::string::npos) words.push_back(lemma);
+    }
+    std::sort(words.begin(), words.end());
+    words.erase(std::unique(words.begin(), words.end()), words.end());
+    for (std::string& w : words) {
+      if (w.size() < 2) continue;
+      if (cache.by_length.size() <= w.size()) cache.by_length.resize(w.size() + 1);
+      const auto letters = LetterCounts(w);
+      cache.by_length[w.size()].push_back({std::move(w), letters});
+    }
+  });
+  // The one known word nearest within the edits allowed; none when two are as near.
   const int allowed = word.size() <= 5 ? 1 : 2;
-  std::optional<std::string> best;
+  const auto letters = LetterCounts(word);
+  const std::string* best = nullptr;
   int best_distance = allowed + 1;
   bool tie = false;
-  auto consider = [&](const std::string& candidate) {
-    if (candidate.size() < 2 || candidate == best) return;
-    // Two letters: only a swap ("ot" → "to"); otherwise lengths within the edits allowed.
-    if (word.size() == 2 && (candidate.size() != 2 || candidate[0] != word[1] ||
-                             candidate[1] != word[0])) {
-      return;
+  const std::size_t shortest = word.size() > 2 ? std::max<std::size_t>(3, word.size() - allowed) : 2;
+  const std::size_t longest = word.size() == 2 ? 2 : word.size() + allowed;
+  for (std::size_t length = shortest; length <= longest && length < cache.by_length.size();
+       ++length) {
+    for (const CorrectionCache::Candidate& candidate : cache.by_length[length]) {
+      // Two letters: only a swap ("ot" → "to").
+      if (word.size() == 2 && (candidate.word[0] != word[1] || candidate.word[1] != word[0]))
+        continue;
+      if (!CountsWithin(letters, candidate.letters, allowed)) continue;
+      const int d = TypoDistance(word, candidate.word);
+      if (d < best_distance) {
+        best = &candidate.word;
+        best_distance = d;
+        tie = false;
+      } else if (d == best_distance) {
+        tie = true;
+      }
     }
-    if (candidate.size() < 3 && word.size() > 2) return;
-    const int gap = static_cast<int>(candidate.size()) - static_cast<int>(word.size());
-    if (gap > allowed || -gap > allowed) return;
-    const int d = TypoDistance(word, candidate);
-    if (d < best_distance) {
-      best = candidate;
-      best_distance = d;
-      tie = false;
-    } else if (d == best_distance) {
-      tie = true;
-    }
-  };
-  for (const std::string& w : known_) consider(w);
-  for (const auto& [form, lemma] : verb_forms_) consider(form);
-  for (const auto& [lemma, action] : actions_) {
-    if (lemma.find(' ') == std::string::npos) consider(lemma);
   }
   if (!best || tie) return std::nullopt;
-  return best;
+  return *best;
 }
 
 }  // namespace placewise::language

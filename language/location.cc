@@ -402,6 +402,8 @@ class PhraseParser {
   }
 
   ConstraintSet Parse() {
+    if (std::string problem = TokenLimitProblem(tokens_, "the location"); !problem.empty())
+      throw PhraseError(problem);
     const std::size_t n = tokens_.size();
     if (std::none_of(tokens_.begin(), tokens_.end(), [](const Token& t) { return !t.separator; })) {
       throw PhraseError("the location is empty — try a location such as " + Quoted(Example()));
@@ -1334,7 +1336,11 @@ class PhraseParser {
     } catch (const ReferenceError& error) {
       names_object = error.kind() == ReferenceError::Kind::kAmbiguous;
     }
-    if (ParseNumber(p) && !ParseQuantity(p)) {
+    const std::string& first = Word(p);
+    if (first.size() > 1 && first[0] == '-' && IsNumber(std::string_view(first).substr(1))) {
+      message += ": a distance is never negative — say the direction instead, e.g. \"10 cm to "
+                 "the left of the plate\"";
+    } else if (ParseNumber(p) && !ParseQuantity(p)) {
       message +=
           ": a distance needs a unit (cm, mm, m or inches), e.g. \"10 cm to the left of the "
           "plate\"";

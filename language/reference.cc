@@ -209,10 +209,45 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
     longest = std::max(longest, static_cast<std::size_t>(
                                     std::count(names.back().begin(), names.back().end(), ' ') + 1));
   }
+  // Which words may be inside a name of several words, and which may end one (a plural too):
+  // a longer span with any other word names nothing, so it is not looked up. (A word with '_'
+  // or a capital is always looked up.)
+  std::vector<std::string> scene_words;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    for (const auto& [phrase, separator] : {std::pair{ids[k], '_'}, std::pair{names[k], ' '}}) {
+      for (std::size_t b = 0; b <= phrase.size();) {
+        const std::size_t cut = std::min(phrase.find(separator, b), phrase.size());
+        scene_words.push_back(phrase.substr(b, cut - b));
+        b = cut + 1;
+      }
+    }
+  }
+  std::sort(scene_words.begin(), scene_words.end());
+  scene_words.erase(std::unique(scene_words.begin(), scene_words.end()), scene_words.end());
+  auto name_word = [&](const std::string& w) {
+    return lexicon.IsNameWord(w) || std::binary_search(scene_words.begin(), scene_words.end(), w);
+  };
+  std::vector<char> inside(n), last(n);
+  for (std::size_t i = 0; i < n && longest > 1; ++i) {
+    const std::string& w = words[i];
+    const bool plain = std::none_of(w.begin(), w.end(), [](char c) {
+      return c == '_' || (c >= 'A' && c <= 'Z');
+    });
+    inside[i] = !plain || name_word(w);
+    last[i] = inside[i] || name_word(Singular(w));
+  }
+  auto may_name = [&](std::size_t begin, std::size_t end) {
+    if (end - begin == 1) return true;
+    for (std::size_t i = begin; i + 1 < end; ++i) {
+      if (!inside[i]) return false;
+    }
+    return last[end - 1] != 0;
+  };
   for (std::size_t length = std::min(n, longest); length >= 1; --length) {
     // Prefer spans that end later: the head noun of an English noun phrase comes last.
     for (std::size_t begin = n - length + 1; begin-- > 0;) {
       const std::size_t end = begin + length;
+      if (!may_name(begin, end)) continue;
       HeadMatch match;
       match.begin = begin;
       match.end = end;

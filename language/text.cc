@@ -1,4 +1,5 @@
 #include <placewise/language/text.h>
+#include <placewise/scene/limits.h>
 
 #include <algorithm>
 #include <cctype>
@@ -188,8 +189,12 @@ Tokens Tokenize(std::string_view original) {
     push_text(std::move(text), b, e, separator);
   };
   auto push_word = [&](std::size_t b, std::size_t e) {
-    // Quotes and dashes at the edges are punctuation ("'plate'", "apples'").
-    while (b < e && (s[b] == '\'' || s[b] == '-')) ++b;
+    // Quotes and dashes at the edges are punctuation ("'plate'", "apples'"), but for a minus
+    // sign ("-5"): a negative number is read as one, never as the number without its sign.
+    auto minus = [&](std::size_t i) {
+      return s[i] == '-' && i + 1 < e && std::isdigit(static_cast<unsigned char>(s[i + 1]));
+    };
+    while (b < e && (s[b] == '\'' || (s[b] == '-' && !minus(b)))) ++b;
     while (e > b && (s[e - 1] == '\'' || s[e - 1] == '-')) --e;
     if (b == e) return;
     std::string lower;
@@ -285,6 +290,21 @@ Tokens Tokenize(std::string_view original) {
     }
   }
   return tokens;
+}
+
+std::string TokenLimitProblem(const Tokens& tokens, std::string_view what) {
+  const auto words = static_cast<std::size_t>(
+      std::count_if(tokens.begin(), tokens.end(), [](const Token& t) { return !t.separator; }));
+  if (words <= scene::limits::kCommandWords) return "";
+  return std::string(what) + " reads as " + std::to_string(words) +
+         " words (\"&\" and \"+\" are each \"and\", \"don't\" is two), more than the limit of " +
+         std::to_string(scene::limits::kCommandWords);
+}
+
+std::string CommandTextProblem(std::string_view command) {
+  std::string problem = scene::CommandProblem(command);
+  if (problem.empty()) problem = TokenLimitProblem(Tokenize(command), "the command");
+  return problem;
 }
 
 std::string Join(const Tokens& tokens, std::size_t begin, std::size_t end) {

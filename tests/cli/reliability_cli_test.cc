@@ -46,14 +46,15 @@ class ReliabilityCli : public CliFixture {
  protected:
   ReliabilityCli() : CliFixture("placewise_reliability_") {}
 
-  // A bad-input error as --json has it: exit 2, one document, a code, a message with `words`.
-  json ExpectBadInput(const RunResult& run, const std::string& words) {
+  // A bad-input error as --json has it: exit 2, one document, `code`, a message with `words`.
+  json ExpectBadInput(const RunResult& run, const std::string& words,
+                      const std::string& code = "bad_input") {
     EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
     ExpectNoInternalMessage(run);
     const json out = json::parse(run.out, nullptr, false);
     EXPECT_TRUE(out.is_object()) << run.out;
     if (!out.is_object()) return out;
-    EXPECT_EQ(out["error"]["code"], "bad_input") << run.out;
+    EXPECT_EQ(out["error"]["code"], code) << run.out;
     EXPECT_THAT(out["error"]["message"].get<std::string>(), HasSubstr(words));
     EXPECT_LT(run.out.size(), 2000u) << "echoed values are cut";
     return out;
@@ -135,6 +136,17 @@ TEST_F(ReliabilityCli, ANulInsideAKeyIsNamedNotCutShort) {
   ExpectBadInput(Exec({"scene", "check", scene, "--json"}), "NUL character");
 }
 
+TEST_F(ReliabilityCli, AnEmptyOrNegativeWhereIsABadLocationNotAUsageError) {
+  const std::string scene = Write("scene.json", kScene);
+  for (const std::string where : {"", "   "}) {
+    ExpectBadInput(Exec({"place", "--scene", scene, "--object", "013_apple", "--where", where,
+                         "--json"}),
+                   "the location is empty", "not_understood");
+  }
+  ExpectBadInput(Exec({"place", "--scene", scene, "--object", "013_apple", "--where=-1", "--json"}),
+                 "could not understand \"-1\": a distance is never negative", "not_understood");
+}
+
 TEST_F(ReliabilityCli, InputLimitsFailFast) {
   const std::string scene = Write("scene.json", kScene);
   std::string command;
@@ -145,6 +157,10 @@ TEST_F(ReliabilityCli, InputLimitsFailFast) {
   for (int i = 0; i < 120; ++i) wordy += " x";
   ExpectBadInput(Exec({"parse", "--scene", scene, "--json", wordy}),
                  "123 words, more than the limit of 100");
+  // Fewer than 100 words between spaces, but "+" is "and" to the grammar.
+  std::string plus = "put the apple";
+  for (int i = 0; i < 60; ++i) plus += " ++";
+  ExpectBadInput(Exec({"parse", "--scene", scene, "--json", plus}), "reads as 123 words");
 
   json many = {{"object", "013_apple"}, {"constraints", json::array()}};
   for (int i = 0; i < 100; ++i) many["constraints"].push_back({{"relation", "near"}, {"reference", "024_bowl"}});

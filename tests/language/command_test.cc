@@ -673,6 +673,16 @@ TEST(Command, TyposAndCaseResolveWithANote) {
   EXPECT_THAT(One("put the lemmon in the bwol").objects, ElementsAre("014_lemon"));
 }
 
+TEST(Command, TextThatReadsAsTooManyWordsIsNotReadAtAll) {
+  // 40 words between spaces; every "+" is an "and" to the grammar, so 120 words.
+  std::string text = "put the apple in the bowl";
+  for (int i = 0; i < 34; ++i) text += " +++";
+  const CommandParse p = Parse(text);
+  EXPECT_EQ(p.refusal, Refusal::kNotUnderstood);
+  EXPECT_THAT(p.reason, HasSubstr("reads as 108 words"));
+  EXPECT_TRUE(p.frames.empty());
+}
+
 TEST(Command, TheSeedPapersPhrasings) {
   // "right to" / "left to": to the right of, to the left of.
   EXPECT_THAT(One("pick up an object right to the banana").objects, ElementsAre("014_lemon"));

@@ -45,6 +45,20 @@ TEST(Lexicon, PluralNamesResolveAndSayTheyArePlural) {
   EXPECT_FALSE(plural);
 }
 
+TEST(Lexicon, CorrectionIsTheOneNearestKnownWord) {
+  const Lexicon& lexicon = Lexicon::Builtin();
+  EXPECT_EQ(lexicon.Correction("mvoe"), "move");   // a swap
+  EXPECT_EQ(lexicon.Correction("nxet"), "next");
+  EXPECT_EQ(lexicon.Correction("ot"), "to");       // two letters: a swap only
+  EXPECT_EQ(lexicon.Correction("bananna"), "banana");  // longer words: up to two edits
+  EXPECT_EQ(lexicon.Correction("move"), std::nullopt);  // known words are not typos
+  EXPECT_EQ(lexicon.Correction("xq"), std::nullopt);
+  EXPECT_EQ(lexicon.Correction("qzxwv"), std::nullopt);  // nothing within one edit
+  EXPECT_EQ(lexicon.Correction("Mvoe"), std::nullopt);  // only lower-case letters are read
+  // Asked twice (the second from the cache), the answer is the same.
+  EXPECT_EQ(lexicon.Correction("mvoe"), "move");
+}
+
 TEST(Lexicon, CategoryNamed) {
   const Lexicon& lexicon = Lexicon::Builtin();
   EXPECT_EQ(lexicon.CategoryNamed("dishes"), "dish");

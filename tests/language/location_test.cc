@@ -517,6 +517,30 @@ TEST(PhraseDistance, ContradictionsAndMissingParts) {
   }
 }
 
+TEST(PhraseDistance, ANegativeDistanceIsNamedNotReadWithoutItsSign) {
+  for (const std::string text : {"-1", "-10 cm to the left of the plate"}) {
+    try {
+      Parse(text);
+      FAIL() << "expected a PhraseError for " << text;
+    } catch (const PhraseError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("could not understand \"-1"));
+      EXPECT_THAT(e.what(), HasSubstr("never negative"));
+    }
+  }
+}
+
+TEST(PhraseLimits, TextThatReadsAsTooManyWordsIsRefusedBeforeItIsRead) {
+  // 51 words between spaces, 101 for the grammar ("&" is "and").
+  std::string text = "near the bowl";
+  for (int i = 0; i < 49; ++i) text += " &bowl";
+  try {
+    Parse(text);
+    FAIL() << "expected a PhraseError";
+  } catch (const PhraseError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("the location reads as 101 words"));
+  }
+}
+
 struct UnitCase {
   std::string text;
   double metres;

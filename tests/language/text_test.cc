@@ -16,6 +16,12 @@ std::vector<std::string> Texts(const Tokens& tokens) {
 
 using ::testing::ElementsAre;
 
+std::size_t CountTokensForTest(const std::string& text) {
+  std::size_t words = 0;
+  for (const Token& t : Tokenize(text)) words += t.separator ? 0 : 1;
+  return words;
+}
+
 TEST(Tokenize, LowerCaseWordsAndPunctuation) {
   EXPECT_THAT(Texts(Tokenize("PUT the Mug, please!")),
               ElementsAre("put", "the", "mug", ",", "please", "!"));
@@ -58,6 +64,27 @@ TEST(Tokenize, TypographyNumbersAndUnits) {
   EXPECT_EQ(UnitMetres("cm", 10.0), 0.1);
   EXPECT_DOUBLE_EQ(*UnitMetres("inches", 2.0), 0.0508);
   EXPECT_FALSE(UnitMetres("apples", 2.0));
+}
+
+TEST(Tokenize, AMinusSignStaysWithItsNumber) {
+  // A dash at the edge of a word is punctuation, but before a digit it is a sign: "-5 cm" must
+  // never read as 5 cm.
+  EXPECT_THAT(Texts(Tokenize("move it -5 cm")), ElementsAre("move", "it", "-5", "cm"));
+  EXPECT_THAT(Texts(Tokenize("-left- of it")), ElementsAre("left", "of", "it"));
+  EXPECT_FALSE(IsNumber("-5"));
+}
+
+TEST(TokenLimit, CountsWordsAsTheGrammarReadsThem) {
+  // 60 words between spaces, but every "+" is an "and": 119 words for the grammar.
+  std::string plus = "apple";
+  for (int i = 0; i < 59; ++i) plus += " +apple";
+  EXPECT_EQ(CountTokensForTest(plus), 119u);
+  EXPECT_THAT(TokenLimitProblem(Tokenize(plus), "the command"),
+              ::testing::HasSubstr("the command reads as 119 words"));
+  EXPECT_THAT(CommandTextProblem(plus), ::testing::HasSubstr("more than the limit of 100"));
+  EXPECT_EQ(CommandTextProblem("put the apple & the pear in the bowl"), "");
+  // The checks of every command come first: bytes and encoding.
+  EXPECT_THAT(CommandTextProblem("put \xff"), ::testing::HasSubstr("not UTF-8"));
 }
 
 TEST(Tokenize, TokensQuoteTheOriginalText) {

@@ -10,11 +10,14 @@
 //   lexicon.Politeness().LongestAt(tokens, 0);                    // "could you please" → 3
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -97,6 +100,8 @@ class Lexicon {
   std::vector<std::string> AllNames() const;
   // The most words any of them has ("tomato soup can": 3): no longer span of a phrase names one.
   std::size_t LongestNameWords() const { return longest_name_words_; }
+  // Whether a word (lower case) is one of the words of those names ("soup" of "tomato soup can").
+  bool IsNameWord(std::string_view word) const { return name_words_.count(word) > 0; }
   bool IsMassNoun(std::string_view phrase) const;
   // A noun that is a mass noun or a count noun ("fruit"): "the fruit" with several on the table
   // may mean all of them or one, so a command asks which.
@@ -186,6 +191,7 @@ class Lexicon {
   std::map<std::string, std::vector<std::string>, std::less<>> names_;  // name → classes
   std::map<std::string, std::string, std::less<>> category_names_;      // phrase → category
   std::size_t longest_name_words_ = 1;
+  std::set<std::string, std::less<>> name_words_;
   std::map<std::string, std::vector<std::string>, std::less<>> synonyms_;
   std::map<std::string, std::string, std::less<>> colors_;  // word → canonical
   std::map<std::string, std::string, std::less<>> generic_;
@@ -207,6 +213,14 @@ class Lexicon {
   struct CorrectionCache {
     std::mutex mutex;
     std::map<std::string, std::optional<std::string>, std::less<>> answers;
+    // The words a typo may be, by length, each with its letter counts (built at the first
+    // correction): a word is compared only with words it could be within the edits allowed.
+    struct Candidate {
+      std::string word;
+      std::array<std::uint8_t, 27> letters;  // a–z, then every other byte
+    };
+    std::once_flag indexed;
+    std::vector<std::vector<Candidate>> by_length;
   };
   std::shared_ptr<CorrectionCache> corrections_ = std::make_shared<CorrectionCache>();
   std::optional<std::string> CorrectionAnew(std::string_view word) const;

@@ -32,6 +32,14 @@ using Tokens = std::vector<Token>;
 
 Tokens Tokenize(std::string_view text);
 
+// The words of `tokens` (separators aside): what limits::kCommandWords bounds once the text is
+// read, as it may read as more words than it has spaces ("a+b+c" is "a and b and c", "don't" is
+// "do not"). "" when within the limit, else why not, naming `what` ("the command").
+std::string TokenLimitProblem(const Tokens& tokens, std::string_view what);
+// Every check a command passes before it is read: scene::CommandProblem (UTF-8, bytes, words
+// between spaces), then TokenLimitProblem. "" when it passes.
+std::string CommandTextProblem(std::string_view command);
+
 // The words of tokens [begin, end) joined by spaces, separators included as written (",").
 std::string Join(const Tokens& tokens, std::size_t begin, std::size_t end);
 std::string Join(const Tokens& tokens);

@@ -368,6 +368,7 @@ class PhraseParser {
         lexicon_(options.lexicon ? *options.lexicon : Lexicon::Builtin()),
         catalog_(lexicon_.catalog()),
         resolve_(options.resolve),
+        lookups_(options.lookups),
         tokens_(Tokenize(text)),
         starts_clause_(tokens_.size(), -1) {
     if (const scene::Object* found = scene.Find(object)) {
@@ -443,6 +444,7 @@ class PhraseParser {
       if (!clauses) clauses = Rest(start);
     }
     if (!clauses) {
+      if (best_not_understood_) throw CouldNotUnderstand(best_position_);
       if (best_error_) std::rethrow_exception(best_error_);
       throw PhraseError("no location in " + Quoted(std::string(text_)) +
                         " — try a location such as " + Quoted(Example()));
@@ -488,9 +490,21 @@ class PhraseParser {
 
   // Remembers the failure that got furthest into the text: the one worth reporting.
   void Fail(std::size_t position, std::exception_ptr error) {
-    if (!best_error_ || position >= best_position_) {
+    if (!failed_ || position >= best_position_) {
+      failed_ = true;
       best_position_ = position;
       best_error_ = std::move(error);
+      best_not_understood_ = false;
+    }
+  }
+
+  // Fail with CouldNotUnderstand(position), written only if it is the error the parse ends with.
+  void FailNotUnderstood(std::size_t position) {
+    if (!failed_ || position >= best_position_) {
+      failed_ = true;
+      best_position_ = position;
+      best_error_ = nullptr;
+      best_not_understood_ = true;
     }
   }
 
@@ -778,7 +792,9 @@ class PhraseParser {
       options.exclude = {object_};
       options.lexicon = &lexicon_;
       OrError<ReferenceMatch> outcome =
-          resolve_ ? resolve_(phrase, {object_}) : LookUpReference(scene_, phrase, options);
+          resolve_   ? resolve_(phrase, {object_})
+          : lookups_ ? lookups_->LookUp(scene_, phrase, options)
+                     : LookUpReference(scene_, phrase, options);
       if (auto* match = std::get_if<ReferenceMatch>(&outcome)) {
         result.first = std::move(*match);
       } else {
@@ -796,14 +812,11 @@ class PhraseParser {
     scene::Scene alone;
     alone.table = scene_.table;
     alone.objects.push_back(*placed_);
-    try {
-      ResolveOptions options;
-      options.lexicon = &lexicon_;
-      const ReferenceMatch match = ResolveReference(alone, Quote(b, e), options);
-      return match.ids.size() == 1 && match.ids.front() == object_;
-    } catch (const ReferenceError&) {
-      return false;
-    }
+    ResolveOptions options;
+    options.lexicon = &lexicon_;
+    const OrError<ReferenceMatch> outcome = LookUpReference(alone, Quote(b, e), options);
+    const auto* match = std::get_if<ReferenceMatch>(&outcome);
+    return match && match->ids.size() == 1 && match->ids.front() == object_;
   }
 
   Viewpoint ViewpointOf(const Target& target, const std::string& said) const {
@@ -1327,15 +1340,14 @@ class PhraseParser {
     while (e < tokens_.size() && !IsSoftBoundary(e)) ++e;
     const std::string part = Quote(p, e);
     std::string message = "could not understand " + Quoted(part);
-    bool names_object = false;
-    try {
-      ResolveOptions options;
-      options.exclude = {object_};
-      options.lexicon = &lexicon_;
-      names_object = !ResolveReference(scene_, part, options).ids.empty();
-    } catch (const ReferenceError& error) {
-      names_object = error.kind() == ReferenceError::Kind::kAmbiguous;
-    }
+    ResolveOptions options;
+    options.exclude = {object_};
+    options.lexicon = &lexicon_;
+    const OrError<ReferenceMatch> named = LookUpReference(scene_, part, options);
+    const bool names_object =
+        std::holds_alternative<ReferenceMatch>(named)
+            ? !std::get<ReferenceMatch>(named).ids.empty()
+            : std::get<ReferenceError>(named).kind() == ReferenceError::Kind::kAmbiguous;
     const std::string& first = Word(p);
     if (first.size() > 1 && first[0] == '-' && IsNumber(std::string_view(first).substr(1))) {
       message += ": a distance is never negative — say the direction instead, e.g. \"10 cm to "
@@ -1360,7 +1372,7 @@ class PhraseParser {
     if (const auto it = memo_.find(p); it != memo_.end()) return it->second;
     memo_[p] = std::nullopt;
     std::vector<Alternative> alternatives = ClauseAlternatives(p);
-    if (alternatives.empty()) Fail(p, std::make_exception_ptr(CouldNotUnderstand(p)));
+    if (alternatives.empty()) FailNotUnderstood(p);
     for (Alternative& alternative : alternatives) {
       if (alternative.next <= p) continue;
       if (auto rest = Rest(alternative.next)) {
@@ -1382,6 +1394,7 @@ class PhraseParser {
   const scene::Catalog& catalog_;
   std::function<OrError<ReferenceMatch>(std::string_view, const std::vector<std::string>&)>
       resolve_;
+  LookUpCache* lookups_;
   std::string last_single_;  // the last reference read that named one object ("it" after it)
   std::vector<Token> tokens_;
   std::optional<scene::Object> placed_;
@@ -1389,7 +1402,10 @@ class PhraseParser {
   // ResolveReference by phrase: a match, or the error it threw.
   std::map<std::string, std::pair<ReferenceMatch, std::exception_ptr>, std::less<>> resolved_;
   std::map<std::size_t, std::optional<std::vector<Clause>>> memo_;
+  // The error the parse ends with, when it fails: the one furthest in, the last of those.
+  bool failed_ = false;
   std::exception_ptr best_error_;
+  bool best_not_understood_ = false;  // CouldNotUnderstand(best_position_), not yet written
   std::size_t best_position_ = 0;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <set>
@@ -549,6 +550,18 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
   match.group = group && match.ids.size() > 1;
   match.phrase = shown;
   return match;
+}
+
+OrError<ReferenceMatch> LookUpCache::LookUp(const Scene& scene, std::string_view phrase,
+                                             const ResolveOptions& options) {
+  std::string key(phrase);
+  key += '\n';
+  for (const std::string& id : options.exclude) key += id + "|";
+  key += '\n' + options.nearest_to + '\n' +
+         std::to_string(reinterpret_cast<std::uintptr_t>(options.lexicon));
+  auto hit = answers_.find(key);
+  if (hit == answers_.end()) hit = answers_.emplace(key, LookUpReference(scene, phrase, options)).first;
+  return hit->second;
 }
 
 ReferenceMatch ResolveReference(const Scene& scene, std::string_view phrase,

@@ -16,8 +16,8 @@
 namespace placewise::language {
 
 struct ReferentCache::Data {
-  // "phrase|excluded ids": what ResolveReference answered, or the error it threw.
-  std::map<std::string, std::variant<ReferenceMatch, ReferenceError>> references;
+  // What LookUpReference answered, for the phrases of the command and of its places.
+  LookUpCache references;
   // A description's place ("right to the banana"), or nothing when it does not read as one.
   std::map<std::string, std::optional<constraints::ConstraintSet>> places;
 };
@@ -335,7 +335,7 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
       // A word that names something on the table is not missing.
       ResolveOptions any;
       any.lexicon = &lexicon_;
-      const OrError<ReferenceMatch> named = LookUpReference(scene_, w, any);
+      const OrError<ReferenceMatch> named = CachedReference(w, any);
       const bool on_table =
           std::holds_alternative<ReferenceMatch>(named)
               ? !std::get<ReferenceMatch>(named).ids.empty()
@@ -379,21 +379,17 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
 OrError<ReferenceMatch> Referents::CachedReference(const std::string& phrase,
                                                    const ResolveOptions& options) const {
   if (!cache_) return LookUpReference(scene_, phrase, options);
-  std::string key = phrase;
-  for (const std::string& id : options.exclude) key += "|" + id;
-  if (!options.nearest_to.empty()) key += "@" + options.nearest_to;
-  auto& references = cache_->data_->references;
-  auto hit = references.find(key);
-  if (hit == references.end())
-    hit = references.emplace(key, LookUpReference(scene_, phrase, options)).first;
-  return hit->second;
+  return cache_->data_->references.LookUp(scene_, phrase, options);
 }
 
 std::optional<constraints::ConstraintSet> Referents::DescribedPlace(const std::string& where) const {
   auto read = [&]() -> std::optional<constraints::ConstraintSet> {
-    if (!MayStartPlacePhrase(where, scene_)) return std::nullopt;
+    PhraseOptions options;
+    options.lexicon = &lexicon_;
+    if (cache_) options.lookups = &cache_->data_->references;
+    if (!MayStartPlacePhrase(where, scene_, options)) return std::nullopt;
     try {
-      return ParsePlacementPhrase(where, scene_, "__described_object__");
+      return ParsePlacementPhrase(where, scene_, "__described_object__", options);
     } catch (const scene::InputError&) {
       return std::nullopt;
     }

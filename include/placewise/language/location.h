@@ -63,6 +63,9 @@ struct PhraseOptions {
   std::function<OrError<ReferenceMatch>(std::string_view phrase,
                                         const std::vector<std::string>& exclude)>
       resolve;
+  // Where the default resolver's answers are kept across parses of the same scene (the command
+  // grammar reads many places in one scene); null: each parse keeps its own.
+  LookUpCache* lookups = nullptr;
 };
 
 // Throws PhraseError when the phrase cannot be read, ReferenceError when a reference is unknown

@@ -9,6 +9,7 @@
 // Singular phrases must name exactly one object; plural ones, categories and "other" name a group.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -80,6 +81,18 @@ using OrError = std::variant<T, ReferenceError>;
 // ResolveReference without throwing.
 OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phrase,
                                         const ResolveOptions& options = {});
+
+// LookUpReference's answers, kept by phrase and options, for one scene that does not change
+// while the cache lives: the grammar looks the same phrases up under many readings of one
+// command. Not for sharing between threads.
+class LookUpCache {
+ public:
+  OrError<ReferenceMatch> LookUp(const Scene& scene, std::string_view phrase,
+                                 const ResolveOptions& options = {});
+
+ private:
+  std::map<std::string, OrError<ReferenceMatch>, std::less<>> answers_;
+};
 
 // The value, or throws the error.
 template <typename T>

@@ -31,3 +31,15 @@ inline const scene::Scene& FruitScene() {
 }
 
 }  // namespace placewise::fuzz
+
+// Runs the target once on `text` before the first input, so that what its parser builds once per
+// process (the catalog, the lexicon, the typo index, the scene above) is not charged to whichever
+// input comes first: the time libFuzzer gives each input is then that input's own.
+#define PLACEWISE_FUZZ_WARM_UP(text)                                                     \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);     \
+  extern "C" int LLVMFuzzerInitialize(int*, char***) {                                   \
+    const std::string_view warm = text;                                                  \
+    (void)placewise::fuzz::FruitScene();                                                 \
+    LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(warm.data()), warm.size()); \
+    return 0;                                                                            \
+  }

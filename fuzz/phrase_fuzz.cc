@@ -4,6 +4,8 @@
 #include <placewise/scene/error.h>
 #include "fuzz/fuzz_support.h"
 
+PLACEWISE_FUZZ_WARM_UP("to the left of the bowl, near the plate")
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
     (void)placewise::language::ParsePlacementPhrase(placewise::fuzz::Text(data, size),

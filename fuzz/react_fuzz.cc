@@ -3,6 +3,8 @@
 #include <placewise/agent/react_parser.h>
 #include "fuzz/fuzz_support.h"
 
+PLACEWISE_FUZZ_WARM_UP("Thought: look.\nAction: get_object_list\nAction Input: ")
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const placewise::agent::ReActReply reply =
       placewise::agent::ParseReActReply(placewise::fuzz::Text(data, size));

@@ -6,6 +6,8 @@
 #include "agent/http.h"
 #include "fuzz/fuzz_support.h"
 
+PLACEWISE_FUZZ_WARM_UP(R"({"choices": [{"message": {"content": "Final Answer: done"}}]})")
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace placewise;
   agent::internal::HttpResponse response;

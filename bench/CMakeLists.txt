@@ -50,3 +50,7 @@ target_compile_definitions(startup_bench PRIVATE PLACEWISE_BINARY="$<TARGET_FILE
                            PLACEWISE_CLOUD_PLUGIN="$<TARGET_FILE:placewise_cli_cloud>"
                            PLACEWISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(startup_bench placewise)
+
+add_executable(grammar_scaling_bench grammar_scaling_bench.cc)
+target_link_libraries(grammar_scaling_bench PRIVATE placewise::language)
+target_compile_options(grammar_scaling_bench PRIVATE ${PLACEWISE_WARNINGS})

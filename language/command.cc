@@ -1969,6 +1969,16 @@ class Parser {
   // (PlaceOptions), remembered for the parse: the grammar tries the same places under many
   // readings of one command. Throws what ParsePlacementPhrase throws.
   constraints::ConstraintSet ParsePlace(const std::string& said, const std::string& object) {
+    const PlaceMemo& memo = Place(said, object);
+    if (memo.error) std::rethrow_exception(memo.error);
+    return *memo.set;
+  }
+
+  struct PlaceMemo;
+  // ParsePlace's answer without a throw: the place, or its error and, for a plain one (words the
+  // grammar cannot read, not a reference, an off-table place or a non-container), its message.
+  // Most places the readings try are of that kind; rethrowing each costs more than reading it.
+  const PlaceMemo& Place(const std::string& said, const std::string& object) {
     const std::string key = said + "\x1f" + object + "\x1f" + std::to_string(generation_) +
                             "\x1f" + it_ + "\x1f" + place_seed_ + (collective_ ? "\x1f" "c" : "");
     auto hit = places_.find(key);
@@ -1976,13 +1986,19 @@ class Parser {
       PlaceMemo memo;
       try {
         memo.set = ParsePlacementPhrase(said, scene_, object, PlaceOptions());
-      } catch (const scene::InputError&) {
+      } catch (const OffTableError&) {
         memo.error = std::current_exception();
+      } catch (const NotAContainerError&) {
+        memo.error = std::current_exception();
+      } catch (const ReferenceError&) {
+        memo.error = std::current_exception();
+      } catch (const scene::InputError& e) {
+        memo.error = std::current_exception();
+        memo.plain_error = e.message();
       }
       hit = places_.emplace(key, std::move(memo)).first;
     }
-    if (hit->second.error) std::rethrow_exception(hit->second.error);
-    return *hit->second.set;
+    return hit->second;
   }
 
   // Whether tokens [b, e) read as a place (for some object): link words, then the location
@@ -1997,9 +2013,11 @@ class Parser {
     if (words == "back" || words.rfind("back ", 0) == 0 || words == "down" ||
         words.rfind("where it", 0) == 0 || words.rfind("where they", 0) == 0)
       return true;
+    const PlaceMemo& memo = Place(Said(b, e), "__described_object__");
+    if (!memo.error) return true;
+    if (memo.plain_error) return false;
     try {
-      (void)ParsePlace(Said(b, e), "__described_object__");
-      return true;
+      std::rethrow_exception(memo.error);
     } catch (const OffTableError&) {
       return true;
     } catch (const NotAContainerError&) {
@@ -2247,9 +2265,14 @@ class Parser {
     }
     if (issue->kind != Issue::Kind::kNone) return false;
     // The location grammar, for the first object (the others take the same place).
+    const std::string place_said = viewpoint_.empty() ? Said(p, e) : Said(p, e) + ", " + viewpoint_;
+    if (const PlaceMemo& memo = Place(place_said, first); memo.plain_error) {
+      issue->kind = Issue::Kind::kUnknown;
+      issue->reason = *memo.plain_error;
+      return false;
+    }
     try {
-      const constraints::ConstraintSet set =
-          ParsePlace(viewpoint_.empty() ? Said(p, e) : Said(p, e) + ", " + viewpoint_, first);
+      const constraints::ConstraintSet set = ParsePlace(place_said, first);
       for (const std::string& id : objects.ids) {
         for (const Constraint& c : set.constraints) {
           if (std::find(c.reference.begin(), c.reference.end(), id) != c.reference.end()) {
@@ -3309,6 +3332,7 @@ class Parser {
   struct PlaceMemo {
     std::optional<constraints::ConstraintSet> set;
     std::exception_ptr error;
+    std::optional<std::string> plain_error;  // Place()
   };
   std::map<std::string, PlaceMemo> places_;  // ParsePlace's answers
   const CFrame* previous_ = nullptr;

@@ -170,6 +170,8 @@ bool PhraseSet::Contains(std::string_view phrase) const {
 }
 
 std::string Singular(std::string_view word) {
+  // Every rule below, and every exception but "jello", ends in "s": nothing else changes.
+  if (word.empty() || word.back() != 's') return std::string(word);
   std::string w(word);
   auto ends = [&](std::string_view suffix) {
     return w.size() > suffix.size() + 1 &&

@@ -808,13 +808,15 @@ class PhraseParser {
   // A noun phrase at the start that names the object being placed. The resolver alone would
   // accept "left of the fruits" for a fruit ("left" selects, "of" is an article), so the caller
   // ends the phrase before the first relation.
-  bool NamesPlacedObject(std::size_t b, std::size_t e) const {
-    scene::Scene alone;
-    alone.table = scene_.table;
-    alone.objects.push_back(*placed_);
+  bool NamesPlacedObject(std::size_t b, std::size_t e) {
+    if (!alone_) {
+      alone_.emplace();
+      alone_->table = scene_.table;
+      alone_->objects.push_back(*placed_);
+    }
     ResolveOptions options;
     options.lexicon = &lexicon_;
-    const OrError<ReferenceMatch> outcome = LookUpReference(alone, Quote(b, e), options);
+    const OrError<ReferenceMatch> outcome = LookUpReference(*alone_, Quote(b, e), options);
     const auto* match = std::get_if<ReferenceMatch>(&outcome);
     return match && match->ids.size() == 1 && match->ids.front() == object_;
   }
@@ -1398,6 +1400,7 @@ class PhraseParser {
   std::string last_single_;  // the last reference read that named one object ("it" after it)
   std::vector<Token> tokens_;
   std::optional<scene::Object> placed_;
+  std::optional<scene::Scene> alone_;  // placed_ on the table alone, once needed
   std::vector<signed char> starts_clause_;  // StartsClause, once computed
   // ResolveReference by phrase: a match, or the error it threw.
   std::map<std::string, std::pair<ReferenceMatch, std::exception_ptr>, std::less<>> resolved_;

@@ -32,6 +32,11 @@ using scene::Object;
 // How deep phrases may nest ("the apple closest to the bowl left of the plate"): the bound keeps
 // every phrase linear.
 constexpr int kMaxDepth = 3;
+// The most words one noun phrase may have ("the small red apple that is next to the bowl on the
+// left" has 12); a list has this many per part. Longer spans name nothing, and are not read:
+// reading one costs more than its length (descriptions, typos and words to drop are tried at
+// every word).
+constexpr std::size_t kMaxNounPhraseWords = 24;
 
 const std::set<std::string, std::less<>> kIndefinite = {"a", "an", "any", "some", "either"};
 const std::set<std::string, std::less<>> kArticles = {"the", "a",  "an",    "this", "that",
@@ -222,6 +227,13 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
                                                std::size_t b, std::size_t e, int depth) const {
   const std::string phrase = Joined(t, b, e);
   if (phrase.empty()) return Unknown(scene_, phrase, ": no object named");
+  const auto words = static_cast<std::size_t>(std::count_if(
+      t.begin() + static_cast<std::ptrdiff_t>(b), t.begin() + static_cast<std::ptrdiff_t>(e),
+      [](const Token& token) { return !token.separator; }));
+  if (words > kMaxNounPhraseWords) {
+    return Unknown(scene_, phrase,
+                   ": a name has at most " + std::to_string(kMaxNounPhraseWords) + " words");
+  }
   if (auto pronoun = Pronoun(phrase)) return *pronoun;
   // The held object by its name ("the apple" while holding it).
   if (scene_.held) {

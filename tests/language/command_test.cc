@@ -683,6 +683,23 @@ TEST(Command, TextThatReadsAsTooManyWordsIsNotReadAtAll) {
   EXPECT_TRUE(p.frames.empty());
 }
 
+TEST(Command, ANounPhraseHasAtMost24WordsAListAsManyPerPart) {
+  // Words that mean nothing are dropped with a note ("the shiny lemon"), but not 30 of them:
+  // a span that long names nothing.
+  std::string padded = "put the lemon";
+  for (int i = 0; i < 30; ++i) padded += " zork";
+  padded += " in the bowl";
+  EXPECT_FALSE(Parse(padded).ok());
+  EXPECT_TRUE(Parse("put the shiny lemon in the bowl").ok());
+  // A list may be longer than one noun phrase: each part is read on its own (29 words here).
+  std::string items;
+  for (int i = 0; i < 7; ++i) items += "the lemon, the banana, ";
+  const CommandParse list = Parse("put " + items + "and the lemon on the plate");
+  ASSERT_TRUE(list.ok()) << list.reason;
+  EXPECT_THAT(list.frames.front().objects,
+              ::testing::UnorderedElementsAre("014_lemon", "011_banana"));
+}
+
 TEST(Command, TheSeedPapersPhrasings) {
   // "right to" / "left to": to the right of, to the left of.
   EXPECT_THAT(One("pick up an object right to the banana").objects, ElementsAre("014_lemon"));

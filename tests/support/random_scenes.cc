@@ -33,9 +33,14 @@ scene::Scene RandomScenes::Scene(const RandomSceneOptions& options) {
        ++attempt) {
     scene::Object object;
     if (Chance(options.custom_fraction)) {
-      object = scene::MakeCustomObject(
-          "box_" + std::to_string(counter_++),
-          scene::Shape::Box(Uniform(0.03, 0.15), Uniform(0.03, 0.15), Uniform(0.02, 0.2)));
+      // Drawn one by one: the order in which a call's arguments are evaluated is up to the
+      // compiler (gcc's last to first, clang's first to last), and the scenes must be the same
+      // under both. This is gcc's order, which the seeds of the tests were chosen with.
+      const double height = Uniform(0.02, 0.2);
+      const double width = Uniform(0.03, 0.15);
+      const double length = Uniform(0.03, 0.15);
+      object = scene::MakeCustomObject("box_" + std::to_string(counter_++),
+                                       scene::Shape::Box(length, width, height));
     } else {
       const scene::CatalogEntry& entry = entries[Integer(0, static_cast<int>(entries.size()) - 1)];
       const std::string id = scene.Find(entry.class_id)

@@ -3,7 +3,8 @@
 #include <placewise/scene/error.h>
 #include "fuzz/fuzz_support.h"
 
-PLACEWISE_FUZZ_WARM_UP(R"({"object": "014_lemon", "constraints": [{"relation": "left_of", "reference": "024_bowl"}]})")
+PLACEWISE_FUZZ_WARM_UP(R"({"object": "014_lemon",
+    "constraints": [{"relation": "left_of", "reference": "024_bowl"}]})")
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

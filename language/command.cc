@@ -305,8 +305,10 @@ class Parser {
       }
       return false;
     };
-    if (CFrame& last = frames.back();
-        last.action == Action::kPick && !last.source.empty() && !holds_up(last.verb)) {
+    // (There may be no frame at all: "don't move the plate" only forbids.)
+    if (!frames.empty() && frames.back().action == Action::kPick &&
+        !frames.back().source.empty() && !holds_up(frames.back().verb)) {
+      CFrame& last = frames.back();
       if (const Object* box = scene_.Find(last.source)) {
         last.action = Action::kPlace;
         last.destination = {Constraint::Relative(

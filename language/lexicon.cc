@@ -647,7 +647,8 @@ std::optional<std::string> Lexicon::CorrectionAnew(std::string_view word) const 
   const std::string* best = nullptr;
   int best_distance = allowed + 1;
   bool tie = false;
-  const std::size_t shortest = word.size() > 2 ? std::max<std::size_t>(3, word.size() - allowed) : 2;
+  const std::size_t shortest =
+      word.size() > 2 ? std::max<std::size_t>(3, word.size() - allowed) : 2;
   const std::size_t longest = word.size() == 2 ? 2 : word.size() + allowed;
   for (std::size_t length = shortest; length <= longest && length < cache.by_length.size();
        ++length) {

@@ -560,7 +560,8 @@ OrError<ReferenceMatch> LookUpCache::LookUp(const Scene& scene, std::string_view
   key += '\n' + options.nearest_to + '\n' +
          std::to_string(reinterpret_cast<std::uintptr_t>(options.lexicon));
   auto hit = answers_.find(key);
-  if (hit == answers_.end()) hit = answers_.emplace(key, LookUpReference(scene, phrase, options)).first;
+  if (hit == answers_.end())
+    hit = answers_.emplace(key, LookUpReference(scene, phrase, options)).first;
   return hit->second;
 }
 

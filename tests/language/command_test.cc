@@ -608,6 +608,16 @@ TEST(Command, NegationExceptionsAndHandsOff) {
   const CommandParse keep = Parse("put the lemon in the bowl but do not move the soup can");
   ASSERT_TRUE(keep.ok()) << keep.reason;
   EXPECT_THAT(keep.keep, ElementsAre("005_tomato_soup_can"));
+  // A prohibition alone leaves nothing to do (found by the command fuzzer: the last frame was
+  // read when there was none).
+  for (const char* only : {"don't move the plate", "the lemon, don't touch it",
+                           "put it d:wn nit-dmwn ne lemon, any one is onfxt to goldplate]]]]ext "
+                           "to tle plate"}) {
+    const CommandParse p = Parse(only);
+    EXPECT_TRUE(p.ok()) << only << ": " << p.reason;
+    EXPECT_TRUE(p.frames.empty()) << only;
+  }
+  EXPECT_THAT(Parse("don't move the plate").keep, ElementsAre("029_plate"));
 }
 
 TEST(Command, SwapsAndActionsOverNamedObjects) {

@@ -1893,6 +1893,7 @@ class Parser {
   PhraseOptions PlaceOptions() {
     PhraseOptions options;
     options.lexicon = &lex_;
+    options.lookups = &referent_cache_.lookups();
     // "next to the plate, not on it": a pronoun after a reference of the same place is that one.
     auto said = std::make_shared<std::string>();
     options.resolve = [this, said](std::string_view phrase,
@@ -1981,8 +1982,11 @@ class Parser {
   // grammar cannot read, not a reference, an off-table place or a non-container), its message.
   // Most places the readings try are of that kind; rethrowing each costs more than reading it.
   const PlaceMemo& Place(const std::string& said, const std::string& object) {
-    const std::string key = said + "\x1f" + object + "\x1f" + std::to_string(generation_) +
-                            "\x1f" + it_ + "\x1f" + place_seed_ + (collective_ ? "\x1f" "c" : "");
+    // Each part with its length: what a person says may hold any byte, the separator too.
+    std::string key;
+    for (const std::string& part : {said, object, std::to_string(generation_), it_, place_seed_})
+      key += std::to_string(part.size()) + ":" + part;
+    if (collective_) key += "c";
     auto hit = places_.find(key);
     if (hit == places_.end()) {
       PlaceMemo memo;

@@ -816,7 +816,11 @@ class PhraseParser {
     }
     ResolveOptions options;
     options.lexicon = &lexicon_;
-    const OrError<ReferenceMatch> outcome = LookUpReference(*alone_, Quote(b, e), options);
+    // The readings of a command try the same starts in many places: through the cache, tagged
+    // as this object's own scene.
+    const OrError<ReferenceMatch> outcome =
+        lookups_ ? lookups_->LookUp(*alone_, Quote(b, e), options, "alone:" + object_)
+                 : LookUpReference(*alone_, Quote(b, e), options);
     const auto* match = std::get_if<ReferenceMatch>(&outcome);
     return match && match->ids.size() == 1 && match->ids.front() == object_;
   }

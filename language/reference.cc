@@ -553,12 +553,21 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
 }
 
 OrError<ReferenceMatch> LookUpCache::LookUp(const Scene& scene, std::string_view phrase,
-                                             const ResolveOptions& options) {
-  std::string key(phrase);
-  key += '\n';
-  for (const std::string& id : options.exclude) key += id + "|";
-  key += '\n' + options.nearest_to + '\n' +
-         std::to_string(reinterpret_cast<std::uintptr_t>(options.lexicon));
+                                             const ResolveOptions& options,
+                                             std::string_view scene_tag) {
+  // Each part with its length: a phrase may hold any byte.
+  std::string key;
+  auto add = [&](std::string_view part) {
+    key += std::to_string(part.size());
+    key += ':';
+    key += part;
+  };
+  add(phrase);
+  for (const std::string& id : options.exclude) add(id);
+  key += '|';
+  add(options.nearest_to);
+  add(scene_tag);
+  add(std::to_string(reinterpret_cast<std::uintptr_t>(options.lexicon)));
   auto hit = answers_.find(key);
   if (hit == answers_.end())
     hit = answers_.emplace(key, LookUpReference(scene, phrase, options)).first;

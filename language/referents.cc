@@ -24,6 +24,7 @@ struct ReferentCache::Data {
 
 ReferentCache::ReferentCache() : data_(std::make_unique<Data>()) {}
 ReferentCache::~ReferentCache() = default;
+LookUpCache& ReferentCache::lookups() { return data_->references; }
 
 namespace {
 

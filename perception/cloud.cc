@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -27,6 +28,7 @@
 #include <optional>
 
 #include <placewise/scene/error.h>
+#include <placewise/scene/limits.h>
 #include <placewise/scene/names.h>
 #include <placewise/scene/polygon.h>
 #include <placewise/scene/shape.h>
@@ -751,6 +753,25 @@ PointCloud ReadPointCloud(const std::string& path) {
   }
   if (!has_xyz[0] || !has_xyz[1] || !has_xyz[2]) {
     throw InputError("cloud", "'" + path + "' has no x, y, z fields");
+  }
+  // PCL converts what its reader returns without checking that the data holds the points the
+  // header counts (a PCD whose POINTS line is missing, found by the fuzzer, is read past the end):
+  // every field within a point, and every point within the data.
+  const std::uint64_t points = std::uint64_t{blob.width} * blob.height;
+  for (const pcl::PCLPointField& field : blob.fields) {
+    const std::uint64_t size = pcl::getFieldSize(field.datatype);
+    if (size == 0 || std::uint64_t{field.offset} + size * std::max<std::uint32_t>(field.count, 1) >
+                         blob.point_step) {
+      throw InputError("cloud", "'" + path + "': field '" + scene::Printable(field.name, 40) +
+                                    "' does not fit in a point of " +
+                                    std::to_string(blob.point_step) + " bytes");
+    }
+  }
+  if (points > 0 && (blob.row_step < std::uint64_t{blob.width} * blob.point_step ||
+                     blob.data.size() < std::uint64_t{blob.height} * blob.row_step)) {
+    throw InputError("cloud", "'" + path + "': the header counts " + std::to_string(points) +
+                                  " points, but the data holds " +
+                                  std::to_string(blob.data.size()) + " bytes");
   }
   PointCloud out;
   out.sensor_origin = origin.head<3>().cast<double>();

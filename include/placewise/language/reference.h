@@ -84,11 +84,13 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
 
 // LookUpReference's answers, kept by phrase and options, for one scene that does not change
 // while the cache lives: the grammar looks the same phrases up under many readings of one
-// command. Not for sharing between threads.
+// command. A caller that looks up in scenes made from that one (an object on the table alone)
+// tells them apart with `scene_tag`, one tag per scene. Not for sharing between threads.
 class LookUpCache {
  public:
   OrError<ReferenceMatch> LookUp(const Scene& scene, std::string_view phrase,
-                                 const ResolveOptions& options = {});
+                                 const ResolveOptions& options = {},
+                                 std::string_view scene_tag = {});
 
  private:
   std::map<std::string, OrError<ReferenceMatch>, std::less<>> answers_;
@@ -138,6 +140,9 @@ class ReferentCache {
   ~ReferentCache();
   ReferentCache(const ReferentCache&) = delete;
   ReferentCache& operator=(const ReferentCache&) = delete;
+
+  // The look-ups it keeps, for the location grammar's own (PhraseOptions::lookups).
+  LookUpCache& lookups();
 
  private:
   friend class Referents;

@@ -754,9 +754,10 @@ PointCloud ReadPointCloud(const std::string& path) {
   if (!has_xyz[0] || !has_xyz[1] || !has_xyz[2]) {
     throw InputError("cloud", "'" + path + "' has no x, y, z fields");
   }
-  // PCL converts what its reader returns without checking that the data holds the points the
-  // header counts (a PCD whose POINTS line is missing, found by the fuzzer, is read past the end):
-  // every field within a point, and every point within the data.
+  // PCL converts what its reader returns as it is: a PCD with no POINTS line (found by the
+  // fuzzer) gives no points, and the conversion takes the address of point 0 of an empty cloud;
+  // a blob whose data holds fewer points than it counts would be read past the end. So every
+  // field must fit in a point, every point in the data, and nothing is converted of no points.
   const std::uint64_t points = std::uint64_t{blob.width} * blob.height;
   for (const pcl::PCLPointField& field : blob.fields) {
     const std::uint64_t size = pcl::getFieldSize(field.datatype);
@@ -775,6 +776,10 @@ PointCloud ReadPointCloud(const std::string& path) {
   }
   PointCloud out;
   out.sensor_origin = origin.head<3>().cast<double>();
+  if (points == 0) {
+    out.points.resize(3, 0);
+    return out;
+  }
   if (has_rgb) {
     Cloud cloud;
     pcl::fromPCLPointCloud2(blob, cloud);

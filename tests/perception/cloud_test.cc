@@ -333,17 +333,13 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
   }
   EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("fields.pcd")).Load(); }),
               HasSubstr("cannot read a point cloud"));
-  // Found by the fuzzer too: no POINTS line (and no COUNT), so PCL's reader keeps no data for the
-  // three points its WIDTH counts, and its conversion read them past the end.
+  // Found by the fuzzer too: no POINTS line (and no COUNT), so PCL's reader keeps no points, and
+  // its conversion took the address of point 0 of an empty cloud (undefined behaviour).
   std::ofstream(Path("nopoints.pcd"))
       << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nC\017UNT 1 1 1\n"
          "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\ntOINTS 3\nDATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
   const std::string no_points = ErrorOf([&] { (void)CloudSource(Path("nopoints.pcd")).Load(); });
-  // (What PCL's reader keeps of such a header differs between builds: no points at all, or three
-  // points and no data. Either way it is a clear error, never a read past the end.)
-  EXPECT_THAT(no_points, ::testing::AnyOf(HasSubstr("the header counts 3 points"),
-                                          HasSubstr("the cloud has no points"),
-                                          HasSubstr("cannot read a point cloud")));
+  EXPECT_THAT(no_points, HasSubstr("the cloud has no points"));
 }
 
 TEST(CloudOptions, ValidateNamesTheField) {

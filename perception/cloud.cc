@@ -713,6 +713,19 @@ PointCloud ReadPointCloud(const std::string& path) {
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
   int status = -1;
   int version = 0;
+  // What PCL's readers return is used as it is, by their own body readers too: a header whose
+  // SIZE is absurd (found by the fuzzer) made PCL's ASCII reader write past its buffer. Every
+  // field must have a type of 1 to 8 bytes and at most 2^20 values, and lie within the point,
+  // after the one before it; a point at most 1 MiB.
+  auto fields_fit = [](const pcl::PCLPointCloud2& cloud) {
+    std::uint64_t end = 0;
+    for (const pcl::PCLPointField& field : cloud.fields) {
+      const std::uint64_t size = pcl::getFieldSize(field.datatype);
+      if (size == 0 || field.count > (1u << 20) || field.offset < end) return false;
+      end = std::uint64_t{field.offset} + size * std::max<std::uint32_t>(field.count, 1);
+    }
+    return end <= cloud.point_step && cloud.point_step <= (1u << 20);
+  };
   {
     QuietPcl quiet;
     try {
@@ -722,7 +735,7 @@ PointCloud ReadPointCloud(const std::string& path) {
         int data_type = 0;
         unsigned int data_index = 0;
         status = reader.readHeader(path, blob, origin, orientation, version, data_type, data_index);
-        if (status >= 0 && blob.fields.empty()) status = -1;
+        if (status >= 0 && (blob.fields.empty() || !fields_fit(blob))) status = -1;
         if (status >= 0 && blob.width * blob.height > 0) {
           status = reader.read(path, blob, origin, orientation, version);
         }

@@ -340,6 +340,11 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
          "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\ntOINTS 3\nDATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
   const std::string no_points = ErrorOf([&] { (void)CloudSource(Path("nopoints.pcd")).Load(); });
   EXPECT_THAT(no_points, HasSubstr("the cloud has no points"));
+  // And a SIZE past any integer, on which PCL's ASCII reader wrote past its buffer (a segfault).
+  std::ofstream(Path("size.pcd")) << "# .PCD v0.7\nFIELDS x y z\nSIZE 8 "
+                                  << std::string(60, '5') << " 4\nPOINTS 4\nDATA ascii\n";
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("size.pcd")).Load(); }),
+              HasSubstr("cannot read a point cloud"));
 }
 
 TEST(CloudOptions, ValidateNamesTheField) {

@@ -53,4 +53,5 @@ add_dependencies(startup_bench placewise)
 
 add_executable(grammar_scaling_bench grammar_scaling_bench.cc)
 target_link_libraries(grammar_scaling_bench PRIVATE placewise::language)
+target_include_directories(grammar_scaling_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_options(grammar_scaling_bench PRIVATE ${PLACEWISE_WARNINGS})

@@ -16,26 +16,13 @@
 #include <placewise/language/command.h>
 #include <placewise/language/location.h>
 #include <placewise/scene/error.h>
-#include <placewise/scene/scene_io.h>
+#include <placewise/scene/limits.h>
+#include "fuzz/fuzz_support.h"
 
 namespace {
 
 using namespace placewise;
 using Clock = std::chrono::steady_clock;
-
-const scene::Scene& Fruit() {
-  static const scene::Scene scene = scene::ParseScene(R"({"version": 1,
-    "table": {"size": [0.9, 0.6]},
-    "objects": [
-      {"id": "024_bowl", "position": [0.1, 0.0, 0.0]},
-      {"id": "029_plate", "position": [-0.25, -0.15, 0.0]},
-      {"id": "011_banana", "position": [-0.2, 0.2, 0.0], "yaw": 1.3},
-      {"id": "013_apple", "position": [0.0, -0.2, 0.0]},
-      {"id": "017_orange", "position": [0.3, -0.2, 0.0]},
-      {"id": "025_mug", "position": [0.3, 0.18, 0.0]}],
-    "held": {"id": "014_lemon"}})");
-  return scene;
-}
 
 struct Family {
   const char* name;
@@ -46,17 +33,7 @@ struct Family {
 // `head`, then `pattern` again and again, cut at `words` words.
 std::string Grow(const Family& f, int words) {
   std::string text = f.head;
-  auto count = [](const std::string& s) {
-    int n = 0;
-    bool in = false;
-    for (char c : s) {
-      const bool space = c == ' ';
-      if (!space && !in) ++n;
-      in = !space;
-    }
-    return n;
-  };
-  while (count(text) < words) text += (text.empty() ? "" : " ") + f.pattern;
+  while (static_cast<int>(scene::CountWords(text)) < words) text += (text.empty() ? "" : " ") + f.pattern;
   // Cut to exactly `words` words.
   int n = 0;
   bool in = false;
@@ -108,7 +85,7 @@ int main(int argc, char** argv) {
       {"runs of &", "put the apple", "& &"},
   };
   // The lexicon and the typo index are built once per process, before any figure.
-  (void)language::ParseCommand("plase pur teh appel in the bwol", Fruit());
+  (void)language::ParseCommand("plase pur teh appel in the bwol", fuzz::FruitScene());
 
   double worst = 0.0;
   auto table = [&](const char* title, const std::vector<Family>& families, auto parse) {
@@ -129,12 +106,12 @@ int main(int argc, char** argv) {
   };
   table("ParsePlacementPhrase (--where)", phrases, [](const std::string& text) {
     try {
-      (void)language::ParsePlacementPhrase(text, Fruit(), "014_lemon");
+      (void)language::ParsePlacementPhrase(text, fuzz::FruitScene(), "014_lemon");
     } catch (const scene::InputError&) {
     }
   });
   table("ParseCommand", commands,
-        [](const std::string& text) { (void)language::ParseCommand(text, Fruit()); });
+        [](const std::string& text) { (void)language::ParseCommand(text, fuzz::FruitScene()); });
   std::printf("\nslowest parse at 100 words: %.2f ms (target <= 10 ms): %s\n", worst,
               worst <= 10.0 ? "met" : "NOT met");
   return 0;

@@ -33,7 +33,8 @@ struct Family {
 // `head`, then `pattern` again and again, cut at `words` words.
 std::string Grow(const Family& f, int words) {
   std::string text = f.head;
-  while (static_cast<int>(scene::CountWords(text)) < words) text += (text.empty() ? "" : " ") + f.pattern;
+  while (static_cast<int>(scene::CountWords(text)) < words)
+    text += (text.empty() ? "" : " ") + f.pattern;
   // Cut to exactly `words` words.
   int n = 0;
   bool in = false;

@@ -22,10 +22,14 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 #include <numbers>
 #include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include <placewise/scene/error.h>
 #include <placewise/scene/limits.h>
@@ -57,6 +61,87 @@ class QuietPcl {
 
 std::string Extension(const std::string& path) {
   return scene::Lowercase(std::filesystem::path(path).extension().string());
+}
+
+// PCL's PCD header reader trusts the header's numbers: a negative SIZE (found by the fuzzer) made
+// it allocate about 24 GB, an absurd one write past its buffer. So the header is read here first,
+// as PCL reads it (a line's first word names it; '#' lines are comments; DATA ends it), and every
+// SIZE must be 1, 2, 4 or 8 bytes, every COUNT 1 to 2^20, WIDTH, HEIGHT and POINTS whole numbers,
+// and the points no more bytes than a file of its size can hold (a compressed body expands at
+// most about 100 times). The problem, or nothing.
+std::optional<std::string> PcdHeaderProblem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const auto file_bytes = static_cast<std::uint64_t>(std::filesystem::file_size(path));
+  auto whole = [](const std::string& word, std::uint64_t max) -> std::optional<std::uint64_t> {
+    if (word.empty() || word.size() > 12) return std::nullopt;
+    std::uint64_t value = 0;
+    for (char c : word) {
+      if (c < '0' || c > '9') return std::nullopt;
+      value = value * 10 + static_cast<std::uint64_t>(c - '0');
+    }
+    if (value > max) return std::nullopt;
+    return value;
+  };
+  std::vector<std::uint64_t> sizes, counts;
+  std::optional<std::uint64_t> width, height, points;
+  std::string line;
+  std::size_t header_bytes = 0;
+  while (std::getline(in, line)) {
+    header_bytes += line.size() + 1;
+    if (header_bytes > (1u << 20)) return "the header is longer than 1 MiB";
+    std::vector<std::string> words;
+    std::string word;
+    for (char c : line) {
+      if (c == ' ' || c == '\t' || c == '\r') {
+        if (!word.empty()) words.push_back(std::move(word));
+        word.clear();
+      } else {
+        word += c;
+      }
+    }
+    if (!word.empty()) words.push_back(std::move(word));
+    if (words.empty() || words[0][0] == '#') continue;
+    const std::string& key = words[0];
+    auto starts = [&](std::string_view name) { return key.compare(0, name.size(), name) == 0; };
+    auto value = [&](std::uint64_t max) -> std::optional<std::uint64_t> {
+      return words.size() < 2 ? std::nullopt : whole(words[1], max);
+    };
+    if (starts("DATA")) break;
+    if (starts("SIZE") || starts("COUNT")) {
+      const bool size = starts("SIZE");
+      for (std::size_t i = 1; i < words.size(); ++i) {
+        const auto n = whole(words[i], 1u << 20);
+        if (size && (!n || (*n != 1 && *n != 2 && *n != 4 && *n != 8))) {
+          return "SIZE " + scene::Printable(words[i], 20) + " of field " + std::to_string(i) +
+                 " is not 1, 2, 4 or 8 bytes";
+        }
+        if (!size && (!n || *n == 0)) {
+          return "COUNT " + scene::Printable(words[i], 20) + " of field " + std::to_string(i) +
+                 " is not a whole number from 1 to 1048576";
+        }
+        (size ? sizes : counts).push_back(*n);
+      }
+    } else if (starts("WIDTH") || starts("HEIGHT") || starts("POINTS")) {
+      const auto n = value((std::uint64_t{1} << 32) - 1);
+      const std::string name = starts("WIDTH") ? "WIDTH" : starts("HEIGHT") ? "HEIGHT" : "POINTS";
+      if (!n) {
+        return name + " " + scene::Printable(words.size() < 2 ? "" : words[1], 20) +
+               " is not a whole number of points";
+      }
+      (name == "WIDTH" ? width : name == "HEIGHT" ? height : points) = *n;
+    }
+  }
+  std::uint64_t point_bytes = 0;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1);
+  }
+  const std::uint64_t n = std::max(points.value_or(0), width.value_or(0) * height.value_or(1));
+  const std::uint64_t most = 100 * file_bytes + (1u << 16);
+  if (point_bytes > 0 && n > most / point_bytes) {
+    return "the header counts " + std::to_string(n) + " points of " + std::to_string(point_bytes) +
+           " bytes, more than a file of " + std::to_string(file_bytes) + " bytes can hold";
+  }
+  return std::nullopt;
 }
 
 // The smallest-area rectangle around a convex polygon: one of its sides lies on a hull edge.
@@ -730,6 +815,9 @@ PointCloud ReadPointCloud(const std::string& path) {
     QuietPcl quiet;
     try {
       if (extension == ".pcd") {
+        if (const auto problem = PcdHeaderProblem(path)) {
+          throw InputError("cloud", "cannot read a point cloud from '" + path + "': " + *problem);
+        }
         pcl::PCDReader reader;
         // PCL's reader crashes on a file whose header has no fields: check the header first.
         int data_type = 0;

@@ -345,6 +345,28 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
                                   << std::string(60, '5') << " 4\nPOINTS 4\nDATA ascii\n";
   EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("size.pcd")).Load(); }),
               HasSubstr("cannot read a point cloud"));
+  // A negative SIZE (found by the fuzzer): PCL's header reader allocated about 24 GB for it. The
+  // header is now checked before PCL reads it, and the message names the number.
+  std::ofstream(Path("negative.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE -4 4 4\n"
+                                         "TYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\n"
+                                         "DATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("negative.pcd")).Load(); }),
+              HasSubstr("'" + Path("negative.pcd") +
+                        "': SIZE -4 of field 1 is not 1, 2, 4 or 8 bytes"));
+  // A COUNT of zero, and a header that counts more points than its file could hold.
+  std::ofstream(Path("count.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 0 1\n"
+                                      "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0\n";
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("count.pcd")).Load(); }),
+              HasSubstr("COUNT 0 of field 2 is not a whole number from 1 to 1048576"));
+  std::ofstream(Path("many.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                                     "WIDTH 4000000000\nHEIGHT 1\nPOINTS 4000000000\n"
+                                     "DATA binary\n";
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("many.pcd")).Load(); }),
+              HasSubstr("the header counts 4000000000 points of 12 bytes, more than a file of"));
+  std::ofstream(Path("width.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH -3\n"
+                                      "HEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("width.pcd")).Load(); }),
+              HasSubstr("WIDTH -3 is not a whole number of points"));
 }
 
 TEST(CloudOptions, ValidateNamesTheField) {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -153,6 +154,39 @@ class Pattern {
 
   std::vector<Element> elements_;
 };
+
+// The patterns of a list that can match at a token, in the list's order: a match covers at least
+// its first token, which is then one of the pattern's first words, so no other pattern can. A
+// parse asks at every token of every phrase it tries, so this is one hash look-up instead of a
+// comparison with every pattern's words.
+class PatternIndex {
+ public:
+  template <typename Items, typename PatternOf>
+  PatternIndex(const Items& items, PatternOf pattern_of) {
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      for (const std::string& w : pattern_of(items[i]).FirstWords()) {
+        std::vector<std::size_t>& list = by_word_[w];
+        if (list.empty() || list.back() != i) list.push_back(i);
+      }
+    }
+  }
+
+  const std::vector<std::size_t>& At(const std::vector<Token>& tokens, std::size_t pos) const {
+    static const std::vector<std::size_t> kNone;
+    if (pos >= tokens.size() || tokens[pos].separator) return kNone;
+    const auto it = by_word_.find(tokens[pos].text);
+    return it == by_word_.end() ? kNone : it->second;
+  }
+
+ private:
+  std::unordered_map<std::string, std::vector<std::size_t>> by_word_;
+};
+
+const Pattern& Itself(const Pattern& p) { return p; }
+template <typename T>
+const Pattern& First(const std::pair<Pattern, T>& p) {
+  return p.first;
+}
 
 // kIts: the reference is "it", said in the form ("to its left", "on its right side").
 enum class RefMode { kNone, kOptional, kRequired, kIts };
@@ -548,8 +582,9 @@ class PhraseParser {
     std::size_t q = p;
     while (q < tokens_.size()) {
       std::optional<std::size_t> best;
-      for (const Pattern& modifier : Modifiers()) {
-        const auto end = modifier.Match(tokens_, q);
+      static const PatternIndex index(Modifiers(), Itself);
+      for (std::size_t k : index.At(tokens_, q)) {
+        const auto end = Modifiers()[k].Match(tokens_, q);
         if (end && (!best || *end > *best)) best = end;
       }
       if (!best) break;
@@ -628,7 +663,9 @@ class PhraseParser {
     Quantity q;
     q.begin = s;
     std::size_t i = s;
-    for (const auto& [pattern, bound] : Qualifiers()) {
+    static const PatternIndex qualifiers(Qualifiers(), First<Bound>);
+    for (std::size_t k : qualifiers.At(tokens_, s)) {
+      const auto& [pattern, bound] = Qualifiers()[k];
       const auto end = pattern.Match(tokens_, s);
       if (end && *end > i) {
         i = *end;
@@ -636,7 +673,9 @@ class PhraseParser {
       }
     }
     if (i == s) {
-      for (const auto& [pattern, gap] : TouchingPhrases()) {
+      static const PatternIndex touching(TouchingPhrases(), First<double>);
+      for (std::size_t k : touching.At(tokens_, s)) {
+        const auto& [pattern, gap] = TouchingPhrases()[k];
         if (const auto end = pattern.Match(tokens_, s)) {
           q.bound = Bound::kAtMost;
           q.metres = gap;
@@ -877,7 +916,9 @@ class PhraseParser {
       }
       return v;
     }();
-    for (const auto& [pattern, frame] : fixed) {
+    static const PatternIndex fixed_index(fixed, First<Frame>);
+    for (std::size_t k : fixed_index.At(tokens_, s)) {
+      const auto& [pattern, frame] = fixed[k];
       if (const auto end = pattern.Match(tokens_, s)) {
         Viewpoint vp;
         vp.frame = frame;
@@ -915,7 +956,8 @@ class PhraseParser {
         const std::size_t last = owner_end;
         std::size_t noun = owner_end;
         if (Is(noun, {"own"})) ++noun;
-        for (std::size_t k = 0; k < frame_nouns.size(); ++k) {
+        static const PatternIndex nouns(frame_nouns, Itself);
+        for (std::size_t k : nouns.At(tokens_, noun)) {
           // Only the first patterns read well after "in": "in my view", not "in my side".
           if (!from && k >= frame_nouns.size() - 2) continue;
           const auto end = frame_nouns[k].Match(tokens_, noun);
@@ -960,7 +1002,9 @@ class PhraseParser {
       }
       return v;
     }();
-    for (const Pattern& pattern : relative) {
+    static const PatternIndex relative_index(relative, Itself);
+    for (std::size_t k : relative_index.At(tokens_, s)) {
+      const Pattern& pattern = relative[k];
       const auto start = pattern.Match(tokens_, s);
       if (!start) continue;
       if (!resolve) {

@@ -159,7 +159,7 @@ TEST_F(ReliabilityCli, InputLimitsFailFast) {
                  "123 words, more than the limit of 100");
   // Fewer than 100 words between spaces, but "+" is "and" to the grammar.
   std::string plus = "put the apple";
-  for (int i = 0; i < 60; ++i) plus += " ++";
+  for (int i = 0; i < 60; ++i) plus += " +pear";
   ExpectBadInput(Exec({"parse", "--scene", scene, "--json", plus}), "reads as 123 words");
 
   json many = {{"object", "013_apple"}, {"constraints", json::array()}};

@@ -684,13 +684,37 @@ TEST(Command, TyposAndCaseResolveWithANote) {
 }
 
 TEST(Command, TextThatReadsAsTooManyWordsIsNotReadAtAll) {
-  // 40 words between spaces; every "+" is an "and" to the grammar, so 120 words.
+  // 57 words between spaces; every "+" is an "and" to the grammar, so 108 words.
   std::string text = "put the apple in the bowl";
-  for (int i = 0; i < 34; ++i) text += " +++";
+  for (int i = 0; i < 51; ++i) text += " +pear";
   const CommandParse p = Parse(text);
   EXPECT_EQ(p.refusal, Refusal::kNotUnderstood);
   EXPECT_THAT(p.reason, HasSubstr("reads as 108 words"));
   EXPECT_TRUE(p.frames.empty());
+}
+
+TEST(Command, ARunOfAndIsOneAnd) {
+  // "and and", "++", "& and": one "and" (a run of 66 "+", found by the fuzzer, made every
+  // reading try each as the end of a list: seconds under the sanitizers).
+  for (const char* said : {"put the banana and and the lemon in the bowl",
+                           "put the banana ++ the lemon in the bowl",
+                           "put the banana & and + the lemon in the bowl"}) {
+    SCOPED_TRACE(said);
+    const CommandParse p = Parse(said);
+    ASSERT_TRUE(p.ok()) << p.reason;
+    std::vector<std::string> placed;
+    for (const Frame& f : p.frames) placed.insert(placed.end(), f.objects.begin(), f.objects.end());
+    EXPECT_THAT(placed, ::testing::UnorderedElementsAre("011_banana", "014_lemon"));
+  }
+  // The fuzzer's input itself: read (a question or a refusal, never a hang), and as the same
+  // command with one "+".
+  using namespace std::string_literals;
+  const std::string before = "put the marker betwee\0\0"s, after = "\0\x10n thg two mugs"s;
+  const std::string fuzzed = before + std::string(66, '+') + after;
+  const std::string once = before + "+" + after;
+  const CommandParse a = Parse(fuzzed), b = Parse(once);
+  EXPECT_EQ(a.refusal, b.refusal);
+  EXPECT_EQ(a.question.has_value(), b.question.has_value());
 }
 
 TEST(Command, ANounPhraseHasAtMost24WordsAListAsManyPerPart) {

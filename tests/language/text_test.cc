@@ -74,6 +74,15 @@ TEST(Tokenize, AMinusSignStaysWithItsNumber) {
   EXPECT_FALSE(IsNumber("-5"));
 }
 
+TEST(Tokenize, ARunOfAndIsOneTokenQuotingAllOfIt) {
+  const std::string text = "apple and and pear ++ & plum, and kiwi";
+  const Tokens t = Tokenize(text);
+  EXPECT_THAT(Texts(t), ElementsAre("apple", "and", "pear", "and", "plum", ",", "and", "kiwi"));
+  EXPECT_EQ(Quote(text, t, 1, 2), "and and");
+  EXPECT_EQ(Quote(text, t, 3, 4), "++ &");
+  EXPECT_EQ(CountTokensForTest(std::string(500, '+')), 1u);
+}
+
 TEST(TokenLimit, CountsWordsAsTheGrammarReadsThem) {
   // 60 words between spaces, but every "+" is an "and": 119 words for the grammar.
   std::string plus = "apple";

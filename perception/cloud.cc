@@ -63,54 +63,70 @@ std::string Extension(const std::string& path) {
   return scene::Lowercase(std::filesystem::path(path).extension().string());
 }
 
+// A header's number: decimal digits only (no sign), at most `max`.
+std::optional<std::uint64_t> WholeNumber(const std::string& word, std::uint64_t max) {
+  if (word.empty() || word.size() > 12) return std::nullopt;
+  std::uint64_t value = 0;
+  for (char c : word) {
+    if (c < '0' || c > '9') return std::nullopt;
+    value = value * 10 + static_cast<std::uint64_t>(c - '0');
+  }
+  if (value > max) return std::nullopt;
+  return value;
+}
+
+// A header line's words, split at spaces, tabs and carriage returns.
+std::vector<std::string> HeaderWords(const std::string& line) {
+  std::vector<std::string> words;
+  std::string word;
+  for (char c : line) {
+    if (c == ' ' || c == '\t' || c == '\r') {
+      if (!word.empty()) words.push_back(std::move(word));
+      word.clear();
+    } else {
+      word += c;
+    }
+  }
+  if (!word.empty()) words.push_back(std::move(word));
+  return words;
+}
+
+constexpr std::size_t kMaxHeaderBytes = 1u << 20;
+
 // PCL's PCD header reader trusts the header's numbers: a negative SIZE (found by the fuzzer) made
 // it allocate about 24 GB, an absurd one write past its buffer. So the header is read here first,
-// as PCL reads it (a line's first word names it; '#' lines are comments; DATA ends it), and every
-// SIZE must be 1, 2, 4 or 8 bytes, every COUNT 1 to 2^20, WIDTH, HEIGHT and POINTS whole numbers,
-// and the points no more bytes than a file of its size can hold (a compressed body expands at
-// most about 100 times). The problem, or nothing.
+// as PCL reads it: a line's first word names it when it starts with a keyword, '#' lines are
+// comments, and the header ends at the first other line (not at DATA: PCL reads a POINTS after
+// it too, as the fuzzer found). Every SIZE must be 1, 2, 4 or 8 bytes, every COUNT 1 to 2^20,
+// WIDTH, HEIGHT and POINTS whole numbers, and the points no more bytes than a file of its size
+// can hold (a compressed body expands at most about 100 times). The problem, or nothing.
 std::optional<std::string> PcdHeaderProblem(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   const auto file_bytes = static_cast<std::uint64_t>(std::filesystem::file_size(path));
-  auto whole = [](const std::string& word, std::uint64_t max) -> std::optional<std::uint64_t> {
-    if (word.empty() || word.size() > 12) return std::nullopt;
-    std::uint64_t value = 0;
-    for (char c : word) {
-      if (c < '0' || c > '9') return std::nullopt;
-      value = value * 10 + static_cast<std::uint64_t>(c - '0');
-    }
-    if (value > max) return std::nullopt;
-    return value;
-  };
   std::vector<std::uint64_t> sizes, counts;
   std::optional<std::uint64_t> width, height, points;
   std::string line;
   std::size_t header_bytes = 0;
+  bool data = false;  // the lines after DATA are the body's, unless they start with a keyword
   while (std::getline(in, line)) {
     header_bytes += line.size() + 1;
-    if (header_bytes > (1u << 20)) return "the header is longer than 1 MiB";
-    std::vector<std::string> words;
-    std::string word;
-    for (char c : line) {
-      if (c == ' ' || c == '\t' || c == '\r') {
-        if (!word.empty()) words.push_back(std::move(word));
-        word.clear();
-      } else {
-        word += c;
-      }
-    }
-    if (!word.empty()) words.push_back(std::move(word));
+    if (!data && header_bytes > kMaxHeaderBytes) return "the header is longer than 1 MiB";
+    const std::vector<std::string> words = HeaderWords(line);
     if (words.empty() || words[0][0] == '#') continue;
     const std::string& key = words[0];
     auto starts = [&](std::string_view name) { return key.compare(0, name.size(), name) == 0; };
     auto value = [&](std::uint64_t max) -> std::optional<std::uint64_t> {
-      return words.size() < 2 ? std::nullopt : whole(words[1], max);
+      return words.size() < 2 ? std::nullopt : WholeNumber(words[1], max);
     };
-    if (starts("DATA")) break;
+    static constexpr std::string_view kKeywords[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE",
+                                                     "TYPE",    "COUNT",  "WIDTH",   "HEIGHT",
+                                                     "VIEWPOINT", "POINTS", "DATA"};
+    if (std::none_of(std::begin(kKeywords), std::end(kKeywords), starts)) break;
+    data = data || starts("DATA");
     if (starts("SIZE") || starts("COUNT")) {
       const bool size = starts("SIZE");
       for (std::size_t i = 1; i < words.size(); ++i) {
-        const auto n = whole(words[i], 1u << 20);
+        const auto n = WholeNumber(words[i], 1u << 20);
         if (size && (!n || (*n != 1 && *n != 2 && *n != 4 && *n != 8))) {
           return "SIZE " + scene::Printable(words[i], 20) + " of field " + std::to_string(i) +
                  " is not 1, 2, 4 or 8 bytes";
@@ -140,6 +156,52 @@ std::optional<std::string> PcdHeaderProblem(const std::string& path) {
   if (point_bytes > 0 && n > most / point_bytes) {
     return "the header counts " + std::to_string(n) + " points of " + std::to_string(point_bytes) +
            " bytes, more than a file of " + std::to_string(file_bytes) + " bytes can hold";
+  }
+  return std::nullopt;
+}
+
+// PCL's PLY reader trusts its header too: "element vertex -2" (found by the fuzzer) made it
+// allocate about 48 GB. Every element's count must be a whole number, and the elements no more
+// values than the file has bytes (each value takes at least one, in ASCII or binary). The
+// problem, or nothing.
+std::optional<std::string> PlyHeaderProblem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const auto file_bytes = static_cast<std::uint64_t>(std::filesystem::file_size(path));
+  struct Element {
+    std::string name;
+    std::uint64_t count = 0;
+    std::uint64_t properties = 0;
+  };
+  std::vector<Element> elements;
+  std::string line;
+  std::size_t header_bytes = 0;
+  while (std::getline(in, line)) {
+    header_bytes += line.size() + 1;
+    if (header_bytes > kMaxHeaderBytes) return "the header is longer than 1 MiB";
+    const std::vector<std::string> words = HeaderWords(line);
+    if (words.empty()) continue;
+    if (words[0] == "end_header") break;
+    if (words[0] == "element") {
+      const std::string name = words.size() > 1 ? scene::Printable(words[1], 20) : "";
+      const auto count =
+          words.size() > 2 ? WholeNumber(words[2], (std::uint64_t{1} << 32) - 1) : std::nullopt;
+      if (!count) {
+        return "element " + name + " " + scene::Printable(words.size() > 2 ? words[2] : "", 20) +
+               " is not a whole number of elements";
+      }
+      elements.push_back({name, *count, 0});
+    } else if (words[0] == "property" && !elements.empty()) {
+      ++elements.back().properties;
+    }
+  }
+  std::uint64_t values = 0;
+  for (const Element& e : elements) {
+    values += e.count * std::max<std::uint64_t>(e.properties, 1);
+    if (values > file_bytes) {
+      return "the header counts " + std::to_string(e.count) + " " + e.name + " elements of " +
+             std::to_string(e.properties) + " properties, more than a file of " +
+             std::to_string(file_bytes) + " bytes can hold";
+    }
   }
   return std::nullopt;
 }
@@ -828,6 +890,9 @@ PointCloud ReadPointCloud(const std::string& path) {
           status = reader.read(path, blob, origin, orientation, version);
         }
       } else if (extension == ".ply") {
+        if (const auto problem = PlyHeaderProblem(path)) {
+          throw InputError("cloud", "cannot read a point cloud from '" + path + "': " + *problem);
+        }
         pcl::PLYReader reader;
         status = reader.read(path, blob, origin, orientation, version);
       } else {

@@ -367,6 +367,35 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
                                       "HEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
   EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("width.pcd")).Load(); }),
               HasSubstr("WIDTH -3 is not a whole number of points"));
+  // PCL goes on reading header lines after DATA while they start with a keyword (found by the
+  // fuzzer: a POINTS of 3·10^16 after DATA), so the check does too.
+  std::ofstream(Path("after.pcd")) << "#\nFIELDS x  3\nDATA ay z2T 0 0 0 1 0 0 0\n"
+                                      "POINTS 33333333333333300\n";
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("after.pcd")).Load(); }),
+              HasSubstr("POINTS 33333333333333300 is not a whole number of points"));
+  // A binary body is no header, however long it runs without a newline: 1.2 MB of zeros.
+  {
+    std::ofstream out(Path("zeros.pcd"), std::ios::binary);
+    out << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100000\n"
+           "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 100000\nDATA binary\n"
+        << std::string(1200000, '\0');
+  }
+  EXPECT_EQ(ReadPointCloud(Path("zeros.pcd")).size(), 100000);
+  // A PLY header's negative count (found by the fuzzer): PCL's reader allocated about 48 GB.
+  const std::string ply_header = "ply\nformat ascii 1.0\nelement vertex ";
+  const std::string ply_rest = "\nproperty float x\nproperty float y\nproperty float z\n"
+                               "end_header\n1 0 0\n1 1 1\n";
+  std::ofstream(Path("negative.ply")) << ply_header << "-2" << ply_rest;
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("negative.ply")).Load(); }),
+              HasSubstr("'" + Path("negative.ply") +
+                        "': element vertex -2 is not a whole number of elements"));
+  std::ofstream(Path("many.ply")) << ply_header << "4000000000" << ply_rest;
+  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("many.ply")).Load(); }),
+              HasSubstr("the header counts 4000000000 vertex elements of 3 properties, more "
+                        "than a file of"));
+  // The same header with its true count reads.
+  std::ofstream(Path("two.ply")) << ply_header << "2" << ply_rest;
+  EXPECT_EQ(ReadPointCloud(Path("two.ply")).size(), 2);
 }
 
 TEST(CloudOptions, ValidateNamesTheField) {

@@ -33,6 +33,7 @@
 
 #include <placewise/scene/error.h>
 #include <placewise/scene/limits.h>
+#include <placewise/scene/mesh_io.h>
 #include <placewise/scene/names.h>
 #include <placewise/scene/polygon.h>
 #include <placewise/scene/shape.h>
@@ -160,50 +161,49 @@ std::optional<std::string> PcdHeaderProblem(const std::string& path) {
   return std::nullopt;
 }
 
-// PCL's PLY reader trusts its header too: "element vertex -2" (found by the fuzzer) made it
-// allocate about 48 GB. Every element's count must be a whole number, and the elements no more
-// values than the file has bytes (each value takes at least one, in ASCII or binary). The
-// problem, or nothing.
-std::optional<std::string> PlyHeaderProblem(const std::string& path) {
+// A PLY cloud, read by placewise's own PLY reader (scene::ParsePlyPoints), not PCL's: PCL's
+// trusted its header ("element vertex -2", found by the fuzzer, made it allocate about 48 GB),
+// and its parser corrupted the heap on some malformed file the fuzzer made (ASan found its
+// chunks overwritten after PCL had read one). Ours checks every count against the bytes that
+// follow before it allocates, and every value.
+PointCloud ReadPlyCloud(const std::string& path) {
+  constexpr std::uintmax_t kMaxCloudBytes = 1u << 30;
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error || !std::filesystem::is_regular_file(path, error)) {
+    throw InputError("cloud", "cannot read a point cloud from '" + path + "': not a file");
+  }
+  if (size > kMaxCloudBytes) {
+    throw InputError("cloud", "cannot read a point cloud from '" + path + "': it has " +
+                                  std::to_string(size) + " bytes, more than the 1 GiB a cloud may have");
+  }
+  std::string bytes(static_cast<std::size_t>(size), '\0');
   std::ifstream in(path, std::ios::binary);
-  const auto file_bytes = static_cast<std::uint64_t>(std::filesystem::file_size(path));
-  struct Element {
-    std::string name;
-    std::uint64_t count = 0;
-    std::uint64_t properties = 0;
-  };
-  std::vector<Element> elements;
-  std::string line;
-  std::size_t header_bytes = 0;
-  while (std::getline(in, line)) {
-    header_bytes += line.size() + 1;
-    if (header_bytes > kMaxHeaderBytes) return "the header is longer than 1 MiB";
-    const std::vector<std::string> words = HeaderWords(line);
-    if (words.empty()) continue;
-    if (words[0] == "end_header") break;
-    if (words[0] == "element") {
-      const std::string name = words.size() > 1 ? scene::Printable(words[1], 20) : "";
-      const auto count =
-          words.size() > 2 ? WholeNumber(words[2], (std::uint64_t{1} << 32) - 1) : std::nullopt;
-      if (!count) {
-        return "element " + name + " " + scene::Printable(words.size() > 2 ? words[2] : "", 20) +
-               " is not a whole number of elements";
-      }
-      elements.push_back({name, *count, 0});
-    } else if (words[0] == "property" && !elements.empty()) {
-      ++elements.back().properties;
+  if (!in || !in.read(bytes.data(), static_cast<std::streamsize>(size))) {
+    throw InputError("cloud", "cannot read a point cloud from '" + path + "'");
+  }
+  scene::PlyPoints ply;
+  try {
+    ply = scene::ParsePlyPoints(bytes, path);
+  } catch (const InputError& e) {
+    // ("mesh 'C.ply': the PLY header …": the reader's words, said of a cloud.)
+    std::string why = e.message();
+    const std::string own = "mesh '" + path + "': ";
+    if (why.rfind(own, 0) == 0) why = why.substr(own.size());
+    throw InputError("cloud", "cannot read a point cloud from '" + path + "': " + why);
+  }
+  PointCloud out;
+  out.sensor_origin = ply.viewpoint.cast<double>();
+  const auto n = static_cast<Eigen::Index>(ply.vertices.size());
+  out.points.resize(3, n);
+  for (Eigen::Index i = 0; i < n; ++i) out.points.col(i) = ply.vertices[static_cast<std::size_t>(i)];
+  if (!ply.colors.empty()) {
+    out.colors.resize(3, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      out.colors.col(i) = ply.colors[static_cast<std::size_t>(i)].cast<std::uint8_t>();
     }
   }
-  std::uint64_t values = 0;
-  for (const Element& e : elements) {
-    values += e.count * std::max<std::uint64_t>(e.properties, 1);
-    if (values > file_bytes) {
-      return "the header counts " + std::to_string(e.count) + " " + e.name + " elements of " +
-             std::to_string(e.properties) + " properties, more than a file of " +
-             std::to_string(file_bytes) + " bytes can hold";
-    }
-  }
-  return std::nullopt;
+  return out;
 }
 
 // The smallest-area rectangle around a convex polygon: one of its sides lies on a hull edge.
@@ -855,6 +855,7 @@ PointCloud ReadPointCloud(const std::string& path) {
     throw InputError("cloud", "cloud file '" + path + "' does not exist");
   }
   const std::string extension = Extension(path);
+  if (extension == ".ply") return ReadPlyCloud(path);
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin = Eigen::Vector4f::Zero();
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
@@ -889,12 +890,6 @@ PointCloud ReadPointCloud(const std::string& path) {
         if (status >= 0 && blob.width * blob.height > 0) {
           status = reader.read(path, blob, origin, orientation, version);
         }
-      } else if (extension == ".ply") {
-        if (const auto problem = PlyHeaderProblem(path)) {
-          throw InputError("cloud", "cannot read a point cloud from '" + path + "': " + *problem);
-        }
-        pcl::PLYReader reader;
-        status = reader.read(path, blob, origin, orientation, version);
       } else {
         throw InputError("cloud", "cloud file '" + path + "' is neither .pcd nor .ply");
       }

@@ -283,7 +283,11 @@ int CountLines(std::string_view text) {
 
 }  // namespace
 
-Mesh ParsePly(std::string_view bytes, const std::string& name) {
+namespace {
+
+// ParsePly and ParsePlyPoints: the mesh, and with `points` the vertices' colours and the camera
+// too (a cloud may have no vertices).
+Mesh ReadPly(std::string_view bytes, const std::string& name, PlyPoints* points) {
   const PlyHeader header = ParsePlyHeader(bytes, name);
   PlyReader reader(bytes.substr(header.body), header.body, header.format, name);
   reader.set_header_lines(CountLines(bytes.substr(0, header.body)));
@@ -310,7 +314,10 @@ Mesh ParsePly(std::string_view bytes, const std::string& name) {
     if (element.properties.empty()) continue;
     const bool is_vertex = &element == vertex_element;
     const bool is_face = element.name == "face";
+    const bool is_camera = points && element.name == "camera";
     int axis[3] = {-1, -1, -1};
+    int colour[3] = {-1, -1, -1};  // red, green, blue
+    int view[3] = {-1, -1, -1};    // the camera's view_px, view_py, view_pz
     int indices = -1;
     for (std::size_t i = 0; i < element.properties.size(); ++i) {
       const PlyProperty& p = element.properties[i];
@@ -318,6 +325,14 @@ Mesh ParsePly(std::string_view bytes, const std::string& name) {
         if (p.name == "x") axis[0] = static_cast<int>(i);
         if (p.name == "y") axis[1] = static_cast<int>(i);
         if (p.name == "z") axis[2] = static_cast<int>(i);
+        if (p.name == "red") colour[0] = static_cast<int>(i);
+        if (p.name == "green") colour[1] = static_cast<int>(i);
+        if (p.name == "blue") colour[2] = static_cast<int>(i);
+      }
+      if (is_camera && !p.list) {
+        if (p.name == "view_px") view[0] = static_cast<int>(i);
+        if (p.name == "view_py") view[1] = static_cast<int>(i);
+        if (p.name == "view_pz") view[2] = static_cast<int>(i);
       }
       if (is_face && p.list && (p.name == "vertex_indices" || p.name == "vertex_index")) {
         indices = static_cast<int>(i);
@@ -327,15 +342,24 @@ Mesh ParsePly(std::string_view bytes, const std::string& name) {
       Fail(name, "the vertex element lacks an x, y or z property");
     }
     if (is_vertex) mesh.vertices.reserve(element.count);
+    const bool coloured = points && is_vertex && colour[0] >= 0 && colour[1] >= 0 && colour[2] >= 0;
+    if (coloured) points->colors.reserve(element.count);
     std::vector<long long> polygon;
     for (unsigned long long n = 0; n < element.count; ++n) {
       Eigen::Vector3f v = Eigen::Vector3f::Zero();
+      Eigen::Vector3f c = Eigen::Vector3f::Zero();
+      Eigen::Vector3f seen_from = Eigen::Vector3f::Zero();
       for (std::size_t i = 0; i < element.properties.size(); ++i) {
         const PlyProperty& p = element.properties[i];
         if (!p.list) {
           const double value = reader.Next(p.type);
           for (int a = 0; a < 3; ++a) {
             if (is_vertex && axis[a] == static_cast<int>(i)) v[a] = static_cast<float>(value);
+            if (coloured && colour[a] == static_cast<int>(i)) {
+              c[a] = static_cast<float>(std::clamp(value, 0.0, 255.0));  // (NaN: 0)
+              if (!(value >= 0.0)) c[a] = 0.0f;
+            }
+            if (is_camera && view[a] == static_cast<int>(i)) seen_from[a] = static_cast<float>(value);
           }
           continue;
         }
@@ -370,11 +394,28 @@ Mesh ParsePly(std::string_view bytes, const std::string& name) {
       if (is_vertex) {
         CheckFinite(v, name, mesh.vertices.size());
         mesh.vertices.push_back(v);
+        if (coloured) points->colors.push_back(c);
+      }
+      if (is_camera && n == 0 && view[0] >= 0 && view[1] >= 0 && view[2] >= 0 &&
+          seen_from.allFinite()) {
+        points->viewpoint = seen_from;
       }
     }
   }
-  if (mesh.vertices.empty()) Fail(name, "the mesh has no vertices");
+  if (!points && mesh.vertices.empty()) Fail(name, "the mesh has no vertices");
   return mesh;
+}
+
+}  // namespace
+
+Mesh ParsePly(std::string_view bytes, const std::string& name) {
+  return ReadPly(bytes, name, nullptr);
+}
+
+PlyPoints ParsePlyPoints(std::string_view bytes, const std::string& name) {
+  PlyPoints points;
+  points.vertices = ReadPly(bytes, name, &points).vertices;
+  return points;
 }
 
 Mesh ParseObj(std::string_view text, const std::string& name) {

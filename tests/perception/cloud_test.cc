@@ -381,18 +381,18 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
         << std::string(1200000, '\0');
   }
   EXPECT_EQ(ReadPointCloud(Path("zeros.pcd")).size(), 100000);
-  // A PLY header's negative count (found by the fuzzer): PCL's reader allocated about 48 GB.
+  // A PLY header's negative count (found by the fuzzer): PCL's reader allocated about 48 GB. PLY
+  // clouds are now read by placewise's own PLY reader, which names the line.
   const std::string ply_header = "ply\nformat ascii 1.0\nelement vertex ";
   const std::string ply_rest = "\nproperty float x\nproperty float y\nproperty float z\n"
                                "end_header\n1 0 0\n1 1 1\n";
   std::ofstream(Path("negative.ply")) << ply_header << "-2" << ply_rest;
   EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("negative.ply")).Load(); }),
-              HasSubstr("'" + Path("negative.ply") +
-                        "': element vertex -2 is not a whole number of elements"));
+              HasSubstr("cannot read a point cloud from '" + Path("negative.ply") +
+                        "': header line 3: expected 'element NAME COUNT'"));
   std::ofstream(Path("many.ply")) << ply_header << "4000000000" << ply_rest;
   EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("many.ply")).Load(); }),
-              HasSubstr("the header counts 4000000000 vertex elements of 3 properties, more "
-                        "than a file of"));
+              HasSubstr("the header declares 4000000000 vertex elements, more than the file's"));
   // The same header with its true count reads.
   std::ofstream(Path("two.ply")) << ply_header << "2" << ply_rest;
   EXPECT_EQ(ReadPointCloud(Path("two.ply")).size(), 2);

@@ -28,6 +28,17 @@ Mesh ReadMeshFile(const std::string& path);
 
 // The parsers behind ReadMeshFile; `name` is what error messages call the input.
 Mesh ParsePly(std::string_view bytes, const std::string& name);
+
+// A PLY file as a point cloud (what `scene import --cloud C.ply` reads): its vertices, which may
+// be none; their colours (0–255 each) when the vertex element has red, green and blue
+// properties, else none; and the camera's position when a camera element has view_px, view_py
+// and view_pz (as PCL writes it), else the origin. Checked as ParsePly checks a mesh.
+struct PlyPoints {
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<Eigen::Vector3f> colors;
+  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
+};
+PlyPoints ParsePlyPoints(std::string_view bytes, const std::string& name);
 Mesh ParseObj(std::string_view text, const std::string& name);
 
 }  // namespace placewise::scene

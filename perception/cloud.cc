@@ -163,9 +163,8 @@ std::optional<std::string> PcdHeaderProblem(const std::string& path) {
 
 // A PLY cloud, read by placewise's own PLY reader (scene::ParsePlyPoints), not PCL's: PCL's
 // trusted its header ("element vertex -2", found by the fuzzer, made it allocate about 48 GB),
-// and its parser corrupted the heap on some malformed file the fuzzer made (ASan found its
-// chunks overwritten after PCL had read one). Ours checks every count against the bytes that
-// follow before it allocates, and every value.
+// and its header parser reads memory it never wrote on some fuzzed files (valgrind). Ours checks
+// every count against the bytes that follow before it allocates, and every value.
 PointCloud ReadPlyCloud(const std::string& path) {
   constexpr std::uintmax_t kMaxCloudBytes = 1u << 30;
   std::error_code error;

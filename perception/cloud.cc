@@ -64,6 +64,12 @@ std::string Extension(const std::string& path) {
   return scene::Lowercase(std::filesystem::path(path).extension().string());
 }
 
+// The bytes of a field of a PCL point (its type's size × its count, a count of 0 read as 1);
+// 0 for a type PCL does not know.
+std::uint64_t FieldBytes(const pcl::PCLPointField& field) {
+  return std::uint64_t{pcl::getFieldSize(field.datatype)} * std::max<std::uint32_t>(field.count, 1);
+}
+
 // A header's number: decimal digits only (no sign), at most `max`.
 std::optional<std::uint64_t> WholeNumber(const std::string& word, std::uint64_t max) {
   if (word.empty() || word.size() > 12) return std::nullopt;
@@ -867,9 +873,8 @@ PointCloud ReadPointCloud(const std::string& path) {
   auto fields_fit = [](const pcl::PCLPointCloud2& cloud) {
     std::uint64_t end = 0;
     for (const pcl::PCLPointField& field : cloud.fields) {
-      const std::uint64_t size = pcl::getFieldSize(field.datatype);
-      if (size == 0 || field.count > (1u << 20) || field.offset < end) return false;
-      end = std::uint64_t{field.offset} + size * std::max<std::uint32_t>(field.count, 1);
+      if (FieldBytes(field) == 0 || field.count > (1u << 20) || field.offset < end) return false;
+      end = std::uint64_t{field.offset} + FieldBytes(field);
     }
     return end <= cloud.point_step && cloud.point_step <= (1u << 20);
   };
@@ -920,9 +925,7 @@ PointCloud ReadPointCloud(const std::string& path) {
   // field must fit in a point, every point in the data, and nothing is converted of no points.
   const std::uint64_t points = std::uint64_t{blob.width} * blob.height;
   for (const pcl::PCLPointField& field : blob.fields) {
-    const std::uint64_t size = pcl::getFieldSize(field.datatype);
-    if (size == 0 || std::uint64_t{field.offset} + size * std::max<std::uint32_t>(field.count, 1) >
-                         blob.point_step) {
+    if (FieldBytes(field) == 0 || std::uint64_t{field.offset} + FieldBytes(field) > blob.point_step) {
       throw InputError("cloud", "'" + path + "': field '" + scene::Printable(field.name, 40) +
                                     "' does not fit in a point of " +
                                     std::to_string(blob.point_step) + " bytes");

@@ -355,9 +355,8 @@ Mesh ReadPly(std::string_view bytes, const std::string& name, PlyPoints* points)
           const double value = reader.Next(p.type);
           for (int a = 0; a < 3; ++a) {
             if (is_vertex && axis[a] == static_cast<int>(i)) v[a] = static_cast<float>(value);
-            if (coloured && colour[a] == static_cast<int>(i)) {
-              c[a] = static_cast<float>(std::clamp(value, 0.0, 255.0));  // (NaN: 0)
-              if (!(value >= 0.0)) c[a] = 0.0f;
+            if (coloured && colour[a] == static_cast<int>(i)) {  // within 0–255; NaN is 0
+              c[a] = value >= 0.0 ? static_cast<float>(std::min(value, 255.0)) : 0.0f;
             }
             if (is_camera && view[a] == static_cast<int>(i)) seen_from[a] = static_cast<float>(value);
           }

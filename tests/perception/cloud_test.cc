@@ -307,22 +307,26 @@ TEST(CloudSource, BadCloudsAreClearErrors) {
 }
 
 TEST_F(TempDir, BadFilesAreClearErrors) {
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("missing.pcd")).Load(); }),
+  // The error of loading the file `name` of this folder.
+  const auto LoadError = [&](const std::string& name) {
+    return ErrorOf([&] { (void)CloudSource(Path(name)).Load(); });
+  };
+  EXPECT_THAT(LoadError("missing.pcd"),
               HasSubstr("cloud file '" + Path("missing.pcd") + "' does not exist"));
   std::ofstream(Path("garbled.pcd")) << "this is not a point cloud\n\x01\x02\x03";
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("garbled.pcd")).Load(); }),
+  EXPECT_THAT(LoadError("garbled.pcd"),
               HasSubstr("cannot read a point cloud from '" + Path("garbled.pcd") + "'"));
   std::ofstream(Path("garbled.ply")) << "ply\nformat nonsense\nend_header\n";
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("garbled.ply")).Load(); }),
+  EXPECT_THAT(LoadError("garbled.ply"),
               HasSubstr("cannot read a point cloud from '" + Path("garbled.ply") + "'"));
   std::ofstream(Path("cloud.xyz")) << "0 0 0\n";
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("cloud.xyz")).Load(); }),
+  EXPECT_THAT(LoadError("cloud.xyz"),
               HasSubstr("is neither .pcd nor .ply"));
   // A header that promises more points than the file holds.
   std::ofstream(Path("short.pcd")) << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
                                       "COUNT 1 1 1\nWIDTH 100\nHEIGHT 1\nPOINTS 100\n"
                                       "DATA binary\nab";
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("short.pcd")).Load(); }),
+  EXPECT_THAT(LoadError("short.pcd"),
               HasSubstr("cannot read a point cloud"));
   // Found by the fuzzer (bench/fuzz cloud): a header whose FIELDS outnumber its TYPEs made PCL's
   // header reader throw std::out_of_range, past the InputError the library promises.
@@ -331,47 +335,47 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
     const std::string bytes = "# .PC\010\226v0.7\012DATAION]DATA0.7\012FIELDS x y \377\377\377\377\377\377\377\377 4 4\012TYPE F F F\012COUNT 1 1 1\012WIDTH 3\012HEIGHT 1\012VIEW0 0 0\012POINTS 3\012DATA ascii\012\377\377\3770 0 0\0121 0 0\0120 1 0\012";
     out << bytes;
   }
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("fields.pcd")).Load(); }),
+  EXPECT_THAT(LoadError("fields.pcd"),
               HasSubstr("cannot read a point cloud"));
   // Found by the fuzzer too: no POINTS line (and no COUNT), so PCL's reader keeps no points, and
   // its conversion took the address of point 0 of an empty cloud (undefined behaviour).
   std::ofstream(Path("nopoints.pcd"))
       << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nC\017UNT 1 1 1\n"
          "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\ntOINTS 3\nDATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
-  const std::string no_points = ErrorOf([&] { (void)CloudSource(Path("nopoints.pcd")).Load(); });
+  const std::string no_points = LoadError("nopoints.pcd");
   EXPECT_THAT(no_points, HasSubstr("the cloud has no points"));
   // And a SIZE past any integer, on which PCL's ASCII reader wrote past its buffer (a segfault).
   std::ofstream(Path("size.pcd")) << "# .PCD v0.7\nFIELDS x y z\nSIZE 8 "
                                   << std::string(60, '5') << " 4\nPOINTS 4\nDATA ascii\n";
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("size.pcd")).Load(); }),
+  EXPECT_THAT(LoadError("size.pcd"),
               HasSubstr("cannot read a point cloud"));
   // A negative SIZE (found by the fuzzer): PCL's header reader allocated about 24 GB for it. The
   // header is now checked before PCL reads it, and the message names the number.
   std::ofstream(Path("negative.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE -4 4 4\n"
                                          "TYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\n"
                                          "DATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("negative.pcd")).Load(); }),
+  EXPECT_THAT(LoadError("negative.pcd"),
               HasSubstr("'" + Path("negative.pcd") +
                         "': SIZE -4 of field 1 is not 1, 2, 4 or 8 bytes"));
   // A COUNT of zero, and a header that counts more points than its file could hold.
   std::ofstream(Path("count.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 0 1\n"
                                       "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0\n";
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("count.pcd")).Load(); }),
+  EXPECT_THAT(LoadError("count.pcd"),
               HasSubstr("COUNT 0 of field 2 is not a whole number from 1 to 1048576"));
   std::ofstream(Path("many.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
                                      "WIDTH 4000000000\nHEIGHT 1\nPOINTS 4000000000\n"
                                      "DATA binary\n";
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("many.pcd")).Load(); }),
+  EXPECT_THAT(LoadError("many.pcd"),
               HasSubstr("the header counts 4000000000 points of 12 bytes, more than a file of"));
   std::ofstream(Path("width.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH -3\n"
                                       "HEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("width.pcd")).Load(); }),
+  EXPECT_THAT(LoadError("width.pcd"),
               HasSubstr("WIDTH -3 is not a whole number of points"));
   // PCL goes on reading header lines after DATA while they start with a keyword (found by the
   // fuzzer: a POINTS of 3·10^16 after DATA), so the check does too.
   std::ofstream(Path("after.pcd")) << "#\nFIELDS x  3\nDATA ay z2T 0 0 0 1 0 0 0\n"
                                       "POINTS 33333333333333300\n";
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("after.pcd")).Load(); }),
+  EXPECT_THAT(LoadError("after.pcd"),
               HasSubstr("POINTS 33333333333333300 is not a whole number of points"));
   // A binary body is no header, however long it runs without a newline: 1.2 MB of zeros.
   {
@@ -387,11 +391,11 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
   const std::string ply_rest = "\nproperty float x\nproperty float y\nproperty float z\n"
                                "end_header\n1 0 0\n1 1 1\n";
   std::ofstream(Path("negative.ply")) << ply_header << "-2" << ply_rest;
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("negative.ply")).Load(); }),
+  EXPECT_THAT(LoadError("negative.ply"),
               HasSubstr("cannot read a point cloud from '" + Path("negative.ply") +
                         "': header line 3: expected 'element NAME COUNT'"));
   std::ofstream(Path("many.ply")) << ply_header << "4000000000" << ply_rest;
-  EXPECT_THAT(ErrorOf([&] { (void)CloudSource(Path("many.ply")).Load(); }),
+  EXPECT_THAT(LoadError("many.ply"),
               HasSubstr("the header declares 4000000000 vertex elements, more than the file's"));
   // The same header with its true count reads.
   std::ofstream(Path("two.ply")) << ply_header << "2" << ply_rest;

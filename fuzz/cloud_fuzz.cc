@@ -1,6 +1,7 @@
-// Point clouds (PCD, ASCII or binary, and PLY) through PCL's readers, as `scene import --cloud`
-// reads them: a cloud or an InputError. The bytes go to a file (PCL reads files), PCD or PLY by
-// the input's first byte, so one corpus holds both.
+// Point clouds (PCD, ASCII, binary or binary_compressed, and PLY) through placewise's own
+// readers (not PCL's), as `scene import --cloud` reads them: a cloud or an InputError. The bytes
+// go to a file (the readers read files), PCD or PLY by the input's first byte, so one corpus
+// holds both.
 #include <unistd.h>
 
 #include <cstdio>

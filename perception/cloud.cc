@@ -1,14 +1,12 @@
 // The PCL translation unit of perception/: cloud files, the voxel grid, the table plane and the
-// clusters. Hulls come from scene::ConvexHull2 (CGAL), so no CGAL here.
+// clusters. Hulls come from scene::ConvexHull2 (CGAL), so no CGAL here. PCL writes cloud files;
+// placewise's own readers read them (PCD here, PLY in scene/mesh_io), never PCL's.
 #include <placewise/perception/cloud.h>
 #include <placewise/perception/settle.h>
 
 #include <pcl/ModelCoefficients.h>
-#include <pcl/PCLPointCloud2.h>
 #include <pcl/PointIndices.h>
-#include <pcl/common/io.h>
 #include <pcl/console/print.h>
-#include <pcl/conversions.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -19,16 +17,22 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
+#include <utility>
 #include <vector>
 
 #include <placewise/scene/error.h>
@@ -64,14 +68,31 @@ std::string Extension(const std::string& path) {
   return scene::Lowercase(std::filesystem::path(path).extension().string());
 }
 
-// The bytes of a field of a PCL point (its type's size × its count, a count of 0 read as 1);
-// 0 for a type PCL does not know.
-std::uint64_t FieldBytes(const pcl::PCLPointField& field) {
-  return std::uint64_t{pcl::getFieldSize(field.datatype)} * std::max<std::uint32_t>(field.count, 1);
+constexpr std::uintmax_t kMaxCloudBytes = std::uintmax_t{1} << 30;
+
+[[noreturn]] void CannotRead(const std::string& path, const std::string& why) {
+  throw InputError("cloud", "cannot read a point cloud from '" + path + "': " + why);
+}
+
+// The bytes of a cloud file: a regular file of at most 1 GiB.
+std::string CloudFileBytes(const std::string& path) {
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error || !std::filesystem::is_regular_file(path, error)) CannotRead(path, "not a file");
+  if (size > kMaxCloudBytes) {
+    CannotRead(path,
+               "it has " + std::to_string(size) + " bytes, more than the 1 GiB a cloud may have");
+  }
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  std::ifstream in(path, std::ios::binary);
+  if (!in || !in.read(bytes.data(), static_cast<std::streamsize>(size))) {
+    throw InputError("cloud", "cannot read a point cloud from '" + path + "'");
+  }
+  return bytes;
 }
 
 // A header's number: decimal digits only (no sign), at most `max`.
-std::optional<std::uint64_t> WholeNumber(const std::string& word, std::uint64_t max) {
+std::optional<std::uint64_t> WholeNumber(std::string_view word, std::uint64_t max) {
   if (word.empty() || word.size() > 12) return std::nullopt;
   std::uint64_t value = 0;
   for (char c : word) {
@@ -82,89 +103,516 @@ std::optional<std::uint64_t> WholeNumber(const std::string& word, std::uint64_t 
   return value;
 }
 
-// A header line's words, split at spaces, tabs and carriage returns.
-std::vector<std::string> HeaderWords(const std::string& line) {
-  std::vector<std::string> words;
-  std::string word;
-  for (char c : line) {
-    if (c == ' ' || c == '\t' || c == '\r') {
-      if (!word.empty()) words.push_back(std::move(word));
-      word.clear();
-    } else {
-      word += c;
+// A line's words, split at spaces, tabs and carriage returns, into `words`.
+void SplitWords(std::string_view line, std::vector<std::string_view>& words) {
+  words.clear();
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= line.size(); ++i) {
+    if (i == line.size() || line[i] == ' ' || line[i] == '\t' || line[i] == '\r') {
+      if (i > start) words.push_back(line.substr(start, i - start));
+      start = i + 1;
     }
   }
-  if (!word.empty()) words.push_back(std::move(word));
-  return words;
 }
 
+// PCD files (v0.7, as PCL writes them) are read here, not by PCL: PCL's reader trusted its
+// header (a negative SIZE, found by the fuzzer, made it allocate about 24 GB, an absurd one write
+// past its buffer), and under ASan the fuzzer kept finding the heap corrupted (a freed block
+// overwritten) after PCD files had gone through it. Every number of the header is checked, and
+// every count against the bytes that follow, before anything is allocated.
 constexpr std::size_t kMaxHeaderBytes = 1u << 20;
+constexpr std::uint64_t kMaxPointBytes = 1u << 20;
+constexpr std::uint64_t kMaxPoints = (std::uint64_t{1} << 32) - 1;
 
-// PCL's PCD header reader trusts the header's numbers: a negative SIZE (found by the fuzzer) made
-// it allocate about 24 GB, an absurd one write past its buffer. So the header is read here first,
-// as PCL reads it: a line's first word names it when it starts with a keyword, '#' lines are
-// comments, and the header ends at the first other line (not at DATA: PCL reads a POINTS after
-// it too, as the fuzzer found). Every SIZE must be 1, 2, 4 or 8 bytes, every COUNT 1 to 2^20,
-// WIDTH, HEIGHT and POINTS whole numbers, and the points no more bytes than a file of its size
-// can hold (a compressed body expands at most about 100 times). The problem, or nothing.
-std::optional<std::string> PcdHeaderProblem(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const auto file_bytes = static_cast<std::uint64_t>(std::filesystem::file_size(path));
+struct PcdField {
+  std::string name;
+  std::uint64_t size = 0;    // of one value: 1, 2, 4 or 8 bytes
+  char type = 'F';           // F float, I signed, U unsigned
+  std::uint64_t count = 1;   // values, 1 to 2^20
+  std::uint64_t offset = 0;  // the bytes of the fields before it in a point
+  std::uint64_t bytes() const { return size * count; }
+};
+
+enum class PcdData { kAscii, kBinary, kCompressed };
+
+struct PcdHeader {
+  std::vector<PcdField> fields;
+  std::uint64_t point_bytes = 0;  // of all fields
+  std::uint64_t values = 0;       // of a point, all fields' counts
+  std::uint64_t points = 0;
+  std::array<std::size_t, 3> xyz = {0, 0, 0};  // fields x, y, z
+  std::optional<std::size_t> color;            // rgb or rgba, 4 bytes of 0x00RRGGBB
+  Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();
+  PcdData data = PcdData::kAscii;
+  std::size_t body = 0;  // the byte after DATA's line
+  int lines = 0;         // the header's, DATA's included
+};
+
+// The header of a PCD file: `# comment` lines, blank lines and the lines VERSION, FIELDS (or
+// COLUMNS), SIZE, TYPE, COUNT (default 1 each), WIDTH, HEIGHT (default 1), VIEWPOINT, POINTS,
+// each once, up to DATA ascii | binary | binary_compressed; every other line is an error.
+PcdHeader ParsePcdHeader(std::string_view bytes, const std::string& path) {
+  PcdHeader header;
+  std::vector<std::string_view> fields;
   std::vector<std::uint64_t> sizes, counts;
+  std::vector<char> types;
+  std::map<std::string, int, std::less<>> seen;  // a keyword's line
   std::optional<std::uint64_t> width, height, points;
-  std::string line;
-  std::size_t header_bytes = 0;
-  bool data = false;  // the lines after DATA are the body's, unless they start with a keyword
-  while (std::getline(in, line)) {
-    header_bytes += line.size() + 1;
-    if (!data && header_bytes > kMaxHeaderBytes) return "the header is longer than 1 MiB";
-    const std::vector<std::string> words = HeaderWords(line);
+  const std::string_view head = bytes.substr(0, kMaxHeaderBytes + 1);
+  std::vector<std::string_view> words;
+  std::size_t pos = 0;
+  int number = 0;
+  for (bool data = false; !data;) {
+    if (pos >= bytes.size()) {
+      CannotRead(path, number == 0 ? "the file is empty"
+                                   : "the header ends at line " + std::to_string(number) +
+                                         " without a DATA line");
+    }
+    const std::size_t eol = head.find('\n', pos);
+    if (eol == std::string_view::npos && head.size() > kMaxHeaderBytes) {
+      CannotRead(path, "the header is longer than 1 MiB");
+    }
+    const std::size_t end = eol == std::string_view::npos ? bytes.size() : eol;
+    SplitWords(bytes.substr(pos, end - pos), words);
+    pos = end == bytes.size() ? end : end + 1;
+    ++number;
     if (words.empty() || words[0][0] == '#') continue;
-    const std::string& key = words[0];
-    auto starts = [&](std::string_view name) { return key.compare(0, name.size(), name) == 0; };
-    auto value = [&](std::uint64_t max) -> std::optional<std::uint64_t> {
-      return words.size() < 2 ? std::nullopt : WholeNumber(words[1], max);
-    };
-    static constexpr std::string_view kKeywords[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE",
-                                                     "TYPE",    "COUNT",  "WIDTH",   "HEIGHT",
-                                                     "VIEWPOINT", "POINTS", "DATA"};
-    if (std::none_of(std::begin(kKeywords), std::end(kKeywords), starts)) break;
-    data = data || starts("DATA");
-    if (starts("SIZE") || starts("COUNT")) {
-      const bool size = starts("SIZE");
+    const std::string at = " (header line " + std::to_string(number) + ")";
+    const std::string key = words[0] == "COLUMNS" ? "FIELDS" : std::string(words[0]);
+    static constexpr std::string_view kKeywords[] = {"VERSION", "FIELDS", "SIZE",   "TYPE",
+                                                     "COUNT",   "WIDTH",  "HEIGHT", "VIEWPOINT",
+                                                     "POINTS",  "DATA"};
+    if (std::find(std::begin(kKeywords), std::end(kKeywords), key) == std::end(kKeywords)) {
+      CannotRead(path, "header line " + std::to_string(number) + " starts with '" +
+                           scene::Printable(words[0], 40) +
+                           "', not VERSION, FIELDS, SIZE, TYPE, COUNT, WIDTH, HEIGHT, VIEWPOINT, "
+                           "POINTS or DATA");
+    }
+    if (const auto [first, fresh] = seen.emplace(key, number); !fresh) {
+      CannotRead(path, "a second " + key + " line" + at + ", after the one of line " +
+                           std::to_string(first->second));
+    }
+    // The words after the keyword, for a message.
+    std::string rest;
+    for (std::size_t i = 1; i < words.size(); ++i) {
+      if (i > 1) rest += ' ';
+      rest += words[i];
+    }
+    rest = scene::Printable(rest, 40);
+    if (key == "VERSION") {
+      if (words.size() != 2) CannotRead(path, "VERSION '" + rest + "' is not one word" + at);
+    } else if (key == "FIELDS") {
+      if (words.size() < 2) CannotRead(path, "FIELDS names no field" + at);
+      fields.assign(words.begin() + 1, words.end());
+    } else if (key == "SIZE" || key == "COUNT") {
+      const bool size = key == "SIZE";
       for (std::size_t i = 1; i < words.size(); ++i) {
-        const auto n = WholeNumber(words[i], 1u << 20);
+        const auto n = WholeNumber(words[i], size ? 8 : 1u << 20);
         if (size && (!n || (*n != 1 && *n != 2 && *n != 4 && *n != 8))) {
-          return "SIZE " + scene::Printable(words[i], 20) + " of field " + std::to_string(i) +
-                 " is not 1, 2, 4 or 8 bytes";
+          CannotRead(path, "SIZE " + scene::Printable(words[i], 20) + " of field " +
+                               std::to_string(i) + " is not 1, 2, 4 or 8 bytes" + at);
         }
         if (!size && (!n || *n == 0)) {
-          return "COUNT " + scene::Printable(words[i], 20) + " of field " + std::to_string(i) +
-                 " is not a whole number from 1 to 1048576";
+          CannotRead(path, "COUNT " + scene::Printable(words[i], 20) + " of field " +
+                               std::to_string(i) + " is not a whole number from 1 to 1048576" + at);
         }
         (size ? sizes : counts).push_back(*n);
       }
-    } else if (starts("WIDTH") || starts("HEIGHT") || starts("POINTS")) {
-      const auto n = value((std::uint64_t{1} << 32) - 1);
-      const std::string name = starts("WIDTH") ? "WIDTH" : starts("HEIGHT") ? "HEIGHT" : "POINTS";
-      if (!n) {
-        return name + " " + scene::Printable(words.size() < 2 ? "" : words[1], 20) +
-               " is not a whole number of points";
+    } else if (key == "TYPE") {
+      for (std::size_t i = 1; i < words.size(); ++i) {
+        if (words[i] != "F" && words[i] != "I" && words[i] != "U") {
+          CannotRead(path, "TYPE " + scene::Printable(words[i], 20) + " of field " +
+                               std::to_string(i) + " is not F, I or U" + at);
+        }
+        types.push_back(words[i][0]);
       }
-      (name == "WIDTH" ? width : name == "HEIGHT" ? height : points) = *n;
+    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
+      const auto n = words.size() == 2 ? WholeNumber(words[1], kMaxPoints) : std::nullopt;
+      if (!n) CannotRead(path, key + " " + rest + " is not a whole number of points" + at);
+      (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = *n;
+    } else if (key == "VIEWPOINT") {
+      double v[7];
+      bool good = words.size() == 8;
+      for (std::size_t i = 1; good && i < 8; ++i) {
+        const char* const first = words[i].data();
+        const char* const last = first + words[i].size();
+        const auto [ptr, ec] = std::from_chars(first, last, v[i - 1]);
+        good = ec == std::errc() && ptr == last && std::isfinite(v[i - 1]);
+      }
+      if (!good) {
+        CannotRead(path,
+                   "VIEWPOINT '" + rest + "' is not 7 finite numbers (tx ty tz qw qx qy qz)" + at);
+      }
+      header.viewpoint = {v[0], v[1], v[2]};
+    } else {  // DATA
+      const std::string_view mode = words.size() == 2 ? words[1] : "";
+      if (mode != "ascii" && mode != "binary" && mode != "binary_compressed") {
+        CannotRead(path, "DATA '" + rest + "' is not ascii, binary or binary_compressed" + at);
+      }
+      header.data = mode == "ascii"    ? PcdData::kAscii
+                    : mode == "binary" ? PcdData::kBinary
+                                       : PcdData::kCompressed;
+      data = true;
     }
   }
-  std::uint64_t point_bytes = 0;
-  for (std::size_t i = 0; i < sizes.size(); ++i) {
-    point_bytes += sizes[i] * (i < counts.size() ? counts[i] : 1);
+  header.body = pos;
+  header.lines = number;
+
+  // The fields.
+  const auto line_of = [&](const std::string& key) {
+    return " (header line " + std::to_string(seen.at(key)) + ")";
+  };
+  if (!seen.contains("FIELDS")) CannotRead(path, "the header has no FIELDS line");
+  for (const char* key : {"SIZE", "TYPE"}) {
+    if (!seen.contains(key)) CannotRead(path, "the header has no " + std::string(key) + " line");
   }
-  const std::uint64_t n = std::max(points.value_or(0), width.value_or(0) * height.value_or(1));
-  const std::uint64_t most = 100 * file_bytes + (1u << 16);
-  if (point_bytes > 0 && n > most / point_bytes) {
-    return "the header counts " + std::to_string(n) + " points of " + std::to_string(point_bytes) +
-           " bytes, more than a file of " + std::to_string(file_bytes) + " bytes can hold";
+  if (!seen.contains("COUNT")) counts.assign(fields.size(), 1);
+  const std::pair<const char*, std::size_t> entries_of[] = {
+      {"SIZE", sizes.size()}, {"TYPE", types.size()}, {"COUNT", counts.size()}};
+  for (const auto& [key, entries] : entries_of) {
+    if (entries != fields.size()) {
+      CannotRead(path, "FIELDS names " + std::to_string(fields.size()) + " fields, but " +
+                           std::string(key) + " gives " + std::to_string(entries) + line_of(key));
+    }
+  }
+  std::optional<std::size_t> xyz[3];
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    PcdField& field = header.fields.emplace_back();
+    field.name = std::string(fields[i]);
+    field.size = sizes[i], field.type = types[i], field.count = counts[i];
+    field.offset = header.point_bytes;
+    header.point_bytes += field.bytes();
+    header.values += field.count;
+    const std::string name = "field '" + scene::Printable(field.name, 40) + "'";
+    if (field.type == 'F' && field.size != 4 && field.size != 8) {
+      CannotRead(path, name + " is TYPE F of SIZE " + std::to_string(field.size) +
+                           ": a float has 4 or 8 bytes" + line_of("TYPE"));
+    }
+    const int axis = field.name == "x" ? 0 : field.name == "y" ? 1 : field.name == "z" ? 2 : -1;
+    if (axis >= 0) {
+      if (xyz[axis]) CannotRead(path, name + " is named twice in FIELDS" + line_of("FIELDS"));
+      if (field.count != 1) {
+        CannotRead(path, name + " has COUNT " + std::to_string(field.count) +
+                             ": x, y and z take one value each" + line_of("COUNT"));
+      }
+      xyz[axis] = i;
+    } else if ((field.name == "rgb" || field.name == "rgba") && !header.color) {
+      if (field.size != 4 || field.count != 1) {
+        CannotRead(path, name + " has SIZE " + std::to_string(field.size) + " and COUNT " +
+                             std::to_string(field.count) +
+                             ": a colour is one value of 4 bytes (0x00RRGGBB)" + line_of("SIZE"));
+      }
+      header.color = i;
+    }
+  }
+  if (header.point_bytes > kMaxPointBytes) {
+    CannotRead(path, "a point of its fields has " + std::to_string(header.point_bytes) +
+                         " bytes, more than the 1 MiB a point may have" + line_of("SIZE"));
+  }
+  if (!xyz[0] || !xyz[1] || !xyz[2]) {
+    throw InputError("cloud", "'" + path + "' has no x, y, z fields");
+  }
+  header.xyz = {*xyz[0], *xyz[1], *xyz[2]};
+
+  // The points: POINTS, or WIDTH × HEIGHT, and both the same when both are given.
+  if (width) {
+    const std::uint64_t product = *width * height.value_or(1);
+    const std::string grid = "WIDTH " + std::to_string(*width) + " × HEIGHT " +
+                             std::to_string(height.value_or(1)) + " is " + std::to_string(product) +
+                             " points";
+    if (points && product != *points) {
+      CannotRead(path, grid + ", but POINTS is " + std::to_string(*points) + line_of("POINTS"));
+    }
+    if (product > kMaxPoints) CannotRead(path, grid + ", more than 2^32 − 1" + line_of("WIDTH"));
+    header.points = product;
+  } else if (points) {
+    header.points = *points;
+  } else {
+    CannotRead(path, "the header has neither WIDTH nor POINTS");
+  }
+  // A compressed body expands at most 88 times (3 bytes of LZF make at most 264).
+  const std::uint64_t file_bytes = bytes.size();
+  if (header.points * header.point_bytes > 100 * file_bytes + (1u << 16)) {
+    CannotRead(path, "the header counts " + std::to_string(header.points) + " points of " +
+                         std::to_string(header.point_bytes) + " bytes, more than a file of " +
+                         std::to_string(file_bytes) + " bytes can hold");
+  }
+  return header;
+}
+
+// A double as a float: past a float's range, infinite (a conversion would be undefined).
+float NarrowToFloat(double value) {
+  if (std::isfinite(value) && std::abs(value) > std::numeric_limits<float>::max()) {
+    return value > 0 ? std::numeric_limits<float>::infinity()
+                     : -std::numeric_limits<float>::infinity();
+  }
+  return static_cast<float>(value);
+}
+
+// A float of the value at `p` (little endian) of a field.
+float PcdValue(const unsigned char* p, const PcdField& field) {
+  std::uint64_t bits = 0;
+  for (std::uint64_t k = 0; k < field.size; ++k) bits |= std::uint64_t{p[k]} << (8 * k);
+  if (field.type == 'U') return static_cast<float>(bits);
+  if (field.type == 'I') {
+    const unsigned shift = static_cast<unsigned>(64 - 8 * field.size);
+    return static_cast<float>(static_cast<std::int64_t>(bits << shift) >> shift);
+  }
+  if (field.size == 4) return std::bit_cast<float>(static_cast<std::uint32_t>(bits));
+  return NarrowToFloat(std::bit_cast<double>(bits));
+}
+
+// The cloud of a binary body's bytes: point after point, each its fields in order (`field_major`
+// false), or, as a compressed body expands, each field's values of every point, field after
+// field. `data` holds at least points × point_bytes bytes.
+PointCloud DecodePcdPoints(std::string_view data, const PcdHeader& header, bool field_major) {
+  PointCloud out;
+  out.sensor_origin = header.viewpoint;
+  const auto n = static_cast<Eigen::Index>(header.points);
+  out.points.resize(3, n);
+  if (header.color) out.colors.resize(3, n);
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
+  // Where field `f`'s value of point `i` starts.
+  auto at = [&](std::size_t f, Eigen::Index i) {
+    const PcdField& field = header.fields[f];
+    const auto index = static_cast<std::uint64_t>(i);
+    return bytes + (field_major ? header.points * field.offset + index * field.bytes()
+                                : index * header.point_bytes + field.offset);
+  };
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::size_t f = header.xyz[static_cast<std::size_t>(axis)];
+      out.points(axis, i) = PcdValue(at(f, i), header.fields[f]);
+    }
+    if (header.color) {
+      const unsigned char* p = at(*header.color, i);  // 0x00RRGGBB, little endian
+      out.colors.col(i) << p[2], p[1], p[0];
+    }
+  }
+  return out;
+}
+
+// LZF-decompresses `in` (liblzf's format, which PCL's compressed bodies hold) into `out`, which
+// it must fill exactly: what is wrong, or nothing. Control byte c: below 32, a literal run of
+// c + 1 bytes follows; else a back-reference of (c >> 5) + 2 bytes (c >> 5 of 7 adds the next
+// byte), ((c & 31) << 8) + the next byte + 1 bytes back from the end of the output.
+std::optional<std::string> LzfDecompress(std::string_view in, std::string& out) {
+  std::size_t ip = 0, op = 0;
+  const std::size_t out_size = out.size();
+  auto byte = [&](std::size_t i) { return static_cast<unsigned char>(in[i]); };
+  const auto past_end = [&](std::size_t at) {
+    return "the compressed data ends inside the instruction at its byte " + std::to_string(at);
+  };
+  const auto too_long = [&](std::size_t at) {
+    return "the instruction at compressed byte " + std::to_string(at) +
+           " expands past the stated " + std::to_string(out_size) + " bytes";
+  };
+  while (ip < in.size()) {
+    const std::size_t at = ip;
+    const unsigned control = byte(ip++);
+    if (control < 32) {
+      const std::size_t run = control + 1;
+      if (run > in.size() - ip) return past_end(at);
+      if (run > out_size - op) return too_long(at);
+      std::copy_n(in.data() + ip, run, out.data() + op);
+      ip += run, op += run;
+      continue;
+    }
+    std::size_t length = control >> 5;
+    if (length == 7) {
+      if (ip >= in.size()) return past_end(at);
+      length += byte(ip++);
+    }
+    if (ip >= in.size()) return past_end(at);
+    const std::size_t back = ((control & 0x1fu) << 8) + byte(ip++) + 1;
+    length += 2;
+    if (back > op) {
+      return "the back-reference at compressed byte " + std::to_string(at) + " points " +
+             std::to_string(back) + " bytes back from output byte " + std::to_string(op) +
+             ", before the start";
+    }
+    if (length > out_size - op) return too_long(at);
+    for (std::size_t k = 0; k < length; ++k, ++op) out[op] = out[op - back];  // may overlap
+  }
+  if (op != out_size) {
+    return "the compressed data expands to " + std::to_string(op) + " bytes, not the stated " +
+           std::to_string(out_size);
   }
   return std::nullopt;
+}
+
+std::uint32_t LittleEndian32(std::string_view bytes, std::size_t at) {
+  std::uint32_t value = 0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    value |= std::uint32_t{static_cast<unsigned char>(bytes[at + k])} << (8 * k);
+  }
+  return value;
+}
+
+// An ASCII body: one point a line, its values separated by spaces or tabs, in field order
+// (COUNT values a field); blank lines are skipped. Every value is read strictly in its field's
+// type and range ("nan" and "inf" are floats); an rgb value is its 32 bits, written as an
+// integer (as PCL writes it) or as the float of those bits (as older files do).
+PointCloud ReadPcdAscii(std::string_view body, const PcdHeader& header, const std::string& path) {
+  // Each value takes at least a character and a separator (the last line may lack its newline).
+  if (2 * header.values * header.points > body.size() + 1) {
+    CannotRead(path, "the header counts " + std::to_string(header.points) + " points of " +
+                         std::to_string(header.values) + " values, more than an ASCII body of " +
+                         std::to_string(body.size()) + " bytes can hold");
+  }
+  PointCloud out;
+  out.sensor_origin = header.viewpoint;
+  const auto n = static_cast<Eigen::Index>(header.points);
+  out.points.resize(3, n);
+  if (header.color) out.colors.resize(3, n);
+  std::size_t pos = 0;
+  int number = header.lines;
+  Eigen::Index point = 0;
+  std::vector<std::string_view> words;
+  while (pos < body.size()) {
+    const std::size_t eol = std::min(body.find('\n', pos), body.size());
+    SplitWords(body.substr(pos, eol - pos), words);
+    pos = eol + 1;
+    ++number;
+    if (words.empty()) continue;
+    const std::string line = "line " + std::to_string(number);
+    if (point == n) {
+      CannotRead(path, line + ": more points than the header's " + std::to_string(header.points));
+    }
+    if (words.size() != header.values) {
+      CannotRead(path, line + " has " + std::to_string(words.size()) + " values, but a point has " +
+                           std::to_string(header.values) + " (point " + std::to_string(point + 1) +
+                           " of " + std::to_string(header.points) + ")");
+    }
+    std::size_t w = 0;
+    for (std::size_t f = 0; f < header.fields.size(); ++f) {
+      const PcdField& field = header.fields[f];
+      for (std::uint64_t c = 0; c < field.count; ++c, ++w) {
+        const std::string_view word = words[w];
+        const char* const first = word.data();
+        const char* const last = first + word.size();
+        auto bad = [&](const std::string& what) {
+          CannotRead(path, line + ": '" + scene::Printable(word, 40) + "' of field '" +
+                               scene::Printable(field.name, 40) + "' is not " + what);
+        };
+        if (header.color && f == *header.color) {
+          const bool integer =
+              std::all_of(word.begin() + (word.starts_with('-') ? 1 : 0), word.end(),
+                          [](char ch) { return ch >= '0' && ch <= '9'; });
+          std::uint32_t bits = 0;
+          if (integer) {
+            std::int64_t value = 0;
+            const auto [ptr, ec] = std::from_chars(first, last, value);
+            if (ec != std::errc() || ptr != last || value < -(std::int64_t{1} << 31) ||
+                value > std::int64_t{std::numeric_limits<std::uint32_t>::max()}) {
+              bad("a colour: 32 bits as an integer or a float");
+            }
+            bits = static_cast<std::uint32_t>(value);
+          } else {
+            float value = 0.0f;
+            const auto [ptr, ec] = std::from_chars(first, last, value);
+            if (ec != std::errc() || ptr != last) bad("a colour: 32 bits as an integer or a float");
+            bits = std::bit_cast<std::uint32_t>(value);
+          }
+          out.colors.col(point) << static_cast<std::uint8_t>(bits >> 16),
+              static_cast<std::uint8_t>(bits >> 8), static_cast<std::uint8_t>(bits);
+          continue;
+        }
+        float value = 0.0f;
+        if (field.type == 'F') {
+          double d = 0.0;
+          const auto [ptr, ec] = std::from_chars(first, last, d);
+          if (ec != std::errc() || ptr != last) bad("a number");
+          value = NarrowToFloat(d);
+          float f = 0.0f;  // rounded once from the text, not twice through the double
+          if (field.size == 4 && std::isfinite(value) &&
+              std::from_chars(first, last, f).ec == std::errc()) {
+            value = f;
+          }
+        } else {
+          const unsigned bits = static_cast<unsigned>(8 * field.size);
+          bool good = false;
+          if (field.type == 'U') {
+            std::uint64_t u = 0;
+            const auto [ptr, ec] = std::from_chars(first, last, u);
+            good =
+                ec == std::errc() && ptr == last && (bits == 64 || u < (std::uint64_t{1} << bits));
+            value = static_cast<float>(u);
+          } else {
+            std::int64_t i = 0;
+            const auto [ptr, ec] = std::from_chars(first, last, i);
+            good = ec == std::errc() && ptr == last &&
+                   (bits == 64 ||
+                    (i >= -(std::int64_t{1} << (bits - 1)) && i < (std::int64_t{1} << (bits - 1))));
+            value = static_cast<float>(i);
+          }
+          if (!good) {
+            bad(std::string("a whole number of ") +
+                (field.type == 'U' ? "an unsigned" : "a signed") + " " + std::to_string(bits) +
+                "-bit field");
+          }
+        }
+        for (int axis = 0; axis < 3; ++axis) {
+          if (f == header.xyz[static_cast<std::size_t>(axis)]) out.points(axis, point) = value;
+        }
+      }
+    }
+    ++point;
+  }
+  if (point < n) {
+    CannotRead(path, "the ASCII body ends at line " + std::to_string(number) + " after " +
+                         std::to_string(point) + " of " + std::to_string(header.points) +
+                         " points");
+  }
+  return out;
+}
+
+PointCloud ReadPcdCloud(const std::string& path) {
+  const std::string file = CloudFileBytes(path);
+  const std::string_view bytes = file;
+  const PcdHeader header = ParsePcdHeader(bytes, path);
+  const std::string_view body = bytes.substr(header.body);
+  const std::uint64_t need = header.points * header.point_bytes;
+  const std::string counts = "the header counts " + std::to_string(header.points) + " points of " +
+                             std::to_string(header.point_bytes) + " bytes (" +
+                             std::to_string(need) + " bytes)";
+  switch (header.data) {
+    case PcdData::kAscii:
+      return ReadPcdAscii(body, header, path);
+    case PcdData::kBinary:
+      if (body.size() < need) {
+        CannotRead(path, counts + ", but the binary body holds " + std::to_string(body.size()));
+      }
+      return DecodePcdPoints(body, header, false);
+    case PcdData::kCompressed:
+      break;
+  }
+  // binary_compressed: the compressed and the uncompressed size (uint32, little endian), then
+  // the compressed bytes.
+  if (body.size() < 8) {
+    CannotRead(path, "the binary_compressed body has " + std::to_string(body.size()) +
+                         " bytes, fewer than the 8 of its two sizes");
+  }
+  const std::uint64_t compressed = LittleEndian32(body, 0);
+  const std::uint64_t uncompressed = LittleEndian32(body, 4);
+  if (compressed > body.size() - 8) {
+    CannotRead(path, "the compressed body is cut short: it says " + std::to_string(compressed) +
+                         " compressed bytes, but " + std::to_string(body.size() - 8) + " follow");
+  }
+  if (uncompressed != need) {
+    CannotRead(path,
+               counts + ", but the compressed body expands to " + std::to_string(uncompressed));
+  }
+  if (uncompressed > 88 * compressed || uncompressed > kMaxCloudBytes) {
+    CannotRead(path, "the compressed body's " + std::to_string(compressed) +
+                         " bytes cannot expand to " + std::to_string(uncompressed) +
+                         " (LZF expands at most 88 times, to at most 1 GiB)");
+  }
+  std::string data(static_cast<std::size_t>(uncompressed), '\0');
+  if (const auto problem = LzfDecompress(body.substr(8, compressed), data)) {
+    CannotRead(path, "the compressed body is corrupt: " + *problem);
+  }
+  return DecodePcdPoints(data, header, true);
 }
 
 // A PLY cloud, read by placewise's own PLY reader (scene::ParsePlyPoints), not PCL's: PCL's
@@ -172,21 +620,7 @@ std::optional<std::string> PcdHeaderProblem(const std::string& path) {
 // and its header parser reads memory it never wrote on some fuzzed files (valgrind). Ours checks
 // every count against the bytes that follow before it allocates, and every value.
 PointCloud ReadPlyCloud(const std::string& path) {
-  constexpr std::uintmax_t kMaxCloudBytes = 1u << 30;
-  std::error_code error;
-  const std::uintmax_t size = std::filesystem::file_size(path, error);
-  if (error || !std::filesystem::is_regular_file(path, error)) {
-    throw InputError("cloud", "cannot read a point cloud from '" + path + "': not a file");
-  }
-  if (size > kMaxCloudBytes) {
-    throw InputError("cloud", "cannot read a point cloud from '" + path + "': it has " +
-                                  std::to_string(size) + " bytes, more than the 1 GiB a cloud may have");
-  }
-  std::string bytes(static_cast<std::size_t>(size), '\0');
-  std::ifstream in(path, std::ios::binary);
-  if (!in || !in.read(bytes.data(), static_cast<std::streamsize>(size))) {
-    throw InputError("cloud", "cannot read a point cloud from '" + path + "'");
-  }
+  const std::string bytes = CloudFileBytes(path);
   scene::PlyPoints ply;
   try {
     ply = scene::ParsePlyPoints(bytes, path);
@@ -861,107 +1295,8 @@ PointCloud ReadPointCloud(const std::string& path) {
   }
   const std::string extension = Extension(path);
   if (extension == ".ply") return ReadPlyCloud(path);
-  pcl::PCLPointCloud2 blob;
-  Eigen::Vector4f origin = Eigen::Vector4f::Zero();
-  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
-  int status = -1;
-  int version = 0;
-  // What PCL's readers return is used as it is, by their own body readers too: a header whose
-  // SIZE is absurd (found by the fuzzer) made PCL's ASCII reader write past its buffer. Every
-  // field must have a type of 1 to 8 bytes and at most 2^20 values, and lie within the point,
-  // after the one before it; a point at most 1 MiB.
-  auto fields_fit = [](const pcl::PCLPointCloud2& cloud) {
-    std::uint64_t end = 0;
-    for (const pcl::PCLPointField& field : cloud.fields) {
-      if (FieldBytes(field) == 0 || field.count > (1u << 20) || field.offset < end) return false;
-      end = std::uint64_t{field.offset} + FieldBytes(field);
-    }
-    return end <= cloud.point_step && cloud.point_step <= (1u << 20);
-  };
-  {
-    QuietPcl quiet;
-    try {
-      if (extension == ".pcd") {
-        if (const auto problem = PcdHeaderProblem(path)) {
-          throw InputError("cloud", "cannot read a point cloud from '" + path + "': " + *problem);
-        }
-        pcl::PCDReader reader;
-        // PCL's reader crashes on a file whose header has no fields: check the header first.
-        int data_type = 0;
-        unsigned int data_index = 0;
-        status = reader.readHeader(path, blob, origin, orientation, version, data_type, data_index);
-        if (status >= 0 && (blob.fields.empty() || !fields_fit(blob))) status = -1;
-        if (status >= 0 && blob.width * blob.height > 0) {
-          status = reader.read(path, blob, origin, orientation, version);
-        }
-      } else {
-        throw InputError("cloud", "cloud file '" + path + "' is neither .pcd nor .ply");
-      }
-    } catch (const pcl::PCLException&) {
-      status = -1;
-    } catch (const InputError&) {
-      throw;
-    } catch (const std::exception&) {
-      // PCL's header reader indexes its fields unchecked: a malformed header (found by the
-      // fuzzer) throws std::out_of_range from inside it.
-      status = -1;
-    }
-  }
-  if (status < 0) throw InputError("cloud", "cannot read a point cloud from '" + path + "'");
-  bool has_xyz[3] = {false, false, false};
-  bool has_rgb = false;
-  for (const pcl::PCLPointField& field : blob.fields) {
-    if (field.name == "x") has_xyz[0] = true;
-    if (field.name == "y") has_xyz[1] = true;
-    if (field.name == "z") has_xyz[2] = true;
-    if (field.name == "rgb" || field.name == "rgba") has_rgb = true;
-  }
-  if (!has_xyz[0] || !has_xyz[1] || !has_xyz[2]) {
-    throw InputError("cloud", "'" + path + "' has no x, y, z fields");
-  }
-  // PCL converts what its reader returns as it is: a PCD with no POINTS line (found by the
-  // fuzzer) gives no points, and the conversion takes the address of point 0 of an empty cloud;
-  // a blob whose data holds fewer points than it counts would be read past the end. So every
-  // field must fit in a point, every point in the data, and nothing is converted of no points.
-  const std::uint64_t points = std::uint64_t{blob.width} * blob.height;
-  for (const pcl::PCLPointField& field : blob.fields) {
-    if (FieldBytes(field) == 0 || std::uint64_t{field.offset} + FieldBytes(field) > blob.point_step) {
-      throw InputError("cloud", "'" + path + "': field '" + scene::Printable(field.name, 40) +
-                                    "' does not fit in a point of " +
-                                    std::to_string(blob.point_step) + " bytes");
-    }
-  }
-  if (points > 0 && (blob.row_step < std::uint64_t{blob.width} * blob.point_step ||
-                     blob.data.size() < std::uint64_t{blob.height} * blob.row_step)) {
-    throw InputError("cloud", "'" + path + "': the header counts " + std::to_string(points) +
-                                  " points, but the data holds " +
-                                  std::to_string(blob.data.size()) + " bytes");
-  }
-  PointCloud out;
-  out.sensor_origin = origin.head<3>().cast<double>();
-  if (points == 0) {
-    out.points.resize(3, 0);
-    return out;
-  }
-  if (has_rgb) {
-    Cloud cloud;
-    pcl::fromPCLPointCloud2(blob, cloud);
-    out.points.resize(3, static_cast<Eigen::Index>(cloud.size()));
-    out.colors.resize(3, static_cast<Eigen::Index>(cloud.size()));
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      const Eigen::Index c = static_cast<Eigen::Index>(i);
-      out.points.col(c) = cloud[i].getVector3fMap();
-      out.colors.col(c) << cloud[i].r, cloud[i].g, cloud[i].b;
-    }
-  } else {
-    pcl::PointCloud<pcl::PointXYZ> cloud;
-    pcl::fromPCLPointCloud2(blob, cloud);
-    out.points.resize(3, static_cast<Eigen::Index>(cloud.size()));
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      out.points.col(static_cast<Eigen::Index>(i)) = cloud[i].getVector3fMap();
-    }
-  }
-  return out;
+  if (extension == ".pcd") return ReadPcdCloud(path);
+  throw InputError("cloud", "cloud file '" + path + "' is neither .pcd nor .ply");
 }
 
 void WritePointCloud(const PointCloud& in, const std::string& path) {

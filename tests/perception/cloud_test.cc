@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -327,7 +329,9 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
                                       "COUNT 1 1 1\nWIDTH 100\nHEIGHT 1\nPOINTS 100\n"
                                       "DATA binary\nab";
   EXPECT_THAT(LoadError("short.pcd"),
-              HasSubstr("cannot read a point cloud"));
+              HasSubstr("cannot read a point cloud from '" + Path("short.pcd") +
+                        "': the header counts 100 points of 12 bytes (1200 bytes), but the "
+                        "binary body holds 2"));
   // Found by the fuzzer (bench/fuzz cloud): a header whose FIELDS outnumber its TYPEs made PCL's
   // header reader throw std::out_of_range, past the InputError the library promises.
   {
@@ -337,20 +341,26 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
   }
   EXPECT_THAT(LoadError("fields.pcd"),
               HasSubstr("cannot read a point cloud"));
-  // Found by the fuzzer too: no POINTS line (and no COUNT), so PCL's reader keeps no points, and
-  // its conversion took the address of point 0 of an empty cloud (undefined behaviour).
+  // Found by the fuzzer too: no POINTS line (and no COUNT), so PCL's reader kept no points, and
+  // its conversion took the address of point 0 of an empty cloud (undefined behaviour). A line
+  // that is no header line is now an error naming it.
   std::ofstream(Path("nopoints.pcd"))
       << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nC\017UNT 1 1 1\n"
          "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\ntOINTS 3\nDATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
-  const std::string no_points = LoadError("nopoints.pcd");
-  EXPECT_THAT(no_points, HasSubstr("the cloud has no points"));
+  EXPECT_THAT(LoadError("nopoints.pcd"),
+              HasSubstr("': header line 6 starts with 'C\\u000fUNT', not VERSION, FIELDS"));
+  // A header of no points reads as an empty cloud, which has no table.
+  std::ofstream(Path("empty.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 0\nPOINTS 0\n"
+                                      "DATA ascii\n";
+  EXPECT_EQ(ReadPointCloud(Path("empty.pcd")).size(), 0);
+  EXPECT_THAT(LoadError("empty.pcd"), HasSubstr("the cloud has no points"));
   // And a SIZE past any integer, on which PCL's ASCII reader wrote past its buffer (a segfault).
   std::ofstream(Path("size.pcd")) << "# .PCD v0.7\nFIELDS x y z\nSIZE 8 "
                                   << std::string(60, '5') << " 4\nPOINTS 4\nDATA ascii\n";
   EXPECT_THAT(LoadError("size.pcd"),
               HasSubstr("cannot read a point cloud"));
-  // A negative SIZE (found by the fuzzer): PCL's header reader allocated about 24 GB for it. The
-  // header is now checked before PCL reads it, and the message names the number.
+  // A negative SIZE (found by the fuzzer): PCL's header reader allocated about 24 GB for it.
+  // placewise's reader names the number.
   std::ofstream(Path("negative.pcd")) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE -4 4 4\n"
                                          "TYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\n"
                                          "DATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
@@ -371,12 +381,18 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
                                       "HEIGHT 1\nPOINTS 3\nDATA ascii\n0 0 0\n1 0 0\n0 1 0\n";
   EXPECT_THAT(LoadError("width.pcd"),
               HasSubstr("WIDTH -3 is not a whole number of points"));
-  // PCL goes on reading header lines after DATA while they start with a keyword (found by the
-  // fuzzer: a POINTS of 3·10^16 after DATA), so the check does too.
+  // PCL went on reading header lines after DATA while they started with a keyword (found by the
+  // fuzzer: a POINTS of 3·10^16 after DATA). placewise's reader ends the header at DATA, whose
+  // word must be one of three.
   std::ofstream(Path("after.pcd")) << "#\nFIELDS x  3\nDATA ay z2T 0 0 0 1 0 0 0\n"
                                       "POINTS 33333333333333300\n";
   EXPECT_THAT(LoadError("after.pcd"),
-              HasSubstr("POINTS 33333333333333300 is not a whole number of points"));
+              HasSubstr("DATA 'ay z2T 0 0 0 1 0 0 0' is not ascii, binary or binary_compressed "
+                        "(header line 3)"));
+  // And what follows DATA is the body, even when it reads as a header line: 24 bytes, 2 points.
+  std::ofstream(Path("body.pcd")) << "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\n"
+                                     "DATA binary\nPOINTS 33333333333333300";
+  EXPECT_EQ(ReadPointCloud(Path("body.pcd")).size(), 2);
   // A binary body is no header, however long it runs without a newline: 1.2 MB of zeros.
   {
     std::ofstream out(Path("zeros.pcd"), std::ios::binary);
@@ -400,6 +416,155 @@ TEST_F(TempDir, BadFilesAreClearErrors) {
   // The same header with its true count reads.
   std::ofstream(Path("two.ply")) << ply_header << "2" << ply_rest;
   EXPECT_EQ(ReadPointCloud(Path("two.ply")).size(), 2);
+}
+
+// The little-endian bytes of a uint32 and of a float.
+std::string Le32(std::uint32_t value) {
+  std::string bytes(4, '\0');
+  for (int k = 0; k < 4; ++k) bytes[k] = static_cast<char>(value >> (8 * k));
+  return bytes;
+}
+std::string FloatBytes(float value) { return Le32(std::bit_cast<std::uint32_t>(value)); }
+
+void WriteBytes(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+TEST_F(TempDir, PcdAsciiReadsValuesTypesAndColours) {
+  // CRLF line ends, a comment, a double z, a skipped field of two 16-bit values, and the colour
+  // as PCL writes it (the integer of its bits), with tabs, and as older files do (the float of
+  // those bits, here 0x00102030).
+  const std::string header =
+      "# .PCD v0.7 - Point Cloud Data file format\r\nVERSION 0.7\r\nFIELDS x y z intensity rgb\r\n"
+      "SIZE 4 4 8 2 4\r\nTYPE F F F I U\r\nCOUNT 1 1 1 2 1\r\nWIDTH 3\r\nHEIGHT 1\r\n"
+      "VIEWPOINT 0.5 -1 2 1 0 0 0\r\nPOINTS 3\r\nDATA ascii\r\n";
+  WriteBytes(Path("a.pcd"), header +
+                                "1.5 -2 0.25 -7 300 16744448\r\n"
+                                "0\t1e-3\t-4 0 0 255\r\n"
+                                "nan 2 3 1 1 1.48091464e-39\r\n");
+  const PointCloud cloud = ReadPointCloud(Path("a.pcd"));
+  ASSERT_EQ(cloud.size(), 3);
+  ASSERT_TRUE(cloud.has_colors());
+  EXPECT_EQ(cloud.points.col(0), Eigen::Vector3f(1.5f, -2.0f, 0.25f));
+  EXPECT_EQ(cloud.points.col(1), Eigen::Vector3f(0.0f, 0.001f, -4.0f));
+  EXPECT_TRUE(std::isnan(cloud.points(0, 2)));  // kept: the analysis drops and counts it
+  EXPECT_EQ(cloud.points(1, 2), 2.0f);
+  EXPECT_EQ(cloud.colors.col(0).cast<int>(), Eigen::Vector3i(255, 128, 0));
+  EXPECT_EQ(cloud.colors.col(1).cast<int>(), Eigen::Vector3i(0, 0, 255));
+  EXPECT_EQ(cloud.colors.col(2).cast<int>(), Eigen::Vector3i(16, 32, 48));
+  EXPECT_EQ(cloud.sensor_origin, Eigen::Vector3d(0.5, -1.0, 2.0));
+
+  const auto LoadError = [&](const std::string& body) {
+    WriteBytes(Path("b.pcd"), header + body);
+    return ErrorOf([&] { (void)ReadPointCloud(Path("b.pcd")); });
+  };
+  const std::string good = "1.0 2.0 3.0 0 0 0\n";
+  // Line 13 is the second point's: too few values, too many, a bad number.
+  EXPECT_THAT(LoadError(good + "1 2 3 0 0\n" + good),
+              HasSubstr("': line 13 has 5 values, but a point has 6 (point 2 of 3)"));
+  EXPECT_THAT(LoadError(good + "1 2 3 0 0 0 0\n" + good),
+              HasSubstr("line 13 has 7 values, but a point has 6"));
+  EXPECT_THAT(LoadError(good + "1 2 3x 0 0 0\n" + good),
+              HasSubstr("line 13: '3x' of field 'z' is not a number"));
+  EXPECT_THAT(LoadError(good + "1 2 3 40000 0 0\n" + good),
+              HasSubstr("line 13: '40000' of field 'intensity' is not a whole number of a signed "
+                        "16-bit field"));
+  EXPECT_THAT(LoadError(good + "1 2 3 0 0 -\n" + good),
+              HasSubstr("line 13: '-' of field 'rgb' is not a colour"));
+  // Fewer lines than points (a blank line is skipped), and more.
+  EXPECT_THAT(LoadError(good + "\n" + good),
+              HasSubstr("the ASCII body ends at line 14 after 2 of 3 points"));
+  EXPECT_THAT(LoadError(good + good + good + good),
+              HasSubstr("line 15: more points than the header's 3"));
+}
+
+TEST_F(TempDir, PcdBinaryCompressedDecodes) {
+  // Two points, field after field: x x y y z z rgb rgb (32 bytes). The LZF data: a literal run of
+  // one 0 byte (control 0x00), a back-reference of 7 bytes one byte back (0xA0 0x00) — both x
+  // are 0 — and a literal run of the other 24 bytes (control 23).
+  const std::string header =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\n"
+      "TYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 1 1 0 0 0\nPOINTS 2\nDATA binary_compressed\n";
+  const std::string rest = FloatBytes(1.0f) + FloatBytes(2.0f) + FloatBytes(0.5f) +
+                           FloatBytes(-1.0f) + Le32(0x00FF8000) + Le32(0x000000FF);
+  const std::string lzf = std::string("\x00\x00\xA0\x00", 4) + "\x17" + rest;
+  WriteBytes(Path("c.pcd"), header + Le32(static_cast<std::uint32_t>(lzf.size())) + Le32(32) + lzf);
+  const PointCloud cloud = ReadPointCloud(Path("c.pcd"));
+  ASSERT_EQ(cloud.size(), 2);
+  ASSERT_TRUE(cloud.has_colors());
+  EXPECT_EQ(cloud.points.col(0), Eigen::Vector3f(0.0f, 1.0f, 0.5f));
+  EXPECT_EQ(cloud.points.col(1), Eigen::Vector3f(0.0f, 2.0f, -1.0f));
+  EXPECT_EQ(cloud.colors.col(0).cast<int>(), Eigen::Vector3i(255, 128, 0));
+  EXPECT_EQ(cloud.colors.col(1).cast<int>(), Eigen::Vector3i(0, 0, 255));
+  EXPECT_EQ(cloud.sensor_origin, Eigen::Vector3d(0, 0, 1));
+
+  const auto LoadError = [&](const std::string& body) {
+    WriteBytes(Path("bad.pcd"), header + body);
+    return ErrorOf([&] { (void)ReadPointCloud(Path("bad.pcd")); });
+  };
+  // A back-reference before the first byte: one byte back from output byte 0.
+  const std::string back = std::string("\x20\x00", 2) + "\x17" + rest;
+  EXPECT_THAT(LoadError(Le32(static_cast<std::uint32_t>(back.size())) + Le32(32) + back),
+              HasSubstr("the compressed body is corrupt: the back-reference at compressed byte 0 "
+                        "points 1 bytes back from output byte 0, before the start"));
+  // Cut short: the sizes promise more compressed bytes than follow, or the data ends inside a
+  // literal run.
+  EXPECT_THAT(
+      LoadError(Le32(static_cast<std::uint32_t>(lzf.size())) + Le32(32) + lzf.substr(0, 20)),
+      HasSubstr("the compressed body is cut short: it says 29 compressed bytes, but 20 "
+                "follow"));
+  EXPECT_THAT(LoadError(Le32(20) + Le32(32) + lzf.substr(0, 20)),
+              HasSubstr("the compressed body is corrupt: the compressed data ends inside the "
+                        "instruction at its byte 4"));
+  EXPECT_THAT(LoadError(Le32(29)), HasSubstr("the binary_compressed body has 4 bytes"));
+  // Data that expands to less, or more, than its points; a size the points do not take.
+  EXPECT_THAT(LoadError(Le32(4) + Le32(32) + lzf.substr(0, 4)),
+              HasSubstr("the compressed data expands to 8 bytes, not the stated 32"));
+  const std::string longer = lzf + std::string("\x00\x00", 2);
+  EXPECT_THAT(LoadError(Le32(static_cast<std::uint32_t>(longer.size())) + Le32(32) + longer),
+              HasSubstr("the instruction at compressed byte 29 expands past the stated 32 bytes"));
+  EXPECT_THAT(LoadError(Le32(29) + Le32(48) + lzf),
+              HasSubstr("the header counts 2 points of 16 bytes (32 bytes), but the compressed "
+                        "body expands to 48"));
+}
+
+TEST_F(TempDir, PcdHeaderErrorsNameTheLine) {
+  const auto LoadError = [&](const std::string& text) {
+    WriteBytes(Path("h.pcd"), text);
+    return ErrorOf([&] { (void)ReadPointCloud(Path("h.pcd")); });
+  };
+  const std::string fields = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n";
+  EXPECT_THAT(LoadError(fields + "WIDTH 3\nHEIGHT 2\nPOINTS 5\nDATA ascii\n"),
+              HasSubstr("WIDTH 3 × HEIGHT 2 is 6 points, but POINTS is 5 (header line 6)"));
+  EXPECT_THAT(LoadError("FIELDS x y z\nSIZE 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+              HasSubstr("FIELDS names 3 fields, but SIZE gives 2 (header line 2)"));
+  EXPECT_THAT(LoadError(fields + "COUNT 1 1\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+              HasSubstr("FIELDS names 3 fields, but COUNT gives 2 (header line 4)"));
+  EXPECT_THAT(LoadError("FIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+              HasSubstr("field 'z' is TYPE F of SIZE 2: a float has 4 or 8 bytes (header line 3)"));
+  EXPECT_EQ(LoadError(fields + "POINTS 1\nDATA ascii\n1 2 3\n"), "(no error)");
+  EXPECT_THAT(LoadError(fields + "POINTS 1\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+              HasSubstr("a second POINTS line (header line 5), after the one of line 4"));
+  EXPECT_THAT(LoadError(fields + "VIEWPOINT 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+              HasSubstr("VIEWPOINT '0 0 0' is not 7 finite numbers (tx ty tz qw qx qy qz) "
+                        "(header line 4)"));
+  EXPECT_THAT(LoadError(fields + "POINTS 1\n"),
+              HasSubstr("the header ends at line 4 without a DATA line"));
+  EXPECT_THAT(LoadError(fields + "DATA ascii\n"),
+              HasSubstr("the header has neither WIDTH nor POINTS"));
+  EXPECT_THAT(LoadError("FIELDS x y\nSIZE 4 4\nTYPE F F\nPOINTS 1\nDATA ascii\n1 2\n"),
+              HasSubstr("has no x, y, z fields"));
+  // The two inputs the fuzzer found the heap corrupted after (PCL's reader, under ASan): header
+  // lines that are no header lines.
+  EXPECT_THAT(LoadError("#I\n\xd6int16" + std::string(75, '\xff') + "IELDS xODS( xO\xf4"),
+              HasSubstr("header line 2 starts with '\\xd6int16"));
+  EXPECT_THAT(LoadError(std::string("# .RRR\x01\0\0\0\0\0\0\x01"
+                                    "dRRRR vH0RSION 0.7\n"
+                                    "FIELDSFIEL 1 0 0 0\nPOINTS 6\nDA\0\0\0\0 Z\0x { z\n",
+                                    76) +
+                        std::string(114, 'q') + "\xcf "),
+              HasSubstr("header line 2 starts with 'FIELDSFIEL'"));
 }
 
 TEST(CloudOptions, ValidateNamesTheField) {

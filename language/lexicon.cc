@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -194,7 +195,10 @@ const Lexicon& Lexicon::Builtin() {
 
 Lexicon::Lexicon(std::string_view lexicon_json, std::string_view wordnet_json,
                  const scene::Catalog& catalog)
-    : catalog_(&catalog) {
+    : catalog_(&catalog), serial_([] {
+        static std::atomic<std::uint64_t> next{1};
+        return next++;
+      }()) {
   json hand;
   json wordnet;
   try {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <set>
 
 #include <placewise/language/text.h>
@@ -192,39 +193,88 @@ void AddCustomNamedLike(const Scene& scene, const std::vector<std::string>& last
   AddCompoundsHeadedBy(scene, last_words, noun, lexicon, ids);
 }
 
-std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::string>& words,
-                                  const Lexicon& lexicon) {
-  const std::size_t n = words.size();
-  // The scene's names once, lower case; and the longest span that could name anything.
-  std::vector<std::string> ids, names;
-  const std::vector<std::string> last_words = LastNameWords(scene, lexicon);
-  std::size_t longest = lexicon.LongestNameWords();
+// What FindHead reads of a scene: each object's id (lower case; empty for a custom id that says
+// a colour or a size), everyday name and its last word, every word of them (sorted, once each),
+// and the longest span in words that could name anything.
+struct SceneNames {
+  std::vector<std::string> ids, names, last_words, words;
+  std::size_t longest = 0;
+};
+
+SceneNames ReadSceneNames(const Scene& scene, const Lexicon& lexicon) {
+  SceneNames out;
+  out.last_words = LastNameWords(scene, lexicon);
+  out.longest = lexicon.LongestNameWords();
   for (const Object& object : scene.objects) {
     // A custom id that says a colour or a size ("red_cube") is read as those words, so that
     // "the red cube" is every red cube; ResolveReference falls back to the id itself.
-    ids.push_back(object.is_custom() && IdSaysAttributes(object, lexicon) ? std::string()
-                                                                           : Lowercase(object.id));
-    names.push_back(EverydayName(object, lexicon));
-    longest = std::max(longest, static_cast<std::size_t>(
-                                    std::count(ids.back().begin(), ids.back().end(), '_') + 1));
-    longest = std::max(longest, static_cast<std::size_t>(
-                                    std::count(names.back().begin(), names.back().end(), ' ') + 1));
+    out.ids.push_back(object.is_custom() && IdSaysAttributes(object, lexicon)
+                          ? std::string()
+                          : Lowercase(object.id));
+    out.names.push_back(EverydayName(object, lexicon));
+    const std::string& id = out.ids.back();
+    const std::string& name = out.names.back();
+    out.longest = std::max(out.longest,
+                           static_cast<std::size_t>(std::count(id.begin(), id.end(), '_') + 1));
+    out.longest = std::max(
+        out.longest, static_cast<std::size_t>(std::count(name.begin(), name.end(), ' ') + 1));
   }
-  // Which words may be inside a name of several words, and which may end one (a plural too):
-  // a longer span with any other word names nothing, so it is not looked up. (A word with '_'
-  // or a capital is always looked up.)
-  std::vector<std::string> scene_words;
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    for (const auto& [phrase, separator] : {std::pair{ids[k], '_'}, std::pair{names[k], ' '}}) {
+  for (std::size_t k = 0; k < out.ids.size(); ++k) {
+    for (const auto& [phrase, separator] :
+         {std::pair{out.ids[k], '_'}, std::pair{out.names[k], ' '}}) {
       for (std::size_t b = 0; b <= phrase.size();) {
         const std::size_t cut = std::min(phrase.find(separator, b), phrase.size());
-        scene_words.push_back(phrase.substr(b, cut - b));
+        out.words.push_back(phrase.substr(b, cut - b));
         b = cut + 1;
       }
     }
   }
-  std::sort(scene_words.begin(), scene_words.end());
-  scene_words.erase(std::unique(scene_words.begin(), scene_words.end()), scene_words.end());
+  std::sort(out.words.begin(), out.words.end());
+  out.words.erase(std::unique(out.words.begin(), out.words.end()), out.words.end());
+  return out;
+}
+
+// The SceneNames of a scene, kept for the few scenes (and lexicons) a thread read last: a command
+// looks up hundreds of phrases in one scene. They depend on the objects' ids, names and classes
+// and on the lexicon, and so does the key.
+std::shared_ptr<const SceneNames> NamesOf(const Scene& scene, const Lexicon& lexicon) {
+  constexpr std::size_t kScenesKept = 8;
+  std::string key = std::to_string(lexicon.serial());
+  for (const Object& object : scene.objects) {
+    for (const std::string* part : {&object.id, &object.name, &object.class_id}) {
+      key += std::to_string(part->size());
+      key += ':';
+      key += *part;
+    }
+  }
+  thread_local std::vector<std::pair<std::string, std::shared_ptr<const SceneNames>>> kept;
+  thread_local std::size_t oldest = 0;
+  for (const auto& [k, names] : kept) {
+    if (k == key) return names;
+  }
+  auto names = std::make_shared<const SceneNames>(ReadSceneNames(scene, lexicon));
+  if (kept.size() < kScenesKept) {
+    kept.emplace_back(std::move(key), names);
+  } else {
+    kept[oldest] = {std::move(key), names};
+    oldest = (oldest + 1) % kScenesKept;
+  }
+  return names;
+}
+
+std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::string>& words,
+                                  const Lexicon& lexicon) {
+  const std::size_t n = words.size();
+  // The scene's names once, lower case; and the longest span that could name anything.
+  const std::shared_ptr<const SceneNames> scene_names = NamesOf(scene, lexicon);
+  const std::vector<std::string>& ids = scene_names->ids;
+  const std::vector<std::string>& names = scene_names->names;
+  const std::vector<std::string>& last_words = scene_names->last_words;
+  const std::size_t longest = scene_names->longest;
+  // Which words may be inside a name of several words, and which may end one (a plural too):
+  // a longer span with any other word names nothing, so it is not looked up. (A word with '_'
+  // or a capital is always looked up.)
+  const std::vector<std::string>& scene_words = scene_names->words;
   auto name_word = [&](const std::string& w) {
     return lexicon.IsNameWord(w) || std::binary_search(scene_words.begin(), scene_words.end(), w);
   };
@@ -470,7 +520,7 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
     // "the bigger clamp": a comparison among everything of that head noun (the clamp and the
     // extra large clamp), not only the class called so.
     if (selector != Selector::kNone && head->end == head->begin + 1)
-      AddNamesEndingIn(scene, LastNameWords(scene, lexicon), Singular(words[head->begin]),
+      AddNamesEndingIn(scene, NamesOf(scene, lexicon)->last_words, Singular(words[head->begin]),
                        candidates);
   } else if (generic || !colors.empty() || !tags.empty() || others) {
     candidates = scene.ids();

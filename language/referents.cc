@@ -688,6 +688,7 @@ std::optional<Resolved> Referents::Similar(std::string_view text, const Tokens& 
   // when none is on the table).
   std::optional<scene::Object> reference;
   Referents inner(scene_, discourse_, lexicon_);
+  inner.set_cache(cache_);
   const OrError<Resolved> named = inner.ResolveOne(text, t, ref_begin, ref_end, depth + 1);
   if (const auto* r = std::get_if<Resolved>(&named); r && r->ids.size() == 1)
     reference = *Find(scene_, r->ids.front());
@@ -760,7 +761,9 @@ std::optional<Resolved> Referents::Closest(std::string_view text, const Tokens& 
     if (ref >= e) continue;
     std::size_t head_end = k;
     while (head_end > b && Is(t, head_end - 1, {"that", "which", "is", "the", "most"})) --head_end;
-    const std::string head = Joined(t, b, head_end);
+    // What may be closest: nothing, and the reference need not be read.
+    const std::vector<std::string> heads = Heads(Joined(t, b, head_end));
+    if (heads.empty()) continue;
     const std::string target = Joined(t, ref, e);
     // From a person: the user across the table (+x), the robot (−x).
     std::optional<Eigen::Vector2d> point;
@@ -771,13 +774,14 @@ std::optional<Resolved> Referents::Closest(std::string_view text, const Tokens& 
       point = Eigen::Vector2d(-0.5 * scene_.table.size.x() - 0.5, 0.0);
     } else {
       Referents inner(scene_, discourse_, lexicon_);
+      inner.set_cache(cache_);
       const OrError<Resolved> named = inner.ResolveOne(text, t, ref, e, depth + 1);
       const auto* r = std::get_if<Resolved>(&named);
       if (!r || r->ids.size() != 1) continue;
       from = *Find(scene_, r->ids.front());
     }
     std::vector<std::pair<double, std::string>> ranked;
-    for (const std::string& id : Heads(head)) {
+    for (const std::string& id : heads) {
       if (from && id == from->id) continue;
       const Object& o = *Find(scene_, id);
       const double d = from ? Gap(o, *from) : (o.FootprintCentroid() - *point).norm();

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <map>
 #include <set>
+#include <unordered_map>
 
 namespace placewise::language {
 namespace {
@@ -168,7 +169,9 @@ std::optional<int> NumberWord(std::string_view word) {
   return std::nullopt;
 }
 
-Tokens Tokenize(std::string_view original) {
+namespace {
+
+Tokens TokenizeAnew(std::string_view original) {
   const Normalized norm = Normalize(original);
   const std::string& s = norm.text;
   Tokens tokens;
@@ -304,6 +307,36 @@ Tokens Tokenize(std::string_view original) {
     ++kept;
   }
   tokens.resize(kept);
+  return tokens;
+}
+
+}  // namespace
+
+// The parsers tokenize the same short texts again and again (every reading of a command quotes
+// its phrases, and each is read as a place, a name and a list): the tokens of recent texts are
+// kept, per thread, up to a bound, and the bound clears them. Tokenizing is a pure function of
+// the text, so the cache changes no answer; it saves the allocations, which dominate under ASan.
+Tokens Tokenize(std::string_view text) {
+  constexpr std::size_t kLongest = 256;          // longer texts are tokenized each time
+  constexpr std::size_t kMostBytes = 1u << 20;   // texts and tokens kept, about
+  if (text.size() > kLongest) return TokenizeAnew(text);
+  struct Hash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+  };
+  struct Cache {
+    std::unordered_map<std::string, Tokens, Hash, std::equal_to<>> tokens;
+    std::size_t bytes = 0;
+  };
+  thread_local Cache cache;
+  if (const auto hit = cache.tokens.find(text); hit != cache.tokens.end()) {
+    return hit->second;
+  }
+  Tokens tokens = TokenizeAnew(text);
+  const std::size_t bytes = 2 * text.size() + tokens.size() * sizeof(Token) + 64;
+  if (cache.bytes + bytes > kMostBytes) cache.tokens.clear(), cache.bytes = 0;
+  cache.tokens.emplace(std::string(text), tokens);
+  cache.bytes += bytes;
   return tokens;
 }
 

@@ -370,5 +370,21 @@ TEST(IsReferenceWord, KnowsDeterminersNamesColoursAndSelectors) {
   }
 }
 
+// What a scene's names are is kept between look-ups: a scene whose objects change (the same ids,
+// another class; a custom object renamed) is read anew, never by what was kept of it.
+TEST(ResolveReference, AChangedSceneIsReadByItsNewNames) {
+  Scene scene = Breakfast();
+  EXPECT_THAT(Resolve(scene, "the mug"), ElementsAre("025_mug"));
+  scene.objects.back() = At(MakeObject("025_mug", "024_bowl"), 0.3, -0.2);  // now a bowl
+  EXPECT_THAT(Resolve(scene, "the bowl"), ElementsAre("025_mug"));
+  EXPECT_EQ(ResolveError(scene, "the mug").kind(), ReferenceError::Kind::kUnknown);
+  Scene custom;
+  custom.objects.push_back(At(MakeCustomObject("tray", Shape::Box(0.3, 0.2, 0.02)), 0.0, 0.0));
+  EXPECT_THAT(Resolve(custom, "the tray"), ElementsAre("tray"));
+  custom.objects.front().id = "crate";
+  EXPECT_THAT(Resolve(custom, "the crate"), ElementsAre("crate"));
+  EXPECT_EQ(ResolveError(custom, "the tray").kind(), ReferenceError::Kind::kUnknown);
+}
+
 }  // namespace
 }  // namespace placewise::language

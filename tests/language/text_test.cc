@@ -83,6 +83,32 @@ TEST(Tokenize, ARunOfAndIsOneTokenQuotingAllOfIt) {
   EXPECT_EQ(CountTokensForTest(std::string(500, '+')), 1u);
 }
 
+// Tokens are kept per thread up to a bound: texts said again read the same, texts past the bound
+// (which clears what is kept) read as they did the first time, and the offsets are each text's.
+TEST(Tokenize, TextsSaidAgainReadTheSameAfterTheCacheFillsAndClears) {
+  std::vector<std::string> texts;
+  for (int i = 0; i < 30000; ++i) {
+    texts.push_back("put the apple " + std::to_string(i) + " cm left of the plate, don't tip it");
+  }
+  std::vector<Tokens> first;
+  for (const std::string& text : texts) first.push_back(Tokenize(text));
+  for (std::size_t i = texts.size(); i-- > 0;) {
+    const Tokens again = Tokenize(texts[i]);
+    ASSERT_EQ(again.size(), first[i].size()) << texts[i];
+    for (std::size_t k = 0; k < again.size(); ++k) {
+      EXPECT_EQ(again[k].text, first[i][k].text);
+      EXPECT_EQ(again[k].begin, first[i][k].begin);
+      EXPECT_EQ(again[k].end, first[i][k].end);
+    }
+  }
+  EXPECT_THAT(Texts(first[123]), ElementsAre("put", "the", "apple", "123", "cm", "left", "of",
+                                             "the", "plate", ",", "do", "not", "tip", "it"));
+  // A returned copy is the caller's: changing it changes nothing kept.
+  Tokens changed = Tokenize("the red mug");
+  changed[1].text = "blue";
+  EXPECT_THAT(Texts(Tokenize("the red mug")), ElementsAre("the", "red", "mug"));
+}
+
 TEST(TokenLimit, CountsWordsAsTheGrammarReadsThem) {
   // 60 words between spaces, but every "+" is an "and": 119 words for the grammar.
   std::string plus = "apple";

@@ -100,6 +100,9 @@ class Lexicon {
   std::vector<std::string> AllNames() const;
   // The most words any of them has ("tomato soup can": 3): no longer span of a phrase names one.
   std::size_t LongestNameWords() const { return longest_name_words_; }
+  // A number no other lexicon of the process has (a copy keeps it: a lexicon never changes once
+  // made): what callers keep of a lexicon's answers is kept under it.
+  std::uint64_t serial() const { return serial_; }
   // Whether a word (lower case) is one of the words of those names ("soup" of "tomato soup can").
   bool IsNameWord(std::string_view word) const { return name_words_.count(word) > 0; }
   bool IsMassNoun(std::string_view phrase) const;
@@ -183,6 +186,7 @@ class Lexicon {
   void AddKnown(std::string_view phrase);
 
   const scene::Catalog* catalog_;
+  std::uint64_t serial_;
   std::map<std::string, Action, std::less<>> actions_;
   std::map<std::string, std::string, std::less<>> senses_;
   std::map<std::string, std::string, std::less<>> verb_forms_;

@@ -82,7 +82,7 @@ if(PLACEWISE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
-if(PLACEWISE_FUZZ)
+if(PLACEWISE_FUZZ OR PLACEWISE_BUILD_BENCH)
   add_subdirectory(fuzz)
 endif()
 

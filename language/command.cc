@@ -17,6 +17,8 @@
 #include <placewise/scene/names.h>
 #include <placewise/scene/polygon.h>
 
+#include "language/reading_scope.h"
+
 // How a command is read.
 //
 // The text becomes tokens (text.h). Phrases that forbid touching anything else are taken out
@@ -3436,6 +3438,7 @@ std::optional<std::pair<std::string, std::vector<std::string>>> Corrected(
 
 CommandParse ParseCommand(std::string_view command, const scene::Scene& scene,
                           const Discourse& discourse, const CommandOptions& options) {
+  const internal::ReadingScope scope;  // what the readings of this command share
   // Text no person says: not UTF-8, or past the limit. Refused before any work grows with it.
   if (std::string problem = CommandTextProblem(command); !problem.empty()) {
     CommandParse refused;

@@ -1,5 +1,6 @@
 #include <placewise/language/location.h>
 #include "language/location_ast.h"
+#include "language/reading_scope.h"
 
 #include <algorithm>
 #include <cctype>
@@ -1464,6 +1465,7 @@ class PhraseParser {
 
 ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene,
                                    std::string_view object, const PhraseOptions& options) {
+  const internal::ReadingScope scope;
   if (const std::size_t at = scene::InvalidUtf8At(text); at != std::string_view::npos)
     throw PhraseError("the location is not UTF-8 text (byte " + std::to_string(at) + ")");
   if (text.size() > scene::limits::kCommandBytes) {

@@ -12,6 +12,8 @@
 #include <placewise/language/text.h>
 #include <placewise/scene/names.h>
 
+#include "language/reading_scope.h"
+
 namespace placewise::language {
 namespace {
 
@@ -234,11 +236,19 @@ SceneNames ReadSceneNames(const Scene& scene, const Lexicon& lexicon) {
   return out;
 }
 
-// The SceneNames of a scene, kept for the few scenes (and lexicons) a thread read last: a command
+// The SceneNames of the few scenes (and lexicons) read last in the current ReadingScope: a command
 // looks up hundreds of phrases in one scene. They depend on the objects' ids, names and classes
 // and on the lexicon, and so does the key.
+thread_local std::vector<std::pair<std::string, std::shared_ptr<const SceneNames>>> kept_names;
+
+void ForgetSceneNames() { std::vector<std::pair<std::string, std::shared_ptr<const SceneNames>>>().swap(kept_names); }
+
 std::shared_ptr<const SceneNames> NamesOf(const Scene& scene, const Lexicon& lexicon) {
   constexpr std::size_t kScenesKept = 8;
+  if (!internal::ReadingScope::Active()) {
+    return std::make_shared<const SceneNames>(ReadSceneNames(scene, lexicon));
+  }
+  internal::ReadingScope::AtEnd(ForgetSceneNames);
   std::string key = std::to_string(lexicon.serial());
   for (const Object& object : scene.objects) {
     for (const std::string* part : {&object.id, &object.name, &object.class_id}) {
@@ -247,18 +257,12 @@ std::shared_ptr<const SceneNames> NamesOf(const Scene& scene, const Lexicon& lex
       key += *part;
     }
   }
-  thread_local std::vector<std::pair<std::string, std::shared_ptr<const SceneNames>>> kept;
-  thread_local std::size_t oldest = 0;
-  for (const auto& [k, names] : kept) {
+  for (const auto& [k, names] : kept_names) {
     if (k == key) return names;
   }
   auto names = std::make_shared<const SceneNames>(ReadSceneNames(scene, lexicon));
-  if (kept.size() < kScenesKept) {
-    kept.emplace_back(std::move(key), names);
-  } else {
-    kept[oldest] = {std::move(key), names};
-    oldest = (oldest + 1) % kScenesKept;
-  }
+  if (kept_names.size() == kScenesKept) kept_names.erase(kept_names.begin());  // the oldest
+  kept_names.emplace_back(std::move(key), names);
   return names;
 }
 
@@ -433,6 +437,7 @@ bool IsReferenceWord(std::string_view word, const Lexicon& lexicon) {
 
 OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phrase,
                                         const ResolveOptions& options) {
+  const internal::ReadingScope scope;
   const Lexicon& lexicon = *options.lexicon;
   std::vector<std::string> words = Words(phrase);
   const std::string shown = std::string(phrase);

@@ -6,6 +6,9 @@
 #include <map>
 #include <set>
 #include <unordered_map>
+#include <vector>
+
+#include "language/reading_scope.h"
 
 namespace placewise::language {
 namespace {
@@ -312,31 +315,66 @@ Tokens TokenizeAnew(std::string_view original) {
 
 }  // namespace
 
-// The parsers tokenize the same short texts again and again (every reading of a command quotes
-// its phrases, and each is read as a place, a name and a list): the tokens of recent texts are
-// kept, per thread, up to a bound, and the bound clears them. Tokenizing is a pure function of
-// the text, so the cache changes no answer; it saves the allocations, which dominate under ASan.
-Tokens Tokenize(std::string_view text) {
-  constexpr std::size_t kLongest = 256;          // longer texts are tokenized each time
-  constexpr std::size_t kMostBytes = 1u << 20;   // texts and tokens kept, about
-  if (text.size() > kLongest) return TokenizeAnew(text);
+namespace internal {
+namespace {
+
+struct ScopeState {
+  int depth = 0;
+  std::vector<void (*)()> forget;
+};
+thread_local ScopeState scope_state;
+
+}  // namespace
+
+ReadingScope::ReadingScope() { ++scope_state.depth; }
+
+ReadingScope::~ReadingScope() {
+  if (--scope_state.depth > 0) return;
+  for (void (*forget)() : scope_state.forget) forget();
+}
+
+bool ReadingScope::Active() { return scope_state.depth > 0; }
+
+void ReadingScope::AtEnd(void (*forget)()) {
+  if (std::find(scope_state.forget.begin(), scope_state.forget.end(), forget) ==
+      scope_state.forget.end())
+    scope_state.forget.push_back(forget);
+}
+
+}  // namespace internal
+
+namespace {
+
+// The tokens of the texts read in the current ReadingScope (texts up to 256 bytes; about 1 MiB
+// in all, past which they are cleared). Tokenizing is a pure function of the text, so what is
+// kept changes no answer: it saves the work and the allocations, which dominate under ASan.
+struct TokenMemo {
   struct Hash {
     using is_transparent = void;
     std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
   };
-  struct Cache {
-    std::unordered_map<std::string, Tokens, Hash, std::equal_to<>> tokens;
-    std::size_t bytes = 0;
-  };
-  thread_local Cache cache;
-  if (const auto hit = cache.tokens.find(text); hit != cache.tokens.end()) {
+  std::unordered_map<std::string, Tokens, Hash, std::equal_to<>> tokens;
+  std::size_t bytes = 0;
+};
+thread_local TokenMemo token_memo;
+
+void ForgetTokens() { token_memo = TokenMemo(); }  // frees the buckets too
+
+}  // namespace
+
+Tokens Tokenize(std::string_view text) {
+  constexpr std::size_t kLongest = 256;         // longer texts are tokenized each time
+  constexpr std::size_t kMostBytes = 1u << 20;  // texts and tokens kept, about
+  if (text.size() > kLongest || !internal::ReadingScope::Active()) return TokenizeAnew(text);
+  internal::ReadingScope::AtEnd(ForgetTokens);
+  if (const auto hit = token_memo.tokens.find(text); hit != token_memo.tokens.end()) {
     return hit->second;
   }
   Tokens tokens = TokenizeAnew(text);
   const std::size_t bytes = 2 * text.size() + tokens.size() * sizeof(Token) + 64;
-  if (cache.bytes + bytes > kMostBytes) cache.tokens.clear(), cache.bytes = 0;
-  cache.tokens.emplace(std::string(text), tokens);
-  cache.bytes += bytes;
+  if (token_memo.bytes + bytes > kMostBytes) ForgetTokens();
+  token_memo.tokens.emplace(std::string(text), tokens);
+  token_memo.bytes += bytes;
   return tokens;
 }
 

@@ -15,11 +15,24 @@
 
 namespace placewise::language {
 
+namespace {
+
+// What the words of a phrase that names nothing are taken as ("bowel" → "bowl"), worked out once
+// per command: the scene's words a typo may be, and each word's correction (or none).
+struct TypoMemo {
+  std::optional<std::vector<std::string>> names;
+  std::map<std::string, std::optional<std::string>, std::less<>> corrections;
+  std::map<std::string, bool, std::less<>> known;  // Lexicon::Knows
+};
+
+}  // namespace
+
 struct ReferentCache::Data {
   // What LookUpReference answered, for the phrases of the command and of its places.
   LookUpCache references;
   // A description's place ("right to the banana"), or nothing when it does not read as one.
   std::map<std::string, std::optional<constraints::ConstraintSet>> places;
+  TypoMemo typos;
 };
 
 ReferentCache::ReferentCache() : data_(std::make_unique<Data>()) {}
@@ -292,26 +305,42 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
     for (std::size_t i = b; i < e; ++i) {
       if (!t[i].separator) words.push_back(t[i].text);
     }
-    std::vector<std::string> names;
-    for (const Object& o : scene_.objects) {
-      for (const std::string& w : Words(EverydayName(o, lexicon_))) names.push_back(w);
-      if (!o.color.empty()) names.push_back(o.color);  // "bleu" → "blue"
-      for (const std::string& synonym : lexicon_.SynonymsOf(o.class_id)) {
-        for (const std::string& w : Words(synonym)) names.push_back(w);
+    // (Every span of a command that names nothing comes here, and its words with it: what they
+    // are taken as is kept for the command.)
+    TypoMemo alone;
+    TypoMemo& typos = cache_ ? cache_->data_->typos : alone;
+    if (!typos.names) {
+      std::vector<std::string>& names = typos.names.emplace();
+      for (const Object& o : scene_.objects) {
+        for (const std::string& w : Words(EverydayName(o, lexicon_))) names.push_back(w);
+        if (!o.color.empty()) names.push_back(o.color);  // "bleu" → "blue"
+        for (const std::string& synonym : lexicon_.SynonymsOf(o.class_id)) {
+          for (const std::string& w : Words(synonym)) names.push_back(w);
+        }
       }
     }
+    // A word of English that names nothing here is a typo only when one edit away from a name
+    // of the scene and not itself a thing the catalog or the grammar knows ("bowel" → "bowl",
+    // "bleu" → "blue"; "knife" stays a knife).
+    auto knows = [&](const std::string& w) {
+      auto hit = typos.known.find(w);
+      if (hit == typos.known.end()) hit = typos.known.emplace(w, lexicon_.Knows(w)).first;
+      return hit->second;
+    };
+    auto typo_of = [&](const std::string& w) -> std::optional<std::string> {
+      const bool known = knows(w);
+      if (known && (!lexicon_.ClassesNamed(w).empty() || lexicon_.CategoryNamed(w) ||
+                    lexicon_.ColorNamed(w) || lexicon_.IsGrammarWord(w)))
+        return std::nullopt;
+      return NearestWord(w, *typos.names, known ? 1 : 2);
+    };
     std::vector<std::string> corrected = words;
     std::vector<std::string> notes;
     for (std::string& w : corrected) {
       if (w.size() < 4) continue;
-      // A word of English that names nothing here is a typo only when one edit away from a
-      // name of the scene and not itself a thing the catalog or the grammar knows ("bowel" →
-      // "bowl", "bleu" → "blue"; "knife" stays a knife).
-      const bool known = lexicon_.Knows(w);
-      if (known && (!lexicon_.ClassesNamed(w).empty() || lexicon_.CategoryNamed(w) ||
-                    lexicon_.ColorNamed(w) || lexicon_.IsGrammarWord(w)))
-        continue;
-      if (const auto nearest = NearestWord(w, names, known ? 1 : 2)) {
+      auto typo = typos.corrections.find(w);
+      if (typo == typos.corrections.end()) typo = typos.corrections.emplace(w, typo_of(w)).first;
+      if (const std::optional<std::string>& nearest = typo->second) {
         notes.push_back("taking '" + w + "' as '" + *nearest + "'");
         w = *nearest;
       }
@@ -372,10 +401,11 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
     std::vector<std::string> dropped;
     bool misspelt = false;
     for (const std::string& w : corrected) {
-      (lexicon_.Knows(w) ? kept : dropped).push_back(w);
+      const bool known = knows(w);
+      (known ? kept : dropped).push_back(w);
       // A misspelt word of the grammar ("nxet", "frnot") is not an extra: the command is read
       // again with it corrected.
-      misspelt = misspelt || (!lexicon_.Knows(w) && lexicon_.Correction(w));
+      misspelt = misspelt || (!known && lexicon_.Correction(w));
     }
     if (!dropped.empty() && !kept.empty() && !misspelt) {
       OrError<Resolved> without = Base(join(kept));

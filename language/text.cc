@@ -298,10 +298,13 @@ Tokens TokenizeAnew(std::string_view original) {
   // "the apple and and the pear", "apple ++ pear": an "and" said again at once adds nothing, and
   // a run of them (found by the fuzzer: 66 "+" in a row) made every reading of the command try
   // each as the end of a list. A run is one "and", quoting all of it.
+  // So is a run of one punctuation mark (",,,,", "!!!", found by the fuzzer: every comma of a
+  // run was tried as the end of a clause): one mark, quoting all of it.
   std::size_t kept = 0;
   for (std::size_t k = 0; k < tokens.size(); ++k) {
-    const bool again = kept > 0 && !tokens[k].separator && tokens[k].text == "and" &&
-                       !tokens[kept - 1].separator && tokens[kept - 1].text == "and";
+    const bool again = kept > 0 && tokens[k].separator == tokens[kept - 1].separator &&
+                       tokens[k].text == tokens[kept - 1].text &&
+                       (tokens[k].separator || tokens[k].text == "and");
     if (again) {
       tokens[kept - 1].end = tokens[k].end;
       continue;

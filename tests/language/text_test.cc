@@ -5,6 +5,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "language/reading_scope.h"
+
 namespace placewise::language {
 namespace {
 
@@ -83,9 +90,24 @@ TEST(Tokenize, ARunOfAndIsOneTokenQuotingAllOfIt) {
   EXPECT_EQ(CountTokensForTest(std::string(500, '+')), 1u);
 }
 
-// Tokens are kept per thread up to a bound: texts said again read the same, texts past the bound
-// (which clears what is kept) read as they did the first time, and the offsets are each text's.
+// A run of one punctuation mark is one mark (the fuzzer's ",,,,": every comma of a run was tried
+// as the end of a clause, and the readings of a command multiplied with each).
+TEST(Tokenize, ARunOfOneMarkIsOneMarkQuotingAllOfIt) {
+  const std::string text = "the apple,,, the pear , , the plum!!! ok?!";
+  const Tokens t = Tokenize(text);
+  EXPECT_THAT(Texts(t), ElementsAre("the", "apple", ",", "the", "pear", ",", "the", "plum", "!",
+                                    "ok", "?", "!"));
+  EXPECT_EQ(Quote(text, t, 2, 3), ",,,");
+  EXPECT_EQ(Quote(text, t, 5, 6), ", ,");
+  EXPECT_EQ(Quote(text, t, 8, 9), "!!!");
+  EXPECT_TRUE(t[8].ends_sentence());
+}
+
+// Within a ReadingScope tokens are kept up to a bound: texts said again read the same, texts past
+// the bound (which clears what is kept) read as they did the first time, and the offsets are
+// each text's; after the scope, the same.
 TEST(Tokenize, TextsSaidAgainReadTheSameAfterTheCacheFillsAndClears) {
+  std::optional<internal::ReadingScope> scope(std::in_place);
   std::vector<std::string> texts;
   for (int i = 0; i < 30000; ++i) {
     texts.push_back("put the apple " + std::to_string(i) + " cm left of the plate, don't tip it");
@@ -107,6 +129,11 @@ TEST(Tokenize, TextsSaidAgainReadTheSameAfterTheCacheFillsAndClears) {
   Tokens changed = Tokenize("the red mug");
   changed[1].text = "blue";
   EXPECT_THAT(Texts(Tokenize("the red mug")), ElementsAre("the", "red", "mug"));
+  scope.reset();
+  EXPECT_FALSE(internal::ReadingScope::Active());
+  EXPECT_THAT(Texts(Tokenize(texts[7])), ElementsAre("put", "the", "apple", "7", "cm", "left",
+                                                     "of", "the", "plate", ",", "do", "not", "tip",
+                                                     "it"));
 }
 
 TEST(TokenLimit, CountsWordsAsTheGrammarReadsThem) {

@@ -55,6 +55,12 @@ constexpr double kLeastTolerance = 0.02;
 constexpr double kElsewhere = 0.05;
 // "back where it was": within this of its old place.
 constexpr double kReturnTolerance = 0.03;
+// How many places a reading of a command may try to split a clause into parts said one after
+// another ("the apple in the bowl, the pear on the plate, and the plum by the mug" tries 3). Each
+// split reads what follows it again, with the part before it remembered, so a clause of many
+// commas (found by the fuzzer: 30 commas between stray words took 0.8 s) would be read in
+// exponentially many ways; past this many, it is not understood.
+constexpr int kMaxClauseSplits = 64;
 
 const WordSet kStrongSeparators = {"then", "afterwards", "finally", "lastly", "next",
                                    "afterward", "subsequently"};
@@ -1034,6 +1040,7 @@ class Parser {
     std::optional<ClauseResult> failed;
     for (std::size_t k = at + 1; k + 1 < e; ++k) {
       if (!Is(k, {"and"}) && !(Sep(k) && t_[k].text == ",")) continue;
+      if (++clause_splits_ > kMaxClauseSplits) break;
       ClauseResult left = ObjectAndPlace(action, at, k, true);
       if (!left.ok() || (left.frames.front().destination.empty() && !left.frames.front().to_user))
         continue;
@@ -3308,6 +3315,7 @@ class Parser {
   void Changed() { generation_ = ++last_generation_; }
   std::uint64_t generation_ = 0;
   std::uint64_t last_generation_ = 0;
+  int clause_splits_ = 0;  // Coordinated's, for the whole command (kMaxClauseSplits)
   // ResolveObjects' answers in this parse: the grammar tries the same spans under many readings.
   struct Memo {
     bool ok;

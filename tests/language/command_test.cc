@@ -693,6 +693,24 @@ TEST(Command, TextThatReadsAsTooManyWordsIsNotReadAtAll) {
   EXPECT_TRUE(p.frames.empty());
 }
 
+// A clause said in parts, one after another, is read part by part; a clause of many commas
+// between stray words (found by the fuzzer: each split read what follows it again, in
+// exponentially many ways) is tried at a bounded number of splits and then not understood.
+TEST(Command, ManyPartsAreReadAndManyCommasAreBounded) {
+  const CommandParse parts = Parse(
+      "put the banana in the bowl, the lemon on the plate, the mug in front of the plate, "
+      "and the soup can to the left of the plate");
+  ASSERT_TRUE(parts.ok()) << parts.reason;
+  std::vector<std::string> placed;
+  for (const Frame& f : parts.frames) placed.insert(placed.end(), f.objects.begin(), f.objects.end());
+  EXPECT_THAT(placed, ::testing::ElementsAre("011_banana", "014_lemon", "025_mug",
+                                             "005_tomato_soup_can"));
+  std::string commas = "give";
+  for (int i = 0; i < 30; ++i) commas += ", t" + std::to_string(i % 7) + " ruit, w, e";
+  const CommandParse many = Parse(commas);
+  EXPECT_FALSE(many.ok());
+}
+
 TEST(Command, ARunOfAndIsOneAnd) {
   // "and and", "++", "& and": one "and" (a run of 66 "+", found by the fuzzer, made every
   // reading try each as the end of a list: seconds under the sanitizers).

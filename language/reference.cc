@@ -239,9 +239,10 @@ SceneNames ReadSceneNames(const Scene& scene, const Lexicon& lexicon) {
 // The SceneNames of the few scenes (and lexicons) read last in the current ReadingScope: a command
 // looks up hundreds of phrases in one scene. They depend on the objects' ids, names and classes
 // and on the lexicon, and so does the key.
-thread_local std::vector<std::pair<std::string, std::shared_ptr<const SceneNames>>> kept_names;
+using KeptNames = std::vector<std::pair<std::string, std::shared_ptr<const SceneNames>>>;
+thread_local KeptNames kept_names;
 
-void ForgetSceneNames() { std::vector<std::pair<std::string, std::shared_ptr<const SceneNames>>>().swap(kept_names); }
+void ForgetSceneNames() { KeptNames().swap(kept_names); }  // frees the storage too
 
 std::shared_ptr<const SceneNames> NamesOf(const Scene& scene, const Lexicon& lexicon) {
   constexpr std::size_t kScenesKept = 8;

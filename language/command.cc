@@ -407,21 +407,11 @@ class Parser {
            std::find(words.begin(), words.end(), t_[i].text) != words.end();
   }
   bool Sep(std::size_t i) const { return i < t_.size() && t_[i].separator; }
-  std::string Words(std::size_t b, std::size_t e) const {
-    std::string out;
-    for (std::size_t i = b; i < e && i < t_.size(); ++i) {
-      if (!t_[i].separator) out += (out.empty() ? "" : " ") + t_[i].text;
-    }
-    return out;
-  }
+  std::string Words(std::size_t b, std::size_t e) const { return JoinWords(t_, b, e); }
   std::string Said(std::size_t b, std::size_t e) const {
     return language::Quote(text_, t_, b, e);
   }
-  static std::string Key(std::string_view phrase) {
-    std::string out;
-    for (const std::string& w : language::Words(phrase)) out += (out.empty() ? "" : " ") + w;
-    return out;
-  }
+  static std::string Key(std::string_view phrase) { return JoinedWords(phrase); }
 
   // "don't touch anything else": taken out of the words, a flag of every frame.
   void TakeOutKeepOthers() {
@@ -1389,7 +1379,9 @@ class Parser {
       return false;
     }
     const std::string key = Words(b, e);
-    if (const auto bound = bindings_.find(Key(key)); bound != bindings_.end()) {
+    // (Answers bound to phrases are rare: the key is only read when there are some.)
+    if (const auto bound = bindings_.empty() ? bindings_.end() : bindings_.find(Key(key));
+        bound != bindings_.end()) {
       out->ids = bound->second;
       out->group = out->ids.size() > 1;
       return true;
@@ -1918,7 +1910,8 @@ class Parser {
         return match;
       };
       // The answer to the question this command asked: "the plate" → the left one.
-      if (const auto bound = bindings_.find(Key(phrase)); bound != bindings_.end()) {
+      if (const auto bound = bindings_.empty() ? bindings_.end() : bindings_.find(Key(phrase));
+          bound != bindings_.end()) {
         ReferenceMatch match;
         match.ids = bound->second;
         match.group = match.ids.size() > 1;
@@ -2000,7 +1993,13 @@ class Parser {
     if (hit == places_.end()) {
       PlaceMemo memo;
       try {
-        memo.set = ParsePlacementPhrase(said, scene_, object, PlaceOptions());
+        auto outcome = ReadPlacementPhrase(said, scene_, object, PlaceOptions());
+        if (auto* unread = std::get_if<PhraseError>(&outcome)) {
+          memo.plain_error = unread->message();
+          memo.error = std::make_exception_ptr(std::move(*unread));
+        } else {
+          memo.set = std::get<constraints::ConstraintSet>(std::move(outcome));
+        }
       } catch (const OffTableError&) {
         memo.error = std::current_exception();
       } catch (const NotAContainerError&) {

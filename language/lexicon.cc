@@ -22,18 +22,7 @@ using nlohmann::json;
 
 std::vector<std::string> Split(std::string_view phrase) { return Words(phrase); }
 
-std::string Lower(std::string_view text) {
-  // Already normal: lower-case letters, single spaces (what the grammar passes almost always).
-  bool plain = !text.empty() && text.front() != ' ' && text.back() != ' ';
-  for (std::size_t i = 0; plain && i < text.size(); ++i) {
-    const char c = text[i];
-    plain = (c >= 'a' && c <= 'z') || (c == ' ' && text[i + 1] != ' ');
-  }
-  if (plain) return std::string(text);
-  std::string out;
-  for (const std::string& w : Split(text)) out += (out.empty() ? "" : " ") + w;
-  return out;
-}
+std::string Lower(std::string_view text) { return JoinedWords(text); }
 
 bool Matches(const Tokens& tokens, std::size_t pos, const std::vector<std::string>& words) {
   if (pos + words.size() > tokens.size()) return false;
@@ -163,6 +152,9 @@ std::optional<std::size_t> PhraseSet::LongestEndingAt(const Tokens& tokens, std:
 }
 
 bool PhraseSet::Contains(std::string_view phrase) const {
+  // Most phrases asked about start with a word that starts none of the set's.
+  if (IsPlainWords(phrase) && by_first_.find(phrase.substr(0, phrase.find(' '))) == by_first_.end())
+    return false;
   const std::vector<std::string> words = Split(phrase);
   if (words.empty()) return false;
   const auto it = by_first_.find(words.front());
@@ -421,7 +413,7 @@ std::optional<VerbMatch> Lexicon::VerbAt(const Tokens& tokens, std::size_t pos) 
       rest = !tokens[pos + k].separator && tokens[pos + k].text == words[k];
     if (!rest) continue;
     std::string lemma;
-    for (const std::string& w : words) lemma += (lemma.empty() ? "" : " ") + w;
+    for (const std::string& w : words) AppendWord(lemma, w);
     VerbMatch match;
     match.action = actions_.at(lemma);
     match.lemma = lemma;

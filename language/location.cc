@@ -407,11 +407,11 @@ class PhraseParser {
         tokens_(Tokenize(text)),
         starts_clause_(tokens_.size(), -1) {
     if (const scene::Object* found = scene.Find(object)) {
-      placed_ = *found;
+      placed_ = found;
     } else if (scene.held && scene.held->id == object) {
-      placed_ = *scene.held;
+      placed_ = &*scene.held;
     } else if (catalog_.Find(object)) {
-      placed_ = scene::MakeObject(std::string(object), object, catalog_);
+      placed_ = &made_.emplace(scene::MakeObject(std::string(object), object, catalog_));
     }
   }
 
@@ -437,7 +437,9 @@ class PhraseParser {
     return end;
   }
 
-  ConstraintSet Parse() {
+  // The place; or, when the words read as no location at all, the PhraseError that says so:
+  // thrown, or into `unread` when there is one (every other error is thrown).
+  ConstraintSet Parse(std::optional<PhraseError>* unread = nullptr) {
     if (std::string problem = TokenLimitProblem(tokens_, "the location"); !problem.empty())
       throw PhraseError(problem);
     const std::size_t n = tokens_.size();
@@ -479,10 +481,14 @@ class PhraseParser {
       if (!clauses) clauses = Rest(start);
     }
     if (!clauses) {
-      if (best_not_understood_) throw CouldNotUnderstand(best_position_);
-      if (best_error_) std::rethrow_exception(best_error_);
-      throw PhraseError("no location in " + Quoted(std::string(text_)) +
-                        " — try a location such as " + Quoted(Example()));
+      if (!best_not_understood_ && best_error_) std::rethrow_exception(best_error_);
+      PhraseError error = best_not_understood_
+                              ? CouldNotUnderstand(best_position_)
+                              : PhraseError("no location in " + Quoted(std::string(text_)) +
+                                            " — try a location such as " + Quoted(Example()));
+      if (!unread) throw error;
+      unread->emplace(std::move(error));
+      return {};
     }
     return LowerLocation(*clauses, Context());
   }
@@ -721,7 +727,7 @@ class PhraseParser {
     auto joined = [&](std::size_t from, const WordSet& skip) {
       while (from < words.size() && skip.count(words[from])) ++from;
       std::string out;
-      for (std::size_t i = from; i < words.size(); ++i) out += (out.empty() ? "" : " ") + words[i];
+      for (std::size_t i = from; i < words.size(); ++i) AppendWord(out, words[i]);
       return out;
     };
     const std::string table = joined(0, kTableArticles);
@@ -858,11 +864,12 @@ class PhraseParser {
     options.lexicon = &lexicon_;
     // The readings of a command try the same starts in many places: through the cache, tagged
     // as this object's own scene.
-    const OrError<ReferenceMatch> outcome =
-        lookups_ ? lookups_->LookUp(*alone_, Quote(b, e), options, "alone:" + object_)
-                 : LookUpReference(*alone_, Quote(b, e), options);
-    const auto* match = std::get_if<ReferenceMatch>(&outcome);
-    return match && match->ids.size() == 1 && match->ids.front() == object_;
+    auto names_it = [&](const OrError<ReferenceMatch>& outcome) {
+      const auto* match = std::get_if<ReferenceMatch>(&outcome);
+      return match && match->ids.size() == 1 && match->ids.front() == object_;
+    };
+    return lookups_ ? names_it(lookups_->LookUp(*alone_, Quote(b, e), options, "alone:" + object_))
+                    : names_it(LookUpReference(*alone_, Quote(b, e), options));
   }
 
   Viewpoint ViewpointOf(const Target& target, const std::string& said) const {
@@ -1394,11 +1401,13 @@ class PhraseParser {
     ResolveOptions options;
     options.exclude = {object_};
     options.lexicon = &lexicon_;
-    const OrError<ReferenceMatch> named = LookUpReference(scene_, part, options);
-    const bool names_object =
-        std::holds_alternative<ReferenceMatch>(named)
-            ? !std::get<ReferenceMatch>(named).ids.empty()
-            : std::get<ReferenceError>(named).kind() == ReferenceError::Kind::kAmbiguous;
+    auto names = [](const OrError<ReferenceMatch>& named) {
+      return std::holds_alternative<ReferenceMatch>(named)
+                 ? !std::get<ReferenceMatch>(named).ids.empty()
+                 : std::get<ReferenceError>(named).kind() == ReferenceError::Kind::kAmbiguous;
+    };
+    const bool names_object = lookups_ ? names(lookups_->LookUp(scene_, part, options))
+                                       : names(LookUpReference(scene_, part, options));
     const std::string& first = Word(p);
     if (first.size() > 1 && first[0] == '-' && IsNumber(std::string_view(first).substr(1))) {
       message += ": a distance is never negative — say the direction instead, e.g. \"10 cm to "
@@ -1448,7 +1457,10 @@ class PhraseParser {
   LookUpCache* lookups_;
   std::string last_single_;  // the last reference read that named one object ("it" after it)
   std::vector<Token> tokens_;
-  std::optional<scene::Object> placed_;
+  PhraseParser(const PhraseParser&) = delete;  // placed_ may point into made_
+  PhraseParser& operator=(const PhraseParser&) = delete;
+  const scene::Object* placed_ = nullptr;  // in the scene, or made_
+  std::optional<scene::Object> made_;     // an object of the catalog the scene does not hold
   std::optional<scene::Scene> alone_;  // placed_ on the table alone, once needed
   std::vector<signed char> starts_clause_;  // StartsClause, once computed
   // ResolveReference by phrase: a match, or the error it threw.
@@ -1463,23 +1475,35 @@ class PhraseParser {
 
 }  // namespace
 
-ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene,
-                                   std::string_view object, const PhraseOptions& options) {
+std::variant<ConstraintSet, PhraseError> ReadPlacementPhrase(std::string_view text,
+                                                            const scene::Scene& scene,
+                                                            std::string_view object,
+                                                            const PhraseOptions& options) {
   const internal::ReadingScope scope;
   if (const std::size_t at = scene::InvalidUtf8At(text); at != std::string_view::npos)
-    throw PhraseError("the location is not UTF-8 text (byte " + std::to_string(at) + ")");
+    return PhraseError("the location is not UTF-8 text (byte " + std::to_string(at) + ")");
   if (text.size() > scene::limits::kCommandBytes) {
-    throw PhraseError("the location is " + std::to_string(text.size()) +
-                      " bytes, more than the limit of " +
-                      std::to_string(scene::limits::kCommandBytes));
+    return PhraseError("the location is " + std::to_string(text.size()) +
+                       " bytes, more than the limit of " +
+                       std::to_string(scene::limits::kCommandBytes));
   }
   if (const std::size_t words = scene::CountWords(text); words > scene::limits::kCommandWords) {
-    throw PhraseError("the location has " + std::to_string(words) +
-                      " words, more than the limit of " +
-                      std::to_string(scene::limits::kCommandWords));
+    return PhraseError("the location has " + std::to_string(words) +
+                       " words, more than the limit of " +
+                       std::to_string(scene::limits::kCommandWords));
   }
   PhraseParser parser(text, scene, object, options);
-  return parser.Parse();
+  std::optional<PhraseError> unread;
+  ConstraintSet set = parser.Parse(&unread);
+  if (unread) return *std::move(unread);
+  return set;
+}
+
+ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene,
+                                   std::string_view object, const PhraseOptions& options) {
+  auto outcome = ReadPlacementPhrase(text, scene, object, options);
+  if (auto* error = std::get_if<PhraseError>(&outcome)) throw std::move(*error);
+  return std::get<ConstraintSet>(std::move(outcome));
 }
 
 bool MayStartPlacePhrase(std::string_view text, const scene::Scene& scene,

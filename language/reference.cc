@@ -7,7 +7,9 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
+#include <unordered_map>
 
 #include <placewise/language/text.h>
 #include <placewise/scene/names.h>
@@ -134,7 +136,7 @@ std::string EverydayName(const Object& object, const Lexicon& lexicon) {
       return std::isdigit(c);
     });
     if (number || w.size() == 1 || lexicon.ColorNamed(w) || lexicon.SizeWord(w)) continue;
-    out += (out.empty() ? "" : " ") + w;
+    AppendWord(out, w);
   }
   return out.empty() ? Lowercase(object.id) : out;
 }
@@ -201,7 +203,13 @@ void AddCustomNamedLike(const Scene& scene, const std::vector<std::string>& last
 struct SceneNames {
   std::vector<std::string> ids, names, last_words, words;
   std::size_t longest = 0;
+  std::vector<std::string> scene_ids;  // as the scene writes them, for errors
+  std::string listed;                  // "objects: a, b and c", for errors
+  // While a reading scope keeps these names: what each span of words read so far names
+  // (SpanNames), by its words; at most kSpansKept of them.
+  mutable std::unordered_map<std::string, std::optional<HeadMatch>> spans;
 };
+constexpr std::size_t kSpansKept = 4096;
 
 SceneNames ReadSceneNames(const Scene& scene, const Lexicon& lexicon) {
   SceneNames out;
@@ -233,6 +241,8 @@ SceneNames ReadSceneNames(const Scene& scene, const Lexicon& lexicon) {
   }
   std::sort(out.words.begin(), out.words.end());
   out.words.erase(std::unique(out.words.begin(), out.words.end()), out.words.end());
+  out.scene_ids = scene.ids();
+  out.listed = out.scene_ids.empty() ? "the table is empty" : "objects: " + JoinList(out.scene_ids, 30);
   return out;
 }
 
@@ -267,14 +277,88 @@ std::shared_ptr<const SceneNames> NamesOf(const Scene& scene, const Lexicon& lex
   return names;
 }
 
-std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::string>& words,
-                                  const Lexicon& lexicon) {
+// What words [begin, end) name, alone: FindHead's test of one span (nothing when they name
+// nothing the scene or the lexicon knows).
+std::optional<HeadMatch> SpanNames(const Scene& scene, const SceneNames& scene_names,
+                                   const std::vector<std::string>& words, std::size_t begin,
+                                   std::size_t end, const Lexicon& lexicon) {
+  const std::vector<std::string>& ids = scene_names.ids;
+  const std::vector<std::string>& names = scene_names.names;
+  const std::vector<std::string>& last_words = scene_names.last_words;
+  const std::size_t length = end - begin;
+  HeadMatch match;
+  match.begin = begin;
+  match.end = end;
+  const std::string underscored = Join(words, begin, end, '_');
+  const std::string spaced = Join(words, begin, end, ' ');
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (ids[k] == underscored) match.ids.push_back(scene.objects[k].id);
+  }
+  if (!match.ids.empty()) {
+    match.known = true;
+    match.what = underscored;
+    return match;
+  }
+  bool plural = false;
+  const std::vector<std::string> classes = lexicon.ClassesNamed(spaced, &plural);
+  if (!classes.empty()) {
+    match.known = true;
+    match.group = plural;
+    match.what = spaced;
+    for (const Object& object : scene.objects) {
+      if (std::find(classes.begin(), classes.end(), object.class_id) != classes.end()) {
+        match.ids.push_back(object.id);
+      }
+    }
+    // "the clamps": the clamp and the extra large clamp, every name of that head noun; "the
+    // clamp" with both there is either.
+    if (length == 1) AddNamesEndingIn(scene, last_words, Singular(spaced), match.ids);
+    // "the block" with no wood block but a custom cube: the cube.
+    if (match.ids.empty() && length == 1)
+      AddCustomNamedLike(scene, last_words, Singular(spaced), lexicon, match.ids);
+    return match;
+  }
+  // A custom object's name, or a synonym carried by a scene object.
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (names[k] == spaced) match.ids.push_back(scene.objects[k].id);
+  }
+  if (!match.ids.empty()) {
+    match.known = true;
+    match.what = spaced;
+    return match;
+  }
+  // A head noun of everyday names: "box" for the cracker box and the sugar box, "cans".
+  if (length == 1) {
+    const std::string noun = Singular(spaced);
+    AddNamesEndingIn(scene, last_words, noun, match.ids);
+    if (match.ids.empty()) {
+      AddCustomNamedLike(scene, last_words, noun, lexicon, match.ids);
+    } else {
+      AddCompoundsHeadedBy(scene, last_words, noun, lexicon, match.ids);
+    }
+    if (!match.ids.empty()) {
+      match.known = true;
+      match.what = spaced;
+      match.group = noun != spaced;
+      return match;
+    }
+  }
+  if (const auto category = lexicon.CategoryNamed(spaced)) {
+    match.known = true;
+    match.what = spaced;
+    const std::string last = words[end - 1];
+    match.group = lexicon.IsMassNoun(spaced) || Singular(last) != last;
+    for (const Object& object : scene.objects) {
+      if (object.HasCategory(*category)) match.ids.push_back(object.id);
+    }
+    return match;
+  }
+  return std::nullopt;
+}
+
+std::optional<HeadMatch> FindHead(const Scene& scene, const SceneNames* scene_names,
+                                  const std::vector<std::string>& words, const Lexicon& lexicon) {
   const std::size_t n = words.size();
-  // The scene's names once, lower case; and the longest span that could name anything.
-  const std::shared_ptr<const SceneNames> scene_names = NamesOf(scene, lexicon);
-  const std::vector<std::string>& ids = scene_names->ids;
-  const std::vector<std::string>& names = scene_names->names;
-  const std::vector<std::string>& last_words = scene_names->last_words;
   const std::size_t longest = scene_names->longest;
   // Which words may be inside a name of several words, and which may end one (a plural too):
   // a longer span with any other word names nothing, so it is not looked up. (A word with '_'
@@ -304,72 +388,29 @@ std::optional<HeadMatch> FindHead(const Scene& scene, const std::vector<std::str
     for (std::size_t begin = n - length + 1; begin-- > 0;) {
       const std::size_t end = begin + length;
       if (!may_name(begin, end)) continue;
-      HeadMatch match;
-      match.begin = begin;
-      match.end = end;
-      const std::string underscored = Join(words, begin, end, '_');
-      const std::string spaced = Join(words, begin, end, ' ');
-      for (std::size_t k = 0; k < ids.size(); ++k) {
-        if (ids[k] == underscored) match.ids.push_back(scene.objects[k].id);
-      }
-      if (!match.ids.empty()) {
-        match.known = true;
-        match.what = underscored;
-        return match;
-      }
-      bool plural = false;
-      const std::vector<std::string> classes = lexicon.ClassesNamed(spaced, &plural);
-      if (!classes.empty()) {
-        match.known = true;
-        match.group = plural;
-        match.what = spaced;
-        for (const Object& object : scene.objects) {
-          if (std::find(classes.begin(), classes.end(), object.class_id) != classes.end()) {
-            match.ids.push_back(object.id);
-          }
+      std::optional<HeadMatch> named;
+      if (internal::ReadingScope::Active()) {
+        // The phrases of one command share their words: each span is read once per scene.
+        std::string key;  // each word with its length: a word may hold any byte
+        for (std::size_t i = begin; i < end; ++i) {
+          key += std::to_string(words[i].size());
+          key += ':';
+          key += words[i];
         }
-        // "the clamps": the clamp and the extra large clamp, every name of that head noun; "the
-        // clamp" with both there is either.
-        if (length == 1) AddNamesEndingIn(scene, last_words, Singular(spaced), match.ids);
-        // "the block" with no wood block but a custom cube: the cube.
-        if (match.ids.empty() && length == 1)
-          AddCustomNamedLike(scene, last_words, Singular(spaced), lexicon, match.ids);
-        return match;
-      }
-      // A custom object's name, or a synonym carried by a scene object.
-      for (std::size_t k = 0; k < names.size(); ++k) {
-        if (names[k] == spaced) match.ids.push_back(scene.objects[k].id);
-      }
-      if (!match.ids.empty()) {
-        match.known = true;
-        match.what = spaced;
-        return match;
-      }
-      // A head noun of everyday names: "box" for the cracker box and the sugar box, "cans".
-      if (length == 1) {
-        const std::string noun = Singular(spaced);
-        AddNamesEndingIn(scene, last_words, noun, match.ids);
-        if (match.ids.empty()) {
-          AddCustomNamedLike(scene, last_words, noun, lexicon, match.ids);
+        auto& spans = scene_names->spans;
+        if (const auto hit = spans.find(key); hit != spans.end()) {
+          named = hit->second;
         } else {
-          AddCompoundsHeadedBy(scene, last_words, noun, lexicon, match.ids);
+          named = SpanNames(scene, *scene_names, words, begin, end, lexicon);
+          if (spans.size() < kSpansKept) spans.emplace(std::move(key), named);
         }
-        if (!match.ids.empty()) {
-          match.known = true;
-          match.what = spaced;
-          match.group = noun != spaced;
-          return match;
-        }
+      } else {
+        named = SpanNames(scene, *scene_names, words, begin, end, lexicon);
       }
-      if (const auto category = lexicon.CategoryNamed(spaced)) {
-        match.known = true;
-        match.what = spaced;
-        const std::string last = words[end - 1];
-        match.group = lexicon.IsMassNoun(spaced) || Singular(last) != last;
-        for (const Object& object : scene.objects) {
-          if (object.HasCategory(*category)) match.ids.push_back(object.id);
-        }
-        return match;
+      if (named) {
+        named->begin = begin;
+        named->end = end;
+        return named;
       }
     }
     if (length == 1) break;
@@ -421,10 +462,6 @@ std::vector<std::string> ApplySelector(const Scene& scene, const std::vector<std
   return tied;
 }
 
-std::string SceneList(const Scene& scene) {
-  const auto ids = scene.ids();
-  return ids.empty() ? "the table is empty" : "objects: " + JoinList(ids, 30);
-}
 
 }  // namespace
 
@@ -440,6 +477,8 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
                                         const ResolveOptions& options) {
   const internal::ReadingScope scope;
   const Lexicon& lexicon = *options.lexicon;
+  // The scene's names once, lower case; and the longest span that could name anything.
+  const std::shared_ptr<const SceneNames> scene_names = NamesOf(scene, lexicon);
   std::vector<std::string> words = Words(phrase);
   const std::string shown = std::string(phrase);
   // "the orange-coloured fruit", "the blue coloured one": the colour.
@@ -452,8 +491,8 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
   }
   auto unknown = [&](const std::string& detail) {
     return ReferenceError(
-        ReferenceError::Kind::kUnknown, shown, scene.ids(),
-        "reference '" + shown + "' is not in the scene" + detail + " (" + SceneList(scene) + ")");
+        ReferenceError::Kind::kUnknown, shown, scene_names->scene_ids,
+        "reference '" + shown + "' is not in the scene" + detail + " (" + scene_names->listed + ")");
   };
   if (words.empty()) return unknown(": no object named");
 
@@ -466,7 +505,7 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
   std::vector<std::string> tags;
   std::vector<std::string> leftover;
 
-  std::optional<HeadMatch> head = FindHead(scene, words, lexicon);
+  std::optional<HeadMatch> head = FindHead(scene, scene_names.get(), words, lexicon);
   // "the orange object": a colour that is also a fruit is a colour before a generic noun.
   if (head && head->end == head->begin + 1 && lexicon.ColorNamed(words[head->begin])) {
     const bool generic_follows = std::any_of(words.begin(), words.end(), [](const std::string& w) {
@@ -526,10 +565,10 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
     // "the bigger clamp": a comparison among everything of that head noun (the clamp and the
     // extra large clamp), not only the class called so.
     if (selector != Selector::kNone && head->end == head->begin + 1)
-      AddNamesEndingIn(scene, NamesOf(scene, lexicon)->last_words, Singular(words[head->begin]),
+      AddNamesEndingIn(scene, scene_names->last_words, Singular(words[head->begin]),
                        candidates);
   } else if (generic || !colors.empty() || !tags.empty() || others) {
-    candidates = scene.ids();
+    candidates = scene_names->scene_ids;
     what = "object";
   } else {
     return unknown("");
@@ -557,7 +596,7 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
     // "the red cube" for red_cube when the scene gives it another colour: its id said so.
     std::string said;
     for (const std::string& w : words) {
-      if (!kArticles.count(w)) said += (said.empty() ? "" : " ") + w;
+      if (!kArticles.count(w)) AppendWord(said, w);
     }
     for (const Object& object : scene.objects) {
       if (object.is_custom() && IdWords(object) == said && !excluded(object.id)) {
@@ -570,14 +609,14 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
     if (had_excluded_only) return unknown(": the only " + what + " is the object being placed");
     std::string description = Join(colors, 0, colors.size(), ' ');
     if (!tags.empty())
-      description += (description.empty() ? "" : " ") + Join(tags, 0, tags.size(), ' ');
-    description += (description.empty() ? "" : " ") + what;
+      AppendWord(description, Join(tags, 0, tags.size(), ' '));
+    AppendWord(description, what);
     // "the green one" with nothing green: a missing object, not words that fit nothing.
     const bool colour_as_thing = !head && !generic && !words.empty() &&
                                  lexicon.ColorNamed(words.back()) &&
                                  lexicon.IsThingNoun(words.back());  // "the lime"
     if ((!colors.empty() || !tags.empty()) && !colour_as_thing) {
-      return ReferenceError(ReferenceError::Kind::kMissing, shown, scene.ids(),
+      return ReferenceError(ReferenceError::Kind::kMissing, shown, scene_names->scene_ids,
                            "there is no " + description + " on the table");
     }
     return unknown(": there is no " + description);
@@ -608,11 +647,12 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
   return match;
 }
 
-OrError<ReferenceMatch> LookUpCache::LookUp(const Scene& scene, std::string_view phrase,
-                                             const ResolveOptions& options,
-                                             std::string_view scene_tag) {
+const OrError<ReferenceMatch>& LookUpCache::LookUp(const Scene& scene, std::string_view phrase,
+                                                    const ResolveOptions& options,
+                                                    std::string_view scene_tag) {
   // Each part with its length: a phrase may hold any byte.
   std::string key;
+  key.reserve(phrase.size() + 64);
   auto add = [&](std::string_view part) {
     key += std::to_string(part.size());
     key += ':';

@@ -60,14 +60,7 @@ const std::set<std::string, std::less<>> kRelativeWords = {
     "that",    "which",   "who",     "is",     "are",   "sitting", "lying",
     "standing", "placed", "located", "resting", "being", "currently", "right", "now", "just"};
 
-std::string Joined(const Tokens& t, std::size_t b, std::size_t e) {
-  std::string out;
-  for (std::size_t i = b; i < e && i < t.size(); ++i) {
-    if (t[i].separator) continue;
-    out += (out.empty() ? "" : " ") + t[i].text;
-  }
-  return out;
-}
+std::string Joined(const Tokens& t, std::size_t b, std::size_t e) { return JoinWords(t, b, e); }
 
 bool Is(const Tokens& t, std::size_t i, std::initializer_list<std::string_view> words) {
   return i < t.size() && !t[i].separator &&
@@ -347,7 +340,7 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
     }
     auto join = [](const std::vector<std::string>& ws) {
       std::string out;
-      for (const std::string& w : ws) out += (out.empty() ? "" : " ") + w;
+      for (const std::string& w : ws) AppendWord(out, w);
       return out;
     };
     if (!notes.empty()) {
@@ -377,7 +370,7 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
       // A word that names something on the table is not missing.
       ResolveOptions any;
       any.lexicon = &lexicon_;
-      const OrError<ReferenceMatch> named = CachedReference(w, any);
+      const OrError<ReferenceMatch>& named = CachedReference(w, any);
       const bool on_table =
           std::holds_alternative<ReferenceMatch>(named)
               ? !std::get<ReferenceMatch>(named).ids.empty()
@@ -419,10 +412,11 @@ OrError<Resolved> Referents::ResolveOneOrThrow(std::string_view text, const Toke
   }
 }
 
-OrError<ReferenceMatch> Referents::CachedReference(const std::string& phrase,
-                                                   const ResolveOptions& options) const {
-  if (!cache_) return LookUpReference(scene_, phrase, options);
-  return cache_->data_->references.LookUp(scene_, phrase, options);
+const OrError<ReferenceMatch>& Referents::CachedReference(const std::string& phrase,
+                                                          const ResolveOptions& options) const {
+  if (cache_) return cache_->data_->references.LookUp(scene_, phrase, options);
+  if (!own_lookups_) own_lookups_ = std::make_shared<LookUpCache>();
+  return own_lookups_->LookUp(scene_, phrase, options);
 }
 
 std::optional<constraints::ConstraintSet> Referents::DescribedPlace(const std::string& where) const {
@@ -432,7 +426,9 @@ std::optional<constraints::ConstraintSet> Referents::DescribedPlace(const std::s
     if (cache_) options.lookups = &cache_->data_->references;
     if (!MayStartPlacePhrase(where, scene_, options)) return std::nullopt;
     try {
-      return ParsePlacementPhrase(where, scene_, "__described_object__", options);
+      auto outcome = ReadPlacementPhrase(where, scene_, "__described_object__", options);
+      if (auto* set = std::get_if<constraints::ConstraintSet>(&outcome)) return std::move(*set);
+      return std::nullopt;
     } catch (const scene::InputError&) {
       return std::nullopt;
     }
@@ -452,8 +448,10 @@ OrError<Resolved> Referents::Base(const std::string& phrase) const {
   const std::string first = phrase.substr(0, phrase.find(' '));
   const bool indefinite = kIndefinite.count(first) > 0 || phrase.rfind("one of ", 0) == 0 ||
                           first == "something" || first == "anything";
-  const OrError<ReferenceMatch> looked = CachedReference(phrase, options);
-  std::optional<ReferenceError> failure;
+  const OrError<ReferenceMatch>& looked = CachedReference(phrase, options);
+  // The look-up's own error (the cache's), or one of the reading here.
+  std::optional<ReferenceError> ambiguous;
+  const ReferenceError* failure = nullptr;
   if (const auto* found = std::get_if<ReferenceMatch>(&looked)) {
     const ReferenceMatch& match = *found;
     Resolved r;
@@ -475,7 +473,8 @@ OrError<Resolved> Referents::Base(const std::string& phrase) const {
       const bool modified = !whole && lexicon_.IsCountOrMass(last) &&
                             (lexicon_.ColorNamed(rest.substr(0, rest.find(' '))) ||
                              lexicon_.SizeWord(rest.substr(0, rest.find(' '))));
-      if ((whole && !collective_) || modified) failure = Ambiguous(phrase, r.ids);
+      if ((whole && !collective_) || modified)
+        failure = &ambiguous.emplace(Ambiguous(phrase, r.ids));
     }
     // "a fruit", "any apple", "one of the fruits": one of them.
     if (indefinite && r.ids.size() > 1 && phrase.find("some ") != 0) {
@@ -491,7 +490,7 @@ OrError<Resolved> Referents::Base(const std::string& phrase) const {
     }
     if (!failure) return r;
   } else {
-    failure = std::get<ReferenceError>(looked);
+    failure = &std::get<ReferenceError>(looked);
   }
   {
     const ReferenceError& error = *failure;
@@ -652,7 +651,7 @@ std::vector<std::string> Referents::Heads(const std::string& head) const {
   options.nearest_to = nearest_to_;
   // The plural reads every object the head names ("apple" → "apples", "red one" → "red ones").
   for (const std::string& form : {words + "s", words}) {
-    const OrError<ReferenceMatch> named = CachedReference(form, options);
+    const OrError<ReferenceMatch>& named = CachedReference(form, options);
     if (const auto* match = std::get_if<ReferenceMatch>(&named)) return allowed(match->ids);
     const ReferenceError& e = std::get<ReferenceError>(named);
     if (e.kind() == ReferenceError::Kind::kAmbiguous) return allowed(e.candidates());

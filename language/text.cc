@@ -74,6 +74,9 @@ struct Normalized {
 // spaces.
 Normalized Normalize(std::string_view text) {
   Normalized out;
+  out.text.reserve(text.size());
+  out.offset.reserve(text.size() + 1);
+  out.dash.reserve(text.size());
   auto put = [&](char c, std::size_t original, bool dash = false) {
     out.text.push_back(c);
     out.offset.push_back(original);
@@ -178,6 +181,10 @@ Tokens TokenizeAnew(std::string_view original) {
   const Normalized norm = Normalize(original);
   const std::string& s = norm.text;
   Tokens tokens;
+  // About one token per space or mark: most texts then fill it without growing it.
+  tokens.reserve(1 + static_cast<std::size_t>(std::count_if(s.begin(), s.end(), [](char c) {
+                   return !std::isalnum(static_cast<unsigned char>(c));
+                 })));
   auto push_text = [&](std::string text, std::size_t b, std::size_t e, bool separator) {
     Token token;
     token.begin = norm.offset[b];
@@ -363,22 +370,34 @@ thread_local TokenMemo token_memo;
 
 void ForgetTokens() { token_memo = TokenMemo(); }  // frees the buckets too
 
-}  // namespace
-
-Tokens Tokenize(std::string_view text) {
+// Calls `use` with the tokens of `text`: the memo's own while a reading scope keeps them (no
+// copy), else tokenized for the call.
+template <typename Use>
+void WithTokens(std::string_view text, Use&& use) {
   constexpr std::size_t kLongest = 256;         // longer texts are tokenized each time
   constexpr std::size_t kMostBytes = 1u << 20;  // texts and tokens kept, about
-  if (text.size() > kLongest || !internal::ReadingScope::Active()) return TokenizeAnew(text);
+  if (text.size() > kLongest || !internal::ReadingScope::Active()) {
+    use(TokenizeAnew(text));
+    return;
+  }
   internal::ReadingScope::AtEnd(ForgetTokens);
   if (const auto hit = token_memo.tokens.find(text); hit != token_memo.tokens.end()) {
-    return hit->second;
+    use(hit->second);
+    return;
   }
   Tokens tokens = TokenizeAnew(text);
   const std::size_t bytes = 2 * text.size() + tokens.size() * sizeof(Token) + 64;
   if (token_memo.bytes + bytes > kMostBytes) ForgetTokens();
-  token_memo.tokens.emplace(std::string(text), tokens);
   token_memo.bytes += bytes;
-  return tokens;
+  use(token_memo.tokens.emplace(std::string(text), std::move(tokens)).first->second);
+}
+
+}  // namespace
+
+Tokens Tokenize(std::string_view text) {
+  Tokens out;
+  WithTokens(text, [&](const Tokens& tokens) { out = tokens; });
+  return out;
 }
 
 std::string TokenLimitProblem(const Tokens& tokens, std::string_view what) {
@@ -433,16 +452,43 @@ int TypoDistance(std::string_view a, std::string_view b) {
   return at(n, m);
 }
 
+// Resolvers look up such phrases thousands of times per command: they are not tokenized.
+bool IsPlainWords(std::string_view text) {
+  return !text.empty() && text.front() != ' ' && text.back() != ' ' &&
+         std::all_of(text.begin(), text.end(),
+                     [](char c) { return (c >= 'a' && c <= 'z') || c == '_' || c == ' '; }) &&
+         text.find("  ") == std::string_view::npos;
+}
+
+std::string JoinWords(const Tokens& tokens, std::size_t begin, std::size_t end) {
+  end = std::min(end, tokens.size());
+  std::size_t size = 0;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (!tokens[i].separator) size += tokens[i].text.size() + 1;
+  }
+  std::string out;
+  out.reserve(size);
+  for (std::size_t i = begin; i < end; ++i) {
+    if (!tokens[i].separator) AppendWord(out, tokens[i].text);
+  }
+  return out;
+}
+
+std::string JoinedWords(std::string_view text) {
+  if (IsPlainWords(text)) return std::string(text);
+  std::string out;
+  out.reserve(text.size());
+  WithTokens(text, [&](const Tokens& tokens) {
+    for (const Token& t : tokens) {
+      if (!t.separator) AppendWord(out, t.text);
+    }
+  });
+  return out;
+}
+
 std::vector<std::string> Words(std::string_view text) {
   std::vector<std::string> out;
-  // Already words (lower-case letters, '_' and single spaces): the tokenizer would change
-  // nothing. Resolvers look up such phrases thousands of times per command.
-  const bool plain = !text.empty() && text.front() != ' ' && text.back() != ' ' &&
-                     std::all_of(text.begin(), text.end(), [](char c) {
-                       return (c >= 'a' && c <= 'z') || c == '_' || c == ' ';
-                     }) &&
-                     text.find("  ") == std::string_view::npos;
-  if (plain) {
+  if (IsPlainWords(text)) {
     for (std::size_t at = 0; at <= text.size();) {
       const std::size_t space = std::min(text.find(' ', at), text.size());
       out.emplace_back(text.substr(at, space - at));
@@ -450,9 +496,11 @@ std::vector<std::string> Words(std::string_view text) {
     }
     return out;
   }
-  for (Token& t : Tokenize(text)) {
-    if (!t.separator) out.push_back(std::move(t.text));
-  }
+  WithTokens(text, [&](const Tokens& tokens) {
+    for (const Token& t : tokens) {
+      if (!t.separator) out.push_back(t.text);
+    }
+  });
   return out;
 }
 

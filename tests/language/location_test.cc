@@ -7,6 +7,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <placewise/constraints/constraint.h>
@@ -232,6 +233,32 @@ TEST(PhraseGrammar, BetweenAGroupOfExactlyTwo) {
             Constraint::Relative(Relation::kBetween, {"011_banana", "017_orange"}));
   EXPECT_EQ(One("between the dishes"),
             Constraint::Relative(Relation::kBetween, {"029_plate", "024_bowl"}));
+}
+
+// ReadPlacementPhrase returns what ParsePlacementPhrase would throw for words that read as no
+// place (the same message), the place for words that do, and still throws every other error.
+TEST(PhraseGrammar, ReadingReturnsWhatParsingThrowsForWordsThatAreNoPlace) {
+  for (const std::string& text :
+       std::vector<std::string>{"quickly please", "blorp", "12 the plate",
+                                std::string(3000, 'a'), "next to the \xff plate"}) {
+    std::string thrown;
+    try {
+      Parse(text);
+    } catch (const PhraseError& e) {
+      thrown = e.what();
+    }
+    ASSERT_FALSE(thrown.empty()) << text;
+    auto read = language::ReadPlacementPhrase(text, Breakfast(), "025_mug");
+    ASSERT_TRUE(std::holds_alternative<PhraseError>(read)) << text;
+    EXPECT_EQ(std::get<PhraseError>(read).what(), thrown) << text;
+  }
+  auto read = language::ReadPlacementPhrase("left of the plate", Breakfast(), "025_mug");
+  ASSERT_TRUE(std::holds_alternative<ConstraintSet>(read));
+  EXPECT_EQ(std::get<ConstraintSet>(read).constraints, Parse("left of the plate").constraints);
+  EXPECT_THROW(language::ReadPlacementPhrase("next to the knife", Breakfast(), "025_mug"),
+               ReferenceError);
+  EXPECT_THROW(language::ReadPlacementPhrase("left of the apple", TwoApples(), "025_mug"),
+               ReferenceError);
 }
 
 TEST(PhraseGrammar, BetweenNeedsTwoReferences) {

@@ -9,6 +9,8 @@
 
 #include <placewise/scene/scene.h>
 
+#include "language/reading_scope.h"
+
 namespace placewise::language {
 namespace {
 
@@ -384,6 +386,52 @@ TEST(ResolveReference, AChangedSceneIsReadByItsNewNames) {
   custom.objects.front().id = "crate";
   EXPECT_THAT(Resolve(custom, "the crate"), ElementsAre("crate"));
   EXPECT_EQ(ResolveError(custom, "the tray").kind(), ReferenceError::Kind::kUnknown);
+}
+
+// Within one reading scope (one command) what each span of words names is kept per scene: the
+// same words in a changed scene are read by its new names, and a scene read again by its own.
+TEST(ResolveReference, KeptSpansBelongToTheirScene) {
+  const internal::ReadingScope scope;
+  Scene scene = Breakfast();
+  Scene changed = scene;
+  changed.objects.back() = At(MakeObject("025_mug", "024_bowl"), 0.3, -0.2);  // now a bowl
+  for (int pass = 0; pass < 2; ++pass) {
+    EXPECT_THAT(Resolve(scene, "the mug"), ElementsAre("025_mug"));
+    EXPECT_EQ(ResolveError(changed, "the mug").kind(), ReferenceError::Kind::kUnknown);
+    EXPECT_THAT(Resolve(changed, "the bowl"), ElementsAre("025_mug"));
+    EXPECT_THAT(Resolve(scene, "the mug on the left"), ElementsAre("025_mug"));
+  }
+}
+
+// The cache answers with what it keeps: the same answer, not a copy, each time it is asked.
+TEST(LookUpCache, AnswersWithTheAnswerItKeeps) {
+  const Scene scene = Breakfast();
+  LookUpCache cache;
+  const OrError<ReferenceMatch>& first = cache.LookUp(scene, "the plate");
+  const OrError<ReferenceMatch>& nothing = cache.LookUp(scene, "the knife");
+  EXPECT_EQ(&first, &cache.LookUp(scene, "the plate"));
+  EXPECT_EQ(&nothing, &cache.LookUp(scene, "the knife"));
+  ASSERT_TRUE(std::holds_alternative<ReferenceMatch>(first));
+  EXPECT_THAT(std::get<ReferenceMatch>(first).ids, ElementsAre("029_plate"));
+  ASSERT_TRUE(std::holds_alternative<ReferenceError>(nothing));
+  EXPECT_EQ(std::get<ReferenceError>(nothing).kind(), ReferenceError::Kind::kUnknown);
+  // Other options are another question.
+  ResolveOptions without_plate;
+  without_plate.exclude = {"029_plate"};
+  EXPECT_NE(&first, &cache.LookUp(scene, "the plate", without_plate));
+}
+
+// A copied error says what the original says.
+TEST(ReferenceError, ACopySaysWhatTheOriginalSays) {
+  const ReferenceError original(ReferenceError::Kind::kAmbiguous, "the apple",
+                                {"013_apple", "apple_2"}, "which apple?");
+  const ReferenceError copy = original;  // NOLINT(performance-unnecessary-copy-initialization)
+  EXPECT_EQ(copy.kind(), ReferenceError::Kind::kAmbiguous);
+  EXPECT_EQ(copy.phrase(), "the apple");
+  EXPECT_THAT(copy.candidates(), ElementsAre("013_apple", "apple_2"));
+  EXPECT_EQ(copy.field(), "reference");
+  EXPECT_EQ(copy.message(), "which apple?");
+  EXPECT_STREQ(copy.what(), original.what());
 }
 
 }  // namespace

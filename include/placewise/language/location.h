@@ -23,6 +23,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include <placewise/constraints/constraint.h>
@@ -72,6 +73,14 @@ struct PhraseOptions {
 // or ambiguous (listing the candidates).
 ConstraintSet ParsePlacementPhrase(std::string_view text, const scene::Scene& scene,
                                    std::string_view object, const PhraseOptions& options = {});
+// ParsePlacementPhrase, but words that read as no location at all (too long, not UTF-8, nothing
+// the grammar understands) are the returned PhraseError, not a throw: the command grammar tries
+// hundreds of spans that are not places. Every other error (a reference, a place off the table
+// or in something that is not a container) is still thrown.
+std::variant<ConstraintSet, PhraseError> ReadPlacementPhrase(std::string_view text,
+                                                            const scene::Scene& scene,
+                                                            std::string_view object,
+                                                            const PhraseOptions& options = {});
 
 // Whether `text` can begin a location the grammar reads, without parsing it ("right to the
 // banana" can, "pear in the bowl" cannot, when the object placed is not named first): a cheap

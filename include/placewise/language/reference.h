@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <variant>
 #include <vector>
 
@@ -47,18 +48,21 @@ class ReferenceError : public InputError {
                  const std::string& message)
       : InputError("reference", message),
         kind_(kind),
-        phrase_(std::move(phrase)),
-        candidates_(std::move(candidates)) {}
+        detail_(std::make_shared<const Detail>(Detail{std::move(phrase), std::move(candidates)})) {}
 
   Kind kind() const { return kind_; }
-  const std::string& phrase() const { return phrase_; }
+  const std::string& phrase() const { return detail_->phrase; }
   // Ambiguous: the objects it could mean. Unknown: the scene's ids. Missing: the word it names.
-  const std::vector<std::string>& candidates() const { return candidates_; }
+  const std::vector<std::string>& candidates() const { return detail_->candidates; }
 
  private:
+  // Shared by copies: the grammar passes most errors up several readings before it drops them.
+  struct Detail {
+    std::string phrase;
+    std::vector<std::string> candidates;
+  };
   Kind kind_;
-  std::string phrase_;
-  std::vector<std::string> candidates_;
+  std::shared_ptr<const Detail> detail_;
 };
 
 struct ResolveOptions {
@@ -85,15 +89,17 @@ OrError<ReferenceMatch> LookUpReference(const Scene& scene, std::string_view phr
 // LookUpReference's answers, kept by phrase and options, for one scene that does not change
 // while the cache lives: the grammar looks the same phrases up under many readings of one
 // command. A caller that looks up in scenes made from that one (an object on the table alone)
-// tells them apart with `scene_tag`, one tag per scene. Not for sharing between threads.
+// tells them apart with `scene_tag`, one tag per scene. Not for sharing between threads. The
+// answer is the cache's own, valid while the cache lives: most look-ups fail, and copying each
+// error (its message, the scene's ids) would cost more than finding it.
 class LookUpCache {
  public:
-  OrError<ReferenceMatch> LookUp(const Scene& scene, std::string_view phrase,
+  const OrError<ReferenceMatch>& LookUp(const Scene& scene, std::string_view phrase,
                                  const ResolveOptions& options = {},
                                  std::string_view scene_tag = {});
 
  private:
-  std::map<std::string, OrError<ReferenceMatch>, std::less<>> answers_;
+  std::unordered_map<std::string, OrError<ReferenceMatch>> answers_;
 };
 
 // The value, or throws the error.
@@ -195,8 +201,9 @@ class Referents {
                                     std::size_t e) const;
   std::vector<std::string> Heads(const std::string& head) const;
   OrError<Resolved> Base(const std::string& phrase) const;
-  // LookUpReference and ParsePlacementPhrase through the cache, when there is one.
-  OrError<ReferenceMatch> CachedReference(const std::string& phrase,
+  // LookUpReference and ParsePlacementPhrase through the cache (the shared one, or this
+  // Referents' own).
+  const OrError<ReferenceMatch>& CachedReference(const std::string& phrase,
                                           const ResolveOptions& options) const;
   std::optional<constraints::ConstraintSet> DescribedPlace(const std::string& where) const;
 
@@ -208,6 +215,7 @@ class Referents {
   std::string it_;
   std::string nearest_to_;
   ReferentCache* cache_ = nullptr;
+  mutable std::shared_ptr<LookUpCache> own_lookups_;  // without a shared cache
   std::vector<std::string> among_;
 };
 

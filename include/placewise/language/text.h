@@ -43,9 +43,21 @@ std::string CommandTextProblem(std::string_view command);
 // The words of tokens [begin, end) joined by spaces, separators included as written (",").
 std::string Join(const Tokens& tokens, std::size_t begin, std::size_t end);
 std::string Join(const Tokens& tokens);
+// The words of tokens [begin, end) joined by spaces, separators left out.
+std::string JoinWords(const Tokens& tokens, std::size_t begin, std::size_t end);
 
 // Words only (no separators), lower case: the shape resolvers and lexicons look words up in.
 std::vector<std::string> Words(std::string_view text);
+// Whether `text` is already words (lower-case letters, '_' and single spaces): Words(text) is
+// then the text split at its spaces.
+bool IsPlainWords(std::string_view text);
+// Words(text) joined by single spaces: the text itself when it is already of that shape.
+std::string JoinedWords(std::string_view text);
+// Appends `word` to `words`, after a space unless `words` is empty.
+inline void AppendWord(std::string& words, std::string_view word) {
+  if (!words.empty()) words += ' ';
+  words += word;
+}
 
 // A number written with digits ("10", "0.5", "2,5").
 bool IsNumber(std::string_view word);

@@ -286,9 +286,7 @@ std::optional<HeadMatch> SpanNames(const Scene& scene, const SceneNames& scene_n
   const std::vector<std::string>& names = scene_names.names;
   const std::vector<std::string>& last_words = scene_names.last_words;
   const std::size_t length = end - begin;
-  HeadMatch match;
-  match.begin = begin;
-  match.end = end;
+  HeadMatch match;  // (its begin and end are the caller's: the same words match anywhere)
   const std::string underscored = Join(words, begin, end, '_');
   const std::string spaced = Join(words, begin, end, ' ');
   for (std::size_t k = 0; k < ids.size(); ++k) {
